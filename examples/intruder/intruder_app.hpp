@@ -54,14 +54,15 @@ struct preset {
 };
 
 /// demo: a reduced bed with the paper's physics, the paper's rise case (A = 1 m/s, f = 2.5 Hz) for
-/// 1 s, the intruder placed so its stroke (12.7 d) is centred (under 3 minutes on two busy cores,
-/// docs/scenario.md);
+/// 1 s, the intruder placed so its stroke (12.7 d) is centred, at dt = 5e-7 s: the production step
+/// of the science runs, below Gear's ~5.55e-7 s limit with the paper's gamma_t (docs/reproduction.md;
+/// under 3 minutes on two busy cores, docs/scenario.md);
 /// paper: the paper's bed and run (20,000 discs, W = 200 d, h0 = 37 d, dt = 1e-6 s, 10 s).
 /// intruder_x < 0: the middle.
 inline const std::map<std::string, preset>& presets() {
     static const double demo_x = 15.0 - 1.0 / (2.0 * std::numbers::pi * 2.5) / 0.01;  // W/2 - A/w, in d
     static const std::map<std::string, preset> table{
-        {"demo", {560, 30.0, 11.0, demo_x, 1.0, 1.0, 2.5, 1e-6, 1e-3, 6}},
+        {"demo", {560, 30.0, 11.0, demo_x, 1.0, 1.0, 2.5, 5e-7, 1e-3, 6}},
         {"paper", {20000, 200.0, 37.0, -1.0, 10.0, 1.0, 2.5, 1e-6, 1e-3, 8}},
     };
     return table;
@@ -80,7 +81,39 @@ struct settings {
     intruder_robust::options robust;
 };
 
-/// Parses and validates the command line. Returns nullopt after --help.
+/// The resolved parameters as key=value lines (--print-config): what a run would use, before any work.
+inline void print_config(std::ostream& o, const settings& s) {
+    const auto n = [](double v) { return talus::io::format_number(v); };
+    const double d = s.physics.mean_diameter;
+    o << "preset=" << s.preset << "\n"
+      << "particles=" << s.bed.particles << "\n"
+      << "width_d=" << n(s.bed.width) << "\n"
+      << "depth_d=" << n(s.bed.depth) << "\n"
+      << "intruder_x_d=" << (s.bed.intruder_x < 0.0 ? n(0.5 * s.bed.width) : n(s.bed.intruder_x)) << "\n"
+      << "seed=" << s.bed.seed << "\n"
+      << "bed=" << (s.bed_file ? s.bed_file->string() : std::string()) << "\n"
+      << "amplitude=" << n(s.drive.amplitude) << "\n"
+      << "frequency=" << n(s.drive.frequency) << "\n"
+      << "duration=" << n(s.drive.duration) << "\n"
+      << "dt=" << n(s.drive.dt) << "\n"
+      << "steps=" << std::llround(s.drive.duration / s.drive.dt) << "\n"
+      << "sample_every=" << n(s.drive.sample_every) << "\n"
+      << "snapshots=" << s.snapshots << "\n"
+      << "threads=" << s.drive.threads << "\n"
+      << "out=" << s.out.string() << "\n"
+      << "mean_diameter=" << n(d) << "\n"
+      << "intruder_diameter_d=" << n(s.physics.intruder_diameter / d) << "\n"
+      << "young_modulus=" << n(s.physics.young_modulus) << "\n"
+      << "poisson_ratio=" << n(s.physics.poisson_ratio) << "\n"
+      << "damping_time=" << n(s.physics.damping_time) << "\n"
+      << "tangential_damping=" << n(s.physics.tangential_damping) << "\n"
+      << "friction_bed=" << n(s.physics.friction_bed) << "\n"
+      << "friction_intruder=" << n(s.physics.friction_intruder) << "\n"
+      << "gravity=" << n(s.physics.gravity) << "\n"
+      << "rest_energy=" << n(s.bed.rest_energy) << "\n";
+}
+
+/// Parses and validates the command line. Returns nullopt after --help and --print-config.
 inline std::optional<settings> parse(int argc, char** argv) {
     settings s;
     CLI::App app{"Oscillating intruder in a 2D granular bed (Huang, Ran, Blumenfeld): prepares or loads a settled "
@@ -93,13 +126,13 @@ inline std::optional<settings> parse(int argc, char** argv) {
     std::string seed = "1";
     int threads = 1, snapshots = 0;
     std::string bed_file, save_bed, out = "intruder-out";
-    bool no_plots = false;
+    bool no_plots = false, show_config = false;
 
     auto* o_preset = app.add_option("--preset", preset_name, "demo (reduced bed, default) or paper (20,000 discs, 10 s)");
     auto* o_amplitude = app.add_option("--amplitude", amplitude, "A: velocity amplitude [m/s] (preset: 1)");
     auto* o_frequency = app.add_option("--frequency", frequency, "f: drive frequency [Hz] (preset: 2.5)");
     auto* o_duration = app.add_option("--duration", duration, "simulated time [s]; 0 prepares (and with --save-bed saves) the bed only");
-    auto* o_dt = app.add_option("--dt", dt, "time step [s] (preset: 1e-6, the paper's)");
+    auto* o_dt = app.add_option("--dt", dt, "time step [s] (demo 5e-7; paper 1e-6, the paper's)");
     auto* o_particles = app.add_option("--particles", particles, "bed discs (demo 560, paper 20000)");
     auto* o_width = app.add_option("--width", width, "container width in mean diameters d (demo 30, paper 200)");
     auto* o_depth = app.add_option("--depth", depth, "intruder centre below the free surface, in d (demo 11, paper 37)");
@@ -113,6 +146,7 @@ inline std::optional<settings> parse(int argc, char** argv) {
     auto* o_snapshots = app.add_option("--snapshots", snapshots, "bed snapshots for the pictures, evenly spaced in time (demo 6, paper 8)");
     app.add_flag("--quiet", s.quiet, "no progress line");
     app.add_flag("--no-plots", no_plots, "do not call the plotting script");
+    app.add_flag("--print-config", show_config, "print the resolved parameters as key=value lines and exit 0 (runs nothing, writes nothing)");
 
     intruder_robust::add_options(app, s.robust);
     try {
@@ -184,6 +218,11 @@ inline std::optional<settings> parse(int argc, char** argv) {
     if (s.snapshots < 0 || s.snapshots > 100) throw usage_error("--snapshots", "must lie in 0..100");
     s.plots = !no_plots;
     intruder_robust::validate(s.robust, s.drive.dt);
+    if (show_config) {
+        s.out = fs::path(out);
+        print_config(std::cout, s);
+        return std::nullopt;
+    }
 
     // Files.
     s.out = fs::path(out);
