@@ -4885,6 +4885,7 @@ TALUS_PARALLEL_FOR(threads_)
     static constexpr bool packed_kernel = false;
 #endif
     static constexpr std::size_t packed_chunk = 256;  ///< contacts per batch (results stay in L1)
+    static constexpr std::size_t packed_geometry_batch = 64;  ///< contact pairs per geometry pass (7 KB)
 
     /// The indices of the touching contacts among [from, to) into `touching` (at most
     /// packed_chunk); returns how many. Branch-free: every index is written, the count advances
@@ -4927,102 +4928,125 @@ TALUS_PARALLEL_FOR(threads_)
         const __m128d period = _mm_set1_pd(a.period);
         // (q + 1.5 2^52) - 1.5 2^52 rounds to nearest even for |q| < 2^51: std::nearbyint.
         const __m128d round_magic = _mm_set1_pd(6755399441055744.0);
-        for (std::size_t k = begin; k < end; k += 2) {
-            const bool pair = k + 1 < end;
-            const contact_entry& c0 = c[index ? index[k] : k];
-            const contact_entry& c1 = c[index ? index[pair ? k + 1 : k] : (pair ? k + 1 : k)];
-            const std::size_t i0 = c0.i, j0 = c0.j, i1 = c1.i, j1 = c1.j;
-            const __m128d xi0 = _mm_loadu_pd(a.x + 2 * i0), xi1 = _mm_loadu_pd(a.x + 2 * i1);
-            const __m128d xj0 = _mm_loadu_pd(a.x + 2 * j0), xj1 = _mm_loadu_pd(a.x + 2 * j1);
-            __m128d dx = _mm_sub_pd(_mm_unpacklo_pd(xj0, xj1), _mm_unpacklo_pd(xi0, xi1));
-            const __m128d dy = _mm_sub_pd(_mm_unpackhi_pd(xj0, xj1), _mm_unpackhi_pd(xi0, xi1));
-            if constexpr (Periodic) {
-                const __m128d q = _mm_div_pd(dx, period);
-                dx = _mm_sub_pd(dx, _mm_mul_pd(period, _mm_sub_pd(_mm_add_pd(q, round_magic), round_magic)));
+        const auto entry = [&](std::size_t k) -> const contact_entry& { return c[index ? index[k] : k]; };
+        // Two passes over each batch: the geometry (square roots and a division: long latency),
+        // then the velocities, forces and scatter. Each pass's iterations are short and
+        // independent, so the core overlaps many of them; one long pass left it waiting.
+        struct geometry {
+            __m128d nx, ny, overlap, root_overlap, arm_i, arm_j, touching;
+        };
+        geometry g[packed_geometry_batch];
+        for (std::size_t batch = begin; batch < end; batch += 2 * packed_geometry_batch) {
+            const std::size_t stop = std::min(end, batch + 2 * packed_geometry_batch);
+            for (std::size_t k = batch, m = 0; k < stop; k += 2, ++m) {
+                const bool pair = k + 1 < stop;
+                const contact_entry& c0 = entry(k);
+                const contact_entry& c1 = entry(pair ? k + 1 : k);
+                const std::size_t i0 = c0.i, j0 = c0.j, i1 = c1.i, j1 = c1.j;
+                const __m128d xi0 = _mm_loadu_pd(a.x + 2 * i0), xi1 = _mm_loadu_pd(a.x + 2 * i1);
+                const __m128d xj0 = _mm_loadu_pd(a.x + 2 * j0), xj1 = _mm_loadu_pd(a.x + 2 * j1);
+                __m128d dx = _mm_sub_pd(_mm_unpacklo_pd(xj0, xj1), _mm_unpacklo_pd(xi0, xi1));
+                const __m128d dy = _mm_sub_pd(_mm_unpackhi_pd(xj0, xj1), _mm_unpackhi_pd(xi0, xi1));
+                if constexpr (Periodic) {
+                    const __m128d q = _mm_div_pd(dx, period);
+                    dx = _mm_sub_pd(dx, _mm_mul_pd(period, _mm_sub_pd(_mm_add_pd(q, round_magic), round_magic)));
+                }
+                const __m128d ri = _mm_setr_pd(a.rad[i0], a.rad[i1]), rj = _mm_setr_pd(a.rad[j0], a.rad[j1]);
+                const __m128d reach = _mm_add_pd(ri, rj);
+                const __m128d dist2 = _mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy));
+                const __m128d touching = _mm_cmpnge_pd(dist2, _mm_mul_pd(reach, reach));
+                const int lanes = _mm_movemask_pd(touching) & (pair ? 3 : 1);
+                touched += static_cast<std::size_t>((lanes & 1) + (lanes >> 1));
+                const __m128d dist = _mm_sqrt_pd(dist2);
+                const __m128d inv = _mm_div_pd(one, dist);
+                const __m128d overlap = _mm_sub_pd(reach, dist);
+                g[m] = {_mm_mul_pd(dx, inv), _mm_mul_pd(dy, inv), overlap, _mm_sqrt_pd(overlap),
+                        _mm_sub_pd(ri, _mm_mul_pd(half, overlap)), _mm_sub_pd(rj, _mm_mul_pd(half, overlap)), touching};
             }
-            const __m128d ri = _mm_setr_pd(a.rad[i0], a.rad[i1]), rj = _mm_setr_pd(a.rad[j0], a.rad[j1]);
-            const __m128d reach = _mm_add_pd(ri, rj);
-            const __m128d dist2 = _mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy));
-            const __m128d touching = _mm_cmpnge_pd(dist2, _mm_mul_pd(reach, reach));
-            const int lanes = _mm_movemask_pd(touching) & (pair ? 3 : 1);
-            touched += static_cast<std::size_t>((lanes & 1) + (lanes >> 1));
-            const __m128d dist = _mm_sqrt_pd(dist2);
-            const __m128d inv = _mm_div_pd(one, dist);
-            const __m128d nx = _mm_mul_pd(dx, inv), ny = _mm_mul_pd(dy, inv);
-            const __m128d overlap = _mm_sub_pd(reach, dist);
-            const __m128d arm_i = _mm_sub_pd(ri, _mm_mul_pd(half, overlap));
-            const __m128d arm_j = _mm_sub_pd(rj, _mm_mul_pd(half, overlap));
-            const __m128d wi = _mm_setr_pd(a.w[i0], a.w[i1]), wj = _mm_setr_pd(a.w[j0], a.w[j1]);
-            const __m128d spin = _mm_add_pd(_mm_mul_pd(wi, arm_i), _mm_mul_pd(wj, arm_j));
-            const __m128d vi0 = _mm_loadu_pd(a.v + 2 * i0), vi1 = _mm_loadu_pd(a.v + 2 * i1);
-            const __m128d vj0 = _mm_loadu_pd(a.v + 2 * j0), vj1 = _mm_loadu_pd(a.v + 2 * j1);
-            const __m128d vrx = _mm_add_pd(_mm_sub_pd(_mm_unpacklo_pd(vi0, vi1), _mm_unpacklo_pd(vj0, vj1)),
-                                           _mm_mul_pd(spin, _mm_sub_pd(zero, ny)));
-            const __m128d vry = _mm_add_pd(_mm_sub_pd(_mm_unpackhi_pd(vi0, vi1), _mm_unpackhi_pd(vj0, vj1)),
-                                           _mm_mul_pd(spin, nx));
-            const __m128d vn = _mm_add_pd(_mm_mul_pd(vrx, nx), _mm_mul_pd(vry, ny));
-            // hertz_viscoelastic::force: max(k sqrt(d) (d + a d_dot), 0).
-            const __m128d stiffness = _mm_setr_pd(c0.cache.normal.stiffness, c1.cache.normal.stiffness);
-            const __m128d damping_time = _mm_setr_pd(c0.cache.normal.damping_time, c1.cache.normal.damping_time);
-            __m128d fn = _mm_mul_pd(_mm_mul_pd(stiffness, _mm_sqrt_pd(overlap)),
-                                    _mm_add_pd(overlap, _mm_mul_pd(damping_time, vn)));
-            fn = _mm_andnot_pd(_mm_cmplt_pd(fn, zero), fn);
-            const __m128d vtx = _mm_sub_pd(vrx, _mm_mul_pd(vn, nx)), vty = _mm_sub_pd(vry, _mm_mul_pd(vn, ny));
-            // viscous_coulomb::force: -gamma v_t, or -mu F_n v_t / |v_t| when that is smaller.
-            const __m128d gamma = _mm_setr_pd(c0.cache.tangential.damping, c1.cache.tangential.damping);
-            const __m128d mu = _mm_setr_pd(c0.cache.tangential.friction, c1.cache.tangential.friction);
-            const __m128d cap = _mm_mul_pd(mu, fn);
-            const __m128d vt2 = _mm_add_pd(_mm_mul_pd(vtx, vtx), _mm_mul_pd(vty, vty));
-            const __m128d viscous = _mm_cmple_pd(_mm_mul_pd(_mm_mul_pd(gamma, gamma), vt2), _mm_mul_pd(cap, cap));
-            // Both factors, then a select: a fifth of a bed's contacts slide, too many to branch on.
-            const __m128d sliding = _mm_div_pd(_mm_sub_pd(zero, cap), _mm_sqrt_pd(vt2));
-            const __m128d factor = _mm_or_pd(_mm_and_pd(viscous, _mm_sub_pd(zero, gamma)), _mm_andnot_pd(viscous, sliding));
-            const __m128d ftx = _mm_mul_pd(factor, vtx), fty = _mm_mul_pd(factor, vty);
-            const __m128d fx = _mm_and_pd(touching, _mm_sub_pd(ftx, _mm_mul_pd(fn, nx)));
-            const __m128d fy = _mm_and_pd(touching, _mm_sub_pd(fty, _mm_mul_pd(fn, ny)));
-            const __m128d n_cross_ft = _mm_sub_pd(_mm_mul_pd(nx, fty), _mm_mul_pd(ny, ftx));
-            const __m128d ti = _mm_and_pd(touching, _mm_mul_pd(arm_i, n_cross_ft));
-            const __m128d tj = _mm_and_pd(touching, _mm_mul_pd(arm_j, n_cross_ft));
-            if constexpr (Output == packed_output::scatter_own) {
-                // As scatter, j's share only when j is in this range (j > i, so j >= its start).
-                const __m128d f0 = _mm_unpacklo_pd(fx, fy);
-                _mm_storeu_pd(a.f + 2 * i0, _mm_add_pd(_mm_loadu_pd(a.f + 2 * i0), f0));
-                a.tq[i0] += _mm_cvtsd_f64(ti);
-                if (j0 < j_end) {
+            for (std::size_t k = batch, m = 0; k < stop; k += 2, ++m) {
+                const bool pair = k + 1 < stop;
+                const contact_entry& c0 = entry(k);
+                const contact_entry& c1 = entry(pair ? k + 1 : k);
+                const std::size_t i0 = c0.i, j0 = c0.j, i1 = c1.i, j1 = c1.j;
+                const __m128d nx = g[m].nx, ny = g[m].ny, overlap = g[m].overlap, touching = g[m].touching;
+                const __m128d arm_i = g[m].arm_i, arm_j = g[m].arm_j;
+                const int lanes = _mm_movemask_pd(touching) & (pair ? 3 : 1);
+                const __m128d wi = _mm_setr_pd(a.w[i0], a.w[i1]), wj = _mm_setr_pd(a.w[j0], a.w[j1]);
+                const __m128d spin = _mm_add_pd(_mm_mul_pd(wi, arm_i), _mm_mul_pd(wj, arm_j));
+                const __m128d vi0 = _mm_loadu_pd(a.v + 2 * i0), vi1 = _mm_loadu_pd(a.v + 2 * i1);
+                const __m128d vj0 = _mm_loadu_pd(a.v + 2 * j0), vj1 = _mm_loadu_pd(a.v + 2 * j1);
+                const __m128d vrx = _mm_add_pd(_mm_sub_pd(_mm_unpacklo_pd(vi0, vi1), _mm_unpacklo_pd(vj0, vj1)),
+                                               _mm_mul_pd(spin, _mm_sub_pd(zero, ny)));
+                const __m128d vry = _mm_add_pd(_mm_sub_pd(_mm_unpackhi_pd(vi0, vi1), _mm_unpackhi_pd(vj0, vj1)),
+                                               _mm_mul_pd(spin, nx));
+                const __m128d vn = _mm_add_pd(_mm_mul_pd(vrx, nx), _mm_mul_pd(vry, ny));
+                // hertz_viscoelastic::force: max(k sqrt(d) (d + a d_dot), 0).
+                const __m128d stiffness = _mm_setr_pd(c0.cache.normal.stiffness, c1.cache.normal.stiffness);
+                const __m128d damping_time = _mm_setr_pd(c0.cache.normal.damping_time, c1.cache.normal.damping_time);
+                __m128d fn = _mm_mul_pd(_mm_mul_pd(stiffness, g[m].root_overlap),
+                                        _mm_add_pd(overlap, _mm_mul_pd(damping_time, vn)));
+                fn = _mm_andnot_pd(_mm_cmplt_pd(fn, zero), fn);
+                const __m128d vtx = _mm_sub_pd(vrx, _mm_mul_pd(vn, nx)), vty = _mm_sub_pd(vry, _mm_mul_pd(vn, ny));
+                // viscous_coulomb::force: -gamma v_t, or -mu F_n v_t / |v_t| when that is smaller.
+                const __m128d gamma = _mm_setr_pd(c0.cache.tangential.damping, c1.cache.tangential.damping);
+                const __m128d mu = _mm_setr_pd(c0.cache.tangential.friction, c1.cache.tangential.friction);
+                const __m128d cap = _mm_mul_pd(mu, fn);
+                const __m128d vt2 = _mm_add_pd(_mm_mul_pd(vtx, vtx), _mm_mul_pd(vty, vty));
+                const __m128d viscous = _mm_cmple_pd(_mm_mul_pd(_mm_mul_pd(gamma, gamma), vt2), _mm_mul_pd(cap, cap));
+                // The sliding factor costs a square root and a division; only a touching lane
+                // that slides needs it (few do in a bed), so a pair of sticking lanes skips it.
+                __m128d factor = _mm_sub_pd(zero, gamma);
+                if (_mm_movemask_pd(_mm_andnot_pd(viscous, touching)) & lanes) {
+                    const __m128d sliding = _mm_div_pd(_mm_sub_pd(zero, cap), _mm_sqrt_pd(vt2));
+                    factor = _mm_or_pd(_mm_and_pd(viscous, factor), _mm_andnot_pd(viscous, sliding));
+                }
+                const __m128d ftx = _mm_mul_pd(factor, vtx), fty = _mm_mul_pd(factor, vty);
+                const __m128d fx = _mm_and_pd(touching, _mm_sub_pd(ftx, _mm_mul_pd(fn, nx)));
+                const __m128d fy = _mm_and_pd(touching, _mm_sub_pd(fty, _mm_mul_pd(fn, ny)));
+                const __m128d n_cross_ft = _mm_sub_pd(_mm_mul_pd(nx, fty), _mm_mul_pd(ny, ftx));
+                const __m128d ti = _mm_and_pd(touching, _mm_mul_pd(arm_i, n_cross_ft));
+                const __m128d tj = _mm_and_pd(touching, _mm_mul_pd(arm_j, n_cross_ft));
+                if constexpr (Output == packed_output::scatter_own) {
+                    // As scatter, j's share only when j is in this range (j > i, so j >= its start).
+                    const __m128d f0 = _mm_unpacklo_pd(fx, fy);
+                    _mm_storeu_pd(a.f + 2 * i0, _mm_add_pd(_mm_loadu_pd(a.f + 2 * i0), f0));
+                    a.tq[i0] += _mm_cvtsd_f64(ti);
+                    if (j0 < j_end) {
+                        _mm_storeu_pd(a.f + 2 * j0, _mm_sub_pd(_mm_loadu_pd(a.f + 2 * j0), f0));
+                        a.tq[j0] += _mm_cvtsd_f64(tj);
+                    }
+                    if (pair) {
+                        const __m128d f1 = _mm_unpackhi_pd(fx, fy);
+                        _mm_storeu_pd(a.f + 2 * i1, _mm_add_pd(_mm_loadu_pd(a.f + 2 * i1), f1));
+                        a.tq[i1] += _mm_cvtsd_f64(_mm_unpackhi_pd(ti, ti));
+                        if (j1 < j_end) {
+                            _mm_storeu_pd(a.f + 2 * j1, _mm_sub_pd(_mm_loadu_pd(a.f + 2 * j1), f1));
+                            a.tq[j1] += _mm_cvtsd_f64(_mm_unpackhi_pd(tj, tj));
+                        }
+                    }
+                } else if constexpr (Output == packed_output::scatter_second) {
+                    const __m128d f0 = _mm_unpacklo_pd(fx, fy);
                     _mm_storeu_pd(a.f + 2 * j0, _mm_sub_pd(_mm_loadu_pd(a.f + 2 * j0), f0));
                     a.tq[j0] += _mm_cvtsd_f64(tj);
-                }
-                if (pair) {
-                    const __m128d f1 = _mm_unpackhi_pd(fx, fy);
-                    _mm_storeu_pd(a.f + 2 * i1, _mm_add_pd(_mm_loadu_pd(a.f + 2 * i1), f1));
-                    a.tq[i1] += _mm_cvtsd_f64(_mm_unpackhi_pd(ti, ti));
-                    if (j1 < j_end) {
+                    if (pair) {
+                        const __m128d f1 = _mm_unpackhi_pd(fx, fy);
                         _mm_storeu_pd(a.f + 2 * j1, _mm_sub_pd(_mm_loadu_pd(a.f + 2 * j1), f1));
                         a.tq[j1] += _mm_cvtsd_f64(_mm_unpackhi_pd(tj, tj));
                     }
-                }
-            } else if constexpr (Output == packed_output::scatter_second) {
-                const __m128d f0 = _mm_unpacklo_pd(fx, fy);
-                _mm_storeu_pd(a.f + 2 * j0, _mm_sub_pd(_mm_loadu_pd(a.f + 2 * j0), f0));
-                a.tq[j0] += _mm_cvtsd_f64(tj);
-                if (pair) {
-                    const __m128d f1 = _mm_unpackhi_pd(fx, fy);
-                    _mm_storeu_pd(a.f + 2 * j1, _mm_sub_pd(_mm_loadu_pd(a.f + 2 * j1), f1));
-                    a.tq[j1] += _mm_cvtsd_f64(_mm_unpackhi_pd(tj, tj));
-                }
-            } else if constexpr (Output == packed_output::scatter) {
-                // Per particle the same sequence of additions as the scalar scatter.
-                const __m128d f0 = _mm_unpacklo_pd(fx, fy);
-                _mm_storeu_pd(a.f + 2 * i0, _mm_add_pd(_mm_loadu_pd(a.f + 2 * i0), f0));
-                _mm_storeu_pd(a.f + 2 * j0, _mm_sub_pd(_mm_loadu_pd(a.f + 2 * j0), f0));
-                a.tq[i0] += _mm_cvtsd_f64(ti);
-                a.tq[j0] += _mm_cvtsd_f64(tj);
-                if (pair) {
-                    const __m128d f1 = _mm_unpackhi_pd(fx, fy);
-                    _mm_storeu_pd(a.f + 2 * i1, _mm_add_pd(_mm_loadu_pd(a.f + 2 * i1), f1));
-                    _mm_storeu_pd(a.f + 2 * j1, _mm_sub_pd(_mm_loadu_pd(a.f + 2 * j1), f1));
-                    a.tq[i1] += _mm_cvtsd_f64(_mm_unpackhi_pd(ti, ti));
-                    a.tq[j1] += _mm_cvtsd_f64(_mm_unpackhi_pd(tj, tj));
+                } else if constexpr (Output == packed_output::scatter) {
+                    // Per particle the same sequence of additions as the scalar scatter.
+                    const __m128d f0 = _mm_unpacklo_pd(fx, fy);
+                    _mm_storeu_pd(a.f + 2 * i0, _mm_add_pd(_mm_loadu_pd(a.f + 2 * i0), f0));
+                    _mm_storeu_pd(a.f + 2 * j0, _mm_sub_pd(_mm_loadu_pd(a.f + 2 * j0), f0));
+                    a.tq[i0] += _mm_cvtsd_f64(ti);
+                    a.tq[j0] += _mm_cvtsd_f64(tj);
+                    if (pair) {
+                        const __m128d f1 = _mm_unpackhi_pd(fx, fy);
+                        _mm_storeu_pd(a.f + 2 * i1, _mm_add_pd(_mm_loadu_pd(a.f + 2 * i1), f1));
+                        _mm_storeu_pd(a.f + 2 * j1, _mm_sub_pd(_mm_loadu_pd(a.f + 2 * j1), f1));
+                        a.tq[i1] += _mm_cvtsd_f64(_mm_unpackhi_pd(ti, ti));
+                        a.tq[j1] += _mm_cvtsd_f64(_mm_unpackhi_pd(tj, tj));
+                    }
                 }
             }
         }
