@@ -8,11 +8,19 @@ set(tool $<TARGET_FILE:intruder>)
 set(run_case ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake)
 set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
 
-# intruder_case(NAME ARGS EXPECT_RC [STDOUT regex] [STDERR regex] [ONE_ERROR_LINE])
-# ARGS: the program's arguments separated by '|'.
+# intruder_case(NAME ARGS EXPECT_RC [STDOUT regex] [STDERR regex] [STDERR_ABSENT regex]
+#               [ABSENT_PATH path] [ONE_ERROR_LINE])
+# ARGS: the program's arguments separated by '|'. STDERR_ABSENT: stderr must not match it;
+# ABSENT_PATH: removed before the run, must not exist after it.
 function(intruder_case name arguments expect_rc)
-  cmake_parse_arguments(PARSE_ARGV 3 opt "ONE_ERROR_LINE" "STDOUT;STDERR" "")
+  cmake_parse_arguments(PARSE_ARGV 3 opt "ONE_ERROR_LINE" "STDOUT;STDERR;STDERR_ABSENT;ABSENT_PATH" "")
   set(defines -DTOOL=${tool} "-DARGS=${arguments}" -DEXPECT_RC=${expect_rc})
+  if(DEFINED opt_STDERR_ABSENT)
+    list(APPEND defines "-DSTDERR_ABSENT_REGEX=${opt_STDERR_ABSENT}")
+  endif()
+  if(DEFINED opt_ABSENT_PATH)
+    list(APPEND defines "-DABSENT_PATH=${opt_ABSENT_PATH}")
+  endif()
   if(DEFINED opt_STDOUT)
     list(APPEND defines "-DSTDOUT_REGEX=${opt_STDOUT}")
   endif()
@@ -50,6 +58,21 @@ intruder_case("missing --bed file" "--bed|${work}/no-such-bed.data|${out}" 2 STD
 intruder_case("unwritable --out" "--out|/proc/intruder-cannot-write-here" 2 STDERR "--out" ONE_ERROR_LINE)
 intruder_case("--save-bed into a missing directory" "--save-bed|${work}/no/such/dir/bed.data|${out}" 2 STDERR "--save-bed" ONE_ERROR_LINE)
 
+# --print-config prints the resolved parameters (key=value, in this order) and exits 0 without
+# running or writing anything: the presets' values without running them.
+intruder_case("--preset paper --print-config gives the paper's values"
+  "--preset|paper|--print-config|--out|${work}/print-config" 0
+  STDOUT "preset=paper\nparticles=20000\nwidth_d=200\ndepth_d=37\nintruder_x_d=100\n.*amplitude=1\nfrequency=2[.]5\nduration=10\ndt=1e-06\nsteps=10000000\n.*young_modulus=5e[+]06\npoisson_ratio=0[.]45\ndamping_time=1[.]5e-06\ntangential_damping=10\nfriction_bed=0[.]3\nfriction_intruder=0[.]4\n"
+  ABSENT_PATH ${work}/print-config)
+intruder_case("--preset demo --print-config: the reduced bed at dt = 5e-7 s"
+  "--preset|demo|--print-config|--out|${work}/print-config" 0
+  STDOUT "preset=demo\nparticles=560\nwidth_d=30\ndepth_d=11\nintruder_x_d=8[.]63[0-9]*\n.*amplitude=1\nfrequency=2[.]5\nduration=1\ndt=5e-07\nsteps=2000000\n"
+  ABSENT_PATH ${work}/print-config)
+intruder_case("--print-config: flags override the preset"
+  "--preset|paper|--particles|500|--dt|2e-7|--print-config|--out|${work}/print-config" 0
+  STDOUT "preset=paper\nparticles=500\nwidth_d=200\n.*dt=2e-07\nsteps=50000000\n" ABSENT_PATH ${work}/print-config)
+intruder_case("--print-config still refuses bad values" "--dt|0|--print-config|${out}" 2 STDERR "--dt" ONE_ERROR_LINE)
+
 # A tiny bed (150 discs, 12 d wide, intruder 5.5 d deep): prepare and save only.
 set(tiny --particles|150|--width|12|--depth|5.5|--seed|3|--quiet)
 add_test(NAME "intruder cli: --duration 0 --save-bed prepares and saves the bed only"
@@ -77,6 +100,18 @@ add_test(NAME "intruder cli: the run's outputs"
 set_tests_properties("intruder cli: a tiny run from the saved bed" PROPERTIES FIXTURES_REQUIRED intruder_tiny_bed
   FIXTURES_SETUP intruder_tiny_run)
 set_tests_properties("intruder cli: the run's outputs" PROPERTIES FIXTURES_REQUIRED intruder_tiny_run)
+
+# The progress line on stderr (simulated time, %, steps/s, ETA; the last one is always printed) and
+# --quiet turning it off: 2000 steps from the saved bed.
+set(progress_line "intruder: run +t = 0[.]0010 / 0[.]001 s +100[.]0 % +[0-9]+ steps/s +ETA [0-9]+s")
+intruder_case("progress line on stderr"
+  "--bed|${work}/tiny.data|--amplitude|0.2|--frequency|5|--duration|0.001|--snapshots|0|--no-plots|--out|${work}/progress" 0
+  STDERR "${progress_line}")
+intruder_case("--quiet: no progress line"
+  "--bed|${work}/tiny.data|--amplitude|0.2|--frequency|5|--duration|0.001|--snapshots|0|--no-plots|--quiet|--out|${work}/quiet" 0
+  STDERR_ABSENT "steps/s|ETA|intruder: run")
+set_tests_properties("intruder cli: progress line on stderr" "intruder cli: --quiet: no progress line" PROPERTIES
+  FIXTURES_REQUIRED intruder_tiny_bed)
 
 # The real LAMMPS reads the saved bed: same diameters, masses, positions, velocities, types; and the
 # project's LAMMPS reference input (walls at xlo/xhi, floor at ylo) runs on it.

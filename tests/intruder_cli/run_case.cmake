@@ -1,7 +1,12 @@
 # Runs the intruder program once and checks its exit status and output.
 #   cmake -DTOOL=<path> -DARGS="<args separated by |>" -DEXPECT_RC=<n>
-#         [-DSTDOUT_REGEX=<regex>] [-DSTDERR_REGEX=<regex>] [-DONE_ERROR_LINE=ON] -P run_case.cmake
+#         [-DSTDOUT_REGEX=<regex>] [-DSTDERR_REGEX=<regex>] [-DSTDERR_ABSENT_REGEX=<regex>]
+#         [-DABSENT_PATH=<path>] [-DONE_ERROR_LINE=ON] -P run_case.cmake
+# ABSENT_PATH is removed before the run and must not exist after it.
 string(REPLACE "|" ";" arguments "${ARGS}")
+if(DEFINED ABSENT_PATH)
+  file(REMOVE_RECURSE "${ABSENT_PATH}")
+endif()
 execute_process(COMMAND ${TOOL} ${arguments} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 set(report "intruder ${arguments}\n  exit status ${rc}\n  stdout: ${out}\n  stderr: ${err}")
 if(NOT rc STREQUAL EXPECT_RC)
@@ -12,6 +17,12 @@ if(DEFINED STDOUT_REGEX AND NOT out MATCHES "${STDOUT_REGEX}")
 endif()
 if(DEFINED STDERR_REGEX AND NOT err MATCHES "${STDERR_REGEX}")
   message(FATAL_ERROR "stderr does not match '${STDERR_REGEX}'\n${report}")
+endif()
+if(DEFINED STDERR_ABSENT_REGEX AND err MATCHES "${STDERR_ABSENT_REGEX}")
+  message(FATAL_ERROR "stderr matches '${STDERR_ABSENT_REGEX}', which it must not\n${report}")
+endif()
+if(DEFINED ABSENT_PATH AND EXISTS "${ABSENT_PATH}")
+  message(FATAL_ERROR "'${ABSENT_PATH}' exists after the run, which must not write it\n${report}")
 endif()
 if(ONE_ERROR_LINE)
   # Exactly one non-empty line on stderr, nothing on stdout.
