@@ -1,7 +1,11 @@
 # Must-not-compile tests. Each case is an EXCLUDE_FROM_ALL target; its CTest test builds it and
-# passes only if the build fails AND the compiler names the concept that is not met
-# ("required for the satisfaction of 'concept<Parameter>'", any quote characters). One control
-# case must compile, and one unrelated compile error must not be taken for a concept failure.
+# passes only if the build fails, the compiler names the concept that is not met
+# ("required for the satisfaction of 'concept<Parameter>'", any quote characters) AND the
+# diagnostic is short: at most talus_max_error_lines lines containing "error:" (every case gives
+# 4 with g++ 12; an unconstrained parameter gave 18). One control case must compile, one unrelated
+# compile error must not be taken for a concept failure, and one long diagnostic must be rejected.
+
+set(talus_max_error_lines 6)
 
 function(talus_compile_case name expect pattern)
   add_executable(${name} EXCLUDE_FROM_ALL ${name}.cpp)
@@ -9,10 +13,11 @@ function(talus_compile_case name expect pattern)
   set(test_name "compile_fail: ${name}")
   add_test(NAME "${test_name}"
            COMMAND ${CMAKE_COMMAND} -DBINARY_DIR=${CMAKE_BINARY_DIR} -DTARGET=${name} -DEXPECT=${expect}
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_build.cmake)
+                   -DMAX_ERROR_LINES=${talus_max_error_lines} -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_build.cmake)
   # Builds in one tree must not run concurrently.
   set_tests_properties("${test_name}" PROPERTIES PASS_REGULAR_EXPRESSION "${pattern}"
-                       FAIL_REGULAR_EXPRESSION "UNEXPECTED BUILD RESULT" RESOURCE_LOCK talus_compile_fail_tree)
+                       FAIL_REGULAR_EXPRESSION "UNEXPECTED BUILD RESULT|DIAGNOSTIC TOO LONG"
+                       RESOURCE_LOCK talus_compile_fail_tree)
 endfunction()
 
 # The diagnostic g++ gives for an unmet constraint, naming the concept and the parameter.
@@ -34,3 +39,5 @@ talus_compile_case(bad_neighbor fail "${neighbor_pattern}")
 talus_compile_case(control_valid pass "build of control_valid: passed as expected")
 talus_compile_case(harness_unrelated_error fail "${contact_pattern}")
 set_tests_properties("compile_fail: harness_unrelated_error" PROPERTIES WILL_FAIL TRUE)
+talus_compile_case(harness_long_diagnostic fail "DIAGNOSTIC TOO LONG: harness_long_diagnostic gave [0-9]+ lines")
+set_tests_properties("compile_fail: harness_long_diagnostic" PROPERTIES FAIL_REGULAR_EXPRESSION "UNEXPECTED BUILD RESULT")
