@@ -607,9 +607,44 @@ struct viscous_coulomb {
 // ---- begin talus/core/space.hpp ----
 // Spatial dimension as a type: vector types and the 2D/3D cross products used by contact laws.
 
-#include <Eigen/Geometry>
+// ---- begin talus/core/concepts.hpp ----
+/// \file Space concept.
+///
+/// ## Space
+/// The space particles live in: its dimension and the types of positions and rotations. Every
+/// other policy and `particle_set<Space>` read these members.
+/// Associated types
+/// - `S::vector`         a position, velocity or force: `Eigen::Matrix<double, S::dim, 1>`.
+/// - `S::angular`        an angle, angular velocity or torque: `double` in 2D (anticlockwise
+///                       positive), `Eigen::Vector3d` in 3D.
+/// Constants (`static constexpr int`, usable in constant expressions)
+/// - `S::dim`            2 (discs in a plane) or 3 (spheres).
+/// - `S::rotation_dim`   rotational degrees of freedom per particle: 1 in 2D, 3 in 3D.
+/// - `S::dof`            degrees of freedom per particle, `S::dim + S::rotation_dim`.
+/// Valid expressions: none beyond the above (the vector algebra is Eigen's).
+/// Models: `space<2>` (`space2`), `space<3>` (`space3`), in `core/space.hpp`.
 
 #include <type_traits>
+
+namespace talus {
+
+template <class S>
+concept space_type =
+    requires {
+        typename S::vector;
+        typename S::angular;
+        typename std::integral_constant<int, S::dim>;
+        typename std::integral_constant<int, S::rotation_dim>;
+        typename std::integral_constant<int, S::dof>;
+    } &&
+    (S::dim == 2 || S::dim == 3) && S::rotation_dim == (S::dim == 2 ? 1 : 3) && S::dof == S::dim + S::rotation_dim &&
+    std::same_as<typename S::vector, Eigen::Matrix<double, S::dim, 1>> &&
+    std::same_as<typename S::angular, std::conditional_t<S::dim == 2, double, Eigen::Vector3d>>;
+
+}  // namespace talus
+// ---- end talus/core/concepts.hpp ----
+
+#include <Eigen/Geometry>
 
 namespace talus {
 
@@ -628,6 +663,7 @@ struct space {
 
 using space2 = space<2>;
 using space3 = space<3>;
+static_assert(space_type<space2> && space_type<space3>);
 
 /// w x r for an angular velocity w (scalar in 2D) and a position vector r.
 inline Eigen::Vector2d cross(double w, const Eigen::Vector2d& r) { return {-w * r.y(), w * r.x()}; }
@@ -4317,8 +4353,8 @@ std::vector<std::uint32_t> sort_spatially(particle_set<Space>& p, double row) {
 
 namespace talus {
 
-template <class Space, contact::contact_model Contact, integrate::integrator Integrator, boundary::boundary Boundary,
-          drive::driver Driver, neighbor::neighbor_search Neighbor = neighbor::verlet_list>
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor = neighbor::verlet_list>
 class simulation {
 public:
     using space_type = Space;

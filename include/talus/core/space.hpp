@@ -1,6 +1,8 @@
 #pragma once
 // Spatial dimension as a type: vector types and the 2D/3D cross products used by contact laws.
 
+#include <talus/core/concepts.hpp>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -23,6 +25,7 @@ struct space {
 
 using space2 = space<2>;
 using space3 = space<3>;
+static_assert(space_type<space2> && space_type<space3>);
 
 /// w x r for an angular velocity w (scalar in 2D) and a position vector r.
 inline Eigen::Vector2d cross(double w, const Eigen::Vector2d& r) { return {-w * r.y(), w * r.x()}; }
