@@ -242,13 +242,30 @@ public:
 /// Associated types
 /// - `T::parameters`, `T::pair_cache` as above.
 /// - `T::history<Vector>`   per-contact memory (an empty `no_history` for memoryless laws).
-/// - `T::has_history`       `static constexpr bool`, false when `history` carries nothing.
+/// Constants
+/// - `T::has_history`       `static constexpr bool` (a constant expression, not a type): false
+///                          when `history` carries nothing, so the simulation stores none.
 /// Valid expressions (`fn` normal force, `vt` tangential relative velocity of the contact point
 /// of the first body with respect to the second, `n` unit normal from the first to the second,
 /// `h` the committed history, `dt` time since it was committed, `h_out` the trial history)
 /// - `T::make_cache(info, params)` -> `pair_cache`
 /// - `T::force(c, fn, vt, n, h, dt, h_out)` -> `Vector`: tangential force on the first body.
 /// Models: `viscous_coulomb`, `cundall_strack`.
+///
+/// ## ContactModel (what `simulation` consumes)
+/// Associated types
+/// - `M::normal`, `M::tangential`   a NormalLaw and a TangentialLaw.
+/// - `M::pair_parameters`           what the user sets per material pair (the `pair_table` entry).
+/// - `M::pair_cache`                per contact-pair constants of both laws.
+/// - `M::history<Vector>`           the tangential law's per-contact memory.
+/// Constants
+/// - `M::has_history`               `static constexpr bool`, the tangential law's.
+/// Valid expressions (`info` a `contact::pair_info`, `p` a `pair_parameters`, `c` a `pair_cache`)
+/// - `M::make_cache(info, p)` -> `pair_cache`: called once per pair and neighbour-list build,
+///    and once per particle for its wall contacts.
+/// - `c.normal` -> `M::normal::pair_cache`, `c.tangential` -> `M::tangential::pair_cache`: the
+///    simulation passes these to the laws' `force` and `elastic_energy`.
+/// Models: `model<N, T>` for every NormalLaw N and TangentialLaw T (`model.hpp`).
 
 // ---- begin talus/core/material.hpp ----
 // Materials (elastic constants, density) and symmetric per-material-pair tables.
@@ -314,6 +331,8 @@ private:
 }  // namespace talus
 // ---- end talus/core/material.hpp ----
 
+#include <type_traits>
+
 namespace talus::contact {
 
 /// What a law may use to precompute per-pair constants.
@@ -343,6 +362,7 @@ concept tangential_law =
         typename T::pair_cache;
         typename T::template history<Eigen::Vector2d>;
         { T::has_history } -> std::convertible_to<bool>;
+        typename std::bool_constant<T::has_history>;  // a constant expression
     } &&
     requires(const pair_info& info, const typename T::parameters& p, const typename T::pair_cache& c, double fn,
              const Eigen::Vector2d& v, const typename T::template history<Eigen::Vector2d>& h,
@@ -351,17 +371,25 @@ concept tangential_law =
         { T::force(c, fn, v, v, h, dt, h_out) } -> std::convertible_to<Eigen::Vector2d>;
     };
 
-/// A composed contact model: what the simulation consumes.
-/// Associated types: `normal`, `tangential` (the two laws), `pair_parameters`, `pair_cache`,
-/// `history<Vector>`.
+/// A composed contact model: what the simulation consumes (ContactModel above).
 template <class M>
-concept contact_model = requires {
-    typename M::normal;
-    typename M::tangential;
-    typename M::pair_parameters;
-    typename M::pair_cache;
-    typename M::template history<Eigen::Vector2d>;
-} && normal_law<typename M::normal> && tangential_law<typename M::tangential>;
+concept contact_model =
+    requires {
+        typename M::normal;
+        typename M::tangential;
+        typename M::pair_parameters;
+        typename M::pair_cache;
+        typename M::template history<Eigen::Vector2d>;
+        { M::has_history } -> std::convertible_to<bool>;
+        typename std::bool_constant<M::has_history>;  // a constant expression
+    } &&
+    requires(const pair_info& info, const typename M::pair_parameters& p) {
+        { M::make_cache(info, p) } -> std::same_as<typename M::pair_cache>;
+    } && normal_law<typename M::normal> && tangential_law<typename M::tangential> &&
+    requires(const typename M::pair_cache& c) {
+        { c.normal } -> std::convertible_to<typename M::normal::pair_cache>;
+        { c.tangential } -> std::convertible_to<typename M::tangential::pair_cache>;
+    };
 
 }  // namespace talus::contact
 // ---- end talus/contact/concepts.hpp ----
@@ -600,6 +628,16 @@ struct viscous_coulomb {
 /// - `cd.kinematics(k, t)` -> `std::array<double, 6>`: value, and time derivatives 1..5 of the
 ///    prescribed coordinate at time t (integrators use as many as they need).
 /// Models: `none`, `fixed`, `prescribed_velocity<Profile>` (`oscillating` = sinusoidal velocity).
+///
+/// ## VelocityProfile (the `Profile` of `prescribed_velocity<Profile>`)
+/// The motion of one prescribed degree of freedom, relative to where it was when the driver was
+/// bound. Stated as `drive::velocity_profile` in `drive/drivers.hpp`, beside its models.
+/// Associated types: none.
+/// Valid expressions (`p` a const profile, `t` a time [s])
+/// - `p.derivatives(t)` -> `std::array<double, 6>`: the displacement since the start (element 0,
+///    [m] or [rad]) and its time derivatives 1..5 at t (element 1 is the velocity).
+/// Models: `sinusoid{amplitude, frequency, start_time}` (v = A sin(2 pi f (t - t0)), the paper's
+/// intruder), `constant_velocity{velocity, start_time}`.
 
 // ---- begin talus/core/particles.hpp ----
 // Structure-of-arrays particle storage: the state every policy reads and writes.
@@ -623,8 +661,6 @@ struct viscous_coulomb {
 /// - `S::dof`            degrees of freedom per particle, `S::dim + S::rotation_dim`.
 /// Valid expressions: none beyond the above (the vector algebra is Eigen's).
 /// Models: `space<2>` (`space2`), `space<3>` (`space3`), in `core/space.hpp`.
-
-#include <type_traits>
 
 namespace talus {
 
@@ -1019,6 +1055,8 @@ inline int thread_count() noexcept {
 ///
 /// ## Integrator
 /// Associated types: none.
+/// Requirements on the type: `std::default_initializable` (`simulation`'s constructors take no
+/// integrator: it holds one built as `I{}`, whose state `initialize` sets up).
 /// Valid expressions (`i` an integrator, `s` a DemSystem, `t`, `dt` times)
 /// - `i.initialize(s, t, dt)`  prepares internal state from the particles at time t (forces
 ///                             are evaluated here); called again after the user edits the state

@@ -34,6 +34,8 @@ talus_unmet(neighbor_search Neighbor neighbor_pattern)
 
 talus_compile_case(bad_space fail "${space_pattern}")
 talus_compile_case(bad_contact fail "${contact_pattern}")
+talus_compile_case(bad_contact_no_cache fail "${contact_pattern}")
+talus_compile_case(bad_contact_no_history_flag fail "${contact_pattern}")
 talus_compile_case(bad_integrator fail "${integrator_pattern}")
 talus_compile_case(bad_boundary fail "${boundary_pattern}")
 talus_compile_case(bad_driver fail "${driver_pattern}")

@@ -16,6 +16,8 @@
 ///
 /// ## Integrator
 /// Associated types: none.
+/// Requirements on the type: `std::default_initializable` (`simulation`'s constructors take no
+/// integrator: it holds one built as `I{}`, whose state `initialize` sets up).
 /// Valid expressions (`i` an integrator, `s` a DemSystem, `t`, `dt` times)
 /// - `i.initialize(s, t, dt)`  prepares internal state from the particles at time t (forces
 ///                             are evaluated here); called again after the user edits the state
