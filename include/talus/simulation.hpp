@@ -33,8 +33,8 @@
 
 namespace talus {
 
-template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
-          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor = neighbor::verlet_list>
+template <class Space, contact::contact_model Contact, integrate::integrator Integrator, boundary::boundary Boundary,
+          drive::driver Driver, neighbor::neighbor_search Neighbor = neighbor::verlet_list>
 class simulation {
 public:
     using space_type = Space;
@@ -290,6 +290,14 @@ public:
     }
     /// Arrays a predictor-corrector fills with the state it wants forces at (evaluate_predicted_forces).
     integrate::predicted_kinematics<Space>& predicted() noexcept { return predicted_; }
+    /// Where the integrator's pass writes the next step's prediction. On several threads a second
+    /// buffer, swapped in after the pass: a range's pass then need not wait for the other ranges
+    /// to finish reading the current prediction (one barrier less per step).
+    integrate::predicted_kinematics<Space>& next_predicted() {
+        if (!double_buffered()) return predicted_;
+        predicted_spare_.resize(particles_.size());
+        return predicted_spare_;
+    }
     /// evaluate_forces(t) at the kinematics in predicted(); the particles' own state is not read
     /// (it stays the corrected state of the last step, for observers).
     void evaluate_predicted_forces(double t) { evaluate_predicted_forces(t, no_update{}); }
@@ -304,6 +312,7 @@ public:
             predicted_.velocity.size() != particles_.size() || predicted_.angular_velocity.size() != particles_.size())
             throw invalid_parameter("particles", "count changed since initialize(); call initialize() again");
 #if defined(__SSE2__)
+        const bool swap_after = double_buffered() && !std::is_same_v<std::decay_t<Update>, no_update>;
         if constexpr (packed_kernel && requires {
                           neighbors_.needs_rebuild_in(predicted_.position, axes_, std::size_t{}, std::size_t{});
                       }) {
@@ -311,6 +320,7 @@ public:
                 neighbors_.needs_rebuild_in(predicted_.position, axes_, 0, 0).has_value()) {
                 if (axes_.any()) step_region<true>(t, update);
                 else step_region<false>(t, update);
+                if (swap_after) swap_predicted();
                 return;
             }
         }
@@ -320,6 +330,7 @@ public:
             if (!built_ || needs_rebuild()) rebuild_contacts();
         }
         compute_forces(t, {predicted_.position, predicted_.velocity, predicted_.angular_velocity}, update);
+        if (swap_after) swap_predicted();
     }
 
     void end_step(double t) {
@@ -453,6 +464,15 @@ private:
             else build_incidence();
         }
         built_ = true;
+    }
+
+    /// The integrator's pass writes a spare prediction buffer (next_predicted()) when the
+    /// packed kernel runs on several threads.
+    bool double_buffered() const noexcept { return packed_kernel && threads_ > 1; }
+    void swap_predicted() noexcept {
+        predicted_.position.swap(predicted_spare_.position);
+        predicted_.velocity.swap(predicted_spare_.velocity);
+        predicted_.angular_velocity.swap(predicted_spare_.angular_velocity);
     }
 
     /// The kinematics a force evaluation reads (the particles' or the predicted arrays).
@@ -914,7 +934,11 @@ TALUS_PARALLEL(threads_)
             if (!failure) {
                 for (std::size_t r = own; r < ranges; r += stride) range_forces<Periodic>(a, history_dt, kin, r);
                 if constexpr (!std::is_same_v<Update, no_update>) {
-                    TALUS_BARRIER
+                    // The update writes the spare prediction buffer, which no range reads: it
+                    // starts as soon as its own range's forces are complete.
+                    if (!double_buffered()) {
+                        TALUS_BARRIER
+                    }
                     for (std::size_t r = own; r < ranges; r += stride)
                         update(range_particle_[r], range_particle_[r + 1], 1);
                 }
@@ -934,7 +958,9 @@ TALUS_PARALLEL(threads_)
             const auto own = static_cast<std::size_t>(thread_index());
             for (std::size_t r = own; r < ranges; r += stride) range_forces<Periodic>(a, history_dt, kin, r);
             if constexpr (!std::is_same_v<Update, no_update>) {
-                TALUS_BARRIER
+                if (!double_buffered()) {
+                    TALUS_BARRIER
+                }
                 for (std::size_t r = own; r < ranges; r += stride) update(range_particle_[r], range_particle_[r + 1], 1);
             }
         }
@@ -1088,6 +1114,7 @@ TALUS_PARALLEL(threads_)
     vector gravity_ = gravity_default();
 
     integrate::predicted_kinematics<Space> predicted_;
+    integrate::predicted_kinematics<Space> predicted_spare_;  ///< next_predicted() on several threads
     std::vector<contact_entry> contacts_;
     std::vector<history_type> history_, pending_;
     std::vector<history_type> wall_history_, wall_pending_;

@@ -1168,8 +1168,13 @@ public:
             if (!predicted_ || q.position.size() != p.size()) predict_only<space_t>(p, q, 1.0 / dt, axes, threads);
             impose_predicted(s, q, t + dt);
             const double inv_dt = 1.0 / dt, half_dt2 = 0.5 * dt * dt;
+            // The next prediction goes where the system asks (a spare buffer it swaps in, or q).
+            auto& q_next = [&]() -> decltype(q)& {
+                if constexpr (requires { s.next_predicted(); }) return s.next_predicted();
+                else return q;
+            }();
             const auto pass = [&](std::size_t first, std::size_t last, int pass_threads) {
-                correct_and_predict<space_t>(p, q, inv_dt, half_dt2, axes, pass_threads, first, last);
+                correct_and_predict<space_t>(p, q_next, inv_dt, half_dt2, axes, pass_threads, first, last);
             };
             if constexpr (requires { s.evaluate_predicted_forces(t, pass); }) {
                 // The system runs the pass per particle range once its forces are complete (one
@@ -4391,8 +4396,8 @@ std::vector<std::uint32_t> sort_spatially(particle_set<Space>& p, double row) {
 
 namespace talus {
 
-template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
-          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor = neighbor::verlet_list>
+template <class Space, contact::contact_model Contact, integrate::integrator Integrator, boundary::boundary Boundary,
+          drive::driver Driver, neighbor::neighbor_search Neighbor = neighbor::verlet_list>
 class simulation {
 public:
     using space_type = Space;
@@ -4648,6 +4653,14 @@ public:
     }
     /// Arrays a predictor-corrector fills with the state it wants forces at (evaluate_predicted_forces).
     integrate::predicted_kinematics<Space>& predicted() noexcept { return predicted_; }
+    /// Where the integrator's pass writes the next step's prediction. On several threads a second
+    /// buffer, swapped in after the pass: a range's pass then need not wait for the other ranges
+    /// to finish reading the current prediction (one barrier less per step).
+    integrate::predicted_kinematics<Space>& next_predicted() {
+        if (!double_buffered()) return predicted_;
+        predicted_spare_.resize(particles_.size());
+        return predicted_spare_;
+    }
     /// evaluate_forces(t) at the kinematics in predicted(); the particles' own state is not read
     /// (it stays the corrected state of the last step, for observers).
     void evaluate_predicted_forces(double t) { evaluate_predicted_forces(t, no_update{}); }
@@ -4662,6 +4675,7 @@ public:
             predicted_.velocity.size() != particles_.size() || predicted_.angular_velocity.size() != particles_.size())
             throw invalid_parameter("particles", "count changed since initialize(); call initialize() again");
 #if defined(__SSE2__)
+        const bool swap_after = double_buffered() && !std::is_same_v<std::decay_t<Update>, no_update>;
         if constexpr (packed_kernel && requires {
                           neighbors_.needs_rebuild_in(predicted_.position, axes_, std::size_t{}, std::size_t{});
                       }) {
@@ -4669,6 +4683,7 @@ public:
                 neighbors_.needs_rebuild_in(predicted_.position, axes_, 0, 0).has_value()) {
                 if (axes_.any()) step_region<true>(t, update);
                 else step_region<false>(t, update);
+                if (swap_after) swap_predicted();
                 return;
             }
         }
@@ -4678,6 +4693,7 @@ public:
             if (!built_ || needs_rebuild()) rebuild_contacts();
         }
         compute_forces(t, {predicted_.position, predicted_.velocity, predicted_.angular_velocity}, update);
+        if (swap_after) swap_predicted();
     }
 
     void end_step(double t) {
@@ -4811,6 +4827,15 @@ private:
             else build_incidence();
         }
         built_ = true;
+    }
+
+    /// The integrator's pass writes a spare prediction buffer (next_predicted()) when the
+    /// packed kernel runs on several threads.
+    bool double_buffered() const noexcept { return packed_kernel && threads_ > 1; }
+    void swap_predicted() noexcept {
+        predicted_.position.swap(predicted_spare_.position);
+        predicted_.velocity.swap(predicted_spare_.velocity);
+        predicted_.angular_velocity.swap(predicted_spare_.angular_velocity);
     }
 
     /// The kinematics a force evaluation reads (the particles' or the predicted arrays).
@@ -5272,7 +5297,11 @@ TALUS_PARALLEL(threads_)
             if (!failure) {
                 for (std::size_t r = own; r < ranges; r += stride) range_forces<Periodic>(a, history_dt, kin, r);
                 if constexpr (!std::is_same_v<Update, no_update>) {
-                    TALUS_BARRIER
+                    // The update writes the spare prediction buffer, which no range reads: it
+                    // starts as soon as its own range's forces are complete.
+                    if (!double_buffered()) {
+                        TALUS_BARRIER
+                    }
                     for (std::size_t r = own; r < ranges; r += stride)
                         update(range_particle_[r], range_particle_[r + 1], 1);
                 }
@@ -5292,7 +5321,9 @@ TALUS_PARALLEL(threads_)
             const auto own = static_cast<std::size_t>(thread_index());
             for (std::size_t r = own; r < ranges; r += stride) range_forces<Periodic>(a, history_dt, kin, r);
             if constexpr (!std::is_same_v<Update, no_update>) {
-                TALUS_BARRIER
+                if (!double_buffered()) {
+                    TALUS_BARRIER
+                }
                 for (std::size_t r = own; r < ranges; r += stride) update(range_particle_[r], range_particle_[r + 1], 1);
             }
         }
@@ -5446,6 +5477,7 @@ TALUS_PARALLEL(threads_)
     vector gravity_ = gravity_default();
 
     integrate::predicted_kinematics<Space> predicted_;
+    integrate::predicted_kinematics<Space> predicted_spare_;  ///< next_predicted() on several threads
     std::vector<contact_entry> contacts_;
     std::vector<history_type> history_, pending_;
     std::vector<history_type> wall_history_, wall_pending_;

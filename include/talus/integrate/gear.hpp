@@ -70,8 +70,13 @@ public:
             if (!predicted_ || q.position.size() != p.size()) predict_only<space_t>(p, q, 1.0 / dt, axes, threads);
             impose_predicted(s, q, t + dt);
             const double inv_dt = 1.0 / dt, half_dt2 = 0.5 * dt * dt;
+            // The next prediction goes where the system asks (a spare buffer it swaps in, or q).
+            auto& q_next = [&]() -> decltype(q)& {
+                if constexpr (requires { s.next_predicted(); }) return s.next_predicted();
+                else return q;
+            }();
             const auto pass = [&](std::size_t first, std::size_t last, int pass_threads) {
-                correct_and_predict<space_t>(p, q, inv_dt, half_dt2, axes, pass_threads, first, last);
+                correct_and_predict<space_t>(p, q_next, inv_dt, half_dt2, axes, pass_threads, first, last);
             };
             if constexpr (requires { s.evaluate_predicted_forces(t, pass); }) {
                 // The system runs the pass per particle range once its forces are complete (one
