@@ -1,6 +1,7 @@
-// Head-on collisions run in simulation<> (Gear, open boundary or box walls) against theory:
-// the elastic Hertz contact time and overlap, the viscoelastic restitution series, a wall bounce,
-// the linear spring-dashpot's design restitution, and the time-step advisor.
+// Head-on collisions run in simulation<> (Gear, open boundary, box walls or periodic_x) against
+// theory: the elastic Hertz contact time and overlap, the viscoelastic restitution series, a wall
+// bounce, the linear spring-dashpot's design restitution, the time-step advisor, the paper's form
+// of the Hertz stiffness, and a collision through the periodic seam.
 // The Gear errors quoted below were measured with this file's collide() (docs/model.md).
 
 #include "talus_include.hpp"
@@ -33,13 +34,18 @@ theory::head_on_contact pair_of(const ball& a, const ball& b) {
 }
 theory::head_on_contact wall_of(const ball& a) { return theory::wall_contact(glass, a.radius, sphere_mass(a), glass); }
 
+/// Length of the periodic cell in collisions across the seam [m].
+constexpr double seam_period = 0.2;
+
 /// One head-on collision in simulation<> with the Gear integrator: `second` null means onto the
 /// floor of a box. Contact starts when the overlap turns positive and ends when the law's
 /// unclamped force `unclamped(overlap, rate)` turns negative (linear interpolation between
-/// steps); the peak overlap is the vertex of a parabola through three samples.
+/// steps); the peak overlap is the vertex of a parabola through three samples. `across_seam`
+/// (pairs only): periodic_x over [0, seam_period), the first ball just left of x = seam_period,
+/// the second just right of x = 0, so they meet through the periodic seam.
 template <class Normal, class Unclamped>
 theory::collision_outcome collide(const typename Normal::parameters& law, const ball& first, const ball* second,
-                                  double speed, double dt, Unclamped unclamped) {
+                                  double speed, double dt, Unclamped unclamped, bool across_seam = false) {
     using model = contact::model<Normal, contact::viscous_coulomb>;
     typename model::pair_parameters params;
     params.normal = law;
@@ -54,15 +60,19 @@ theory::collision_outcome collide(const typename Normal::parameters& law, const 
             sim.particles().add(vec(0.0, first.radius + gap), first.radius, first.density, 0, sphere, vec(0.0, -speed));
         } else {
             const double m1 = sphere_mass(first), m2 = sphere_mass(*second);
-            sim.particles().add(vec(0.0, 0.0), first.radius, first.density, 0, sphere, vec(speed * m2 / (m1 + m2), 0.0));
-            sim.particles().add(vec(first.radius + second->radius + gap, 0.0), second->radius, second->density, 1, sphere,
+            const double x1 = across_seam ? seam_period - first.radius - 0.5 * gap : 0.0;
+            double x2 = x1 + first.radius + second->radius + gap;
+            if (across_seam) x2 -= seam_period;
+            sim.particles().add(vec(x1, 0.0), first.radius, first.density, 0, sphere, vec(speed * m2 / (m1 + m2), 0.0));
+            sim.particles().add(vec(x2, 0.0), second->radius, second->density, 1, sphere,
                                 vec(-speed * m1 / (m1 + m2), 0.0));
         }
         sim.initialize(dt);
         const auto& p = sim.particles();
         const auto state = [&]() -> std::pair<double, double> {  // overlap, rate (> 0 approaching)
             if (!second) return {first.radius - p.position[0].y(), -p.velocity[0].y()};
-            const vec d = p.position[1] - p.position[0];
+            vec d = p.position[1] - p.position[0];
+            sim.periodicity().minimum_image(d);
             return {first.radius + second->radius - d.norm(), (p.velocity[0] - p.velocity[1]).dot(d.normalized())};
         };
         auto [overlap, rate] = state();
@@ -86,15 +96,18 @@ theory::collision_outcome collide(const typename Normal::parameters& law, const 
         if (end < 0.0 || overlap >= 0.0) throw std::runtime_error("the collision did not end");
         return theory::collision_outcome{-rate / speed, end - start, max_overlap};
     };
+    if (second && across_seam)
+        return run(simulation<space2, model, integrate::gear<>, boundary::periodic_x, drive::none>(
+            {glass, second_material}, table, boundary::periodic_x(0.0, seam_period, -1.0, 0)));
     if (second) return run(simulation<space2, model, integrate::gear<>, boundary::open, drive::none>({glass, second_material}, table));
     return run(simulation<space2, model, integrate::gear<>, boundary::box_walls, drive::none>(
         {glass, second_material}, table, boundary::box_walls(-1.0, 1.0, 0.0, 0)));
 }
 
 theory::collision_outcome hertz_collision(double damping, const ball& first, const ball* second, double speed,
-                                          double dt) {
+                                          double dt, bool across_seam = false) {
     return collide<contact::hertz_viscoelastic>({damping}, first, second, speed, dt,
-                                                [damping](double d, double rate) { return d + damping * rate; });
+                                                [damping](double d, double rate) { return d + damping * rate; }, across_seam);
 }
 
 /// Relative tolerance (doctest's Approx adds an absolute 1 * epsilon unless scale is 0).
@@ -301,4 +314,70 @@ TEST_CASE("damping_for_restitution inverts the collision") {
     CHECK(hertz_collision(a_pair, bed, &bed, 1.0, dt).restitution == approx(0.8, 5e-6));
     CHECK_THROWS_AS(theory::damping_for_restitution(1.0, pair, 1.0), invalid_parameter);
     CHECK_THROWS_AS(theory::damping_for_restitution(0.8, pair, -1.0), invalid_parameter);
+}
+
+TEST_CASE("Hertz stiffness: the simulation's k is the paper's E sqrt(2 d_eff) / (3 (1 - nu^2))") {
+    // docs/model.md: d_eff = d_i d_j / (d_i + d_j) = 2 R_eff; a wall has infinite radius, so
+    // d_eff is the disc's own diameter. Same E and nu for all bodies (the paper's form needs it).
+    const double E = glass.young_modulus, nu = glass.poisson_ratio;
+    const auto paper_k = [&](double d_eff) { return E * std::sqrt(2.0 * d_eff) / (3.0 * (1.0 - nu * nu)); };
+    material intruder = glass;
+    intruder.density = 1000.0;
+    using model = contact::model<contact::hertz_viscoelastic, contact::viscous_coulomb>;
+    const pair_table<model::pair_parameters> table(2, model::pair_parameters{{paper_damping}, {10.0, 0.3}});
+    const body_model sphere;
+    SUBCASE("pairs, read from the contact list's cache") {
+        struct pair_case {
+            const char* name;
+            double d1, d2;
+        };
+        for (const auto& c : {pair_case{"bed-bed", 0.01, 0.01}, pair_case{"bed-intruder 1:6", 0.01, 0.06}}) {
+            CAPTURE(c.name);
+            simulation<space2, model, integrate::gear<>, boundary::open, drive::none> sim({glass, intruder}, table);
+            sim.gravity().setZero();
+            sim.particles().add(vec(0.0, 0.0), 0.5 * c.d1, glass.density, 0, sphere);
+            sim.particles().add(vec(0.5 * (c.d1 + c.d2) - 1e-5, 0.0), 0.5 * c.d2, intruder.density, 1, sphere);
+            sim.initialize(1e-6);
+            REQUIRE(sim.contacts().size() == 1);
+            const double d_eff = c.d1 * c.d2 / (c.d1 + c.d2);
+            CHECK(sim.contacts()[0].cache.normal.stiffness == approx(paper_k(d_eff), 1e-14));
+        }
+    }
+    SUBCASE("a disc on the floor, read from the wall force at rest: F = k d^{3/2}") {
+        const double d = 0.01, overlap = 2e-5;
+        simulation<space2, model, integrate::gear<>, boundary::box_walls, drive::none> sim(
+            {glass, intruder}, table, boundary::box_walls(-1.0, 1.0, 0.0, 0));
+        sim.gravity().setZero();
+        sim.particles().add(vec(0.0, 0.5 * d - overlap), 0.5 * d, glass.density, 0, sphere);
+        sim.initialize(1e-6);
+        sim.evaluate_forces(0.0);
+        const vec f = sim.particles().force[0];
+        CHECK(std::abs(f.x()) < 1e-15 * f.y());  // at rest: no tangential force
+        CHECK(f.y() / std::pow(overlap, 1.5) == approx(paper_k(d), 1e-12));
+        // Not the pair value for two such discs (d_eff = d / 2): the wall counts as infinite radius.
+        CHECK(paper_k(d) == approx(std::sqrt(2.0) * paper_k(0.5 * d), 1e-15));
+    }
+}
+
+TEST_CASE("periodic seam: a head-on collision through the seam of periodic_x is the open collision") {
+    // The pair meets through the periodic_x seam (minimum image in the contact geometry and the
+    // neighbour list; a missed pair would pass through and throw). Only rounding differs:
+    // positions near 0.2 m instead of 0 (ulp 2.8e-17 m against peak overlaps of 4e-5 .. 4e-4 m).
+    // Measured relative differences <= 5e-12 in e, t_c and d_max; tolerance 1e-10.
+    for (double v : {0.1, 1.0}) {
+        for (const ball* second : {&bed, &light_large}) {
+            CAPTURE(v);
+            CAPTURE(second->radius);
+            const double dt = theory::elastic_contact_time(pair_of(bed, *second), v) / 2000.0;
+            const auto open = hertz_collision(paper_damping, bed, second, v, dt);
+            const auto seam = hertz_collision(paper_damping, bed, second, v, dt, true);
+            MESSAGE("v " << v << ": e open " << open.restitution << ", seam - open: e " << seam.restitution - open.restitution
+                         << ", t_c " << seam.contact_time - open.contact_time << ", d_max "
+                         << seam.max_overlap - open.max_overlap);
+            CHECK(open.restitution < 0.999);  // a dissipative collision, so e is not trivially 1
+            CHECK(seam.restitution == approx(open.restitution, 1e-10));
+            CHECK(seam.contact_time == approx(open.contact_time, 1e-10));
+            CHECK(seam.max_overlap == approx(open.max_overlap, 1e-10));
+        }
+    }
 }
