@@ -1,14 +1,19 @@
 // Tangential contact laws (viscous_coulomb, cundall_strack) through simulation::pair_force and
 // whole simulations: Coulomb cap, sign, v_t with each particle's own rotation, Newton's third
-// law, torque balance and angular momentum, rolling, stick and slip.
+// law, torque balance and angular momentum, rolling, stick and slip, the per-pair friction table
+// in a running simulation, and particles held by drive::fixed.
 #include "talus_include.hpp"
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
 #include <random>
+#include <string>
+#include <vector>
 
 using namespace talus;
 
@@ -370,6 +375,8 @@ TEST_CASE("cundall_strack: pair history is kept across neighbour-list rebuilds")
     s.run(50000);
     const auto& p = s.particles();
     CHECK(s.neighbors().build_count() > 10);
+    CHECK(p.position[0] == Eigen::Vector2d(0.0, 0.0));  // the fixed boulder stayed put
+    CHECK(p.velocity[0] == Eigen::Vector2d(0.0, 0.0));
     CHECK(p.velocity[1].norm() < 1e-8);
     REQUIRE(s.contact_history().size() == 1);
     const double stretch = s.contact_history()[0].stretch.norm();
@@ -379,4 +386,97 @@ TEST_CASE("cundall_strack: pair history is kept across neighbour-list rebuilds")
     const Eigen::Vector2d on_disc = p.force[1] - mass * s.gravity();
     const Eigen::Vector2d on_boulder = p.force[0] - 1.0 * s.gravity();
     CHECK((on_disc + on_boulder).norm() < 1e-12 * on_disc.norm());
+}
+
+namespace {
+/// A sphere (inertia 2/5 m r^2) launched sliding along the floor at v0 without spin, starting
+/// at its static overlap. Materials: 0 "bed" (the floor is bed too), 1 "intruder" (same E and
+/// nu, lighter). The friction table: bed-bed 0.3, intruder-bed 0.4, intruder-intruder 0.1, so
+/// only a lookup of the (disc, wall) entry gives 0.4 for the intruder. Returns the deceleration
+/// between 5 and 25 ms, while it still slides (slip ends at 2 v0 / (7 mu g) = 36 ms for mu = 0.4).
+struct sliding_result {
+    double deceleration, slip_velocity_at_end;
+};
+sliding_result slide_on_floor(std::uint16_t disc_material, double v0) {
+    const double radius = 0.005, g = 9.81, t1 = 0.005, t2 = 0.025;
+    material intruder = glass;
+    intruder.name = "intruder";
+    intruder.density = 1000.0;
+    const std::vector<material> materials{glass, intruder};
+    pair_table<vc_model::pair_parameters> table(2);
+    table.set(0, 0, {{1e-5}, {10.0, 0.3}});
+    table.set(1, 0, {{1e-5}, {10.0, 0.4}});
+    table.set(1, 1, {{1e-5}, {10.0, 0.1}});
+    sim<vc_model, boundary::box_walls> s(materials, table, boundary::box_walls(-1.0, 1.0, 0.0, 0));
+    const double density = materials[disc_material].density;
+    const double mass = body_model{}.mass(radius, density);
+    const double k = 4.0 / 3.0 * effective_modulus(materials[disc_material], glass) * std::sqrt(radius);
+    const double rest_overlap = std::pow(mass * g / k, 2.0 / 3.0);
+    auto& p = s.particles();
+    p.add(Eigen::Vector2d(0.0, radius - rest_overlap), radius, density, disc_material, body_model{},
+          Eigen::Vector2d(v0, 0.0));
+    s.initialize(1e-6);
+    s.run(static_cast<std::uint64_t>(std::lround(t1 / 1e-6)));
+    const double v1 = p.velocity[0].x();
+    s.run(static_cast<std::uint64_t>(std::lround((t2 - t1) / 1e-6)));
+    const double arm = radius - 0.5 * (radius - p.position[0].y());
+    return {(v1 - p.velocity[0].x()) / (t2 - t1), p.velocity[0].x() + p.angular_velocity[0] * arm};
+}
+}  // namespace
+
+TEST_CASE("per-pair friction acts in a simulation: a sliding sphere decelerates at mu g of its pair") {
+    // While the contact point slips, the viscous force gamma_t v_t (~5 N) exceeds the Coulomb cap
+    // mu m g (~1e-2 N), so F_t = mu F_n with F_n = m g (started at the static overlap): the
+    // deceleration is mu g. Measured within 6e-12 relative for both pairs; tolerance 1e-8 (the
+    // other table entries, 0.1 and 0.3 or 0.4, are 25 % or more away).
+    const double g = 9.81, v0 = 0.5;
+    struct case_t {
+        const char* name;
+        std::uint16_t material;
+        double mu;
+    };
+    for (const auto& c : {case_t{"bed disc on the bed floor", 0, 0.3}, case_t{"intruder disc on the bed floor", 1, 0.4}}) {
+        const std::string name = c.name;
+        CAPTURE(name);
+        const auto r = slide_on_floor(c.material, v0);
+        MESSAGE(name << ": deceleration / (mu g) - 1 = " << r.deceleration / (c.mu * g) - 1.0);
+        CHECK(r.slip_velocity_at_end > 0.1);  // still sliding at the end of the window
+        CHECK(r.deceleration == doctest::Approx(c.mu * g).epsilon(1e-8));
+    }
+}
+
+namespace {
+/// A disc falls obliquely onto a boulder held by drive::fixed (gravity on, friction 0.5), so
+/// forces and a torque act on the boulder. Returns the largest change of the boulder's position
+/// and angle and the largest of its velocity and angular velocity over every step, and the
+/// largest contact force and torque it felt.
+template <class Integrator>
+std::array<double, 4> fixed_boulder_run() {
+    using S = simulation<space2, vc_model, Integrator, boundary::open, drive::fixed>;
+    S s({glass}, pair_table<vc_model::pair_parameters>(1, {{1e-5}, {10.0, 0.5}}), {}, drive::fixed({0}));
+    const Eigen::Vector2d home(0.0123, -0.0456);
+    s.particles().add(home, 0.03, 2500.0, 0, body_model{});
+    s.particles().add(home + Eigen::Vector2d(0.01, 0.0352), 0.005, 2500.0, 0, body_model{}, Eigen::Vector2d(0.3, -0.5));
+    s.initialize(1e-6);
+    const auto& p = s.particles();
+    double moved = 0.0, speed = 0.0, force = 0.0, torque = 0.0;
+    for (int n = 0; n < 20000; ++n) {
+        s.step();
+        moved = std::max({moved, (p.position[0] - home).norm(), std::abs(p.angle[0])});
+        speed = std::max({speed, p.velocity[0].norm(), std::abs(p.angular_velocity[0])});
+        force = std::max(force, (p.force[0] - p.mass[0] * s.gravity()).norm());
+        torque = std::max(torque, std::abs(p.torque[0]));
+    }
+    return {moved, speed, force, torque};
+}
+}  // namespace
+
+TEST_CASE_TEMPLATE("drive::fixed: the fixed particle's position and velocity never change", Integrator,
+                   integrate::gear<>, integrate::odeint_rk4, integrate::odeint_velocity_verlet) {
+    const auto [moved, speed, force, torque] = fixed_boulder_run<Integrator>();
+    MESSAGE(Integrator::name() << ": max contact force " << force << " N, torque " << torque << " N m on the boulder");
+    CHECK(force > 0.1);    // the impact pushed it
+    CHECK(torque > 1e-4);  // and friction twisted it
+    CHECK(moved == 0.0);   // exactly where it was bound
+    CHECK(speed == 0.0);
 }
