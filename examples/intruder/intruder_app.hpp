@@ -205,7 +205,7 @@ inline std::optional<settings> parse(int argc, char** argv) {
     if (!(s.drive.frequency > 0.0) || !std::isfinite(s.drive.frequency)) throw usage_error("--frequency", "must be positive and finite");
     if (!(s.drive.duration >= 0.0) || !std::isfinite(s.drive.duration)) throw usage_error("--duration", "must be finite and not negative");
     if (!(s.drive.dt > 0.0) || !std::isfinite(s.drive.dt)) throw usage_error("--dt", "must be positive and finite");
-    if (s.drive.dt > 1e-4) throw usage_error("--dt", "must be at most 1e-4 s (a Hertz contact lasts about 1e-3 s), got " + talus::io::format_number(s.drive.dt));
+    // No fixed upper bound: the time-step check against the bed's contact time decides (run()).
     if (s.drive.duration / s.drive.dt > 1e12) throw usage_error("--duration", "more than 1e12 steps of --dt");
     if (!(s.drive.sample_every > 0.0) || !std::isfinite(s.drive.sample_every)) throw usage_error("--sample-every", "must be positive and finite");
     if (s.drive.sample_every < s.drive.dt * (1.0 - 1e-9)) throw usage_error("--sample-every", "must not be shorter than --dt");
@@ -444,6 +444,12 @@ int run(int argc, char** argv, const std::string& model_name) {
         sc::bed b;
         bed_origin origin;
         const std::string key = bed_key(s.physics, s.bed);
+        // The time-step check, on the planned bed before a bed is prepared (or reused: a cached bed
+        // has the same spec), on the file's bed after loading it. Warnings go out even with --quiet.
+        std::vector<std::string> time_step_notes;
+        if (s.drive.duration > 0.0 && !s.bed_file)
+            time_step_notes = intruder_robust::check_time_step<Simulation>(s.physics, talus_programs::planned_bed(s.physics, s.bed), s.drive,
+                                                                          s.robust.force);
         const fs::path cached = s.out / "bed.data";
         if (s.bed_file) {
             try {
@@ -523,7 +529,8 @@ int run(int argc, char** argv, const std::string& model_name) {
         if (s.drive.duration > 0.0) {
             sc::check_stroke(b, s.physics, s.drive);
             sc::run_result result;
-            for (const auto& line : intruder_robust::check_time_step<Simulation>(s.physics, b, s.drive, s.robust.force)) {
+            if (s.bed_file) time_step_notes = intruder_robust::check_time_step<Simulation>(s.physics, b, s.drive, s.robust.force);
+            for (const auto& line : time_step_notes) {
                 progress.done();
                 std::cerr << "intruder: " << line << "\n";  // also with --quiet
             }

@@ -16,6 +16,8 @@
 #include <talus/scenario/scenario.hpp>
 #include <talus/theory/time_step.hpp>
 
+#include "../common/time_step_check.hpp"  // the time-step check, shared with phase_diagram
+
 #include <CLI/CLI.hpp>
 
 #include <unistd.h>
@@ -25,6 +27,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -82,30 +85,34 @@ inline void validate(const options& o, double dt) {
     }
 }
 
-/// The time-step check against the bed: refuses (exit 2) unless --force; warns about the
-/// integrator's damping stability limit. Returns the warning lines.
+/// The time-step check against the bed (examples/common/time_step_check.hpp): refuses (exit 2) a
+/// dt not shorter than the shortest contact, and one with fewer than 50 steps per contact unless
+/// --force; warns about the integrator's damping stability limit. Returns the warning lines.
 template <class Simulation>
 std::vector<std::string> check_time_step(const sc::physics& ph, const sc::bed& b, const sc::drive_spec& spec, bool force) {
-    auto sim = sc::make_simulation<Simulation>(ph, b.width, talus::drive::oscillating(b.intruder, 0, talus::drive::sinusoid{spec.amplitude, spec.frequency, 0.0}));
-    sim.particles() = b.particles;
-    // The intruder hits discs at up to A; discs hit each other more slowly; 1 m/s at least.
-    const auto report = talus::theory::assess_time_step(sim, spec.dt, std::max(1.0, std::abs(spec.amplitude)));
-    std::vector<std::string> notes;
-    if (report.too_large()) {
-        if (!force) throw talus::invalid_parameter("--dt", report.refusal() + " (--force runs it anyway)");
-        notes.push_back("warning: --force: " + report.refusal());
-    }
-    if (report.beyond_damping_limit()) notes.push_back("warning: " + report.warning());
-    return notes;
+    return talus_programs::check_time_step<Simulation>(ph, b, spec.dt, spec.amplitude, force);
+}
+
+/// FNV-1a of the bed's position and radius bytes: a resume against another bed is refused even
+/// when its size, width and intruder index agree.
+inline std::uint64_t bed_checksum(const sc::bed& b) {
+    const auto& p = b.particles;
+    std::string bytes(reinterpret_cast<const char*>(p.position.data()), p.position.size() * sizeof(p.position[0]));
+    bytes.append(reinterpret_cast<const char*>(p.radius.data()), p.radius.size() * sizeof(double));
+    return talus::io::detail::archive_checksum(bytes);
 }
 
 /// What identifies a run's outputs: a checkpoint is resumed only by the same run.
 inline std::string fingerprint(const sc::drive_spec& spec, const sc::bed& b, const options& o, int snapshots) {
-    std::string f = "v1";
+    char bed[24];
+    std::snprintf(bed, sizeof bed, " bed=%016llx", static_cast<unsigned long long>(bed_checksum(b)));
+    std::string f = std::string("v2") + bed;
     for (double v : {spec.amplitude, spec.frequency, spec.duration, spec.dt, spec.sample_every, b.width, o.vtk_every.value_or(0.0),
                      o.dump_every.value_or(0.0), static_cast<double>(b.intruder), static_cast<double>(b.particles.size()),
-                     static_cast<double>(snapshots)})
-        f += " " + talus::io::format_number(v);
+                     static_cast<double>(snapshots)}) {
+        f += ' ';
+        f += talus::io::format_number(v);
+    }
     return f;
 }
 
@@ -182,28 +189,42 @@ sc::run_result run(const sc::physics& ph, const sc::bed& b, const sc::drive_spec
     std::vector<talus::io::vtk_frame> vtk_frames;
     std::size_t next_snapshot = 0;
     if (o.resume) {
-        talus::io::checkpoint_extra extra;
+        // Every refusal of the file is one line naming it: `--resume: FILE: problem`.
+        std::uint64_t trajectory_bytes = 0, dump_bytes = 0, dump_frames = 0;
+        std::vector<double> vtk_times, index;
         try {
-            extra = talus::io::load_checkpoint(sim, *o.resume);
+            const talus::io::checkpoint_extra extra = talus::io::load_checkpoint(sim, *o.resume);
             if (extra.get_string("intruder.fingerprint") != print)
                 throw talus::invalid_parameter(o.resume->string(), "checkpoint of another run (saved: " + extra.get_string("intruder.fingerprint") +
-                                                                       "; this run: " + print + "): give the flags of the interrupted run");
+                                                                       "; this run: " + print + "): give the flags and the bed of the interrupted run");
+            result.samples = sc::unflatten_samples(extra.get_vector<double>("intruder.samples"));
+            trajectory_bytes = extra.get<std::uint64_t>("intruder.trajectory_bytes");
+            dump_bytes = extra.get<std::uint64_t>("intruder.dump_bytes");
+            dump_frames = extra.get<std::uint64_t>("intruder.dump_frames");
+            vtk_times = extra.get_vector<double>("intruder.vtk_times");
+            next_snapshot = extra.get<std::uint64_t>("intruder.next_snapshot");
+            index = extra.get_vector<double>("intruder.snapshot_index");
+            // The streamed outputs continue in the interrupted run's --out.
+            for (const char* name : {"trajectory.csv", "particles.dump"}) {
+                if (std::string(name) == "particles.dump" && !dump_every) continue;
+                const fs::path partial = (out / name).string() + ".partial";
+                std::error_code ec;
+                if (!fs::is_regular_file(partial, ec))
+                    throw talus::invalid_parameter(o.resume->string(), "the interrupted run's partial output '" + partial.string() +
+                                                                           "' is missing: give the --out of the interrupted run");
+            }
         } catch (const talus::invalid_parameter& e) {
-            throw talus::invalid_parameter("--resume", e.what());
+            const std::string file = o.resume->string(), message = e.what();
+            throw talus::invalid_parameter("--resume", message.rfind(file + ": ", 0) == 0 ? message : file + ": " + message);
         }
-        result.samples = sc::unflatten_samples(extra.get_vector<double>("intruder.samples"));
-        trajectory.emplace(talus::io::csv_writer::resume(out / "trajectory.csv", sc::sample_columns(), extra.get<std::uint64_t>("intruder.trajectory_bytes"),
-                                                         result.samples.size()));
+        trajectory.emplace(talus::io::csv_writer::resume(out / "trajectory.csv", sc::sample_columns(), trajectory_bytes, result.samples.size()));
         if (dump_every)
-            dump.emplace(talus::io::lammps_dump_writer::resume(out / "particles.dump", types, lower, upper, extra.get<std::uint64_t>("intruder.dump_bytes"),
-                                                               extra.get<std::uint64_t>("intruder.dump_frames")));
-        for (double t : extra.get_vector<double>("intruder.vtk_times")) {
+            dump.emplace(talus::io::lammps_dump_writer::resume(out / "particles.dump", types, lower, upper, dump_bytes, dump_frames));
+        for (double t : vtk_times) {
             char name[40];
             std::snprintf(name, sizeof name, "vtk/particles_%06zu.vtp", vtk_frames.size());
             vtk_frames.push_back({t, name});
         }
-        next_snapshot = extra.get<std::uint64_t>("intruder.next_snapshot");
-        const auto index = extra.get_vector<double>("intruder.snapshot_index");
         for (std::size_t r = 0; r + 3 <= index.size(); r += 3) snapshot_index.push_back({index[r], index[r + 1], index[r + 2]});
     } else {
         talus::io::remove_stale_temporaries(out / "trajectory.csv");
@@ -265,8 +286,9 @@ sc::run_result run(const sc::physics& ph, const sc::bed& b, const sc::drive_spec
             sim.check_health();
         } catch (const talus::simulation_failure& e) {
             const fs::path good = out / "last_good.checkpoint";
-            trajectory->flush();
-            talus::io::save_checkpoint(last_good, good, {});
+            // With the program's records, as a normal checkpoint: `--resume` of it continues the run
+            // (the partial trajectory and dump are cut back to their lengths at that state).
+            save(good, last_good);
             talus::io::write_vtp(out / "last_good.vtp", last_good.particles(), last_good.time());
             throw talus::simulation_failure(std::string(e.what()) + "; the last good state (step " + std::to_string(last_good.step_count()) +
                                             ", t = " + talus::io::format_number(last_good.time()) + " s) is in " + good.string() +

@@ -1,11 +1,36 @@
 #!/usr/bin/env bash
 # bad_flags.sh INTRUDER WORK: each bad flag exits 2 with one stderr line naming it and leaves the
-# output directory empty; --force runs a dt the time-step check refuses.
+# output directory empty; --force runs a dt the time-step check refuses. Damaged inputs are cut
+# or edited from the real ones: a truncated or corrupt checkpoint or bed, a checkpoint without the
+# program's records, and another bed of the same size, width and intruder index (one disc moved
+# by 1e-9 m) for the checkpoint of the run on the fixture bed.
 set -uo pipefail
 tool=$1 work=$2
-bed=(--bed "$work/bed.data" --frequency 10 --quiet --no-plots)
+bed_file="$work/bed.data"
 cp "$work/full.checkpoint" "$work/corrupt.checkpoint"
 printf '\x55' | dd of="$work/corrupt.checkpoint" bs=1 seek=5000 conv=notrunc status=none
+head -c $(($(stat -c %s "$work/full.checkpoint") / 2)) "$work/full.checkpoint" > "$work/truncated.checkpoint"
+head -c $(($(stat -c %s "$work/bed.data") / 2)) "$work/bed.data" > "$work/truncated_bed.data"
+# One digit of disc 8's diameter changed, the checksum line kept.
+awk 'NR == 20 { sub(/^8 1 0\.00/, "8 1 0.01") } { print }' "$work/bed.data" > "$work/corrupt_bed.data"
+cmp -s "$work/bed.data" "$work/corrupt_bed.data" && { echo "FAIL: corrupt_bed.data not edited" >&2; exit 1; }
+# Disc 3 raised by 1e-9 m; the checksum lines dropped (a deliberate edit).
+awk '/^# talus/ { next }
+     /^Atoms/ { atoms = NR }
+     atoms && NR == atoms + 4 { $6 = sprintf("%.17g", $6 + 1e-9) }
+     { print }' "$work/bed.data" > "$work/other_bed.data"
+# The checkpoint with its record intruder.fingerprint renamed and the checksum recomputed.
+python3 - "$work/full.checkpoint" "$work/no_record.checkpoint" <<'PY'
+import sys
+data = open(sys.argv[1], "rb").read()[:-8]
+old, new = b"intruder.fingerprint", b"intruder.fingerprinX"
+assert old in data
+data = data.replace(old, new)
+h = 14695981039346656037  # FNV-1a 64 of every byte before it (io/archive.hpp)
+for c in data:
+    h = ((h ^ c) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
+open(sys.argv[2], "wb").write(data + h.to_bytes(8, "little"))
+PY
 failures=0
 case_() {  # case_ NAME FLAG-REGEX ARGS...
   local name=$1 expect=$2
@@ -13,7 +38,10 @@ case_() {  # case_ NAME FLAG-REGEX ARGS...
   local out="$work/bad/$name"
   rm -rf "$out"
   local err rc
-  err=$("$tool" "${bed[@]}" --out "$out" "$@" 2>&1 >/dev/null)
+  local with_bed=()
+  [[ -n $bed_file ]] && with_bed=(--bed "$bed_file")
+  # A bed prepared before a refusal would take minutes (--preset paper): the timeout fails it.
+  err=$(timeout 60 "$tool" "${with_bed[@]}" --frequency 10 --quiet --no-plots --out "$out" "$@" 2>&1 >/dev/null)
   rc=$?
   err=$(printf '%s\n' "$err" | grep -v '^intruder: warning: ')  # the damping-stability warning may precede
   local problem=""
@@ -39,10 +67,32 @@ case_ resume_missing '^intruder: --resume: cannot read' --duration 0.01 --resume
 case_ resume_corrupt '^intruder: --resume: .*checksum mismatch' --duration 0.15 --resume "$work/corrupt.checkpoint"
 case_ resume_foreign '^intruder: --resume: .*not a talus' --duration 0.15 --resume "$work/bed.data"
 case_ resume_other_run '^intruder: --resume: .*checkpoint of another run' --duration 0.2 --resume "$work/full.checkpoint"
+case_ resume_truncated "^intruder: --resume: $work/truncated.checkpoint: truncated" --duration 0.15 --resume "$work/truncated.checkpoint"
+case_ resume_no_record "^intruder: --resume: $work/no_record.checkpoint: checkpoint record 'intruder.fingerprint': is missing\$" \
+  --duration 0.15 --resume "$work/no_record.checkpoint"
+full_run=(--duration 0.08 --sample-every 1e-3 --snapshots 4 --checkpoint-every 0.01 --vtk-every 0.02 --dump-every 0.02)
+case_ resume_wrong_out "^intruder: --resume: $work/full.checkpoint: the interrupted run's partial output '.*/trajectory.csv.partial' is missing: give the --out" \
+  "${full_run[@]}" --checkpoint "$work/x.checkpoint" --resume "$work/full.checkpoint"
+bed_file="$work/other_bed.data"
+case_ resume_other_bed "^intruder: --resume: $work/full.checkpoint: checkpoint of another run .*the bed of the interrupted run" \
+  "${full_run[@]}" --checkpoint "$work/x.checkpoint" --resume "$work/full.checkpoint"
+bed_file="$work/truncated_bed.data"
+case_ bed_truncated "^intruder: --bed: $work/truncated_bed.data: truncated" --duration 0.01
+bed_file="$work/corrupt_bed.data"
+case_ bed_corrupt "^intruder: --bed: $work/corrupt_bed.data: checksum mismatch" --duration 0.01
+bed_file="$work/bed.data"
+case_ dt_absurd_forced '^intruder: --dt: 0.002 s is not shorter than the shortest contact itself .*not even with --force: recommended dt <= 2.04e-05 s$' \
+  --duration 0.01 --dt 2e-3 --sample-every 2e-3 --force
+# Without --bed the check runs on the planned bed (smallest disc d (1 - spread)), before preparing it.
+bed_file=""
+case_ dt_refused_before_preparing '^intruder: --dt: .*recommended dt <= 2.04e-05 s \(--force runs it anyway\)$' --preset paper --dt 9e-5
+case_ dt_absurd_before_preparing '^intruder: --dt: 0.01 s is not shorter than the shortest contact itself .*recommended dt <= 2.04e-05 s$' \
+  --preset paper --dt 1e-2 --sample-every 1e-2 --force
+bed_file="$work/bed.data"
 case_ dt_refused '^intruder: --dt: .*recommended dt <= .* \(--force runs it anyway\)' --duration 0.01 --dt 9e-5
 out="$work/bad/forced"
 rm -rf "$out"
-if "$tool" "${bed[@]}" --out "$out" --duration 0.002 --dt 9e-5 --force 2>"$work/forced.err"; then
+if "$tool" --bed "$bed_file" --frequency 10 --quiet --no-plots --out "$out" --duration 0.002 --dt 9e-5 --force 2>"$work/forced.err"; then
   grep -q -- "--force" "$work/forced.err" && echo "ok   forced: $(head -1 "$work/forced.err")" ||
     { echo "FAIL forced: no warning" >&2; failures=$((failures + 1)); }
 else
