@@ -33,8 +33,8 @@
 
 namespace talus {
 
-template <class Space, contact::contact_model Contact, integrate::integrator Integrator, boundary::boundary Boundary,
-          drive::driver Driver, neighbor::neighbor_search Neighbor = neighbor::verlet_list>
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor = neighbor::verlet_list>
 class simulation {
 public:
     using space_type = Space;

@@ -4396,8 +4396,8 @@ std::vector<std::uint32_t> sort_spatially(particle_set<Space>& p, double row) {
 
 namespace talus {
 
-template <class Space, contact::contact_model Contact, integrate::integrator Integrator, boundary::boundary Boundary,
-          drive::driver Driver, neighbor::neighbor_search Neighbor = neighbor::verlet_list>
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor = neighbor::verlet_list>
 class simulation {
 public:
     using space_type = Space;
