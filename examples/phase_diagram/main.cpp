@@ -8,6 +8,8 @@
 #include <talus/scenario/scenario.hpp>
 #include <talus/theory/cavity.hpp>
 
+#include "../common/time_step_check.hpp"  // the time-step check, shared with intruder
+
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -43,6 +45,25 @@ using simulation_type = sc::paper_simulation;
 struct usage_error : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
+
+/// The library's "parameter: problem" with the parameter spelled as this program's flag:
+/// "young modulus" -> --young-modulus, "intruder x" -> --intruder-x; the cavity model's
+/// parameters -> --theory-D, -g, -M, -alpha, -epsilon, -phi.
+usage_error flag_error(const talus::invalid_parameter& e, bool theory = false) {
+    std::string flag = e.parameter();
+    if (theory) {
+        static const std::vector<std::pair<std::string, std::string>> names{
+            {"intruder_diameter", "D"}, {"gravity", "g"}, {"intruder_mass", "M"}, {"mobilising_force", "phi"}};
+        for (const auto& [parameter, name] : names)
+            if (flag == parameter) flag = name;
+        flag = "--theory-" + flag;
+    } else if (flag.rfind("--", 0) != 0) {
+        for (auto& c : flag)
+            if (c == ' ' || c == '_') c = '-';
+        flag = "--" + flag;
+    }
+    return usage_error(flag + std::string(e.what()).substr(e.parameter().size()));
+}
 
 // --- MPI (a no-op without it) -------------------------------------------------------------
 
@@ -84,6 +105,8 @@ struct settings {
     double checkpoint_every = 0.05;  ///< simulated seconds between a run's checkpoints; 0: none
     double progress_every = 60.0;    ///< wall seconds between a run's progress lines
     bool quiet = false;
+    bool force = false;                     ///< run a dt the time-step check refuses
+    std::vector<std::string> time_step_notes;  ///< the time-step check's warnings (printed by rank 0)
     // --theory
     bool theory = false;
     std::optional<fs::path> theory_results;
@@ -104,6 +127,16 @@ std::vector<double> parse_list(const std::string& flag, const std::string& text,
     }
     if (values.empty()) throw usage_error(flag + ": empty list");
     return values;
+}
+
+/// --mass-factor: the intruder's mass and moment of inertia times `factor`, its radius kept.
+void scale_intruder_mass(sc::bed& b, double factor) {
+    if (factor == 1.0) return;
+    auto& p = b.particles;
+    const std::size_t k = b.intruder;
+    p.mass[k] *= factor;
+    p.inverse_mass[k] /= factor;
+    p.inverse_inertia[k] /= factor;
 }
 
 std::optional<settings> parse(int argc, char** argv) {
@@ -154,6 +187,7 @@ std::optional<settings> parse(int argc, char** argv) {
     app.add_option("--progress-every", s.progress_every, "wall seconds between progress lines of a run in flight (default 60)")
         ->default_val(60.0);
     app.add_flag("--quiet", s.quiet, "no progress lines");
+    app.add_flag("--force", s.force, "run a --dt that resolves the shortest contact with fewer than 50 steps (warned)");
     auto* o_theory = app.add_flag("--theory", s.theory, "print the cavity model's f_c, A_min, g_c for --theory-D/-g/-M and exit");
     app.add_option("--theory-D", s.cavity.intruder_diameter, "intruder diameter D [m] (default 0.06)")->default_val(0.06);
     app.add_option("--theory-g", s.cavity.gravity, "gravity g [m/s^2] (default 9.81)")->default_val(9.81);
@@ -180,7 +214,7 @@ std::optional<settings> parse(int argc, char** argv) {
         try {
             s.cavity.validate();
         } catch (const talus::invalid_parameter& e) {
-            throw usage_error(std::string("--theory-") + e.what());
+            throw flag_error(e, true);
         }
         if (!(s.sink_tolerance >= 0.0)) throw usage_error("--sink-tolerance: must not be negative");
         return s;
@@ -196,8 +230,8 @@ std::optional<settings> parse(int argc, char** argv) {
     if (!(s.checkpoint_every >= 0.0) || !std::isfinite(s.checkpoint_every))
         throw usage_error("--checkpoint-every: must be finite and not negative");
     if (!(s.progress_every > 0.0) || !std::isfinite(s.progress_every)) throw usage_error("--progress-every: must be positive");
-    if (!(s.drive.dt > 0.0) || !std::isfinite(s.drive.dt) || s.drive.dt > 1e-4)
-        throw usage_error("--dt: must be positive and at most 1e-4 s, got " + format_number(s.drive.dt));
+    // No fixed upper bound: the time-step check against the bed's contact time decides (below).
+    if (!(s.drive.dt > 0.0) || !std::isfinite(s.drive.dt)) throw usage_error("--dt: must be positive and finite, got " + format_number(s.drive.dt));
     if (!(s.drive.duration > 0.0) || !std::isfinite(s.drive.duration)) throw usage_error("--duration: must be positive and finite");
     if (s.drive.duration / s.drive.dt > 1e12) throw usage_error("--duration: more than 1e12 steps of --dt");
     if (!(s.drive.sample_every >= s.drive.dt * (1 - 1e-9)) || !std::isfinite(s.drive.sample_every))
@@ -206,7 +240,7 @@ std::optional<settings> parse(int argc, char** argv) {
     try {
         s.physics.validate();
     } catch (const talus::invalid_parameter& e) {
-        throw usage_error(std::string("--") + e.what());
+        throw flag_error(e);
     }
     if (given(o_bed)) {
         for (const auto* o : {o_particles, o_width, o_depth, o_x, o_bed_seed, o_tolerance})
@@ -227,7 +261,27 @@ std::optional<settings> parse(int argc, char** argv) {
     try {
         s.bed.validate();
     } catch (const talus::invalid_parameter& e) {
-        throw usage_error(std::string("--") + e.what());
+        throw flag_error(e);
+    }
+    // The time-step check at the largest amplitude, before any bed is prepared: on the --bed file's
+    // bed, or on the planned bed (its smallest disc d (1 - spread), the intruder, the walls).
+    double largest_amplitude = 0.0;
+    for (double a : s.amplitudes) largest_amplitude = std::max(largest_amplitude, std::abs(a));
+    try {
+        sc::bed checked;
+        if (s.bed_file) {
+            try {
+                checked = sc::load_bed(*s.bed_file);
+            } catch (const talus::invalid_parameter& e) {
+                throw usage_error(std::string("--bed: ") + e.what());
+            }
+        } else {
+            checked = talus_programs::planned_bed(s.physics, s.bed);
+        }
+        scale_intruder_mass(checked, s.mass_factor);  // as the runs do: a lighter intruder has shorter contacts
+        s.time_step_notes = talus_programs::check_time_step<simulation_type>(s.physics, checked, s.drive.dt, largest_amplitude, s.force);
+    } catch (const talus::invalid_parameter& e) {
+        throw flag_error(e);
     }
     s.drive.threads = 1;
     s.out = fs::path(out);
@@ -380,15 +434,6 @@ void perturb(sc::bed& b, int seed, double kick) {
         const Eigen::Vector2d dv = random.in_disc<Eigen::Vector2d>(kick);
         if (i != b.intruder) p.velocity[i] += dv;
     }
-}
-
-void scale_intruder_mass(sc::bed& b, double factor) {
-    if (factor == 1.0) return;
-    auto& p = b.particles;
-    const std::size_t k = b.intruder;
-    p.mass[k] *= factor;
-    p.inverse_mass[k] /= factor;
-    p.inverse_inertia[k] /= factor;
 }
 
 /// The columns of results.csv (deterministic: no wall times; those are in timings.csv).
@@ -606,7 +651,7 @@ int sweep(const settings& s, const ranks& world) {
     try {
         if (world.rank == 0) prepare_beds(s, s.quiet);
     } catch (const talus::invalid_parameter& e) {
-        std::cerr << "phase_diagram: --" << e.what() << "\n";
+        std::cerr << "phase_diagram: " << flag_error(e).what() << "\n";
         code = 2;
     }
     if ((code = world.agree(code)) != 0) return code;
@@ -710,6 +755,8 @@ int main(int argc, char** argv) {
                     print_theory(theory_json(s, s.theory_results ? &samples : nullptr), std::cout);
                 }
             } else {
+                if (world.rank == 0)
+                    for (const auto& line : s.time_step_notes) std::cerr << "phase_diagram: " << line << "\n";  // also with --quiet
                 code = sweep(s, world);
             }
         }

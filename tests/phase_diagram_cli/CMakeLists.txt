@@ -31,7 +31,19 @@ pd_case("--help exits 0" "--help" 0 STDOUT "--amplitudes")
 pd_case("non-numeric --amplitudes" "--amplitudes|1,x" 2 STDERR "^phase_diagram: --amplitudes: 'x' is not a finite number\n$")
 pd_case("zero frequency" "--frequencies|0,1" 2 STDERR "^phase_diagram: --frequencies: values must be positive, got 0\n$")
 pd_case("--seeds 0" "--seeds|0" 2 STDERR "^phase_diagram: --seeds: must lie in 1..10000\n$")
-pd_case("--dt too large" "--dt|1e-3" 2 STDERR "^phase_diagram: --dt: must be positive and at most 1e-4 s")
+# The time-step check (examples/common/time_step_check.hpp) on the planned 20,000-disc bed, before
+# preparing it (the timeout fails a preparation): refused with the recommended dt; dt >= t_c even
+# with --force; --force runs a refused dt on the tiny bed, warned. Flags named as flags.
+pd_case("--dt refused before preparing, with the recommended dt" "--dt|5e-5|--amplitudes|1" 2
+  STDERR "^phase_diagram: --dt: 5e-05 s resolves the shortest contact .*recommended dt <= 2\\.04e-05 s \\(--force runs it anyway\\)\n$")
+set_tests_properties("phase_diagram cli: --dt refused before preparing, with the recommended dt" PROPERTIES TIMEOUT 30)
+pd_case("--dt at the contact time refused even with --force" "--dt|1e-3|--force" 2
+  STDERR "^phase_diagram: --dt: 0\\.001 s is not shorter than the shortest contact itself .*not even with --force: recommended dt <= 1\\.55e-05 s\n$")
+set_tests_properties("phase_diagram cli: --dt at the contact time refused even with --force" PROPERTIES TIMEOUT 30)
+pd_case("--force runs a refused --dt, warned" "--bed|${bed}|--dt|5e-5|--force|--amplitudes|0.1|--frequencies|5|--duration|0.002|--sample-every|5e-4|--out|${work}/forced|--quiet" 0
+  STDERR "^phase_diagram: warning: --force: 5e-05 s resolves the shortest contact .*recommended dt <= 2\\.04e-05 s\n")
+pd_case("--young-modulus named as its flag" "--young-modulus|-1" 2 STDERR "^phase_diagram: --young-modulus: must be positive and finite, got -1[^\n]*\n$")
+pd_case("--theory-D named as its flag" "--theory|--theory-D|0" 2 STDERR "^phase_diagram: --theory-D: must be positive and finite, got 0[^\n]*\n$")
 pd_case("unreadable --bed" "--bed|/nonexistent/bed.data" 2 STDERR "^phase_diagram: --bed: cannot read")
 pd_case("--bed with --particles" "--bed|${bed}|--particles|100" 2 STDERR "^phase_diagram: --particles: the bed file fixes the bed")
 pd_case("--ensemble unknown" "--ensemble|foo" 2 STDERR "^phase_diagram: --ensemble: must be kick or beds")
