@@ -1052,6 +1052,12 @@ inline int thread_count() noexcept {
 /// - `s.predicted()` -> `predicted_kinematics<Space>&`  arrays the integrator fills
 /// - `s.evaluate_predicted_forces(t)`                 as evaluate_forces(t), at the kinematics in
 ///                                                    predicted() instead of the particles' state
+/// - `s.evaluate_predicted_forces(t, pass)`           the same, then `pass(first, last, threads)`
+///                                                    on particle ranges whose forces are complete
+/// - `s.next_predicted()` -> `predicted_kinematics<Space>&`  where `pass` writes the next step's
+///                                                    prediction; the system makes it predicted()
+///                                                    after the pass (a spare buffer, so a range's
+///                                                    pass need not wait for the others' reads)
 ///
 /// ## Integrator
 /// Associated types: none.
