@@ -1,0 +1,131 @@
+// Validation of the physical constants: material::validate (core/material.hpp, also run by
+// simulation::initialize) and scenario::physics::validate (scenario/model.hpp, also run by
+// scenario::make_simulation) refuse non-positive or non-finite moduli and densities and Poisson
+// ratios outside (-1, 0.5), with one message naming the parameter; the boundaries' neighbours pass.
+#include "talus_include.hpp"
+
+#include <doctest/doctest.h>
+
+#include <limits>
+#include <string>
+#include <vector>
+
+using namespace talus;
+
+namespace {
+
+using paper_contact = contact::model<contact::hertz_viscoelastic, contact::viscous_coulomb>;
+using small_sim = simulation<space2, paper_contact, integrate::gear<>, boundary::box_walls, drive::none>;
+
+/// The parameter an invalid_parameter names, and its message ("" when nothing is thrown).
+template <class F>
+std::pair<std::string, std::string> refusal(F&& f) {
+    try {
+        f();
+    } catch (const invalid_parameter& e) {
+        return {e.parameter(), e.what()};
+    }
+    return {};
+}
+
+const double not_a_number = std::numeric_limits<double>::quiet_NaN();
+const double inf = std::numeric_limits<double>::infinity();
+
+}  // namespace
+
+TEST_CASE("material::validate: modulus and density must be positive and finite") {
+    const material glass{"glass", 5e6, 0.45, 2500};
+    CHECK_NOTHROW(glass.validate());
+    for (double bad : {0.0, -5e6, not_a_number, inf}) {
+        CAPTURE(bad);
+        material m = glass;
+        m.young_modulus = bad;
+        CHECK_THROWS_WITH_AS(m.validate(), doctest::Contains("material 'glass' young_modulus: must be positive and finite"), invalid_parameter);
+        CHECK(refusal([&] { m.validate(); }).first == "material 'glass' young_modulus");
+        m = glass;
+        m.density = bad;
+        CHECK_THROWS_WITH_AS(m.validate(), doctest::Contains("material 'glass' density: must be positive and finite"), invalid_parameter);
+        CHECK(refusal([&] { m.validate(); }).first == "material 'glass' density");
+    }
+    material unnamed = glass;
+    unnamed.name.clear();
+    unnamed.density = -1.0;
+    CHECK_THROWS_WITH_AS(unnamed.validate(), doctest::Contains("material density: must be positive and finite, got -1"), invalid_parameter);
+}
+
+TEST_CASE("material::validate: the Poisson ratio must lie in the open interval (-1, 0.5)") {
+    material m{"glass", 5e6, 0.45, 2500};
+    for (double bad : {0.5, -1.0, 0.75, -2.0, not_a_number}) {
+        CAPTURE(bad);
+        m.poisson_ratio = bad;
+        CHECK_THROWS_WITH_AS(m.validate(), doctest::Contains("material 'glass' poisson_ratio: must lie in (-1, 0.5)"), invalid_parameter);
+    }
+    m.poisson_ratio = 0.5;
+    CHECK(refusal([&] { m.validate(); }).second == "material 'glass' poisson_ratio: must lie in (-1, 0.5), got 0.500000");
+    m.poisson_ratio = -1.0;
+    CHECK(refusal([&] { m.validate(); }).second == "material 'glass' poisson_ratio: must lie in (-1, 0.5), got -1.000000");
+    for (double good : {0.4999, -0.9999, 0.0}) {
+        CAPTURE(good);
+        m.poisson_ratio = good;
+        CHECK_NOTHROW(m.validate());
+    }
+}
+
+TEST_CASE("simulation::initialize refuses an invalid material") {
+    pair_table<small_sim::pair_parameters> table(2, small_sim::pair_parameters{{1.5e-6}, {10.0, 0.3}});
+    const std::vector<material> good{{"glass", 5e6, 0.45, 2500}, {"wall", 5e6, 0.45, 2500}};
+    const auto initialized = [&](const std::vector<material>& mats) {
+        small_sim sim(mats, table, boundary::box_walls(0.0, 0.5, 0.0, 1));
+        sim.particles().add(Eigen::Vector2d(0.1, 0.01), 0.005, 2500, 0, body_model{});
+        sim.initialize(1e-6);
+    };
+    CHECK_NOTHROW(initialized(good));
+    auto bad = good;
+    bad[1].poisson_ratio = 0.5;
+    CHECK_THROWS_WITH_AS(initialized(bad), doctest::Contains("material 'wall' poisson_ratio: must lie in (-1, 0.5)"), invalid_parameter);
+    bad = good;
+    bad[0].young_modulus = 0.0;
+    CHECK_THROWS_WITH_AS(initialized(bad), doctest::Contains("material 'glass' young_modulus: must be positive"), invalid_parameter);
+    bad = good;
+    bad[0].density = -2500.0;
+    CHECK_THROWS_WITH_AS(initialized(bad), doctest::Contains("material 'glass' density: must be positive"), invalid_parameter);
+}
+
+TEST_CASE("scenario::physics::validate: moduli, densities and the Poisson ratio") {
+    const scenario::physics paper;
+    CHECK_NOTHROW(paper.validate());
+    struct bad_case {
+        const char* parameter;
+        void (*spoil)(scenario::physics&);
+        const char* problem;
+    };
+    const std::vector<bad_case> cases{
+        {"young modulus", [](scenario::physics& p) { p.young_modulus = 0.0; }, "must be positive and finite, got 0"},
+        {"young modulus", [](scenario::physics& p) { p.young_modulus = -5e6; }, "must be positive and finite, got -5000000"},
+        {"young modulus", [](scenario::physics& p) { p.young_modulus = not_a_number; }, "must be positive and finite"},
+        {"bed density", [](scenario::physics& p) { p.bed_density = 0.0; }, "must be positive and finite, got 0"},
+        {"bed density", [](scenario::physics& p) { p.bed_density = -2500.0; }, "must be positive and finite, got -2500"},
+        {"intruder density", [](scenario::physics& p) { p.intruder_density = 0.0; }, "must be positive and finite, got 0"},
+        {"intruder density", [](scenario::physics& p) { p.intruder_density = -1.0; }, "must be positive and finite, got -1"},
+        {"poisson ratio", [](scenario::physics& p) { p.poisson_ratio = 0.5; }, "must lie in (-1, 0.5), got 0.5"},
+        {"poisson ratio", [](scenario::physics& p) { p.poisson_ratio = -1.0; }, "must lie in (-1, 0.5), got -1"},
+    };
+    for (const auto& c : cases) {
+        CAPTURE(c.parameter);
+        CAPTURE(c.problem);
+        scenario::physics p;
+        c.spoil(p);
+        const auto [parameter, message] = refusal([&] { p.validate(); });
+        CHECK(parameter == c.parameter);
+        CHECK(message.rfind(std::string(c.parameter) + ": " + c.problem, 0) == 0);
+        // make_simulation validates too: no simulation is built from bad constants.
+        const std::string expected = std::string(c.parameter) + ": " + c.problem;
+        CHECK_THROWS_WITH_AS(scenario::make_simulation<scenario::paper_simulation>(p, 0.2), doctest::Contains(expected.c_str()),
+                             invalid_parameter);
+    }
+    scenario::physics edge;
+    edge.poisson_ratio = 0.4999;
+    CHECK_NOTHROW(edge.validate());
+    edge.poisson_ratio = -0.9999;
+    CHECK_NOTHROW(edge.validate());
+}
