@@ -1341,6 +1341,8 @@ TALUS_PARALLEL_FOR(threads)
         if (p.empty()) return;
         const auto n = static_cast<std::ptrdiff_t>(p.size());
         const double* block = block_.data();
+        predicted_block_.resize(block_.size());
+        double* next = predicted_block_.data();
         const bool periodic = axes.any();
 TALUS_PARALLEL_FOR(threads)
         for (std::ptrdiff_t i = 0; i < n; ++i) {
@@ -1349,6 +1351,7 @@ TALUS_PARALLEL_FOR(threads)
             predict_block<D>(r);
             if (periodic) wrap_block<Space::dim>(r, axes);
             store_predicted<Space>(q, static_cast<std::size_t>(i), r, inv_dt);
+            for (int k = 0; k < 6 * D; ++k) next[i * 6 * D + k] = r[k];
         }
     }
 
@@ -1402,20 +1405,21 @@ TALUS_PARALLEL_FOR(threads)
         double* qx = q.position[0].data();
         double* qv = q.velocity[0].data();
         double* qw = q.angular_velocity.data();
+        double* next_block = predicted_block_.data();
         const bool periodic = axes.any();
 TALUS_PARALLEL_FOR(threads)
         for (std::ptrdiff_t i = first; i < n; ++i) {
             double* r = block + 18 * i;
+            double* pr = next_block + 18 * i;
             pair2 xy[6];
             double a[6];
+            // This step's prediction, as the forces saw it: stored by the last pass (the same
+            // values the predictor would derive from the block again).
 #pragma GCC unroll 6
             for (int k = 0; k < 6; ++k) {
-                xy[k] = load2(r + 3 * k);
-                a[k] = r[3 * k + 2];
+                xy[k] = load2(pr + 3 * k);
+                a[k] = pr[3 * k + 2];
             }
-            predict_orders(xy);  // this step's prediction, as the forces saw it
-            predict_orders(a);
-            if (periodic) wrap_pair(xy[0], axes);
             const pair2 delta_xy = load2(f + 2 * i) * inv_m[i] * half_dt2 - xy[2];
             const double delta_a = tq[i] * inv_i[i] * half_dt2 - a[2];
             correct_orders(xy, delta_xy);
@@ -1436,6 +1440,11 @@ TALUS_PARALLEL_FOR(threads)
             store2(qx + 2 * i, xy[0]);
             store2(qv + 2 * i, xy[1] * inv_dt);
             qw[i] = a[1] * inv_dt;
+#pragma GCC unroll 6
+            for (int k = 0; k < 6; ++k) {
+                store2(pr + 3 * k, xy[k]);
+                pr[3 * k + 2] = a[k];
+            }
         }
     }
 
@@ -1534,6 +1543,17 @@ TALUS_PARALLEL_FOR(threads)
             coordinate(p, c.particle, c.dof) = x[0];
             rate(p, c.particle, c.dof) = x[1];
         }
+        // The stored prediction of an imposed particle, derived again from its new block.
+        if (predicted_block_.size() != block_.size()) return;
+        const auto axes = s.periodicity();
+        for (std::size_t k = 0; k < drv.constraint_count(); ++k) {
+            const std::size_t i = drv.constraint(k).particle;
+            double r[6 * D];
+            for (int o = 0; o < 6 * D; ++o) r[o] = block_[i * 6 * D + o];
+            predict_block<D>(r);
+            if (axes.any()) wrap_block<System::space_type::dim>(r, axes);
+            for (int o = 0; o < 6 * D; ++o) predicted_block_[i * 6 * D + o] = r[o];
+        }
     }
 
     void rescale(double ratio, int D) {
@@ -1548,6 +1568,9 @@ TALUS_PARALLEL_FOR(threads)
     }
 
     std::vector<double> block_;
+    /// The prediction of the coming step (fused 2D pass): the next pass starts from it instead of
+    /// deriving it from block_ again. Valid while predicted_.
+    std::vector<double> predicted_block_;
     double dt_ = 0.0;
     bool predicted_ = false;  ///< the system's predicted arrays hold the prediction from block_
 };
