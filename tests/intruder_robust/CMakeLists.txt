@@ -25,7 +25,9 @@ add_test(NAME "intruder robust: bad flags exit 2 with one line naming the flag, 
 set_tests_properties("intruder robust: bad flags exit 2 with one line naming the flag, no outputs"
                      PROPERTIES FIXTURES_REQUIRED "intruder_robust_bed;intruder_robust_run")
 
-if(EXISTS /usr/bin/python3)
+# Skipped (exit 77) without python3-vtk9 or lmp, except where CI=true: CI installs both
+# (tools/install-deps), so there a missing tool fails the test (a missing /usr/bin/python3 too).
+if(EXISTS /usr/bin/python3 OR "$ENV{CI}" STREQUAL "true")
   add_test(NAME "intruder robust: VTK frames read by vtkXMLPolyDataReader (python3-vtk9)"
            COMMAND /usr/bin/python3 ${here}/read_frames.py ${work}/full)
   set_tests_properties("intruder robust: VTK frames read by vtkXMLPolyDataReader (python3-vtk9)"
@@ -40,3 +42,9 @@ add_test(NAME "intruder robust: a blow-up stops with a diagnostic, writes the la
          COMMAND ${here}/blow_up.sh ${tool} ${work})
 set_tests_properties("intruder robust: a blow-up stops with a diagnostic, writes the last good state, exits non-zero"
                      PROPERTIES FIXTURES_REQUIRED intruder_robust_bed)
+
+# With CI=true a missing lmp or python3-vtk9 fails the cross-checks above instead of skipping them.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME "intruder robust: without lmp or vtk the cross-checks skip (77), with CI=true they fail"
+           COMMAND ${here}/ci_no_skip.sh ${PROJECT_SOURCE_DIR}/tests)
+endif()

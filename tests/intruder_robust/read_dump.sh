@@ -1,10 +1,15 @@
 #!/usr/bin/env bash
 # read_dump.sh WORK: LAMMPS's read_dump reads the run's particles.dump (every frame's positions
-# and velocities into the bed's atoms); exit 77 (skipped) without lmp.
+# and velocities into the bed's atoms); exit 77 (skipped) without lmp, but exit 1 (failed) when
+# the environment has CI=true: CI installs LAMMPS (tools/install-deps), so its absence is an error.
 set -euo pipefail
 work=$1
 lmp=${TALUS_LMP:-$(command -v lmp || true)}
 if [[ -z $lmp || $lmp == none ]]; then
+  if [[ ${CI:-} == true ]]; then
+    echo "FAIL: LAMMPS (lmp) is not installed, and CI=true requires it (tools/install-deps installs Debian's lammps)" >&2
+    exit 1
+  fi
   echo "SKIPPED: LAMMPS (lmp) is not installed" >&2
   exit 77
 fi

@@ -1,7 +1,8 @@
 """Reads the intruder run's ParaView output (OUT/particles.pvd, OUT/vtk/*.vtp) with VTK's own XML
 reader and checks it against the run's LAMMPS dump (same frames, same particles, same numbers).
 
-Usage: read_frames.py OUT. Exit 77 = skipped (no vtk module: install Debian's python3-vtk9).
+Usage: read_frames.py OUT. Exit 77 = skipped (no vtk module: install Debian's python3-vtk9),
+but exit 1 (failed) when the environment has CI=true: CI installs python3-vtk9 (tools/install-deps).
 """
 import os
 import sys
@@ -10,6 +11,10 @@ import xml.etree.ElementTree as ET
 try:
     from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
 except ImportError:
+    if os.environ.get("CI") == "true":
+        print("FAIL: /usr/bin/python3 has no 'vtk' module, and CI=true requires it (tools/install-deps installs python3-vtk9)",
+              file=sys.stderr)
+        sys.exit(1)
     print("SKIPPED: /usr/bin/python3 has no 'vtk' module (install Debian's python3-vtk9)", file=sys.stderr)
     sys.exit(77)
 

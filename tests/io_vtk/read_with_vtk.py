@@ -1,6 +1,7 @@
 """Reads talus's VTK frames with VTK's own XML reader and checks counts and values.
 
-Usage: read_with_vtk.py SAMPLE_DIR (written by io_vtk_sample). Exit 77 = skipped (no vtk module).
+Usage: read_with_vtk.py SAMPLE_DIR (written by io_vtk_sample). Exit 77 = skipped (no vtk module),
+but exit 1 (failed) when the environment has CI=true: CI installs python3-vtk9 (tools/install-deps).
 """
 import math
 import os
@@ -10,6 +11,10 @@ import xml.etree.ElementTree as ET
 try:
     from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
 except ImportError:
+    if os.environ.get("CI") == "true":
+        print("FAIL: /usr/bin/python3 has no 'vtk' module, and CI=true requires it (tools/install-deps installs python3-vtk9)",
+              file=sys.stderr)
+        sys.exit(1)
     print("SKIPPED: /usr/bin/python3 has no 'vtk' module (install Debian's python3-vtk9)", file=sys.stderr)
     sys.exit(77)
 
