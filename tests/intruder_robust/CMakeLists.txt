@@ -48,3 +48,10 @@ if(EXISTS /usr/bin/python3)
   add_test(NAME "intruder robust: without lmp or vtk the cross-checks skip (77), with CI=true they fail"
            COMMAND ${here}/ci_no_skip.sh ${PROJECT_SOURCE_DIR}/tests)
 endif()
+
+# Program-level determinism of the bed preparation: 1 and 2 threads give the same bed file.
+add_test(NAME "intruder robust: a bed prepared on 1 and on 2 threads is byte-identical"
+         COMMAND ${here}/bed_threads.sh ${tool} ${CMAKE_CURRENT_BINARY_DIR}/bed-threads)
+# Passive OpenMP waits: spinning threads starve each other on a loaded 2-core machine.
+set_tests_properties("intruder robust: a bed prepared on 1 and on 2 threads is byte-identical"
+                     PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
