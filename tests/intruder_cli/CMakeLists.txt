@@ -114,10 +114,18 @@ set_tests_properties("intruder cli: progress line on stderr" "intruder cli: --qu
   FIXTURES_REQUIRED intruder_tiny_bed)
 
 # The real LAMMPS reads the saved bed: same diameters, masses, positions, velocities, types; and the
-# project's LAMMPS reference input (walls at xlo/xhi, floor at ylo) runs on it.
+# project's LAMMPS reference input (walls at xlo/xhi, floor at ylo) runs on it. Skipped (exit 77)
+# without lmp, except where CI=true: CI installs it (tools/install-deps), so there a missing lmp
+# fails the test (a missing python3 too).
 find_program(INTRUDER_TEST_LMP NAMES lmp lmp_serial lmp_stable)
 add_test(NAME "intruder cli: LAMMPS reads the saved bed"
   COMMAND ${INTRUDER_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps_round_trip.py ${work}/tiny.data
           ${work}/lammps "${INTRUDER_TEST_LMP}" ${PROJECT_SOURCE_DIR}/../shared/bench/lammps-bed.in)
 set_tests_properties("intruder cli: LAMMPS reads the saved bed" PROPERTIES FIXTURES_REQUIRED intruder_tiny_bed
   SKIP_RETURN_CODE 77)
+
+# With CI=true a missing lmp fails the LAMMPS check above instead of skipping it.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME "intruder cli: without lmp the LAMMPS check skips (77), with CI=true it fails"
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ci_no_skip.sh ${CMAKE_CURRENT_SOURCE_DIR})
+endif()

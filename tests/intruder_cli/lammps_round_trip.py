@@ -5,7 +5,8 @@ Usage: lammps_round_trip.py BED.data WORKDIR LMP [LAMMPS_BED_INPUT]
 LAMMPS (atom_style sphere, dimension 2) reads BED.data and dumps id, type, mass, diameter, x, y,
 vx, vy, omegaz at full precision; every value must equal the file's (masses: 4/3 pi r^3 rho, to
 1e-12). With LAMMPS_BED_INPUT (the project's reference input, walls at xlo/xhi, floor at ylo) it
-also runs 20 steps on the bed. Exit 77 (skipped) when LMP is empty or missing. Stdlib only.
+also runs 20 steps on the bed. Exit 77 (skipped) when LMP is empty or missing, but exit 1
+(failed) when the environment has CI=true: CI installs LAMMPS (tools/install-deps). Stdlib only.
 """
 import math
 import os
@@ -44,6 +45,8 @@ def main():
     bed, work, lmp = sys.argv[1], sys.argv[2], sys.argv[3]
     reference = sys.argv[4] if len(sys.argv) > 4 else ""
     if not lmp or not os.path.exists(lmp):
+        if os.environ.get("CI") == "true":
+            fail("FAIL: LAMMPS (lmp) is not installed, and CI=true requires it (tools/install-deps installs Debian's lammps)")
         print("lammps_round_trip: LAMMPS (lmp) is not installed: skipped (Debian package 'lammps')")
         return 77
     os.makedirs(work, exist_ok=True)
