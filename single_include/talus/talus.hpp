@@ -1341,8 +1341,11 @@ TALUS_PARALLEL_FOR(threads)
         if (p.empty()) return;
         const auto n = static_cast<std::ptrdiff_t>(p.size());
         const double* block = block_.data();
-        predicted_block_.resize(block_.size());
-        double* next = predicted_block_.data();
+        double* next = nullptr;
+        if constexpr (uses_2d_pass<Space>) {
+            predicted_block_.resize(block_.size());
+            next = predicted_block_.data();
+        }
         const bool periodic = axes.any();
 TALUS_PARALLEL_FOR(threads)
         for (std::ptrdiff_t i = 0; i < n; ++i) {
@@ -1351,7 +1354,8 @@ TALUS_PARALLEL_FOR(threads)
             predict_block<D>(r);
             if (periodic) wrap_block<Space::dim>(r, axes);
             store_predicted<Space>(q, static_cast<std::size_t>(i), r, inv_dt);
-            for (int k = 0; k < 6 * D; ++k) next[i * 6 * D + k] = r[k];
+            if constexpr (uses_2d_pass<Space>)
+                for (int k = 0; k < 6 * D; ++k) next[i * 6 * D + k] = r[k];
         }
     }
 
@@ -1386,6 +1390,11 @@ TALUS_PARALLEL_FOR(threads)
         if (axes.periodic[1]) x1 -= axes.length[1] * std::floor((x1 - axes.lower[1]) / axes.length[1]);
         x = pair2{x0, x1};
     }
+
+    /// Spaces whose fused pass is correct_and_predict_2d (and keeps predicted_block_).
+    template <class Space>
+    static constexpr bool uses_2d_pass =
+        Space::dim == 2 && Space::rotation_dim == 1 && std::is_same_v<typename Space::angular, double>;
 
     /// correct_and_predict for 2D (x, y, angle): x and y packed in one register per order.
     template <class Space, class Predicted>
@@ -1455,9 +1464,9 @@ TALUS_PARALLEL_FOR(threads)
     void correct_and_predict(particle_set<Space>& p, Predicted& q, double inv_dt, double half_dt2,
                              const periodic_axes& axes, [[maybe_unused]] int threads, std::size_t first_particle,
                              std::size_t last_particle) {
-        constexpr int D = Space::dof, dim = Space::dim, rot = Space::rotation_dim;
+        constexpr int D = Space::dof, dim = Space::dim;
         if (first_particle >= last_particle) return;
-        if constexpr (dim == 2 && rot == 1 && std::is_same_v<typename Space::angular, double>) {
+        if constexpr (uses_2d_pass<Space>) {
             return correct_and_predict_2d(p, q, inv_dt, half_dt2, axes, threads, first_particle, last_particle);
         }
         const flat_view<Space> fv(p);
@@ -1544,15 +1553,17 @@ TALUS_PARALLEL_FOR(threads)
             rate(p, c.particle, c.dof) = x[1];
         }
         // The stored prediction of an imposed particle, derived again from its new block.
-        if (predicted_block_.size() != block_.size()) return;
-        const auto axes = s.periodicity();
-        for (std::size_t k = 0; k < drv.constraint_count(); ++k) {
-            const std::size_t i = drv.constraint(k).particle;
-            double r[6 * D];
-            for (int o = 0; o < 6 * D; ++o) r[o] = block_[i * 6 * D + o];
-            predict_block<D>(r);
-            if (axes.any()) wrap_block<System::space_type::dim>(r, axes);
-            for (int o = 0; o < 6 * D; ++o) predicted_block_[i * 6 * D + o] = r[o];
+        if constexpr (uses_2d_pass<typename System::space_type>) {
+            if (predicted_block_.size() != block_.size()) return;
+            const auto axes = s.periodicity();
+            for (std::size_t k = 0; k < drv.constraint_count(); ++k) {
+                const std::size_t i = drv.constraint(k).particle;
+                double r[6 * D];
+                for (int o = 0; o < 6 * D; ++o) r[o] = block_[i * 6 * D + o];
+                predict_block<D>(r);
+                if (axes.any()) wrap_block<System::space_type::dim>(r, axes);
+                for (int o = 0; o < 6 * D; ++o) predicted_block_[i * 6 * D + o] = r[o];
+            }
         }
     }
 
