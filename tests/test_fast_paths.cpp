@@ -112,7 +112,7 @@ TEST_CASE("fused Gear pass: bit-identical to predictor and corrector run apart")
         sim.initialize(2e-6);
         CHECK(run_fused(sim, 1000) == run_two_pass(sim, 1000));
     }
-    SUBCASE("periodic x, driven intruder, two threads (the stored prediction of an imposed particle)") {
+    SUBCASE("periodic x, driven intruder, two threads") {
         bed_sim<paper_contact, boundary::periodic_x, drive::oscillating> sim(
             materials, table<paper_contact>(), boundary::periodic_x(0.0, 0.2, 0.0, 0), driven);
         fill(sim, 6);

@@ -448,7 +448,9 @@ TALUS_PARALLEL_FOR(threads)
             coordinate(p, c.particle, c.dof) = x[0];
             rate(p, c.particle, c.dof) = x[1];
         }
-        // The stored prediction of an imposed particle, derived again from its new block.
+        // The stored prediction stays P block_ for every particle: an imposed one's is derived
+        // again (its imposed values are overwritten at every step anyway, so the bits do not
+        // depend on this; the invariant does).
         if constexpr (uses_2d_pass<typename System::space_type>) {
             if (predicted_block_.size() != block_.size()) return;
             const auto axes = s.periodicity();
