@@ -9,6 +9,8 @@
 #include <talus/scenario/scenario.hpp>
 #include <talus/scenario/wake.hpp>
 
+#include "../common/openmp_waits.hpp"
+
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -105,6 +107,7 @@ int main(int argc, char** argv) {
         spec.initial_window = spec.duration;
         spec.validate();
         ph.validate();
+        talus_examples::prefer_bounded_spinning(spec.threads, argv);  // before anything is written
         if (!std::ifstream(bed_file)) throw talus::invalid_parameter("bed", "cannot read '" + bed_file + "'");
         sc::bed b;
         try {

@@ -55,3 +55,6 @@ add_test(NAME "intruder robust: a bed prepared on 1 and on 2 threads is byte-ide
 # Passive OpenMP waits: spinning threads starve each other on a loaded 2-core machine.
 set_tests_properties("intruder robust: a bed prepared on 1 and on 2 threads is byte-identical"
                      PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
+
+add_test(NAME "intruder robust: several threads restart with bounded OpenMP spinning unless the caller chose the waits"
+         COMMAND ${here}/wait_policy.sh ${tool})
