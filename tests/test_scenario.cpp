@@ -192,6 +192,97 @@ TEST_CASE("bed preparation: rest below the paper's 1e-15 J per particle, the int
     CHECK(sim.kinetic_energy() / static_cast<double>(b.particles.size()) < spec.rest_energy);
 }
 
+TEST_CASE("the intruder's hole is cut where the intruder goes, also when the raise is several d (narrow bed)") {
+    // 100 discs on the deposit lattice in a 10 d box, the intruder aimed 4.5 d below the top: the
+    // cut discs raise the surface by ~3 d, so the cut area depends strongly on y (the hole near
+    // the surface cuts fewer discs). Before the fix the hole was cut at one guess and the intruder
+    // put at the next, up to 1.6 d lower: in a settled 100-disc bed it overlapped kept discs by up
+    // to 1.7 d and the relaxation failed its health check at step 100.
+    const physics ph;
+    const double d = ph.mean_diameter, R = ph.intruder_radius(), width = 10.0 * d, x_c = 0.5 * width;
+    random_source rng(1);
+    std::vector<double> diameters(100);
+    for (double& di : diameters) di = d * rng.uniform(1.0 - ph.diameter_spread, 1.0 + ph.diameter_spread);
+    particle_set<space2> pile;
+    detail::deposit_lattice(pile, diameters, ph, width, 0.0, 1.25 * d, 0.0, rng);
+    const double top = free_surface(pile, width, 2.0 * d), packing = 0.6, base = top - 4.5 * d;
+    // The largest disc's raise: the cut area is a step function of y, so at a step the fixed point
+    // y = base + cut area(y) / (packing width) holds only to within one disc.
+    const double one_disc = std::numbers::pi * 0.36 * d * d;
+    for (const double box : {width, 200.0 * d}) {
+        CAPTURE(box / d);
+        const double cover = packing * box;
+        const auto hole = detail::cut_hole(pile, x_c, base, R, cover, d);
+        REQUIRE(hole.cut.size() == pile.size());
+        double cut_area = 0.0, closest = 1e9;
+        std::size_t cut = 0;
+        for (std::size_t i = 0; i < pile.size(); ++i) {
+            const double gap = (pile.position[i] - Eigen::Vector2d(x_c, hole.y)).norm() - R - pile.radius[i];
+            if (hole.cut[i]) {
+                ++cut, cut_area += std::numbers::pi * pile.radius[i] * pile.radius[i];
+                CHECK(gap < 0.0);  // only discs that overlap the intruder are cut
+            } else {
+                closest = std::min(closest, gap);
+            }
+        }
+        const double residual = base + cut_area / cover - hole.y;
+        MESSAGE("box " << box / d << " d: hole at base + " << (hole.y - base) / d << " d, " << cut
+                       << " discs cut, closest kept disc " << closest / d << " d away, residual " << residual / d << " d");
+        CHECK(closest >= 0.0);  // no kept disc overlaps the intruder
+        CHECK(std::abs(residual) <= one_disc / cover + 1e-3 * d);
+    }
+    // The narrow box is the case that needs the iteration: a raise of several d (measured 2.97 d).
+    CHECK(detail::cut_hole(pile, x_c, base, R, packing * width, d).y - base > 2.0 * d);
+}
+
+TEST_CASE("bed preparation: a shallow bed in a narrow box (100 discs, 10 d, intruder 4.5 d deep) prepares at rest") {
+    bed_spec s;
+    s.particles = 100;
+    s.width = 10.0;
+    s.depth = 4.5;
+    const physics ph;
+    const double d = ph.mean_diameter;
+    const auto [b, report] = prepare_bed<paper_simulation>(ph, s);  // threw simulation_failure before the fix
+    MESSAGE("depth " << report.metrics.depth / d << " d, height " << report.metrics.bed_height / d << " d, "
+                     << report.placement_attempts << " attempt(s)");
+    REQUIRE(b.has_intruder());
+    CHECK(b.particles.size() == 101);
+    CHECK(report.metrics.kinetic_energy_per_particle < s.rest_energy);
+    CHECK(std::abs(report.metrics.depth - s.depth * d) <= s.depth_tolerance * d);
+    // At rest the intruder only touches its neighbours (Hertz overlaps under the weight, << r).
+    const auto& p = b.particles;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (i != b.intruder)
+            CHECK(p.radius[i] + p.radius[b.intruder] - (p.position[i] - p.position[b.intruder]).norm() < 0.05 * p.radius[i]);
+}
+
+TEST_CASE("bed preparation: a last attempt outside the tolerance falls back on the closest earlier one inside it") {
+    // The same shallow bed with a tolerance of 0.45 d and 3 attempts: the relaxed depth errors are
+    // 0.558, 0.412, 0.488 d (measured; the first two miss the aim 0.225 d, the last the
+    // tolerance), so the second attempt's bed is rest-checked and returned. Without the fallback
+    // this preparation fails. Should a protocol change alter the errors, the first checks say so.
+    bed_spec s;
+    s.particles = 100;
+    s.width = 10.0;
+    s.depth = 4.5;
+    s.depth_tolerance = 0.45;
+    s.max_placement_attempts = 3;
+    const physics ph;
+    const double d = ph.mean_diameter, tolerance = s.depth_tolerance * d;
+    const auto [b, report] = prepare_bed<paper_simulation>(ph, s);
+    const auto& e = report.depth_errors;
+    MESSAGE("relaxed depth errors " << e[0] / d << ", " << e[1] / d << ", " << e[2] / d << " d; returned "
+                                    << (report.metrics.depth - s.depth * d) / d << " d");
+    REQUIRE(e.size() == 3);
+    REQUIRE(std::abs(e[1]) > 0.5 * tolerance);  // the case: attempt 2 inside the tolerance, outside the aim,
+    REQUIRE(std::abs(e[1]) <= tolerance);
+    REQUIRE(std::abs(e[2]) > tolerance);        // the last attempt outside the tolerance
+    CHECK(report.placement_attempts == 3);
+    CHECK(std::abs(report.metrics.depth - s.depth * d - e[1]) < 0.01 * d);  // the rest check barely moves it
+    CHECK(report.metrics.kinetic_energy_per_particle < s.rest_energy);
+    CHECK(b.particles.size() == 101);
+}
+
 TEST_CASE("bed preparation refuses a depth that does not fit and a wall-hugging intruder") {
     auto s = small_spec();
     s.depth = 40.0;
@@ -202,6 +293,22 @@ TEST_CASE("bed preparation refuses a depth that does not fit and a wall-hugging 
     s = small_spec();
     s.particles = 0;
     CHECK_THROWS_AS(prepare_bed<paper_simulation>(physics{}, s), invalid_parameter);
+    // Too few discs for the width: no depth fits (the depth range would be empty, [4, 0.82] d for
+    // 60 discs in 10 d), so the refusal names the particles and how many would fit: a bed
+    // H = 4 d + R + 2 d = 9 d high holds 9 d x 0.82 x 10 d / (pi/4 d^2 (1 + 0.2^2/3)) = 92.7 discs.
+    s = small_spec();
+    s.particles = 60;
+    s.width = 10.0;
+    s.depth = 4.0;
+    try {
+        check_bed_spec(physics{}, s);
+        FAIL("expected invalid_parameter");
+    } catch (const invalid_parameter& e) {
+        CHECK(e.parameter() == "particles");
+        CHECK(std::string(e.what()).find("at least 93 discs") != std::string::npos);
+    }
+    s.particles = 93;  // fits: refused for nothing
+    CHECK_NOTHROW(check_bed_spec(physics{}, s));
 }
 
 namespace {
@@ -222,7 +329,7 @@ TEST_CASE("the drive imposes v_x = A sin(2 pi f t) exactly, y and the rotation s
     const physics ph;
     drive_spec spec;
     spec.amplitude = 0.3;
-    spec.frequency = 5.0;
+    spec.frequency = 10.0;  // stroke 2A/(2 pi f) = 0.95 d: fits beside the intruder wherever it settled (x0 +- 1 d)
     spec.duration = 0.03;
     spec.sample_every = 1e-4;
     recorder rec;

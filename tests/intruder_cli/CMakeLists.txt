@@ -50,6 +50,8 @@ intruder_case("negative --width" "--width|-3|${out}" 2 STDERR "--width" ONE_ERRO
 intruder_case("--width too narrow for the intruder" "--width|7|${out}" 2 STDERR "--width" ONE_ERROR_LINE)
 intruder_case("--depth below the bed" "--depth|300|${out}" 2 STDERR "--depth.*does not fit" ONE_ERROR_LINE)
 intruder_case("zero --depth" "--depth|0|${out}" 2 STDERR "--depth" ONE_ERROR_LINE)
+intruder_case("too few --particles for the width: no depth fits"
+  "--particles|60|--width|10|--depth|4|${out}" 2 STDERR "^intruder: --particles: .*at least 93 discs" ONE_ERROR_LINE)
 intruder_case("negative --seed" "--seed|-1|${out}" 2 STDERR "--seed" ONE_ERROR_LINE)
 intruder_case("zero --threads" "--threads|0|${out}" 2 STDERR "--threads" ONE_ERROR_LINE)
 intruder_case("--sample-every below --dt" "--sample-every|1e-9|${out}" 2 STDERR "--sample-every" ONE_ERROR_LINE)

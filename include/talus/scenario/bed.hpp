@@ -231,6 +231,34 @@ inline particle_set<space2> kept(const particle_set<space2>& from, const std::ve
     return p;
 }
 
+/// The intruder's hole: its centre y at x_c and the discs cut out for it (those overlapping the
+/// intruder's disc there). The cut discs go back on top and raise the surface by their area /
+/// (packing x width) = `cover_area`, so y = base + cut area(y) / cover_area, and the cut area
+/// depends on y: iterated until y moves less than 1e-3 d (damped after 8 passes, which breaks a
+/// cycle between two cuts; at most 32). The cut is always the one at the returned y, so the
+/// intruder there overlaps no kept disc: in a narrow bed the raise is several d and successive
+/// guesses differ by more than R (docs/scenario.md).
+struct intruder_hole {
+    double y = 0.0;
+    std::vector<char> cut;  ///< per disc of the pile
+};
+inline intruder_hole cut_hole(const particle_set<space2>& pile, double x_c, double base, double R, double cover_area,
+                              double d) {
+    constexpr int max_passes = 32, damped_after = 8;
+    intruder_hole hole{base, std::vector<char>(pile.size(), 0)};
+    for (int pass = 0;; ++pass) {
+        double cut_area = 0.0;
+        for (std::size_t i = 0; i < pile.size(); ++i) {
+            const double reach = R + pile.radius[i];
+            hole.cut[i] = (pile.position[i] - Eigen::Vector2d(x_c, hole.y)).squaredNorm() < reach * reach;
+            if (hole.cut[i]) cut_area += std::numbers::pi * pile.radius[i] * pile.radius[i];
+        }
+        const double next = base + cut_area / cover_area;
+        if (std::abs(next - hole.y) <= 1e-3 * d || pass + 1 == max_passes) return hole;  // the offset corrects the rest
+        hole.y = pass < damped_after ? next : 0.5 * (hole.y + next);
+    }
+}
+
 }  // namespace detail
 
 /// Runs an undriven simulation until the kinetic energy per particle is below `target` at a check
@@ -291,6 +319,16 @@ inline void check_bed_spec(const physics& ph, const bed_spec& spec) {
                                                    format_number(spec.width) + " d)");
     const double disc_area = std::numbers::pi / 4.0 * d * d * (1.0 + ph.diameter_spread * ph.diameter_spread / 3.0);
     const double expected_height = static_cast<double>(spec.particles) * disc_area / (0.82 * width);
+    if (expected_height - R - 2.0 * d < R + d) {
+        // No depth fits (the range below would be empty): too few discs for the width.
+        const double needed_height = std::max(spec.depth * d, R + d) + R + 2.0 * d;
+        const double needed = std::ceil(needed_height * 0.82 * width / disc_area);
+        throw invalid_parameter("particles", std::to_string(spec.particles) + " discs fill a " + format_number(spec.width) +
+                                                 " d wide box only about " + format_number(expected_height / d) +
+                                                 " d high, no depth fits the intruder: at least " +
+                                                 format_number(needed) + " discs (a bed about " +
+                                                 format_number(needed_height / d) + " d high)");
+    }
     if (spec.depth * d < R + d || spec.depth * d > expected_height - R - 2.0 * d)
         throw invalid_parameter("depth", "target " + format_number(spec.depth) + " d does not fit a bed about " +
                                               format_number(expected_height / d) + " d high: it must lie in [" +
@@ -377,20 +415,12 @@ std::pair<bed, preparation_report> prepare_bed(const physics& ph, const bed_spec
     const double target = spec.depth * d;
     double offset = 0.0;  // learnt correction of the centre height
     bed placed;
+    std::optional<bed> fallback;  // see below
+    double fallback_error = 0.0;
+    std::size_t fallback_moved = 0;
     for (int attempt = 1;; ++attempt) {
         report.placement_attempts = attempt;
-        // The poured-back discs raise the surface by (their area) / (packing x width).
-        double y_c = surface0 - target + offset;
-        std::vector<char> cut(pile.particles.size(), 0);
-        for (int pass = 0; pass < 2; ++pass) {
-            double cut_area = 0.0;
-            for (std::size_t i = 0; i < pile.particles.size(); ++i) {
-                const double reach = R + pile.particles.radius[i];
-                cut[i] = (pile.particles.position[i] - Eigen::Vector2d(x_c, y_c)).squaredNorm() < reach * reach;
-                if (cut[i]) cut_area += std::numbers::pi * pile.particles.radius[i] * pile.particles.radius[i];
-            }
-            y_c = surface0 - target + offset + cut_area / (packing * width);
-        }
+        const auto [y_c, cut] = detail::cut_hole(pile.particles, x_c, surface0 - target + offset, R, packing * width, d);
         std::vector<double> moved;
         std::vector<char> keep(cut.size());
         for (std::size_t i = 0; i < cut.size(); ++i) {
@@ -402,25 +432,45 @@ std::pair<bed, preparation_report> prepare_bed(const physics& ph, const bed_spec
         placed.particles = detail::kept(pile.particles, keep);
         placed.particles.reserve(pile.particles.size() + 1);
         report.moved_discs = moved.size();
-        detail::deposit_lattice(placed.particles, moved, ph, width, detail::highest_top(pile.particles), spacing,
+        // Above the intruder too: in a shallow bed it can stand out of the pile.
+        detail::deposit_lattice(placed.particles, moved, ph, width,
+                                std::max(detail::highest_top(pile.particles), y_c + R), spacing,
                                 spec.deposit_speed, rng);
         placed.intruder =
             placed.particles.add(Eigen::Vector2d(x_c, y_c), R, ph.intruder_density, intruder_material, ph.body);
         run_stage(placed, stage::relax);
         // Aim within half the tolerance (leaving the other half to the rest check), except at
         // the last attempt.
-        const double aim = attempt == spec.max_placement_attempts ? 1.0 : 0.5;
-        report.depth_errors.push_back(measure(placed, column).depth - target);
-        if (std::abs(report.depth_errors.back()) <= aim * spec.depth_tolerance * d) {
+        const bool last = attempt == spec.max_placement_attempts;
+        const double aim = last ? 1.0 : 0.5;
+        const double tolerance = spec.depth_tolerance * d;
+        double error = measure(placed, column).depth - target;
+        report.depth_errors.push_back(error);
+        // In a shallow bed the relaxed depth scatters by ~1 d between attempts (the intruder sinks
+        // 1-3 d through the frictionless bed), and the rest check moves it by < 0.01 d: a last
+        // attempt outside the tolerance falls back on the closest earlier one inside it (which
+        // missed only the aim).
+        if (!last && std::abs(error) > aim * tolerance && std::abs(error) <= tolerance &&
+            (!fallback || std::abs(error) < std::abs(fallback_error)))
+            fallback = placed, fallback_error = error, fallback_moved = report.moved_discs;
+        if (last && std::abs(error) > tolerance && fallback) {
+            placed = std::move(*fallback);
+            error = fallback_error;
+            report.moved_discs = fallback_moved;
+        }
+        if (std::abs(error) <= aim * tolerance) {
             run_stage(placed, stage::check);
             if (std::abs(measure(placed, column).depth - target) <= spec.depth_tolerance * d) break;
         }
-        if (attempt == spec.max_placement_attempts)
+        if (last) {
+            std::string errors;
+            for (double e : report.depth_errors) errors += (errors.empty() ? "" : ", ") + format_number(e / d);
             throw simulation_failure("bed preparation: intruder depth " +
-                                     format_number(measure(placed, column).depth / d) +
-                                     " d misses the target " + format_number(spec.depth) + " +- " +
-                                     format_number(spec.depth_tolerance) + " d after " + format_number(attempt) +
-                                     " attempts");
+                                     format_number(measure(placed, column).depth / d) + " d misses the target " +
+                                     format_number(spec.depth) + " +- " + format_number(spec.depth_tolerance) +
+                                     " d after " + format_number(attempt) + " attempts (relaxed depth errors " + errors +
+                                     " d; in a shallow bed they scatter by ~1 d: another seed or a deeper target may fit)");
+        }
         offset += measure(placed, column).depth - target;
     }
     report.metrics = measure(placed, column);
