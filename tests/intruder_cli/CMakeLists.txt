@@ -126,8 +126,5 @@ add_test(NAME "intruder cli: LAMMPS reads the saved bed"
 set_tests_properties("intruder cli: LAMMPS reads the saved bed" PROPERTIES FIXTURES_REQUIRED intruder_tiny_bed
   SKIP_RETURN_CODE 77)
 
-# With CI=true a missing lmp fails the LAMMPS check above instead of skipping it.
-if(EXISTS /usr/bin/python3)
-  add_test(NAME "intruder cli: without lmp the LAMMPS check skips (77), with CI=true it fails"
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ci_no_skip.sh ${CMAKE_CURRENT_SOURCE_DIR})
-endif()
+# With CI=true a missing lmp fails the LAMMPS check above instead of skipping it
+# (checked by tests/intruder_robust/ci_no_skip.sh with the other cross-checks).

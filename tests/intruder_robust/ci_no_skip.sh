@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# ci_no_skip.sh TESTS_DIR: the cross-checks against LAMMPS and VTK report themselves skipped
-# (exit 77) when their tool is missing, but fail (exit 1) when CI=true, since CI installs both
-# (tools/install-deps). Missing tools are simulated: TALUS_LMP=none, and python3 -S (no
-# dist-packages, so no vtk module).
+# ci_no_skip.sh TESTS_DIR: the cross-checks against LAMMPS and VTK (intruder_robust, io_vtk and
+# intruder_cli's LAMMPS round trip) report themselves skipped (exit 77) when their tool is
+# missing, but fail (exit 1) when CI=true, since CI installs both (tools/install-deps). Missing
+# tools are simulated: TALUS_LMP=none, python3 -S (no dist-packages, so no vtk module) and a
+# missing or empty lmp path.
 set -uo pipefail
 tests=$1
 status=0
@@ -20,6 +21,14 @@ expect() {  # expect EXIT NAME COMMAND...
 }
 expect 77 "read_dump.sh without lmp" env -u CI TALUS_LMP=none "$tests/intruder_robust/read_dump.sh" /nonexistent
 expect 1 "read_dump.sh without lmp, CI=true" env CI=true TALUS_LMP=none "$tests/intruder_robust/read_dump.sh" /nonexistent
+# intruder_cli's LAMMPS round trip: lmp missing as a path that does not exist, or an empty one
+# (as find_program may leave it).
+for lmp in /nonexistent/lmp ""; do
+  expect 77 "intruder_cli/lammps_round_trip.py without lmp ('$lmp')" \
+    env -u CI /usr/bin/python3 "$tests/intruder_cli/lammps_round_trip.py" /nonexistent.data /nonexistent "$lmp"
+  expect 1 "intruder_cli/lammps_round_trip.py without lmp ('$lmp'), CI=true" \
+    env CI=true /usr/bin/python3 "$tests/intruder_cli/lammps_round_trip.py" /nonexistent.data /nonexistent "$lmp"
+done
 for script in intruder_robust/read_frames.py io_vtk/read_with_vtk.py; do
   expect 77 "$script without vtk" env -u CI /usr/bin/python3 -S "$tests/$script" /nonexistent
   expect 1 "$script without vtk, CI=true" env CI=true /usr/bin/python3 -S "$tests/$script" /nonexistent
