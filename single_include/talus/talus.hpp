@@ -1277,7 +1277,6 @@ TALUS_PARALLEL_FOR(threads)
         if (axes.any()) wrap_all(p, axes);
     }
 
-    /// The predictor on one particle's block: r <- P r (Pascal's triangle).
     /// The corrector on one particle's block r: its acceleration from force and torque, then
     /// every order moved by c_k times the mismatch of the predicted second order.
     template <class Space>
@@ -1298,6 +1297,7 @@ TALUS_PARALLEL_FOR(threads)
         }
     }
 
+    /// The predictor on one particle's block: r <- P r (Pascal's triangle).
     template <int D>
     [[gnu::always_inline]] static inline void predict_block(double* r) {
 #pragma GCC unroll 6
@@ -1315,6 +1315,13 @@ TALUS_PARALLEL_FOR(threads)
     [[gnu::always_inline]] static inline void wrap_block(double* r, const periodic_axes& axes) {
         for (int a = 0; a < dim; ++a)
             if (axes.periodic[a]) r[a] -= axes.length[a] * std::floor((r[a] - axes.lower[a]) / axes.length[a]);
+    }
+    /// Particle i's prediction from its stored block into r (6 D values): P r, positions wrapped.
+    template <int D, int dim>
+    void predict_row(std::size_t i, const periodic_axes& axes, double* r) const {
+        for (int k = 0; k < 6 * D; ++k) r[k] = block_[i * 6 * D + k];
+        predict_block<D>(r);
+        if (axes.any()) wrap_block<dim>(r, axes);
     }
     /// Position, velocity and angular velocity of a (predicted) block into the predicted arrays.
     template <class Space, class Predicted>
@@ -1340,19 +1347,15 @@ TALUS_PARALLEL_FOR(threads)
         q.resize(p.size());
         if (p.empty()) return;
         const auto n = static_cast<std::ptrdiff_t>(p.size());
-        const double* block = block_.data();
         double* next = nullptr;
         if constexpr (uses_2d_pass<Space>) {
             predicted_block_.resize(block_.size());
             next = predicted_block_.data();
         }
-        const bool periodic = axes.any();
 TALUS_PARALLEL_FOR(threads)
         for (std::ptrdiff_t i = 0; i < n; ++i) {
             double r[6 * D];
-            for (int k = 0; k < 6 * D; ++k) r[k] = block[i * 6 * D + k];
-            predict_block<D>(r);
-            if (periodic) wrap_block<Space::dim>(r, axes);
+            predict_row<D, Space::dim>(static_cast<std::size_t>(i), axes, r);
             store_predicted<Space>(q, static_cast<std::size_t>(i), r, inv_dt);
             if constexpr (uses_2d_pass<Space>)
                 for (int k = 0; k < 6 * D; ++k) next[i * 6 * D + k] = r[k];
@@ -1560,11 +1563,7 @@ TALUS_PARALLEL_FOR(threads)
             const auto axes = s.periodicity();
             for (std::size_t k = 0; k < drv.constraint_count(); ++k) {
                 const std::size_t i = drv.constraint(k).particle;
-                double r[6 * D];
-                for (int o = 0; o < 6 * D; ++o) r[o] = block_[i * 6 * D + o];
-                predict_block<D>(r);
-                if (axes.any()) wrap_block<System::space_type::dim>(r, axes);
-                for (int o = 0; o < 6 * D; ++o) predicted_block_[i * 6 * D + o] = r[o];
+                predict_row<D, System::space_type::dim>(i, axes, &predicted_block_[i * 6 * D]);
             }
         }
     }
