@@ -12,7 +12,7 @@
 
 #include <unistd.h>
 
-namespace talus_examples {
+namespace talus_programs {
 
 inline constexpr const char* bounded_spin_count = "20000";
 
@@ -31,4 +31,4 @@ inline std::string omp_waits() {
     return s.empty() ? "default" : s;
 }
 
-}  // namespace talus_examples
+}  // namespace talus_programs

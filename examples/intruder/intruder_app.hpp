@@ -101,7 +101,7 @@ inline void print_config(std::ostream& o, const settings& s) {
       << "sample_every=" << n(s.drive.sample_every) << "\n"
       << "snapshots=" << s.snapshots << "\n"
       << "threads=" << s.drive.threads << "\n"
-      << "omp_waits=" << talus_examples::omp_waits() << "\n"
+      << "omp_waits=" << talus_programs::omp_waits() << "\n"
       << "out=" << s.out.string() << "\n"
       << "mean_diameter=" << n(d) << "\n"
       << "intruder_diameter_d=" << n(s.physics.intruder_diameter / d) << "\n"
@@ -220,7 +220,7 @@ inline std::optional<settings> parse(int argc, char** argv) {
     if (s.snapshots < 0 || s.snapshots > 100) throw usage_error("--snapshots", "must lie in 0..100");
     s.plots = !no_plots;
     intruder_robust::validate(s.robust, s.drive.dt);
-    talus_examples::prefer_bounded_spinning(threads, argv);  // before anything is written
+    talus_programs::prefer_bounded_spinning(threads, argv);  // before anything is written
     if (show_config) {
         s.out = fs::path(out);
         print_config(std::cout, s);
@@ -522,7 +522,7 @@ int run(int argc, char** argv, const std::string& model_name) {
                                  {"depth_target_d", s.bed_file ? nlohmann::json(nullptr) : nlohmann::json(s.bed.depth)},
                                  {"seed", s.bed_file ? nlohmann::json(nullptr) : nlohmann::json(s.bed.seed)},
                                  {"threads", s.drive.threads},
-                                 {"omp_waits", talus_examples::omp_waits()},
+                                 {"omp_waits", talus_programs::omp_waits()},
                                  {"physics", physics_json(s.physics)}}},
                                {"bed", bed_json(metrics, s.physics, origin)},
                                {"bed_height", metrics.bed_height},

@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
         spec.initial_window = spec.duration;
         spec.validate();
         ph.validate();
-        talus_examples::prefer_bounded_spinning(spec.threads, argv);  // before anything is written
+        talus_programs::prefer_bounded_spinning(spec.threads, argv);  // before anything is written
         if (!std::ifstream(bed_file)) throw talus::invalid_parameter("bed", "cannot read '" + bed_file + "'");
         sc::bed b;
         try {

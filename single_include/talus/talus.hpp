@@ -4431,7 +4431,9 @@ std::vector<std::uint32_t> sort_spatially(particle_set<Space>& p, double row) {
 // compile-time policies. Each template parameter is constrained by its area's concept, so a wrong
 // policy is reported at the user's alias, naming the concept it does not model.
 
-#if defined(__SSE2__)
+#if defined(__AVX__) && !defined(TALUS_NO_AVX_KERNEL)
+#include <immintrin.h>  // the four-lane kernel; TALUS_NO_AVX_KERNEL keeps the two-lane one
+#elif defined(__SSE2__)
 #include <emmintrin.h>
 #endif
 
@@ -5062,6 +5064,9 @@ TALUS_PARALLEL_FOR(threads_)
     std::size_t packed_contacts(const flat_2d& a, std::size_t begin, std::size_t end,
                                 const std::uint32_t* index = nullptr,
                                 [[maybe_unused]] std::size_t j_end = 0) const {
+#if defined(__AVX__) && !defined(TALUS_NO_AVX_KERNEL)
+        return packed_contacts_avx<Periodic, Output>(a, begin, end, index, j_end);
+#endif
         std::size_t touched = 0;
         const contact_entry* c = contacts_.data();
         const __m128d half = _mm_set1_pd(0.5), one = _mm_set1_pd(1.0), zero = _mm_setzero_pd();
@@ -5187,6 +5192,147 @@ TALUS_PARALLEL_FOR(threads_)
                         a.tq[i1] += _mm_cvtsd_f64(_mm_unpackhi_pd(ti, ti));
                         a.tq[j1] += _mm_cvtsd_f64(_mm_unpackhi_pd(tj, tj));
                     }
+                }
+            }
+        }
+        return touched;
+    }
+#endif
+
+#if defined(__AVX__) && !defined(TALUS_NO_AVX_KERNEL)
+    /// [p0.x p0.y] ... [p3.x p3.y] -> xs = [p0.x p1.x p2.x p3.x], ys = [p0.y p1.y p2.y p3.y].
+    [[gnu::always_inline]] static inline void transpose_pairs(__m128d p0, __m128d p1, __m128d p2, __m128d p3,
+                                                              __m256d& xs, __m256d& ys) {
+        const __m256d even = _mm256_insertf128_pd(_mm256_castpd128_pd256(p0), p2, 1);
+        const __m256d odd = _mm256_insertf128_pd(_mm256_castpd128_pd256(p1), p3, 1);
+        xs = _mm256_unpacklo_pd(even, odd);
+        ys = _mm256_unpackhi_pd(even, odd);
+    }
+
+    /// packed_contacts four contacts per AVX instruction: lane l is contact k + l, with the very
+    /// operations of the two-lane kernel per lane, in its order (so the same bits as long as the
+    /// compiler does not fuse a multiply and an add: build with -ffp-contract=off when FMA is on).
+    template <bool Periodic, packed_output Output>
+    std::size_t packed_contacts_avx(const flat_2d& a, std::size_t begin, std::size_t end, const std::uint32_t* index,
+                                    [[maybe_unused]] std::size_t j_end) const {
+        std::size_t touched = 0;
+        const contact_entry* c = contacts_.data();
+        const __m256d half = _mm256_set1_pd(0.5), one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();
+        const __m256d period = _mm256_set1_pd(a.period);
+        const __m256d round_magic = _mm256_set1_pd(6755399441055744.0);  // as in the two-lane kernel
+        const auto entry = [&](std::size_t k) -> const contact_entry& { return c[index ? index[k] : k]; };
+        struct geometry {
+            __m256d nx, ny, overlap, root_overlap, arm_i, arm_j, touching;
+        };
+        constexpr std::size_t groups = packed_geometry_batch / 2;  // same 128 contacts (7 KB) per batch
+        geometry g[groups];
+        for (std::size_t batch = begin; batch < end; batch += 4 * groups) {
+            const std::size_t stop = std::min(end, batch + 4 * groups);
+            for (std::size_t k = batch, m = 0; k < stop; k += 4, ++m) {
+                const std::size_t lanes_in = std::min<std::size_t>(4, stop - k);
+                const contact_entry& c0 = entry(k);
+                const contact_entry& c1 = entry(lanes_in > 1 ? k + 1 : k);
+                const contact_entry& c2 = entry(lanes_in > 2 ? k + 2 : k);
+                const contact_entry& c3 = entry(lanes_in > 3 ? k + 3 : k);
+                __m256d xi, yi, xj, yj;
+                transpose_pairs(_mm_loadu_pd(a.x + 2 * c0.i), _mm_loadu_pd(a.x + 2 * c1.i), _mm_loadu_pd(a.x + 2 * c2.i),
+                                _mm_loadu_pd(a.x + 2 * c3.i), xi, yi);
+                transpose_pairs(_mm_loadu_pd(a.x + 2 * c0.j), _mm_loadu_pd(a.x + 2 * c1.j), _mm_loadu_pd(a.x + 2 * c2.j),
+                                _mm_loadu_pd(a.x + 2 * c3.j), xj, yj);
+                __m256d dx = _mm256_sub_pd(xj, xi);
+                const __m256d dy = _mm256_sub_pd(yj, yi);
+                if constexpr (Periodic) {
+                    const __m256d q = _mm256_div_pd(dx, period);
+                    dx = _mm256_sub_pd(dx, _mm256_mul_pd(period, _mm256_sub_pd(_mm256_add_pd(q, round_magic), round_magic)));
+                }
+                const __m256d ri = _mm256_setr_pd(a.rad[c0.i], a.rad[c1.i], a.rad[c2.i], a.rad[c3.i]);
+                const __m256d rj = _mm256_setr_pd(a.rad[c0.j], a.rad[c1.j], a.rad[c2.j], a.rad[c3.j]);
+                const __m256d reach = _mm256_add_pd(ri, rj);
+                const __m256d dist2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
+                const __m256d touching = _mm256_cmp_pd(dist2, _mm256_mul_pd(reach, reach), _CMP_NGE_UQ);
+                touched += static_cast<std::size_t>(
+                    std::popcount(static_cast<unsigned>(_mm256_movemask_pd(touching)) & ((1u << lanes_in) - 1u)));
+                const __m256d dist = _mm256_sqrt_pd(dist2);
+                const __m256d inv = _mm256_div_pd(one, dist);
+                const __m256d overlap = _mm256_sub_pd(reach, dist);
+                g[m] = {_mm256_mul_pd(dx, inv),
+                        _mm256_mul_pd(dy, inv),
+                        overlap,
+                        _mm256_sqrt_pd(overlap),
+                        _mm256_sub_pd(ri, _mm256_mul_pd(half, overlap)),
+                        _mm256_sub_pd(rj, _mm256_mul_pd(half, overlap)),
+                        touching};
+            }
+            for (std::size_t k = batch, m = 0; k < stop; k += 4, ++m) {
+                const std::size_t lanes_in = std::min<std::size_t>(4, stop - k);
+                const contact_entry* lane[4] = {&entry(k), &entry(lanes_in > 1 ? k + 1 : k),
+                                                &entry(lanes_in > 2 ? k + 2 : k), &entry(lanes_in > 3 ? k + 3 : k)};
+                const std::uint32_t i0 = lane[0]->i, i1 = lane[1]->i, i2 = lane[2]->i, i3 = lane[3]->i;
+                const std::uint32_t j0 = lane[0]->j, j1 = lane[1]->j, j2 = lane[2]->j, j3 = lane[3]->j;
+                const __m256d nx = g[m].nx, ny = g[m].ny, overlap = g[m].overlap, touching = g[m].touching;
+                const __m256d arm_i = g[m].arm_i, arm_j = g[m].arm_j;
+                const unsigned lanes = static_cast<unsigned>(_mm256_movemask_pd(touching)) & ((1u << lanes_in) - 1u);
+                const __m256d wi = _mm256_setr_pd(a.w[i0], a.w[i1], a.w[i2], a.w[i3]);
+                const __m256d wj = _mm256_setr_pd(a.w[j0], a.w[j1], a.w[j2], a.w[j3]);
+                const __m256d spin = _mm256_add_pd(_mm256_mul_pd(wi, arm_i), _mm256_mul_pd(wj, arm_j));
+                __m256d vxi, vyi, vxj, vyj;
+                transpose_pairs(_mm_loadu_pd(a.v + 2 * i0), _mm_loadu_pd(a.v + 2 * i1), _mm_loadu_pd(a.v + 2 * i2),
+                                _mm_loadu_pd(a.v + 2 * i3), vxi, vyi);
+                transpose_pairs(_mm_loadu_pd(a.v + 2 * j0), _mm_loadu_pd(a.v + 2 * j1), _mm_loadu_pd(a.v + 2 * j2),
+                                _mm_loadu_pd(a.v + 2 * j3), vxj, vyj);
+                const __m256d vrx = _mm256_add_pd(_mm256_sub_pd(vxi, vxj), _mm256_mul_pd(spin, _mm256_sub_pd(zero, ny)));
+                const __m256d vry = _mm256_add_pd(_mm256_sub_pd(vyi, vyj), _mm256_mul_pd(spin, nx));
+                const __m256d vn = _mm256_add_pd(_mm256_mul_pd(vrx, nx), _mm256_mul_pd(vry, ny));
+                // The contact constants: (k, a) and (gamma, mu) are adjacent in each entry.
+                __m256d stiffness, damping_time, gamma, mu;
+                transpose_pairs(_mm_loadu_pd(&lane[0]->cache.normal.stiffness), _mm_loadu_pd(&lane[1]->cache.normal.stiffness),
+                                _mm_loadu_pd(&lane[2]->cache.normal.stiffness), _mm_loadu_pd(&lane[3]->cache.normal.stiffness),
+                                stiffness, damping_time);
+                transpose_pairs(_mm_loadu_pd(&lane[0]->cache.tangential.damping),
+                                _mm_loadu_pd(&lane[1]->cache.tangential.damping),
+                                _mm_loadu_pd(&lane[2]->cache.tangential.damping),
+                                _mm_loadu_pd(&lane[3]->cache.tangential.damping), gamma, mu);
+                __m256d fn = _mm256_mul_pd(_mm256_mul_pd(stiffness, g[m].root_overlap),
+                                           _mm256_add_pd(overlap, _mm256_mul_pd(damping_time, vn)));
+                fn = _mm256_andnot_pd(_mm256_cmp_pd(fn, zero, _CMP_LT_OS), fn);
+                const __m256d vtx = _mm256_sub_pd(vrx, _mm256_mul_pd(vn, nx));
+                const __m256d vty = _mm256_sub_pd(vry, _mm256_mul_pd(vn, ny));
+                const __m256d cap = _mm256_mul_pd(mu, fn);
+                const __m256d vt2 = _mm256_add_pd(_mm256_mul_pd(vtx, vtx), _mm256_mul_pd(vty, vty));
+                const __m256d viscous =
+                    _mm256_cmp_pd(_mm256_mul_pd(_mm256_mul_pd(gamma, gamma), vt2), _mm256_mul_pd(cap, cap), _CMP_LE_OS);
+                __m256d factor = _mm256_sub_pd(zero, gamma);
+                if (static_cast<unsigned>(_mm256_movemask_pd(_mm256_andnot_pd(viscous, touching))) & lanes) {
+                    const __m256d sliding = _mm256_div_pd(_mm256_sub_pd(zero, cap), _mm256_sqrt_pd(vt2));
+                    factor = _mm256_blendv_pd(sliding, factor, viscous);
+                }
+                const __m256d ftx = _mm256_mul_pd(factor, vtx), fty = _mm256_mul_pd(factor, vty);
+                const __m256d fx = _mm256_and_pd(touching, _mm256_sub_pd(ftx, _mm256_mul_pd(fn, nx)));
+                const __m256d fy = _mm256_and_pd(touching, _mm256_sub_pd(fty, _mm256_mul_pd(fn, ny)));
+                const __m256d n_cross_ft = _mm256_sub_pd(_mm256_mul_pd(nx, fty), _mm256_mul_pd(ny, ftx));
+                alignas(32) double ti[4], tj[4];
+                _mm256_store_pd(ti, _mm256_and_pd(touching, _mm256_mul_pd(arm_i, n_cross_ft)));
+                _mm256_store_pd(tj, _mm256_and_pd(touching, _mm256_mul_pd(arm_j, n_cross_ft)));
+                const __m256d even = _mm256_unpacklo_pd(fx, fy), odd = _mm256_unpackhi_pd(fx, fy);
+                const __m128d f[4] = {_mm256_castpd256_pd128(even), _mm256_castpd256_pd128(odd),
+                                      _mm256_extractf128_pd(even, 1), _mm256_extractf128_pd(odd, 1)};
+                const std::uint32_t is[4] = {i0, i1, i2, i3}, js[4] = {j0, j1, j2, j3};
+                // Lane by lane, in contact order: per particle the additions of the two-lane kernel.
+                const auto scatter_lane = [&](std::size_t l) {
+                    const std::size_t i = is[l], j = js[l];
+                    if constexpr (Output != packed_output::scatter_second) {
+                        _mm_storeu_pd(a.f + 2 * i, _mm_add_pd(_mm_loadu_pd(a.f + 2 * i), f[l]));
+                        a.tq[i] += ti[l];
+                    }
+                    if (Output != packed_output::scatter_own || j < j_end) {
+                        _mm_storeu_pd(a.f + 2 * j, _mm_sub_pd(_mm_loadu_pd(a.f + 2 * j), f[l]));
+                        a.tq[j] += tj[l];
+                    }
+                };
+                if (lanes_in == 4) {
+                    scatter_lane(0), scatter_lane(1), scatter_lane(2), scatter_lane(3);
+                } else {
+                    for (std::size_t l = 0; l < lanes_in; ++l) scatter_lane(l);
                 }
             }
         }
