@@ -22,7 +22,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.colors import TwoSlopeNorm  # noqa: E402
 
-BAD = {"stroke_too_wide", "failed"}
+BAD = {"stroke_too_wide", "failed", "pending"}
 
 
 def read_rows(path):

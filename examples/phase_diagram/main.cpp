@@ -106,6 +106,7 @@ struct settings {
     double progress_every = 60.0;    ///< wall seconds between a run's progress lines
     bool quiet = false;
     bool force = false;                     ///< run a dt the time-step check refuses
+    bool collect = false;                   ///< run nothing: results.csv from the finished runs
     std::vector<std::string> time_step_notes;  ///< the time-step check's warnings (printed by rank 0)
     // --theory
     bool theory = false;
@@ -187,6 +188,9 @@ std::optional<settings> parse(int argc, char** argv) {
     app.add_option("--progress-every", s.progress_every, "wall seconds between progress lines of a run in flight (default 60)")
         ->default_val(60.0);
     app.add_flag("--quiet", s.quiet, "no progress lines");
+    app.add_flag("--collect", s.collect,
+                 "run nothing: write results.csv from this grid's finished runs, the others with status "
+                 "'pending' (to look at a sweep in progress)");
     app.add_flag("--force", s.force, "run a --dt that resolves the shortest contact with fewer than 50 steps (warned)");
     auto* o_theory = app.add_flag("--theory", s.theory, "print the cavity model's f_c, A_min, g_c for --theory-D/-g/-M and exit");
     app.add_option("--theory-D", s.cavity.intruder_diameter, "intruder diameter D [m] (default 0.06)")->default_val(0.06);
@@ -551,7 +555,10 @@ std::optional<nlohmann::json> finished_run(const fs::path& summary, const std::s
 }
 
 /// results.csv, timings.csv and ensemble.csv (mean and sample standard deviation over seeds).
-void assemble(const settings& s, const std::vector<run_point>& points, const std::vector<std::string>& keys) {
+/// `allow_pending`: a run without a finished summary gets a row with status `pending` and NaNs.
+/// Returns the number of pending runs.
+std::size_t assemble(const settings& s, const std::vector<run_point>& points, const std::vector<std::string>& keys,
+                     bool allow_pending = false) {
     std::ostringstream results, timings, ensemble;
     const auto& cols = result_columns();
     for (std::size_t c = 0; c < cols.size(); ++c) results << (c ? "," : "") << cols[c];
@@ -559,8 +566,14 @@ void assemble(const settings& s, const std::vector<run_point>& points, const std
     timings << "run,wall_time,steps,particle_steps_per_s\n";
     ensemble << "amplitude,frequency,A_omega,runs,initial_rise_rate_mean,initial_rise_rate_std,final_rise_mean,final_rise_std\n";
     std::vector<double> rates, rises;
+    std::size_t pending = 0;
     for (std::size_t i = 0; i < points.size(); ++i) {
-        const auto j = finished_run(s.out / "runs" / points[i].id / "summary.json", keys[i]);
+        auto j = finished_run(s.out / "runs" / points[i].id / "summary.json", keys[i]);
+        if (!j && allow_pending) {
+            ++pending;
+            j = nlohmann::json{{"status", "pending"},
+                               {"A_omega", points[i].amplitude * 2.0 * std::numbers::pi * points[i].frequency}};
+        }
         if (!j) throw std::runtime_error("run " + points[i].id + " has no finished summary.json");
         results << format_number(points[i].amplitude) << ',' << format_number(points[i].frequency) << ',' << points[i].seed << ','
                 << json_number(*j, "initial_rise_rate") << ',' << json_number(*j, "final_rise") << ','
@@ -572,7 +585,7 @@ void assemble(const settings& s, const std::vector<run_point>& points, const std
         timings << points[i].id << ',' << json_number(*j, "wall_time") << ',' << json_number(*j, "steps") << ','
                 << json_number(*j, "particle_steps_per_s") << "\n";
         const std::string st = j->value("status", std::string());
-        if (st != "stroke_too_wide" && st != "failed") {
+        if (st != "stroke_too_wide" && st != "failed" && st != "pending") {
             rates.push_back((*j)["initial_rise_rate"].get<double>());
             rises.push_back((*j)["final_rise"].get<double>());
         }
@@ -598,6 +611,7 @@ void assemble(const settings& s, const std::vector<run_point>& points, const std
     talus::io::write_file_atomically(s.out / "results.csv", results.str());
     talus::io::write_file_atomically(s.out / "timings.csv", timings.str());
     talus::io::write_file_atomically(s.out / "ensemble.csv", ensemble.str());
+    return pending;
 }
 
 /// The bed file of ensemble member `seed` (prepared by rank 0 when missing or stale).
@@ -649,7 +663,7 @@ int sweep(const settings& s, const ranks& world) {
     world.barrier();
     int code = 0;
     try {
-        if (world.rank == 0) prepare_beds(s, s.quiet);
+        if (world.rank == 0 && !s.collect) prepare_beds(s, s.quiet);
     } catch (const talus::invalid_parameter& e) {
         std::cerr << "phase_diagram: " << flag_error(e).what() << "\n";
         code = 2;
@@ -672,6 +686,14 @@ int sweep(const settings& s, const ranks& world) {
     auto bed_of = [&](int seed) { return s.ensemble == "beds" ? static_cast<std::size_t>(seed) : std::size_t{0}; };
     for (std::size_t i = 0; i < points.size(); ++i) keys[i] = run_key(s, bed_prints[bed_of(points[i].seed)], points[i].seed);
 
+    if (s.collect) {
+        if (world.rank != 0) return 0;
+        const std::size_t pending = assemble(s, points, keys, true);
+        if (!s.quiet)
+            std::cerr << "phase_diagram: wrote " << (s.out / "results.csv").string() << ": " << points.size() - pending
+                      << " of " << points.size() << " runs finished, " << pending << " pending\n";
+        return 0;
+    }
     // This rank's share: runs i with i % size == rank, minus those already finished.
     std::vector<std::size_t> todo;
     std::size_t skipped = 0;

@@ -68,6 +68,10 @@ foreach(case IN ITEMS "--dt|-1;--dt" "--bed|/nonexistent/bed.data;--bed" "--part
            -DEXPECT_RC=2 "-DSTDERR_REGEX=^variants: ${flag}[^\n]*\n$" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake)
 endforeach()
 
+# --collect: results.csv of a sweep in progress (finished rows kept, the rest pending, nothing run).
+add_test(NAME "phase_diagram cli: --collect writes the finished runs and marks the rest pending, running nothing"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/collect.sh ${tool} ${bed} ${work}/collect)
+
 # A sweep killed in the middle of a run continues that run from its checkpoint, bit-identical.
 add_test(NAME "phase_diagram cli: SIGKILL mid-run, the rerun continues from the run's checkpoint, identical results"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh ${tool} ${bed} ${work}/kill_resume)
