@@ -97,6 +97,10 @@ def main():
     if skipped:
         ax.scatter([r["frequency"] for r in skipped], [r["amplitude"] for r in skipped], marker="x", c="0.5",
                    label="stroke wider than the box")
+    pending = [r for r in rows if r["status"] == "pending"]
+    if pending:  # phase_diagram --collect of a sweep in progress
+        ax.scatter([r["frequency"] for r in pending], [r["amplitude"] for r in pending], marker="o", s=12, c="0.6",
+                   label=f"not run yet ({len(pending)})")
     fig.colorbar(sc, ax=ax, label="initial rise rate [d/s] (mean over seeds)")
     f_lo, f_hi = 0.8 * min(r["frequency"] for r in rows), 1.1 * max(r["frequency"] for r in rows)
     a_lo, a_hi = 0.0, 1.1 * max(r["amplitude"] for r in rows)

@@ -654,6 +654,19 @@ void prepare_beds(const settings& s, bool quiet) {
     }
 }
 
+/// DIR/theory.json: the cavity model for the paper's D, g and the intruder's actual mass, with
+/// g_c estimated from DIR/results.csv.
+nlohmann::json write_theory(const settings& s, const sc::bed& bed) {
+    settings t = s;
+    t.cavity.intruder_diameter = 2.0 * bed.particles.radius[bed.intruder];
+    t.cavity.gravity = s.physics.gravity;
+    t.cavity.intruder_mass = bed.particles.mass[bed.intruder] * s.mass_factor;
+    const auto samples = read_rise_samples(s.out / "results.csv");
+    auto j = theory_json(t, &samples);
+    talus::io::write_file_atomically(s.out / "theory.json", j.dump(2) + "\n");
+    return j;
+}
+
 int sweep(const settings& s, const ranks& world) {
     if (world.rank == 0) {
         std::error_code ec;
@@ -689,6 +702,7 @@ int sweep(const settings& s, const ranks& world) {
     if (s.collect) {
         if (world.rank != 0) return 0;
         const std::size_t pending = assemble(s, points, keys, true);
+        write_theory(s, beds[0]);
         if (!s.quiet)
             std::cerr << "phase_diagram: wrote " << (s.out / "results.csv").string() << ": " << points.size() - pending
                       << " of " << points.size() << " runs finished, " << pending << " pending\n";
@@ -740,14 +754,7 @@ int sweep(const settings& s, const ranks& world) {
 
     if (world.rank == 0) {
         assemble(s, points, keys);
-        // Theory beside the data: the paper's D, g and the intruder's actual mass.
-        settings t = s;
-        t.cavity.intruder_diameter = 2.0 * beds[0].particles.radius[beds[0].intruder];
-        t.cavity.gravity = s.physics.gravity;
-        t.cavity.intruder_mass = beds[0].particles.mass[beds[0].intruder] * s.mass_factor;
-        const auto samples = read_rise_samples(s.out / "results.csv");
-        const auto j = theory_json(t, &samples);
-        talus::io::write_file_atomically(s.out / "theory.json", j.dump(2) + "\n");
+        const auto j = write_theory(s, beds[0]);
         if (!s.quiet) {
             std::cerr << "phase_diagram: wrote " << (s.out / "results.csv").string() << "\n";
             print_theory(j, std::cerr);
