@@ -5215,6 +5215,9 @@ TALUS_PARALLEL_FOR(threads_)
     template <bool Periodic, packed_output Output>
     std::size_t packed_contacts_avx(const flat_2d& a, std::size_t begin, std::size_t end, const std::uint32_t* index,
                                     [[maybe_unused]] std::size_t j_end) const {
+        // The constants are loaded in pairs: (k, a) and (gamma, mu) must stay adjacent.
+        static_assert(offsetof(contact::hertz_viscoelastic::pair_cache, damping_time) == sizeof(double) &&
+                      offsetof(contact::viscous_coulomb::pair_cache, friction) == sizeof(double));
         std::size_t touched = 0;
         const contact_entry* c = contacts_.data();
         const __m256d half = _mm256_set1_pd(0.5), one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();
