@@ -22,6 +22,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 
+import talus_figures  # noqa: E402 (tools/, next to this script)
+
 
 def read_csv(path):
     with open(path, newline="") as f:
@@ -31,23 +33,7 @@ def read_csv(path):
 
 
 def save_atomically(fig, path, dpi):
-    """savefig to a temporary file, reduced to a 64-colour palette when Pillow is there (a quarter
-    of the size, no visible change), then renamed into place."""
-    tmp = os.path.join(os.path.dirname(path), "." + os.path.basename(path) + ".tmp-%d" % os.getpid())
-    try:
-        fig.savefig(tmp, dpi=dpi, format="png")
-        try:
-            from PIL import Image
-            with Image.open(tmp) as image:
-                small = image.convert("RGB").quantize(colors=64, method=Image.Quantize.MEDIANCUT)
-            small.save(tmp, format="png", optimize=True)
-        except ImportError:
-            pass
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-    plt.close(fig)
+    talus_figures.save_atomically(fig, path, dpi, palette=True)
 
 
 def title_of(summary):

@@ -22,6 +22,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.colors import TwoSlopeNorm  # noqa: E402
 
+import talus_figures  # noqa: E402 (tools/, next to this script)
+
 BAD = {"stroke_too_wide", "failed", "pending"}
 
 
@@ -118,8 +120,7 @@ def main():
     ax.set_title("Initial rise rate (t ≤ window)" + suffix, fontsize=10)
     ax.legend(fontsize=7, loc="upper right")
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "phase_diagram.png"), dpi=120)
-    plt.close(fig)
+    talus_figures.save_atomically(fig, os.path.join(out, "phase_diagram.png"), 120)
 
     # 2. Rise rate against A omega.
     fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -138,8 +139,7 @@ def main():
     ax.set_title("Initial rise rate vs A omega" + suffix, fontsize=10)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "rate_vs_a_omega.png"), dpi=120)
-    plt.close(fig)
+    talus_figures.save_atomically(fig, os.path.join(out, "rate_vs_a_omega.png"), 120)
 
     # 3. Rise curves for A = 2 and A = 4 (seed 0).
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
@@ -159,8 +159,7 @@ def main():
             ax.legend(fontsize=7)
     axes[0].set_ylabel("rise ΔY [d]")
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "rise_curves.png"), dpi=120)
-    plt.close(fig)
+    talus_figures.save_atomically(fig, os.path.join(out, "rise_curves.png"), 120)
 
     # 4. Settling (final) depth against A and against f.
     depth = mean_by_point(rows, "final_depth")
@@ -182,8 +181,7 @@ def main():
     axes[0].set_title("Final depth against A" + suffix, fontsize=10)
     axes[1].set_title("Final depth against f" + suffix, fontsize=10)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "settling_depth.png"), dpi=120)
-    plt.close(fig)
+    talus_figures.save_atomically(fig, os.path.join(out, "settling_depth.png"), 120)
     print("plot_phase_diagram: wrote", ", ".join(os.path.join(out, n) for n in
           ("phase_diagram.png", "rate_vs_a_omega.png", "rise_curves.png", "settling_depth.png")))
 

@@ -9,12 +9,13 @@ The picture is written atomically.
 """
 import argparse
 import csv
-import os
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+import talus_figures  # noqa: E402 (tools/, next to this script)
 
 
 def main():
@@ -42,9 +43,7 @@ def main():
     if args.title:
         ax.set_title(args.title, fontsize=10)
     fig.tight_layout()
-    tmp = args.out + ".tmp.png"
-    fig.savefig(tmp, dpi=110)
-    os.replace(tmp, args.out)
+    talus_figures.save_atomically(fig, args.out, 110)
 
 
 if __name__ == "__main__":

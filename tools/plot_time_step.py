@@ -9,12 +9,15 @@ rise at t_max and its largest deviation from the smallest dt's curve (in d).
 """
 import argparse
 import csv
+import io
 import os
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+import talus_figures  # noqa: E402 (tools/, next to this script)
 
 
 def trajectory(path):
@@ -67,12 +70,13 @@ def main():
         ax.legend(fontsize=8)
     fig.suptitle("Time-step study (Gear 6-value, the paper's contact law)", fontsize=10)
     fig.tight_layout()
-    fig.savefig(args.out, dpi=120)
+    talus_figures.save_atomically(fig, args.out, 120)
     if args.csv:
-        with open(args.csv, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0]))
-            w.writeheader()
-            w.writerows(rows)
+        table = io.StringIO()
+        w = csv.DictWriter(table, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+        talus_figures.write_text_atomically(args.csv, table.getvalue())
     for r in rows:
         print(f"{r['run']:>16} dt = {r['dt']:<8g} rise(t = {r['t_max']:g} s) = {r['rise_at_t_max_d']:+.4f} d, "
               f"max |rise - rise(dt = {sweeps[0][0]:g})| = {r['max_deviation_from_smallest_dt_d']:.4f} d")

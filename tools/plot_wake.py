@@ -17,6 +17,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+import talus_figures  # noqa: E402 (tools/, next to this script)
+
 
 def load(path):
     with open(os.path.join(path, "summary.json")) as f:
@@ -61,9 +63,7 @@ def main():
     if args.title:
         fig.suptitle(args.title)
     fig.tight_layout()
-    tmp = args.out + ".tmp.png"
-    fig.savefig(tmp, dpi=110)
-    os.replace(tmp, args.out)
+    talus_figures.save_atomically(fig, args.out, 110)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,42 @@
+"""Shared by the plot scripts: every output file is written atomically (a temporary file in the
+same directory, then renamed), so a killed or failed plot never leaves half a file."""
+import os
+
+
+def _temporary(path):
+    return os.path.join(os.path.dirname(path) or ".", "." + os.path.basename(path) + ".tmp-%d" % os.getpid())
+
+
+def save_atomically(fig, path, dpi, palette=False):
+    """fig.savefig(path) atomically, then closes fig. palette=True reduces the PNG to 64 colours
+    when Pillow is there (a quarter of the size, no visible change on scatter plots of discs)."""
+    import matplotlib.pyplot as plt
+
+    tmp = _temporary(path)
+    try:
+        fig.savefig(tmp, dpi=dpi, format="png")
+        if palette:
+            try:
+                from PIL import Image
+
+                with Image.open(tmp) as image:
+                    small = image.convert("RGB").quantize(colors=64, method=Image.Quantize.MEDIANCUT)
+                small.save(tmp, format="png", optimize=True)
+            except ImportError:
+                pass
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        plt.close(fig)
+
+
+def write_text_atomically(path, text):
+    tmp = _temporary(path)
+    try:
+        with open(tmp, "w", newline="") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
