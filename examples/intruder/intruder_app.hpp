@@ -9,6 +9,7 @@
 #include <talus/scenario/scenario.hpp>
 
 #include "../common/openmp_waits.hpp"  // bounded OpenMP spinning for several threads
+#include "../common/progress.hpp"      // progress lines, ETA
 #include "robust_run.hpp"  // checkpoints, resume, VTK/dump, time-step check, blow-up handling
 
 #include <CLI/CLI.hpp>
@@ -40,6 +41,8 @@ namespace intruder_app {
 
 namespace fs = std::filesystem;
 namespace sc = talus::scenario;
+using talus_programs::clock_text;
+using talus_programs::progress_line;
 
 /// Bad input: one line naming the flag, exit code 2.
 struct usage_error : std::runtime_error {
@@ -249,49 +252,6 @@ inline std::optional<settings> parse(int argc, char** argv) {
     return s;
 }
 
-// --- progress ---------------------------------------------------------------------------
-
-inline std::string clock_text(double seconds) {
-    if (!std::isfinite(seconds) || seconds < 0) return "?";
-    const auto s = static_cast<long long>(std::llround(seconds));
-    char b[32];
-    if (s >= 3600) std::snprintf(b, sizeof b, "%lldh%02lldm", s / 3600, (s / 60) % 60);
-    else if (s >= 60) std::snprintf(b, sizeof b, "%lldm%02llds", s / 60, s % 60);
-    else std::snprintf(b, sizeof b, "%llds", s);
-    return b;
-}
-
-/// One status line on stderr: rewritten in place on a terminal, a new line every 10 s otherwise.
-class progress_line {
-public:
-    explicit progress_line(bool enabled) : enabled_(enabled), tty_(::isatty(2) != 0) {}
-    void show(const std::string& text, bool force = false) {
-        if (!enabled_) return;
-        const auto now = std::chrono::steady_clock::now();
-        const double since = std::chrono::duration<double>(now - last_).count();
-        if (!force && since < (tty_ ? 0.5 : 10.0)) return;
-        last_ = now;
-        if (tty_) std::fprintf(stderr, "\r%-100s", text.c_str());
-        else std::fprintf(stderr, "%s\n", text.c_str());
-        std::fflush(stderr);
-        open_ = tty_;
-    }
-    void done() {
-        if (enabled_ && open_) std::fprintf(stderr, "\n");
-        open_ = false;
-    }
-    void note(const std::string& text) {
-        if (!enabled_) return;
-        done();
-        std::fprintf(stderr, "%s\n", text.c_str());
-    }
-
-private:
-    bool enabled_, tty_;
-    bool open_ = false;
-    std::chrono::steady_clock::time_point last_{};
-};
-
 // --- the bed ----------------------------------------------------------------------------
 
 /// A fingerprint of everything that determines a prepared bed (a cached bed is reused only if it matches).
@@ -342,24 +302,19 @@ class run_progress {
 public:
     run_progress(progress_line& line, double dt) : line_(line), dt_(dt) {}
     void operator()(double t, std::uint64_t step, std::uint64_t steps) {
-        const auto now = std::chrono::steady_clock::now();
-        if (!started_) started_ = true, start_ = now, first_step_ = step;
-        const double wall = std::chrono::duration<double>(now - start_).count();
-        const double rate = wall > 0 ? static_cast<double>(step - first_step_) / wall : 0.0;
+        rate_.update(step);
         char b[200];
         std::snprintf(b, sizeof b, "intruder: run  t = %.4f / %.4g s  %5.1f %%  %.0f steps/s  ETA %s", t,
                       static_cast<double>(steps) * dt_,
-                      steps ? 100.0 * static_cast<double>(step) / static_cast<double>(steps) : 100.0, rate,
-                      rate > 0 ? clock_text(static_cast<double>(steps - step) / rate).c_str() : "?");
+                      steps ? 100.0 * static_cast<double>(step) / static_cast<double>(steps) : 100.0,
+                      rate_.per_second(), clock_text(rate_.eta_seconds(steps)).c_str());
         line_.show(b, step == steps);
     }
 
 private:
     progress_line& line_;
     double dt_;
-    bool started_ = false;
-    std::chrono::steady_clock::time_point start_{};
-    std::uint64_t first_step_ = 0;
+    talus_programs::step_rate rate_;
 };
 
 inline nlohmann::json physics_json(const sc::physics& ph) {

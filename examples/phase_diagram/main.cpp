@@ -8,6 +8,7 @@
 #include <talus/scenario/scenario.hpp>
 #include <talus/theory/cavity.hpp>
 
+#include "../common/progress.hpp"         // step rate and ETA of a run in flight
 #include "../common/time_step_check.hpp"  // the time-step check, shared with intruder
 
 #include <CLI/CLI.hpp>
@@ -460,25 +461,24 @@ std::string json_number(const nlohmann::json& j, const char* key) {
 struct run_progress {
     const settings& s;
     const run_point& pt;
-    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now(), last = start;
-    std::uint64_t first_step = 0;
+    std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
+    talus_programs::step_rate rate{};
     bool started = false;
     template <class Simulation>
     void sample(const sc::intruder_sample&, const Simulation&) {}
     void progress(double t, std::uint64_t step, std::uint64_t steps) {
+        rate.update(step);
         if (!started) {
-            first_step = step, started = true;
+            started = true;
             if (step > 0 && !s.quiet)
                 std::fprintf(stderr, "phase_diagram: %s continues from its checkpoint at t = %.6g s\n", pt.id.c_str(), t);
         }
         const auto now = std::chrono::steady_clock::now();
         if (s.quiet || std::chrono::duration<double>(now - last).count() < s.progress_every) return;
         last = now;
-        const double elapsed = std::chrono::duration<double>(now - start).count();
-        const double rate = static_cast<double>(step - first_step) / std::max(elapsed, 1e-9);
-        const double eta = rate > 0.0 ? static_cast<double>(steps - step) / rate : 0.0;
-        std::fprintf(stderr, "phase_diagram: %s  t = %.4f s  %.1f %%  %.0f steps/s  ETA %.0f min\n", pt.id.c_str(), t,
-                     100.0 * static_cast<double>(step) / static_cast<double>(std::max<std::uint64_t>(steps, 1)), rate, eta / 60.0);
+        std::fprintf(stderr, "phase_diagram: %s  t = %.4f s  %.1f %%  %.0f steps/s  ETA %s\n", pt.id.c_str(), t,
+                     100.0 * static_cast<double>(step) / static_cast<double>(std::max<std::uint64_t>(steps, 1)),
+                     rate.per_second(), talus_programs::clock_text(rate.eta_seconds(steps)).c_str());
     }
 };
 

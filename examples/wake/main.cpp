@@ -10,6 +10,7 @@
 #include <talus/scenario/wake.hpp>
 
 #include "../common/openmp_waits.hpp"
+#include "../common/progress.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -37,7 +38,8 @@ struct wake_observer {
     std::size_t intruder;
     bool quiet;
     std::vector<std::vector<double>> rows;
-    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now(), last = start;
+    std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
+    talus_programs::step_rate rate{};
     template <class Simulation>
     void sample(const sc::intruder_sample& s, const Simulation& sim) {
         const auto m = sc::measure_wake(sim.particles(), intruder, s.vx, spec);
@@ -45,12 +47,13 @@ struct wake_observer {
                         static_cast<double>(m.base_discs)});
     }
     void progress(double t, std::uint64_t step, std::uint64_t steps) {
+        rate.update(step);
         const auto now = std::chrono::steady_clock::now();
         if (quiet || step == 0 || std::chrono::duration<double>(now - last).count() < 10.0) return;
         last = now;
-        const double elapsed = std::chrono::duration<double>(now - start).count();
-        const double eta = elapsed * static_cast<double>(steps - step) / static_cast<double>(step);
-        std::fprintf(stderr, "wake: t = %.4f s  %.1f %%  ETA %.0f s\n", t, 100.0 * static_cast<double>(step) / static_cast<double>(steps), eta);
+        std::fprintf(stderr, "wake: t = %.4f s  %.1f %%  %.0f steps/s  ETA %s\n", t,
+                     100.0 * static_cast<double>(step) / static_cast<double>(steps), rate.per_second(),
+                     talus_programs::clock_text(rate.eta_seconds(steps)).c_str());
     }
 };
 

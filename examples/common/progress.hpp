@@ -1,0 +1,85 @@
+#pragma once
+// Progress reports of the long-running programs (intruder, phase_diagram, wake): the step rate
+// and ETA, the clock format, and a status line that rewrites itself on a terminal.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+#include <unistd.h>
+
+namespace talus_programs {
+
+/// "42s", "3m07s", "2h05m"; "?" for a negative or non-finite time.
+inline std::string clock_text(double seconds) {
+    if (!std::isfinite(seconds) || seconds < 0) return "?";
+    const auto s = static_cast<long long>(std::llround(seconds));
+    char b[32];
+    if (s >= 3600) std::snprintf(b, sizeof b, "%lldh%02lldm", s / 3600, (s / 60) % 60);
+    else if (s >= 60) std::snprintf(b, sizeof b, "%lldm%02llds", s / 60, s % 60);
+    else std::snprintf(b, sizeof b, "%llds", s);
+    return b;
+}
+
+/// Steps per wall second since the first update (a run resumed from a checkpoint counts only the
+/// steps it made itself) and the time left at that rate.
+class step_rate {
+public:
+    void update(std::uint64_t step) {
+        now_ = std::chrono::steady_clock::now();
+        if (!started_) started_ = true, start_ = now_, first_step_ = step;
+        step_ = step;
+    }
+    double per_second() const {
+        const double wall = std::chrono::duration<double>(now_ - start_).count();
+        return wall > 0 ? static_cast<double>(step_ - first_step_) / wall : 0.0;
+    }
+    /// Seconds to reach `steps`; NaN while no rate is known.
+    double eta_seconds(std::uint64_t steps) const {
+        const double rate = per_second();
+        return rate > 0 ? static_cast<double>(steps - std::min(step_, steps)) / rate : NAN;
+    }
+
+private:
+    bool started_ = false;
+    std::chrono::steady_clock::time_point start_{}, now_{};
+    std::uint64_t first_step_ = 0, step_ = 0;
+};
+
+/// One status line on stderr: rewritten in place on a terminal (at most every 0.5 s), a new line
+/// every `interval` seconds otherwise (logs of long runs stay short).
+class progress_line {
+public:
+    explicit progress_line(bool enabled, double interval = 10.0)
+        : enabled_(enabled), tty_(::isatty(2) != 0), interval_(interval) {}
+    void show(const std::string& text, bool force = false) {
+        if (!enabled_) return;
+        const auto now = std::chrono::steady_clock::now();
+        const double since = std::chrono::duration<double>(now - last_).count();
+        if (!force && since < (tty_ ? 0.5 : interval_)) return;
+        last_ = now;
+        if (tty_) std::fprintf(stderr, "\r%-100s", text.c_str());
+        else std::fprintf(stderr, "%s\n", text.c_str());
+        std::fflush(stderr);
+        open_ = tty_;
+    }
+    void done() {
+        if (enabled_ && open_) std::fprintf(stderr, "\n");
+        open_ = false;
+    }
+    void note(const std::string& text) {
+        if (!enabled_) return;
+        done();
+        std::fprintf(stderr, "%s\n", text.c_str());
+    }
+
+private:
+    bool enabled_, tty_;
+    double interval_;
+    bool open_ = false;
+    std::chrono::steady_clock::time_point last_{};
+};
+
+}  // namespace talus_programs
