@@ -10,6 +10,7 @@
 #include <talus/io/lammps_data.hpp>
 #include <talus/simulation.hpp>
 
+#include "../common/command_line.hpp"  // one-line refusals
 #include <CLI/CLI.hpp>
 #include <sys/resource.h>
 #include <time.h>
@@ -54,21 +55,15 @@ int main(int argc, char** argv) {
     double skin = 1e-3;
     double fraction = 1.0;
     app.add_option("--bed", bed, "LAMMPS data file (as written by intruder --save-bed)")->required()->check(CLI::ExistingFile);
-    app.add_option("--steps", steps, "time steps to time")->check(CLI::PositiveNumber);
-    app.add_option("--dt", dt, "time step [s]")->check(CLI::PositiveNumber);
+    app.add_option("--steps", steps, "time steps to time")->check(talus_programs::positive_number);
+    app.add_option("--dt", dt, "time step [s]")->check(talus_programs::positive_number);
     app.add_option("--threads", threads, "worker threads")->check(CLI::Range(1, 1024));
     app.add_flag("!--no-sort", sort, "keep the file's particle order (no spatial sort)");
-    app.add_option("--skin", skin, "Verlet-list skin [m]")->check(CLI::PositiveNumber);
+    app.add_option("--skin", skin, "Verlet-list skin [m]")->check(talus_programs::positive_number);
     app.add_option("--replicate", replicate, "tile the bed K times side by side (scaling runs)")->check(CLI::Range(1, 64));
     app.add_option("--fraction", fraction, "keep the left fraction F of the bed, wall moved in (scaling runs)")
         ->check(CLI::Range(1e-3, 1.0));
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        if (e.get_exit_code() == 0) return app.exit(e);
-        std::cerr << "bench: " << e.what() << "\n";
-        return 2;
-    }
+    if (const auto code = talus_programs::parse_or_exit_code(app, argc, argv, "bench")) return *code;
     try {
         auto data = talus::io::read_lammps_data(bed);
         resize_bed(data, replicate, fraction);

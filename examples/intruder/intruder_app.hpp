@@ -8,6 +8,7 @@
 #include <talus/io/number_format.hpp>
 #include <talus/scenario/scenario.hpp>
 
+#include "../common/command_line.hpp"  // one-line refusals
 #include "../common/openmp_waits.hpp"  // bounded OpenMP spinning for several threads
 #include "../common/progress.hpp"      // progress lines, ETA
 #include "robust_run.hpp"  // checkpoints, resume, VTK/dump, time-step check, blow-up handling
@@ -160,10 +161,7 @@ inline std::optional<settings> parse(int argc, char** argv) {
         app.exit(e);
         return std::nullopt;
     } catch (const CLI::ParseError& e) {
-        std::string message = e.what();
-        for (auto& c : message)
-            if (c == '\n') c = ' ';
-        throw usage_error("", message);
+        throw usage_error("", talus_programs::one_line(e.what()));
     }
 
     const auto it = presets().find(preset_name);

@@ -8,6 +8,7 @@
 #include <talus/scenario/scenario.hpp>
 #include <talus/theory/cavity.hpp>
 
+#include "../common/command_line.hpp"  // one-line refusals
 #include "../common/progress.hpp"         // step rate and ETA of a run in flight
 #include "../common/time_step_check.hpp"  // the time-step check, shared with intruder
 
@@ -208,10 +209,7 @@ std::optional<settings> parse(int argc, char** argv) {
         app.exit(e);
         return std::nullopt;
     } catch (const CLI::ParseError& e) {
-        std::string message = e.what();
-        for (auto& c : message)
-            if (c == '\n') c = ' ';
-        throw usage_error(message);
+        throw usage_error(talus_programs::one_line(e.what()));
     }
     (void)o_theory;
     if (!theory_results.empty()) s.theory_results = fs::path(theory_results);

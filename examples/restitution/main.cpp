@@ -17,6 +17,7 @@
 #include <talus/simulation.hpp>
 #include <talus/theory/hertz.hpp>
 
+#include "../common/command_line.hpp"  // one-line refusals
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -180,13 +181,7 @@ int main(int argc, char** argv) {
     app.add_option("--velocity", s.velocity, "impact speed, the relative normal velocity [m/s]")->capture_default_str();
     app.add_flag("--wall", s.wall, "collide with a flat wall of the same material (infinite radius and mass)");
     app.add_option("--target-e", target_e, "restitution to calibrate the damping for, in [0.05, 1)");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-        return fail(e.what());
-    }
+    if (const auto code = talus_programs::parse_or_exit_code(app, argc, argv, "restitution")) return *code;
 
     const auto positive = [](double x) { return x > 0.0 && std::isfinite(x); };
     const auto bad = [](const char* flag, const char* rule, double x) {

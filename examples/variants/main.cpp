@@ -7,6 +7,7 @@
 #include <talus/io/number_format.hpp>
 #include <talus/scenario/scenario.hpp>
 
+#include "../common/command_line.hpp"  // one-line refusals
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -68,17 +69,7 @@ int main(int argc, char** argv) {
     app.add_option("--tangential-stiffness", ph.tangential_stiffness, "k_t of Cundall-Strack [N/m] (default 1e3)");
     app.add_option("--out", out, "also write the table to this CSV file");
     app.add_flag("--quiet", quiet, "no progress lines");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-        std::string m = e.what();
-        for (auto& c : m)
-            if (c == '\n') c = ' ';
-        std::cerr << "variants: " << m << "\n";
-        return 2;
-    }
+    if (const auto code = talus_programs::parse_or_exit_code(app, argc, argv, "variants")) return *code;
     try {
         if (particles < 1 || particles > 1'000'000) throw talus::invalid_parameter("particles", "must lie in 1..1000000");
         bed_spec.particles = static_cast<std::size_t>(particles);

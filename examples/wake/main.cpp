@@ -9,6 +9,7 @@
 #include <talus/scenario/scenario.hpp>
 #include <talus/scenario/wake.hpp>
 
+#include "../common/command_line.hpp"  // one-line refusals
 #include "../common/openmp_waits.hpp"
 #include "../common/progress.hpp"
 
@@ -86,17 +87,7 @@ int main(int argc, char** argv) {
     app.add_option("--threads", spec.threads, "worker threads (default 1; results do not depend on it)");
     app.add_option("--out", out, "output directory (default wake-out)");
     app.add_flag("--quiet", quiet, "no progress lines");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-        std::string m = e.what();
-        for (auto& c : m)
-            if (c == '\n') c = ' ';
-        std::cerr << "wake: " << m << "\n";
-        return 2;
-    }
+    if (const auto code = talus_programs::parse_or_exit_code(app, argc, argv, "wake")) return *code;
     try {
         if (!(periods > 0.0) || !std::isfinite(periods) || periods > 1e4) throw talus::invalid_parameter("periods", "must lie in (0, 1e4]");
         if (!(samples_per_period >= 1.0) || !std::isfinite(samples_per_period))
