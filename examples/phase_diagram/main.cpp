@@ -23,7 +23,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -34,7 +36,12 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <unistd.h>
 
 namespace {
 
@@ -540,6 +547,55 @@ nlohmann::json do_run(const settings& s, const run_point& pt, const sc::bed& bas
     return j;
 }
 
+/// runs/<run>/run.lock holds "<pid> <host>" while a process runs that run, so that two
+/// invocations whose grids overlap (two terminals, two queues) never run it twice at once: the
+/// second leaves it to the first. A lock whose process is gone (same host: killed, crashed) is
+/// taken over. The ranks of one MPI job never share a run and need no lock.
+class run_lock {
+public:
+    /// The lock of `dir`, or std::nullopt and its holder's "<pid> <host>" in `holder`.
+    static std::optional<run_lock> acquire(const fs::path& dir, std::string& holder) {
+        const fs::path path = dir / "run.lock";
+        const std::string me = std::to_string(::getpid()) + " " + host_name();
+        for (int attempt = 0; attempt < 2; ++attempt) {
+            const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
+            if (fd >= 0) {
+                const std::string line = me + "\n";
+                const bool written = ::write(fd, line.data(), line.size()) == static_cast<ssize_t>(line.size());
+                ::close(fd);
+                if (!written) throw std::runtime_error("cannot write " + path.string());
+                return run_lock(path);
+            }
+            if (errno != EEXIST) throw std::runtime_error("cannot create " + path.string() + ": " + std::strerror(errno));
+            std::ifstream in(path);
+            long long pid = 0;
+            std::string host;
+            in >> pid >> host;
+            holder = std::to_string(pid) + " " + host;
+            const bool gone = pid > 0 && host == host_name() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+            if (!gone) return std::nullopt;  // alive, on another host, or being written right now
+            std::error_code ec;
+            fs::remove(path, ec);
+        }
+        return std::nullopt;
+    }
+    run_lock(run_lock&& other) noexcept : path_(std::exchange(other.path_, {})) {}
+    run_lock& operator=(run_lock&&) = delete;
+    ~run_lock() {
+        std::error_code ec;
+        if (!path_.empty()) fs::remove(path_, ec);
+    }
+
+private:
+    explicit run_lock(fs::path path) : path_(std::move(path)) {}
+    static std::string host_name() {
+        char name[256] = {};
+        ::gethostname(name, sizeof name - 1);
+        return name[0] ? name : "localhost";
+    }
+    fs::path path_;
+};
+
 std::optional<nlohmann::json> finished_run(const fs::path& summary, const std::string& key, bool retry_failed = false) {
     std::ifstream in(summary);
     if (!in) return std::nullopt;
@@ -719,7 +775,7 @@ int sweep(const settings& s, const ranks& world) {
     const double column = s.bed.surface_column * s.physics.mean_diameter;
     std::atomic<std::size_t> next{0};
     std::mutex output;
-    std::vector<std::string> errors;
+    std::vector<std::string> errors, held;
     const auto start = std::chrono::steady_clock::now();
     auto worker = [&] {
         for (;;) {
@@ -727,6 +783,17 @@ int sweep(const settings& s, const ranks& world) {
             if (n >= todo.size()) return;
             const auto& pt = points[todo[n]];
             try {
+                const fs::path dir = s.out / "runs" / pt.id;
+                fs::create_directories(dir);
+                std::string holder;
+                const auto lock = run_lock::acquire(dir, holder);
+                if (!lock) {
+                    std::lock_guard guard(output);
+                    const auto space = holder.find(' ');
+                    held.push_back(pt.id + " is being run by process " + holder.substr(0, space) + " on " +
+                                   (space == std::string::npos ? std::string("?") : holder.substr(space + 1)));
+                    continue;
+                }
                 const auto j = do_run(s, pt, beds[bed_of(pt.seed)], keys[todo[n]], column);
                 if (!s.quiet) {
                     std::lock_guard lock(output);
@@ -749,9 +816,13 @@ int sweep(const settings& s, const ranks& world) {
     for (auto& t : pool) t.join();
     for (const auto& e : errors) std::cerr << "phase_diagram: error: " << e << "\n";
     if ((code = world.agree(errors.empty() ? 0 : 1)) != 0) return code;
+    // Runs another invocation holds: results.csv marks them pending until a rerun finds them done.
+    for (const auto& h : held)
+        std::cerr << "phase_diagram: " << h << "; left to it (pending in results.csv until a rerun finds it done)\n";
+    const int held_anywhere = world.agree(held.empty() ? 0 : 1);
 
     if (world.rank == 0) {
-        assemble(s, points, keys);
+        assemble(s, points, keys, held_anywhere != 0);
         const auto j = write_theory(s, beds[0]);
         if (!s.quiet) {
             std::cerr << "phase_diagram: wrote " << (s.out / "results.csv").string() << "\n";

@@ -72,6 +72,10 @@ endforeach()
 add_test(NAME "phase_diagram cli: --collect writes the finished runs and marks the rest pending, running nothing"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/collect.sh ${tool} ${bed} ${work}/collect)
 
+# Two invocations with overlapping grids: a run locked by a live process is left to it.
+add_test(NAME "phase_diagram cli: a run locked by a live process is left to it, a stale lock is taken over"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lock.sh ${tool} ${bed} ${work}/lock)
+
 # A sweep killed in the middle of a run continues that run from its checkpoint, bit-identical.
 add_test(NAME "phase_diagram cli: SIGKILL mid-run, the rerun continues from the run's checkpoint, identical results"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh ${tool} ${bed} ${work}/kill_resume)
