@@ -32,10 +32,6 @@ def read_csv(path):
     return {name: [float(r[i]) for r in body] for i, name in enumerate(header)}
 
 
-def save_atomically(fig, path, dpi):
-    talus_figures.save_atomically(fig, path, dpi, palette=True)
-
-
 def title_of(summary):
     p = summary["parameters"]
     bed = summary["bed"]
@@ -67,7 +63,7 @@ def plot_rise(out, summary, trajectory):
     ax.legend(loc="upper left", fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    save_atomically(fig, os.path.join(out, "rise.png"), 150)
+    talus_figures.save_atomically(fig, os.path.join(out, "rise.png"), 150, palette=True)
 
 
 def plot_snapshots(out, summary):
@@ -124,7 +120,7 @@ def plot_snapshots(out, summary):
         ax.set_title("t = %.3g s" % t, fontsize=8)
     fig.suptitle(title_of(summary), fontsize=8)
     fig.tight_layout()
-    save_atomically(fig, os.path.join(out, "snapshots.png"), 130)
+    talus_figures.save_atomically(fig, os.path.join(out, "snapshots.png"), 130, palette=True)
     return True
 
 

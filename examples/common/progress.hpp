@@ -49,16 +49,15 @@ private:
 };
 
 /// One status line on stderr: rewritten in place on a terminal (at most every 0.5 s), a new line
-/// every `interval` seconds otherwise (logs of long runs stay short).
+/// every 10 s otherwise (logs of long runs stay short).
 class progress_line {
 public:
-    explicit progress_line(bool enabled, double interval = 10.0)
-        : enabled_(enabled), tty_(::isatty(2) != 0), interval_(interval) {}
+    explicit progress_line(bool enabled) : enabled_(enabled), tty_(::isatty(2) != 0) {}
     void show(const std::string& text, bool force = false) {
         if (!enabled_) return;
         const auto now = std::chrono::steady_clock::now();
         const double since = std::chrono::duration<double>(now - last_).count();
-        if (!force && since < (tty_ ? 0.5 : interval_)) return;
+        if (!force && since < (tty_ ? 0.5 : 10.0)) return;
         last_ = now;
         if (tty_) std::fprintf(stderr, "\r%-100s", text.c_str());
         else std::fprintf(stderr, "%s\n", text.c_str());
@@ -77,7 +76,6 @@ public:
 
 private:
     bool enabled_, tty_;
-    double interval_;
     bool open_ = false;
     std::chrono::steady_clock::time_point last_{};
 };

@@ -489,8 +489,7 @@ struct run_progress {
 
 /// One run: perturb, drive, write trajectory.csv then summary.json (the completion mark), atomically.
 nlohmann::json do_run(const settings& s, const run_point& pt, const sc::bed& base, const std::string& key, double column) {
-    const fs::path dir = s.out / "runs" / pt.id;
-    fs::create_directories(dir);
+    const fs::path dir = s.out / "runs" / pt.id;  // made by the caller, which holds its run.lock
     sc::drive_spec spec = s.drive;
     spec.amplitude = pt.amplitude;
     spec.frequency = pt.frequency;

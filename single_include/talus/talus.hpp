@@ -4432,7 +4432,8 @@ std::vector<std::uint32_t> sort_spatially(particle_set<Space>& p, double row) {
 // policy is reported at the user's alias, naming the concept it does not model.
 
 #if defined(__AVX__) && !defined(TALUS_NO_AVX_KERNEL)
-#include <immintrin.h>  // the four-lane kernel; TALUS_NO_AVX_KERNEL keeps the two-lane one
+#define TALUS_AVX_KERNEL 1  // the four-lane kernel; TALUS_NO_AVX_KERNEL keeps the two-lane one
+#include <immintrin.h>
 #elif defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -5051,10 +5052,10 @@ TALUS_PARALLEL_FOR(threads_)
 
 #if defined(__SSE2__)
     /// Contacts [begin, end) (force on i (x, y), torque on i, torque on j; zeros when a pair does
-    /// not touch), two per instruction: lane 0 contact k, lane 1 contact
-    /// k + 1. Per lane the very operations of contact_2d and the laws, in their order, so the
-    /// same bits; the zeros of non-touching pairs leave any sum unchanged (sums that start at +0
-    /// never reach -0).
+    /// not touch), several per instruction: four with AVX (packed_contacts_avx), else two
+    /// (packed_contacts_sse2). Per lane the very operations of contact_2d and the laws, in their
+    /// order, so the same bits; the zeros of non-touching pairs leave any sum unchanged (sums
+    /// that start at +0 never reach -0).
     /// Output: scatter: results added to the forces and torques at once, in contact order;
     /// scatter_own: the same, but the j of a contact is skipped when j >= j_end (it belongs to
     /// another thread's range); scatter_second: only j's share.
@@ -5062,11 +5063,19 @@ TALUS_PARALLEL_FOR(threads_)
     enum class packed_output { scatter, scatter_own, scatter_second };
     template <bool Periodic, packed_output Output>
     std::size_t packed_contacts(const flat_2d& a, std::size_t begin, std::size_t end,
-                                const std::uint32_t* index = nullptr,
-                                [[maybe_unused]] std::size_t j_end = 0) const {
-#if defined(__AVX__) && !defined(TALUS_NO_AVX_KERNEL)
+                                const std::uint32_t* index = nullptr, std::size_t j_end = 0) const {
+#if defined(TALUS_AVX_KERNEL)
         return packed_contacts_avx<Periodic, Output>(a, begin, end, index, j_end);
+#else
+        return packed_contacts_sse2<Periodic, Output>(a, begin, end, index, j_end);
 #endif
+    }
+
+#if !defined(TALUS_AVX_KERNEL)
+    /// packed_contacts two contacts per SSE2 instruction: lane 0 contact k, lane 1 contact k + 1.
+    template <bool Periodic, packed_output Output>
+    std::size_t packed_contacts_sse2(const flat_2d& a, std::size_t begin, std::size_t end, const std::uint32_t* index,
+                                     [[maybe_unused]] std::size_t j_end) const {
         std::size_t touched = 0;
         const contact_entry* c = contacts_.data();
         const __m128d half = _mm_set1_pd(0.5), one = _mm_set1_pd(1.0), zero = _mm_setzero_pd();
@@ -5197,9 +5206,9 @@ TALUS_PARALLEL_FOR(threads_)
         }
         return touched;
     }
-#endif
+#endif  // !TALUS_AVX_KERNEL
 
-#if defined(__AVX__) && !defined(TALUS_NO_AVX_KERNEL)
+#if defined(TALUS_AVX_KERNEL)
     /// [p0.x p0.y] ... [p3.x p3.y] -> xs = [p0.x p1.x p2.x p3.x], ys = [p0.y p1.y p2.y p3.y].
     [[gnu::always_inline]] static inline void transpose_pairs(__m128d p0, __m128d p1, __m128d p2, __m128d p3,
                                                               __m256d& xs, __m256d& ys) {
@@ -5341,7 +5350,8 @@ TALUS_PARALLEL_FOR(threads_)
         }
         return touched;
     }
-#endif
+#endif  // TALUS_AVX_KERNEL
+#endif  // __SSE2__
 
     /// 2D pair forces. One thread: scatter, with the force on i kept in registers over its run of
     /// pairs (pairs are sorted by i). Several threads (laws without the packed kernel): each
