@@ -180,6 +180,34 @@ TEST_CASE("checkpoint: odeint_rk4, linear + Cundall-Strack, box walls: bit-ident
     check_resume_is_bit_identical<linear_strack, integrate::odeint_rk4, boundary::box_walls>(1, 2, "rk4_strack_walls_1_2");
 }
 
+TEST_CASE("checkpoint: Gear's corrected block (before the first step) and its held prediction (after) both resume bit-identically") {
+    using Sim = driven_sim<hertz_coulomb, integrate::gear<>, boundary::box_walls>;
+    scratch_dir dir("gear_blocks");
+    Sim a = make_sim<Sim>();
+    fill(a, 5);
+    a.initialize(2e-6);
+    REQUIRE_FALSE(a.integrator().holds_prediction());
+    io::save_checkpoint(a, dir.path / "corrected");
+    a.run(700);
+    REQUIRE(a.integrator().holds_prediction());
+    io::save_checkpoint(a, dir.path / "predicted");
+    a.run(700);
+    // Each file holds the block the integrator held; checkpoints of sweeps in flight hold the first.
+    const auto holds = [&](const char* file, const char* record) {
+        return io::archive_reader(dir.path / file, std::string(io::checkpoint_kind), io::checkpoint_version).contains(record);
+    };
+    CHECK(holds("corrected", "integrator.gear_state"));
+    CHECK_FALSE(holds("corrected", "integrator.gear_prediction"));
+    CHECK(holds("predicted", "integrator.gear_prediction"));
+    Sim from_corrected = make_sim<Sim>(), from_predicted = make_sim<Sim>();
+    io::load_checkpoint(from_corrected, dir.path / "corrected");
+    io::load_checkpoint(from_predicted, dir.path / "predicted");
+    from_corrected.run(1400);
+    from_predicted.run(700);
+    require_identical(a, from_corrected);
+    require_identical(a, from_predicted);
+}
+
 TEST_CASE("checkpoint: the test can fail: resuming without the contact history gives another run") {
     using Sim = driven_sim<linear_strack, integrate::gear<>, boundary::box_walls>;
     scratch_dir dir("history_matters");

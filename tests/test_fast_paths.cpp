@@ -3,6 +3,7 @@
 // instruction) kernel of hertz_viscoelastic + viscous_coulomb against the generic 2D kernel.
 #include "talus_include.hpp"
 
+#include <cmath>
 #include <doctest/doctest.h>
 
 #include <cstring>
@@ -129,19 +130,25 @@ TEST_CASE("fused Gear pass: bit-identical to predictor and corrector run apart")
     }
 }
 
-TEST_CASE("fused Gear pass: editing the Gear state between steps is honoured") {
+TEST_CASE("fused Gear pass: it holds the prediction, and an edit of it between steps is honoured") {
     bed_sim<paper_contact, boundary::box_walls> a(materials, table<paper_contact>(), boundary::box_walls(0.0, 0.2, 0.0, 0));
     fill(a, 6);
     a.initialize(2e-6);
+    CHECK_FALSE(a.integrator().holds_prediction());
     a.run(100);
-    auto b = a;
-    const auto unedited = run_fused(b, 200);
-    // The same edit of r1 (velocity) through state() in both: the fused path must predict afresh
-    // from the edited block, as the two-pass form does.
-    a.integrator().state()[18 * 5 + 3] += 1e-6;
+    REQUIRE(a.integrator().holds_prediction());
+    REQUIRE(a.integrator().state().size() == 18 * a.particles().size());
+    auto b = a, c = a;
+    // r1 of particle 5, dof x (velocity times dt): +1e-6 adds 0.5 m/s to the velocity the next
+    // forces see; the corrector moves it only by c1 times the (small) change of the acceleration.
     b.integrator().state()[18 * 5 + 3] += 1e-6;
-    CHECK(run_fused(b, 200) == run_two_pass(a, 200, false));
-    CHECK(run_fused(b, 200) != unedited);
+    b.run(1);
+    c.run(1);
+    const double kick = 1e-6 / a.dt();
+    CHECK(b.particles().velocity[5].x() - c.particles().velocity[5].x() == doctest::Approx(kick).epsilon(0.05));
+    CHECK(std::abs(b.particles().velocity[4].x() - c.particles().velocity[4].x()) < 0.01 * kick);  // a neighbour
+    CHECK(run_fused(b, 200) != run_fused(c, 200));
+    CHECK(run_fused(c, 200) == run_fused(a, 201));
 }
 
 TEST_CASE("packed kernel of the paper's law: bit-identical to the generic 2D kernel") {

@@ -1116,6 +1116,7 @@ concept integrator = std::default_initializable<I> && requires(I& i, system_arch
 // ---- end talus/integrate/concepts.hpp ----
 
 #include <cstring>
+#include <utility>
 
 namespace talus::integrate {
 
@@ -1144,6 +1145,8 @@ public:
         dt_ = dt;
         s.evaluate_forces(t);
         block_.assign(p.size() * 6 * D, 0.0);
+        predicted_block_.clear();
+        holds_prediction_ = false;
         predicted_ = false;
         for (std::size_t i = 0; i < p.size(); ++i) {
             double* r = &block_[i * 6 * D];
@@ -1161,7 +1164,7 @@ public:
         using space_t = typename System::space_type;
         constexpr int D = space_t::dof;
         auto& p = s.particles();
-        if (block_.size() != p.size() * 6 * D) initialize(s, t, dt);
+        if (std::as_const(*this).state().size() != p.size() * 6 * D) initialize(s, t, dt);
         if (dt != dt_) rescale(dt / dt_, D), dt_ = dt, predicted_ = false;
         const auto axes = s.periodicity();
         int threads = 1;
@@ -1171,7 +1174,10 @@ public:
             // the block; the prediction goes to s.predicted(), so the particles always hold the
             // corrected state. Same operations in the same order as the two-pass form: same bits.
             auto& q = s.predicted();
-            if (!predicted_ || q.position.size() != p.size()) predict_only<space_t>(p, q, 1.0 / dt, axes, threads);
+            if (!predicted_ || q.position.size() != p.size()) {
+                if (holds_prediction_) fill_predicted<space_t>(q, 1.0 / dt, threads);
+                else predict_only<space_t>(p, q, 1.0 / dt, axes, threads);
+            }
             impose_predicted(s, q, t + dt);
             const double inv_dt = 1.0 / dt, half_dt2 = 0.5 * dt * dt;
             // The next prediction goes where the system asks (a spare buffer it swaps in, or q).
@@ -1194,6 +1200,8 @@ public:
             impose(s, t + dt);
             s.end_step(t + dt);
         } else {
+            if (holds_prediction_)
+                throw std::logic_error("gear: holds the fused 2D pass's prediction; a system without predicted() cannot continue from it");
             predict<space_t>(p, 1.0 / dt, axes, threads);
             impose(s, t + dt);
             s.evaluate_forces(t + dt);
@@ -1203,15 +1211,28 @@ public:
         }
     }
 
-    /// The scaled derivative r_k of particle i, dof d (for tests and checkpoints).
+    /// What the integrator carries from one step to the next: the corrected scaled derivatives
+    /// r_k = dt^k/k! x^(k) of every particle, or, once the fused 2D pass has run, the prediction
+    /// P r for the coming step (holds_prediction()). That pass uses the corrected values once and
+    /// does not store them (that store was 4-7 % of a step); the prediction continues the run
+    /// bit for bit, which is why checkpoints save whichever is held.
+    bool holds_prediction() const noexcept { return holds_prediction_; }
+    /// The scaled derivative r_k of particle i, dof d, of the held block (see holds_prediction()).
     double scaled_derivative(std::size_t i, int order, int d, int dof_count) const {
-        return block_[i * 6 * dof_count + order * dof_count + d];
+        return state()[i * 6 * dof_count + order * dof_count + d];
     }
-    const std::vector<double>& state() const noexcept { return block_; }
-    /// Mutable access (checkpoint restore) discards the prediction made from the old block.
+    const std::vector<double>& state() const noexcept { return holds_prediction_ ? predicted_block_ : block_; }
+    /// Mutable access (edits, checkpoint restore): the next step starts from the edited block.
     std::vector<double>& state() noexcept {
         predicted_ = false;
-        return block_;
+        return holds_prediction_ ? predicted_block_ : block_;
+    }
+    /// Restores a held prediction (a checkpoint of a run whose fused 2D pass had run).
+    void restore_prediction(std::vector<double> prediction) {
+        predicted_block_ = std::move(prediction);
+        std::vector<double>().swap(block_);
+        holds_prediction_ = true;
+        predicted_ = false;
     }
 
 private:
@@ -1339,27 +1360,38 @@ TALUS_PARALLEL_FOR(threads)
         for (int d = 0; d < rot; ++d) w[d] = r[D + dim + d] * inv_dt;
     }
 
-    /// The prediction from the stored block (first step, or after the block was edited).
+    /// The prediction from the corrected block (first step, or after it was edited). The 2D
+    /// pass predicts in place and from then on holds the prediction only (one block in memory).
     template <class Space, class Predicted>
     void predict_only(particle_set<Space>& p, Predicted& q, double inv_dt, const periodic_axes& axes,
                       [[maybe_unused]] int threads) {
         constexpr int D = Space::dof;
         q.resize(p.size());
-        if (p.empty()) return;
         const auto n = static_cast<std::ptrdiff_t>(p.size());
-        double* next = nullptr;
-        if constexpr (uses_2d_pass<Space>) {
-            predicted_block_.resize(block_.size());
-            next = predicted_block_.data();
-        }
 TALUS_PARALLEL_FOR(threads)
         for (std::ptrdiff_t i = 0; i < n; ++i) {
             double r[6 * D];
             predict_row<D, Space::dim>(static_cast<std::size_t>(i), axes, r);
             store_predicted<Space>(q, static_cast<std::size_t>(i), r, inv_dt);
             if constexpr (uses_2d_pass<Space>)
-                for (int k = 0; k < 6 * D; ++k) next[i * 6 * D + k] = r[k];
+                for (int k = 0; k < 6 * D; ++k) block_[i * 6 * D + k] = r[k];
         }
+        if constexpr (uses_2d_pass<Space>) {
+            predicted_block_.swap(block_);
+            std::vector<double>().swap(block_);
+            holds_prediction_ = true;
+        }
+    }
+
+    /// The predicted arrays from the held prediction (after an edit or a restore).
+    template <class Space, class Predicted>
+    void fill_predicted(Predicted& q, double inv_dt, [[maybe_unused]] int threads) {
+        constexpr int D = Space::dof;
+        const auto n = static_cast<std::ptrdiff_t>(predicted_block_.size() / (6 * D));
+        q.resize(static_cast<std::size_t>(n));
+        const double* pr = predicted_block_.data();
+TALUS_PARALLEL_FOR(threads)
+        for (std::ptrdiff_t i = 0; i < n; ++i) store_predicted<Space>(q, static_cast<std::size_t>(i), pr + i * 6 * D, inv_dt);
     }
 
     /// Two doubles in one SSE2 register (GCC vector extension): the x and y values of one order.
@@ -1405,7 +1437,6 @@ TALUS_PARALLEL_FOR(threads)
                                 const periodic_axes& axes, [[maybe_unused]] int threads, std::size_t first_particle,
                                 std::size_t last_particle) {
         const auto first = static_cast<std::ptrdiff_t>(first_particle), n = static_cast<std::ptrdiff_t>(last_particle);
-        double* block = block_.data();
         const double* f = p.force[0].data();
         const double* tq = p.torque.data();
         const double* inv_m = p.inverse_mass.data();
@@ -1421,7 +1452,6 @@ TALUS_PARALLEL_FOR(threads)
         const bool periodic = axes.any();
 TALUS_PARALLEL_FOR(threads)
         for (std::ptrdiff_t i = first; i < n; ++i) {
-            double* r = block + 18 * i;
             double* pr = next_block + 18 * i;
             pair2 xy[6];
             double a[6];
@@ -1437,11 +1467,6 @@ TALUS_PARALLEL_FOR(threads)
             correct_orders(xy, delta_xy);
             correct_orders(a, delta_a);
             if (periodic) wrap_pair(xy[0], axes);
-#pragma GCC unroll 6
-            for (int k = 0; k < 6; ++k) {
-                store2(r + 3 * k, xy[k]);
-                r[3 * k + 2] = a[k];
-            }
             store2(x + 2 * i, xy[0]);
             store2(v + 2 * i, xy[1] * inv_dt);
             th[i] = a[0];
@@ -1540,51 +1565,55 @@ TALUS_PARALLEL_FOR(threads)
     }
 
     /// Overwrites prescribed degrees of freedom with their exact scaled derivatives.
+    /// With a held prediction, the imposed dof's column of it becomes P of the exact values (each
+    /// dof's orders are predicted on their own, so this is what predicting the whole imposed
+    /// block would give: the same bits as the two-pass form).
     template <class System>
     void impose(System& s, double t) {
-        constexpr int D = System::space_type::dof;
+        constexpr int D = System::space_type::dof, dim = System::space_type::dim;
         const auto& drv = s.driver();
         auto& p = s.particles();
+        const auto axes = s.periodicity();
         double factor[6] = {1, dt_, dt_ * dt_ / 2, dt_ * dt_ * dt_ / 6, dt_ * dt_ * dt_ * dt_ / 24,
                             dt_ * dt_ * dt_ * dt_ * dt_ / 120};
         for (std::size_t k = 0; k < drv.constraint_count(); ++k) {
             const auto c = drv.constraint(k);
             const auto x = drv.kinematics(k, t);
-            double* r = &block_[c.particle * 6 * D];
-            for (int o = 0; o < 6; ++o) r[o * D + c.dof] = x[o] * factor[o];
+            double exact[6];
+            for (int o = 0; o < 6; ++o) exact[o] = x[o] * factor[o];
             coordinate(p, c.particle, c.dof) = x[0];
             rate(p, c.particle, c.dof) = x[1];
-        }
-        // The stored prediction stays P block_ for every particle: an imposed one's is derived
-        // again (its imposed values are overwritten at every step anyway, so the bits do not
-        // depend on this; the invariant does).
-        if constexpr (uses_2d_pass<typename System::space_type>) {
-            if (predicted_block_.size() != block_.size()) return;
-            const auto axes = s.periodicity();
-            for (std::size_t k = 0; k < drv.constraint_count(); ++k) {
-                const std::size_t i = drv.constraint(k).particle;
-                predict_row<D, System::space_type::dim>(i, axes, &predicted_block_[i * 6 * D]);
+            double* r = holds_prediction_ ? &predicted_block_[c.particle * 6 * D] : &block_[c.particle * 6 * D];
+            if (holds_prediction_) {
+                predict_orders(exact);
+                if (c.dof < dim && axes.periodic[c.dof])
+                    exact[0] -= axes.length[c.dof] * std::floor((exact[0] - axes.lower[c.dof]) / axes.length[c.dof]);
             }
+            for (int o = 0; o < 6; ++o) r[o * D + c.dof] = exact[o];
         }
     }
 
+    /// A new step size: order k of the held block scales with ratio^k (corrected or predicted).
     void rescale(double ratio, int D) {
-        const std::size_t n = block_.size() / (6 * D);
+        auto& block = state();
+        const std::size_t n = block.size() / (6 * D);
         for (std::size_t i = 0; i < n; ++i) {
             double f = 1.0;
             for (int k = 1; k < 6; ++k) {
                 f *= ratio;
-                for (int d = 0; d < D; ++d) block_[i * 6 * D + k * D + d] *= f;
+                for (int d = 0; d < D; ++d) block[i * 6 * D + k * D + d] *= f;
             }
         }
     }
 
+    /// The corrected block (empty once the 2D pass holds the prediction instead).
     std::vector<double> block_;
-    /// The prediction of the coming step (fused 2D pass): the next pass starts from it instead of
-    /// deriving it from block_ again. Valid while predicted_.
+    /// The prediction of the coming step (fused 2D pass): the next pass starts from it; after the
+    /// first pass it is the only block kept (holds_prediction_).
     std::vector<double> predicted_block_;
     double dt_ = 0.0;
-    bool predicted_ = false;  ///< the system's predicted arrays hold the prediction from block_
+    bool holds_prediction_ = false;
+    bool predicted_ = false;  ///< the system's predicted arrays hold the prediction of the held block
 };
 
 }  // namespace talus::integrate
@@ -1596,8 +1625,6 @@ TALUS_PARALLEL_FOR(threads)
 
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 #include <boost/numeric/odeint/stepper/velocity_verlet.hpp>
-
-#include <utility>
 
 namespace talus::integrate {
 
@@ -2608,14 +2635,21 @@ struct checkpoint_integrator {
         "has no checkpoint support (specialize talus::io::checkpoint_integrator); gear<> and odeint_rk4 have";
 };
 
-/// Gear: the block of scaled derivatives r_0 .. r_5 of every particle.
+/// Gear: the block of scaled derivatives r_0 .. r_5 of every particle it holds, the corrected
+/// one (`integrator.gear_state`) or the prediction of the coming step (`integrator.gear_prediction`,
+/// the fused 2D pass). Checkpoints of either kind load.
 template <const integrate::gear_coefficients& Coefficients>
 struct checkpoint_integrator<integrate::gear<Coefficients>> {
     static constexpr bool supported = true;
     static constexpr std::string_view reason = "";
-    static void save(archive_writer& w, const integrate::gear<Coefficients>& g) { w.put("integrator.gear_state", g.state()); }
+    static void save(archive_writer& w, const integrate::gear<Coefficients>& g) {
+        w.put(g.holds_prediction() ? "integrator.gear_prediction" : "integrator.gear_state", g.state());
+    }
     static void load(const archive_reader& r, integrate::gear<Coefficients>& g, std::size_t values) {
-        g.state() = r.get_vector<double>("integrator.gear_state", values * 6);
+        if (r.contains("integrator.gear_prediction"))
+            g.restore_prediction(r.get_vector<double>("integrator.gear_prediction", values * 6));
+        else
+            g.state() = r.get_vector<double>("integrator.gear_state", values * 6);
     }
 };
 

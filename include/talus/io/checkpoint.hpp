@@ -193,14 +193,21 @@ struct checkpoint_integrator {
         "has no checkpoint support (specialize talus::io::checkpoint_integrator); gear<> and odeint_rk4 have";
 };
 
-/// Gear: the block of scaled derivatives r_0 .. r_5 of every particle.
+/// Gear: the block of scaled derivatives r_0 .. r_5 of every particle it holds, the corrected
+/// one (`integrator.gear_state`) or the prediction of the coming step (`integrator.gear_prediction`,
+/// the fused 2D pass). Checkpoints of either kind load.
 template <const integrate::gear_coefficients& Coefficients>
 struct checkpoint_integrator<integrate::gear<Coefficients>> {
     static constexpr bool supported = true;
     static constexpr std::string_view reason = "";
-    static void save(archive_writer& w, const integrate::gear<Coefficients>& g) { w.put("integrator.gear_state", g.state()); }
+    static void save(archive_writer& w, const integrate::gear<Coefficients>& g) {
+        w.put(g.holds_prediction() ? "integrator.gear_prediction" : "integrator.gear_state", g.state());
+    }
     static void load(const archive_reader& r, integrate::gear<Coefficients>& g, std::size_t values) {
-        g.state() = r.get_vector<double>("integrator.gear_state", values * 6);
+        if (r.contains("integrator.gear_prediction"))
+            g.restore_prediction(r.get_vector<double>("integrator.gear_prediction", values * 6));
+        else
+            g.state() = r.get_vector<double>("integrator.gear_state", values * 6);
     }
 };
 
