@@ -25,7 +25,9 @@ endif()
 if(PROJECT_IS_TOP_LEVEL)
   option(TALUS_BUILD_TESTS "Build the doctest suite" ON)
   option(TALUS_BUILD_EXAMPLES "Build the example programs" ON)
-  option(TALUS_NATIVE "Compile examples and benchmarks with -march=native (bits unchanged: no FMA contraction)" OFF)
+  # Native by default: the programs are built where they run, and it gives the same bits (no FMA
+  # contraction). OFF for binaries that must run on other CPUs.
+  option(TALUS_NATIVE "Compile examples, benchmarks and tests with -march=native (bits unchanged: no FMA contraction)" ON)
   option(TALUS_SINGLE_HEADER "Compile the test suite against single_include/ only" OFF)
   set(TALUS_SINGLE_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/single_include CACHE PATH
     "Directory with the amalgamated talus/talus.hpp used by TALUS_SINGLE_HEADER")
