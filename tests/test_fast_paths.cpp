@@ -83,13 +83,12 @@ std::uint64_t run_fused(Sim sim, int steps) {
     return hash_state(sim.particles());
 }
 
-/// fresh: Gear primed from the particles (as initialize() does); else it continues from a copy
-/// of the simulation's own Gear state.
+/// Gear primed from the particles (as initialize() does), then the two-pass form.
 template <class Sim>
-std::uint64_t run_two_pass(Sim sim, int steps, bool fresh = true) {
-    integrate::gear<> gear = sim.integrator();
+std::uint64_t run_two_pass(Sim sim, int steps) {
+    integrate::gear<> gear;
     two_pass_view<Sim> view{sim};
-    if (fresh) gear.initialize(view, sim.time(), sim.dt());
+    gear.initialize(view, sim.time(), sim.dt());
     for (int s = 0; s < steps; ++s) gear.step(view, sim.time() + s * sim.dt(), sim.dt());
     return hash_state(sim.particles());
 }
