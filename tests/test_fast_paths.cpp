@@ -150,6 +150,40 @@ TEST_CASE("fused Gear pass: it holds the prediction, and an edit of it between s
     CHECK(run_fused(c, 200) == run_fused(a, 201));
 }
 
+TEST_CASE("fused Gear pass: a new step size continues from the corrected state, as the two-pass form does") {
+    // The held prediction is for t + dt; a step of another size must start from the state at t.
+    using sim_type = bed_sim<paper_contact, boundary::box_walls>;
+    sim_type fused(materials, table<paper_contact>(), boundary::box_walls(0.0, 0.2, 0.0, 0));
+    fill(fused, 7);
+    const double dt = 2e-6;
+    fused.initialize(dt);
+    sim_type two_pass = fused;
+    integrate::gear<> gear;
+    two_pass_view<sim_type> view{two_pass};
+    gear.initialize(view, 0.0, dt);
+    double t = 0.0;
+    for (int s = 0; s < 300; ++s, t += dt) {
+        fused.integrator().step(fused, t, dt);
+        gear.step(view, t, dt);
+    }
+    REQUIRE(fused.integrator().holds_prediction());
+    REQUIRE(hash_state(fused.particles()) == hash_state(two_pass.particles()));
+    for (int s = 0; s < 300; ++s, t += 0.5 * dt) {
+        fused.integrator().step(fused, t, 0.5 * dt);
+        gear.step(view, t, 0.5 * dt);
+    }
+    // Equal to rounding (P^-1 P r is r only to rounding); taking the prediction for the state at t
+    // would put every disc about a step's travel (up to 7e-6 m here) off.
+    double largest = 0.0, travel = 0.0;
+    for (std::size_t i = 0; i < fused.particles().size(); ++i) {
+        largest = std::max(largest, (fused.particles().position[i] - two_pass.particles().position[i]).norm());
+        travel = std::max(travel, two_pass.particles().velocity[i].norm() * dt);
+    }
+    MESSAGE("largest position difference " << largest << " m; largest travel per step " << travel << " m");
+    CHECK(travel > 1e-8);
+    CHECK(largest < 1e-12);
+}
+
 TEST_CASE("packed kernel of the paper's law: bit-identical to the generic 2D kernel") {
     const auto run = [](auto sim, int threads) {
         fill(sim, 9);

@@ -1165,7 +1165,11 @@ public:
         constexpr int D = space_t::dof;
         auto& p = s.particles();
         if (std::as_const(*this).state().size() != p.size() * 6 * D) initialize(s, t, dt);
-        if (dt != dt_) rescale(dt / dt_, D), dt_ = dt, predicted_ = false;
+        if (dt != dt_) {
+            // A held prediction is for t + dt_: back to the corrected values at t first.
+            if (holds_prediction_) release_prediction(D);
+            rescale(dt / dt_, D), dt_ = dt, predicted_ = false;
+        }
         const auto axes = s.periodicity();
         int threads = 1;
         if constexpr (requires { s.threads(); }) threads = s.threads();
@@ -1593,7 +1597,26 @@ TALUS_PARALLEL_FOR(threads)
         }
     }
 
-    /// A new step size: order k of the held block scales with ratio^k (corrected or predicted).
+    /// The corrected block from the held prediction, r = P^-1 (P r): (P^-1)_kj = (-1)^(j-k) C(j, k).
+    /// Exact but for rounding (the step size changes, so no uninterrupted run to match bits with).
+    void release_prediction(int D) {
+        static constexpr double binomial[6][6] = {{1, 1, 1, 1, 1, 1},    {0, 1, 2, 3, 4, 5},   {0, 0, 1, 3, 6, 10},
+                                                  {0, 0, 0, 1, 4, 10},   {0, 0, 0, 0, 1, 5},   {0, 0, 0, 0, 0, 1}};
+        block_.assign(predicted_block_.size(), 0.0);
+        const std::size_t n = predicted_block_.size() / (6 * D);
+        for (std::size_t i = 0; i < n; ++i)
+            for (int d = 0; d < D; ++d)
+                for (int k = 0; k < 6; ++k) {
+                    double r = 0.0;
+                    for (int j = 5; j >= k; --j)
+                        r += ((j - k) % 2 ? -binomial[k][j] : binomial[k][j]) * predicted_block_[i * 6 * D + j * D + d];
+                    block_[i * 6 * D + k * D + d] = r;
+                }
+        std::vector<double>().swap(predicted_block_);
+        holds_prediction_ = false;
+    }
+
+    /// A new step size: order k of the held block scales with ratio^k.
     void rescale(double ratio, int D) {
         auto& block = state();
         const std::size_t n = block.size() / (6 * D);
