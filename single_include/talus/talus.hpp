@@ -52,11 +52,13 @@ struct periodic_axes {
             if (periodic[a]) d[a] -= length[a] * std::nearbyint(d[a] / length[a]);
         }
     }
+    /// Coordinate x of axis a mapped into [lower, lower + length) (for a periodic axis a).
+    double wrapped(int a, double x) const noexcept { return x - length[a] * std::floor((x - lower[a]) / length[a]); }
     /// Maps a position into [lower, lower + length) on periodic axes, in place.
     template <class Vector>
     void wrap(Vector& x) const {
         for (int a = 0; a < static_cast<int>(x.size()); ++a) {
-            if (periodic[a]) x[a] -= length[a] * std::floor((x[a] - lower[a]) / length[a]);
+            if (periodic[a]) x[a] = wrapped(a, x[a]);
         }
     }
 };
@@ -1339,7 +1341,7 @@ TALUS_PARALLEL_FOR(threads)
     template <int dim>
     [[gnu::always_inline]] static inline void wrap_block(double* r, const periodic_axes& axes) {
         for (int a = 0; a < dim; ++a)
-            if (axes.periodic[a]) r[a] -= axes.length[a] * std::floor((r[a] - axes.lower[a]) / axes.length[a]);
+            if (axes.periodic[a]) r[a] = axes.wrapped(a, r[a]);
     }
     /// Particle i's prediction from its stored block into r (6 D values): P r, positions wrapped.
     template <int D, int dim>
@@ -1425,8 +1427,8 @@ TALUS_PARALLEL_FOR(threads)
     /// wrap_block on a packed pair, in registers (going through memory stalls store forwarding).
     [[gnu::always_inline]] static inline void wrap_pair(pair2& x, const periodic_axes& axes) {
         double x0 = x[0], x1 = x[1];
-        if (axes.periodic[0]) x0 -= axes.length[0] * std::floor((x0 - axes.lower[0]) / axes.length[0]);
-        if (axes.periodic[1]) x1 -= axes.length[1] * std::floor((x1 - axes.lower[1]) / axes.length[1]);
+        if (axes.periodic[0]) x0 = axes.wrapped(0, x0);
+        if (axes.periodic[1]) x1 = axes.wrapped(1, x1);
         x = pair2{x0, x1};
     }
 
@@ -1590,8 +1592,7 @@ TALUS_PARALLEL_FOR(threads)
             double* r = holds_prediction_ ? &predicted_block_[c.particle * 6 * D] : &block_[c.particle * 6 * D];
             if (holds_prediction_) {
                 predict_orders(exact);
-                if (c.dof < dim && axes.periodic[c.dof])
-                    exact[0] -= axes.length[c.dof] * std::floor((exact[0] - axes.lower[c.dof]) / axes.length[c.dof]);
+                if (c.dof < dim && axes.periodic[c.dof]) exact[0] = axes.wrapped(c.dof, exact[0]);
             }
             for (int o = 0; o < 6; ++o) r[o * D + c.dof] = exact[o];
         }

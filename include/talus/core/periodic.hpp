@@ -20,11 +20,13 @@ struct periodic_axes {
             if (periodic[a]) d[a] -= length[a] * std::nearbyint(d[a] / length[a]);
         }
     }
+    /// Coordinate x of axis a mapped into [lower, lower + length) (for a periodic axis a).
+    double wrapped(int a, double x) const noexcept { return x - length[a] * std::floor((x - lower[a]) / length[a]); }
     /// Maps a position into [lower, lower + length) on periodic axes, in place.
     template <class Vector>
     void wrap(Vector& x) const {
         for (int a = 0; a < static_cast<int>(x.size()); ++a) {
-            if (periodic[a]) x[a] -= length[a] * std::floor((x[a] - lower[a]) / length[a]);
+            if (periodic[a]) x[a] = wrapped(a, x[a]);
         }
     }
 };
