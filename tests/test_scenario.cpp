@@ -102,18 +102,42 @@ TEST_CASE("the paper's pair parameters and materials") {
     static_assert(!intruder_system<undriven_t<paper_simulation>>);
 }
 
-TEST_CASE("bed protocol time steps follow the contact time t_c ~ E^(-2/5) above the paper's 5 MPa") {
+TEST_CASE("bed protocol: time steps and damping time follow t_c ~ E^(-2/5) above the paper's 5 MPa") {
     bed_spec s;
     const bed_spec paper = s;
-    s.scale_time_steps_to(5e6);
+    s.scale_to_young_modulus(5e6);
     CHECK(s.pour_dt == paper.pour_dt);
-    s.scale_time_steps_to(1e6);  // softer: kept
+    CHECK(s.settle_damping_time == paper.settle_damping_time);
+    s.scale_to_young_modulus(1e6);  // softer: kept
     CHECK(s.relax_dt == paper.relax_dt);
-    s.scale_time_steps_to(1e8);  // (5e6 / 1e8)^0.4 = 0.30171
+    s.scale_to_young_modulus(1e8);  // (5e6 / 1e8)^0.4 = 0.30171
     CHECK(s.pour_dt == doctest::Approx(paper.pour_dt * 0.301709).epsilon(1e-5));
     CHECK(s.relax_dt == doctest::Approx(paper.relax_dt * 0.301709).epsilon(1e-5));
     CHECK(s.check_dt == doctest::Approx(paper.check_dt * 0.301709).epsilon(1e-5));
-    CHECK_THROWS_AS(s.scale_time_steps_to(0.0), invalid_parameter);
+    CHECK(s.settle_damping_time == doctest::Approx(paper.settle_damping_time * 0.301709).epsilon(1e-5));
+    CHECK_THROWS_AS(s.scale_to_young_modulus(0.0), invalid_parameter);
+}
+
+TEST_CASE("bed protocol at 70 GPa: a settling collision loses what it loses at 5 MPa, over as many steps") {
+    // The head-on collision of two mean bed discs at 0.1 m/s, integrated accurately (theory::).
+    const auto collision = [](double young_modulus, const bed_spec& spec) {
+        physics ph;
+        ph.young_modulus = young_modulus;
+        const material glass = ph.materials()[0];
+        const double r = 0.5 * ph.mean_diameter, m = ph.body.mass(r, ph.bed_density);
+        return theory::viscoelastic_collision(spec.settle_damping_time, theory::pair_contact(glass, r, m, glass, r, m),
+                                              0.1);
+    };
+    const bed_spec paper;
+    bed_spec stiff;
+    stiff.scale_to_young_modulus(7e10);
+    const auto soft_hit = collision(5e6, paper), stiff_hit = collision(7e10, stiff);
+    CHECK(stiff_hit.restitution == doctest::Approx(soft_hit.restitution).epsilon(1e-9));
+    CHECK(stiff_hit.contact_time / stiff.relax_dt == doctest::Approx(soft_hit.contact_time / paper.relax_dt).epsilon(1e-9));
+    // Unscaled, the damping time would make the stiff collision far more dissipative (the failed
+    // 70 GPa preparation of docs/reproduction.md).
+    CHECK(soft_hit.restitution == doctest::Approx(0.608).epsilon(1e-2));
+    CHECK(collision(7e10, paper).restitution < 0.01);
 }
 
 TEST_CASE("free surface: the mean over columns of the highest disc top") {

@@ -214,7 +214,7 @@ inline std::optional<settings> parse(int argc, char** argv) {
     if (s.drive.sample_every < s.drive.dt * (1.0 - 1e-9)) throw usage_error("--sample-every", "must not be shorter than --dt");
     if (threads < 1 || threads > 1024) throw usage_error("--threads", "must lie in 1..1024");
     s.drive.threads = s.bed.threads = threads;
-    s.bed.scale_time_steps_to(s.physics.young_modulus);  // a stiffer bed needs shorter steps to settle
+    s.bed.scale_to_young_modulus(s.physics.young_modulus);  // a stiffer bed needs shorter steps and damping to settle
     // The bed's rest check runs at the smaller of its own step and the run's.
     s.bed.check_dt = std::min(s.bed.check_dt, s.drive.dt);
     s.snapshots = given(o_snapshots) ? snapshots : p.snapshots;

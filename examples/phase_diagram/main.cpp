@@ -266,7 +266,7 @@ std::optional<settings> parse(int argc, char** argv) {
     if (given(o_depth)) s.bed.depth = depth;
     s.bed.intruder_x = given(o_x) ? intruder_x : -1.0;
     if (!talus::io::parse_integer(bed_seed, s.bed.seed)) throw usage_error("--bed-seed: must be an unsigned integer, got '" + bed_seed + "'");
-    s.bed.scale_time_steps_to(s.physics.young_modulus);  // a stiffer bed needs shorter steps to settle
+    s.bed.scale_to_young_modulus(s.physics.young_modulus);  // a stiffer bed needs shorter steps and damping to settle
     s.bed.check_dt = std::min(s.bed.check_dt, s.drive.dt);
     try {
         s.bed.validate();

@@ -51,10 +51,12 @@ struct bed_spec {
     int max_placement_attempts = 4;
     int threads = 1;                      ///< worker threads (results do not depend on it)
 
-    /// The protocol's time steps above are set for the paper's E = 5 MPa. A stiffer material has a
-    /// shorter contact time, t_c ~ E^(-2/5) (docs/model.md): for E > 5 MPa this scales pour_dt,
-    /// relax_dt and check_dt by (5 MPa / E)^(2/5); a softer one keeps them.
-    void scale_time_steps_to(double young_modulus) {
+    /// The protocol above is set for the paper's E = 5 MPa. A stiffer material has a shorter
+    /// contact time, t_c ~ E^(-2/5), and the same damping time gives it a lower restitution
+    /// (beta = a (k/m)^(2/5) v^(1/5), k ~ E; docs/model.md). For E > 5 MPa this scales pour_dt,
+    /// relax_dt, check_dt and settle_damping_time by (5 MPa / E)^(2/5), so that every settling
+    /// collision takes as many steps and loses as much energy as at 5 MPa; a softer one keeps them.
+    void scale_to_young_modulus(double young_modulus) {
         require_positive("young modulus", young_modulus);
         constexpr double reference_modulus = 5e6;
         if (young_modulus <= reference_modulus) return;
@@ -62,6 +64,7 @@ struct bed_spec {
         pour_dt *= factor;
         relax_dt *= factor;
         check_dt *= factor;
+        settle_damping_time *= factor;
     }
 
     void validate() const {
