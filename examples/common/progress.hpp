@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <string>
+#include <string_view>
 
 #include <unistd.h>
 
@@ -21,6 +22,17 @@ inline std::string clock_text(double seconds) {
     else if (s >= 60) std::snprintf(b, sizeof b, "%lldm%02llds", s / 60, s % 60);
     else std::snprintf(b, sizeof b, "%llds", s);
     return b;
+}
+
+/// A bed preparation's status line: no ETA exists (a stage ends when the bed is quiet), so it
+/// shows how far the kinetic energy per particle is from the stage's target.
+inline std::string settle_text(std::string_view program, std::string_view stage, double simulated_time,
+                               double energy_per_particle, double target, double wall_seconds) {
+    char line[200];
+    std::snprintf(line, sizeof line, "%.*s: bed  %-10.*s  t = %.3f s  E/particle = %.2e J (target %.0e)  %s",
+                  static_cast<int>(program.size()), program.data(), static_cast<int>(stage.size()), stage.data(),
+                  simulated_time, energy_per_particle, target, clock_text(wall_seconds).c_str());
+    return line;
 }
 
 /// Steps per wall second since the first update (a run resumed from a checkpoint counts only the

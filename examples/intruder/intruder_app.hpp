@@ -440,12 +440,9 @@ int run(int argc, char** argv, const std::string& model_name) {
                           talus::io::format_number(s.bed.depth) + " d (seed " + std::to_string(s.bed.seed) + ")");
             const auto start = std::chrono::steady_clock::now();
             auto observe = [&](const sc::settle_progress& p) {
-                char line[200];
                 const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-                std::snprintf(line, sizeof line, "intruder: bed  %-10s  t = %.3f s  E/particle = %.2e J (target %.0e)  %s",
-                              std::string(p.stage).c_str(), p.time, p.kinetic_energy_per_particle, p.target,
-                              clock_text(wall).c_str());
-                progress.show(line);
+                progress.show(talus_programs::settle_text("intruder", p.stage, p.time, p.kinetic_energy_per_particle,
+                                                          p.target, wall));
             };
             auto [prepared, report] = sc::prepare_bed<Simulation>(s.physics, s.bed, observe);
             b = std::move(prepared);

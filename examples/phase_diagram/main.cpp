@@ -698,7 +698,18 @@ void prepare_beds(const settings& s, bool quiet) {
         }
         if (first == title) continue;
         if (!quiet) std::cerr << "phase_diagram: preparing " << path.string() << " (" << spec.particles << " discs)\n";
-        auto [b, report] = sc::prepare_bed<simulation_type>(s.physics, spec);
+        const auto start = std::chrono::steady_clock::now();
+        auto last = start;
+        auto observe = [&](const sc::settle_progress& p) {  // a stiff bed can take an hour
+            const auto now = std::chrono::steady_clock::now();
+            if (quiet || std::chrono::duration<double>(now - last).count() < s.progress_every) return;
+            last = now;
+            const double wall = std::chrono::duration<double>(now - start).count();
+            std::cerr << talus_programs::settle_text("phase_diagram", p.stage, p.time, p.kinetic_energy_per_particle,
+                                                     p.target, wall)
+                      << '\n';
+        };
+        auto [b, report] = sc::prepare_bed<simulation_type>(s.physics, spec, observe);
         if (!quiet)
             std::cerr << "phase_diagram: bed ready in " << format_number(report.wall_seconds) << " s: height "
                       << format_number(report.metrics.bed_height / s.physics.mean_diameter) << " d, depth "

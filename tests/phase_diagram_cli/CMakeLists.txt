@@ -54,6 +54,11 @@ pd_case("theory, the paper's intruder" "--theory" 0
 pd_case("theory, 2D and 2M" "--theory|--theory-D|0.12|--theory-M|0.226" 0
   STDOUT "= 6\\.39[0-9]* Hz.*= 0\\.767[0-9]* m/s.*= 53\\.09[0-9]* m/s")
 
+# Preparing a bed (an hour for a stiff one) shows each stage's kinetic energy against its target.
+pd_case("bed preparation shows its progress" "--particles|150|--width|12|--depth|5|--amplitudes|0.1|--frequencies|5|--duration|0.002|--sample-every|5e-4|--progress-every|1e-9|--out|${work}/prep_progress" 0
+  STDERR "phase_diagram: bed  pour        t = 0\\.001 s  E/particle = [0-9.]+e[-+][0-9]+ J \\(target 1e-07\\)  0s
+.*phase_diagram: bed  relax .*phase_diagram: bed  rest check .*phase_diagram: bed ready in ")
+
 # The sweep itself: serial, resumed, and over 2 MPI ranks.
 set(sweep_args "--bed|${bed}|--amplitudes|0.1,0.3|--frequencies|5,2|--duration|0.004|--dt|5e-7|--sample-every|5e-4|--seeds|2|--kick|0.01|--quiet")
 add_test(NAME "phase_diagram cli: sweep, resume, threads and MPI agree"
