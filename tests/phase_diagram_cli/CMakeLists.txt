@@ -16,8 +16,11 @@ set(bed ${CMAKE_CURRENT_SOURCE_DIR}/tiny_bed.data)
 set(work ${CMAKE_CURRENT_BINARY_DIR})
 
 function(pd_case name arguments expect_rc)
-  cmake_parse_arguments(PARSE_ARGV 3 opt "" "STDOUT;STDERR" "")
+  cmake_parse_arguments(PARSE_ARGV 3 opt "" "STDOUT;STDERR;FRESH_DIR" "")
   set(defines -DTOOL=${tool} "-DARGS=${arguments}" -DEXPECT_RC=${expect_rc})
+  if(DEFINED opt_FRESH_DIR)
+    list(APPEND defines "-DFRESH_DIR=${opt_FRESH_DIR}")
+  endif()
   if(DEFINED opt_STDOUT)
     list(APPEND defines "-DSTDOUT_REGEX=${opt_STDOUT}")
   endif()
@@ -56,7 +59,7 @@ pd_case("theory, 2D and 2M" "--theory|--theory-D|0.12|--theory-M|0.226" 0
 
 # Preparing a bed (an hour for a stiff one) shows each stage's kinetic energy against its target.
 pd_case("bed preparation shows its progress" "--particles|150|--width|12|--depth|5|--amplitudes|0.1|--frequencies|5|--duration|0.002|--sample-every|5e-4|--progress-every|1e-9|--out|${work}/prep_progress" 0
-  STDERR "phase_diagram: bed  pour        t = 0\\.001 s  E/particle = [0-9.]+e[-+][0-9]+ J \\(target 1e-07\\)  0s
+  FRESH_DIR ${work}/prep_progress STDERR "phase_diagram: bed  pour        t = 0\\.001 s  E/particle = [0-9.]+e[-+][0-9]+ J \\(target 1e-07\\)  0s
 .*phase_diagram: bed  relax .*phase_diagram: bed  rest check .*phase_diagram: bed ready in ")
 
 # The sweep itself: serial, resumed, and over 2 MPI ranks.
