@@ -5,6 +5,11 @@ add_executable(phase_diagram main.cpp)
 target_link_libraries(phase_diagram PRIVATE talus::talus CLI11::CLI11 nlohmann_json::nlohmann_json)
 find_package(Threads REQUIRED)
 target_link_libraries(phase_diagram PRIVATE Threads::Threads)
+# --threads-per-run: the library's loops run on OpenMP when it is found (one run otherwise).
+find_package(OpenMP)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(phase_diagram PRIVATE OpenMP::OpenMP_CXX)
+endif()
 # With MPI, `mpirun -np N phase_diagram ...` splits the runs over ranks (rank 0 assembles).
 if(MPI_CXX_FOUND)
   target_link_libraries(phase_diagram PRIVATE MPI::MPI_CXX)

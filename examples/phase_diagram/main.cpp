@@ -9,6 +9,7 @@
 #include <talus/theory/cavity.hpp>
 
 #include "../common/command_line.hpp"  // one-line refusals
+#include "../common/openmp_waits.hpp"   // bounded OpenMP spinning for --threads-per-run
 #include "../common/progress.hpp"         // step rate and ETA of a run in flight
 #include "../common/time_step_check.hpp"  // the time-step check, shared with intruder
 
@@ -25,6 +26,7 @@
 #include <cstdint>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -111,6 +113,7 @@ struct settings {
     double mass_factor = 1.0;
     fs::path out = "phase-diagram-out";
     int threads = 1;
+    int threads_per_run = 1;         ///< worker threads of each run and of the bed preparation
     double checkpoint_every = 0.05;  ///< simulated seconds between a run's checkpoints; 0: none
     double progress_every = 60.0;    ///< wall seconds between a run's progress lines
     bool quiet = false;
@@ -190,6 +193,10 @@ std::optional<settings> parse(int argc, char** argv) {
     app.add_option("--intruder-diameter", s.physics.intruder_diameter, "D [m] of a prepared bed's intruder (default 0.06)")->default_val(0.06);
     app.add_option("--out", out, "output directory (default phase-diagram-out)");
     app.add_option("--threads", s.threads, "runs in parallel on this rank (default 1; results do not depend on it)")->default_val(1);
+    app.add_option("--threads-per-run", s.threads_per_run,
+                   "worker threads of each run and of the bed preparation, for fewer runs than cores "
+                   "(default 1; results do not depend on it)")
+        ->default_val(1);
     app.add_option("--checkpoint-every", s.checkpoint_every,
                    "simulated time between checkpoints of a run in flight [s]: a killed sweep resumes its runs there "
                    "(default 0.05; 0: none, an interrupted run starts over)")
@@ -237,6 +244,7 @@ std::optional<settings> parse(int argc, char** argv) {
     if (!(s.kick >= 0.0) || !std::isfinite(s.kick)) throw usage_error("--kick: must be finite and not negative");
     if (!(s.mass_factor > 0.0) || !std::isfinite(s.mass_factor)) throw usage_error("--mass-factor: must be positive and finite");
     if (s.threads < 1 || s.threads > 1024) throw usage_error("--threads: must lie in 1..1024");
+    if (s.threads_per_run < 1 || s.threads_per_run > 1024) throw usage_error("--threads-per-run: must lie in 1..1024");
     if (!(s.checkpoint_every >= 0.0) || !std::isfinite(s.checkpoint_every))
         throw usage_error("--checkpoint-every: must be finite and not negative");
     if (!(s.progress_every > 0.0) || !std::isfinite(s.progress_every)) throw usage_error("--progress-every: must be positive");
@@ -293,7 +301,8 @@ std::optional<settings> parse(int argc, char** argv) {
     } catch (const talus::invalid_parameter& e) {
         throw flag_error(e);
     }
-    s.drive.threads = 1;
+    s.drive.threads = s.threads_per_run;
+    s.bed.threads = s.threads_per_run;
     s.out = fs::path(out);
     return s;
 }
@@ -844,7 +853,25 @@ int sweep(const settings& s, const ranks& world) {
 
 }  // namespace
 
+/// --threads-per-run as given, read before anything else (parse() checks it): 1 when absent or malformed.
+int requested_threads_per_run(int argc, char** argv) {
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        const std::string flag = "--threads-per-run";
+        std::string value;
+        if (a == flag && i + 1 < argc) value = argv[i + 1];
+        else if (a.rfind(flag + "=", 0) == 0) value = a.substr(flag.size() + 1);
+        else continue;
+        char* end = nullptr;
+        const long n = std::strtol(value.c_str(), &end, 10);
+        return end != value.c_str() && *end == '\0' && n > 1 && n <= 1024 ? static_cast<int>(n) : 1;
+    }
+    return 1;
+}
+
 int main(int argc, char** argv) {
+    // Before MPI starts and anything is written: the restart keeps the process (and its rank).
+    talus_programs::prefer_bounded_spinning(requested_threads_per_run(argc, argv), argv);
     ranks world;
 #ifdef PHASE_DIAGRAM_MPI
     MPI_Init(&argc, &argv);

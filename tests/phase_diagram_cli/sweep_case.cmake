@@ -1,6 +1,7 @@
 # A tiny sweep: (1) serial; (2) the same command again must skip every run and leave results.csv
 # byte for byte; (3) with one run's summary deleted it must redo exactly that run and restore the
-# same bytes (deterministic runs); (4) --threads 2 and (5) mpirun -np 2 must give the same bytes.
+# same bytes (deterministic runs); (4) --threads 2, (5) --threads-per-run 2 and (6) mpirun -np 2
+# must give the same bytes.
 string(REPLACE "|" ";" args "${ARGS}")
 file(REMOVE_RECURSE ${WORK})
 function(sweep dir)
@@ -59,6 +60,9 @@ same(${WORK}/first/results.csv ${WORK}/serial/results.csv "resumed run")
 
 sweep(${WORK}/threads ${TOOL} --threads 2)
 same(${WORK}/serial/results.csv ${WORK}/threads/results.csv "--threads 2")
+sweep(${WORK}/per_run ${TOOL} --threads-per-run 2)
+same(${WORK}/serial/results.csv ${WORK}/per_run/results.csv "--threads-per-run 2")
+same(${WORK}/serial/runs/A0.3_f5_s1/trajectory.csv ${WORK}/per_run/runs/A0.3_f5_s1/trajectory.csv "--threads-per-run 2 trajectory")
 
 if(MPIEXEC)
   sweep(${WORK}/mpi ${MPIEXEC} --allow-run-as-root --oversubscribe -np 2 ${TOOL})
