@@ -851,8 +851,6 @@ int sweep(const settings& s, const ranks& world) {
     return 0;
 }
 
-}  // namespace
-
 /// --threads-per-run as given, read before anything else (parse() checks it): 1 when absent or malformed.
 int requested_threads_per_run(int argc, char** argv) {
     for (int i = 1; i < argc; ++i) {
@@ -868,6 +866,8 @@ int requested_threads_per_run(int argc, char** argv) {
     }
     return 1;
 }
+
+}  // namespace
 
 int main(int argc, char** argv) {
     // Before MPI starts and anything is written: the restart keeps the process (and its rank).
