@@ -62,7 +62,46 @@ TEST_CASE("g_c estimator recovers a known threshold with an honest uncertainty")
     CHECK(e.misclassified == 0);
     CHECK(e.value == doctest::Approx(120.0));
     CHECK(e.uncertainty == doctest::Approx(20.0));
+    // With a tolerance the boundary is where the rate crosses -tolerance: a run that barely sinks
+    // (-0.001) is not sinking, and the crossing of -0.005 lies a third of the way to the next run.
+    const auto t = estimate_critical_acceleration({{100, 0.002}, {200, -0.001}, {500, -0.011}}, 0.005);
+    CHECK(t.misclassified == 0);
+    CHECK(t.value == doctest::Approx(200.0 + 300.0 * 0.004 / 0.010));
+    CHECK(t.uncertainty == doctest::Approx(150.0));
     // No boundary inside the data is an error, not a number.
     CHECK_THROWS_AS(estimate_critical_acceleration({{50, 0.01}, {100, 0.002}}), talus::invalid_parameter);
     CHECK_THROWS_AS(estimate_critical_acceleration({{50, 0.01}}), talus::invalid_parameter);
+}
+
+TEST_CASE("g_c per amplitude recovers an amplitude-dependent threshold and says where there is none") {
+    // Truth: g_c(A) = 100 + 25 A m/s^2, with the rate linear in A omega through it (noise-free).
+    auto truth = [](double a) { return 100.0 + 25.0 * a; };
+    std::vector<sweep_sample> runs;
+    for (double a : {4.0, 0.5, 2.0, 3.0})  // unsorted on purpose
+        for (double f : {1.0, 2.5, 5.0, 8.0, 10.0, 12.0, 15.0, 20.0}) {
+            const double aw = a * 2 * std::numbers::pi * f;
+            runs.push_back({a, f, -1e-4 * (aw - truth(a))});
+        }
+    const auto by_a = estimate_critical_acceleration_by_amplitude(runs);
+    REQUIRE(by_a.size() == 4);
+    // A = 0.5 m/s reaches only 63 m/s^2 < 112.5: nothing sinks, so no estimate and a reason.
+    CHECK(by_a[0].amplitude == 0.5);
+    CHECK(by_a[0].runs == 8);
+    CHECK_FALSE(by_a[0].estimate.has_value());
+    CHECK(by_a[0].note.find("no sinking/non-sinking boundary") != std::string::npos);
+    for (std::size_t k = 1; k < by_a.size(); ++k) {
+        const auto& t = by_a[k];
+        REQUIRE(t.estimate.has_value());
+        CHECK(t.estimate->misclassified == 0);
+        // Linear data: the interpolated zero crossing is exact.
+        CHECK(t.estimate->value == doctest::Approx(truth(t.amplitude)).epsilon(1e-9));
+        CHECK(t.estimate->uncertainty > 0.0);
+    }
+    CHECK(by_a[1].amplitude == 2.0);
+    CHECK(by_a[3].amplitude == 4.0);
+    // Pooled over all amplitudes the same data cannot be separated by one threshold.
+    std::vector<rise_sample> pooled;
+    for (const auto& r : runs) pooled.push_back({r.acceleration(), r.rise_rate});
+    CHECK(estimate_critical_acceleration(pooled).misclassified > 0);
+    CHECK_THROWS_AS(estimate_critical_acceleration_by_amplitude({{std::nan(""), 5.0, 0.0}}), talus::invalid_parameter);
 }

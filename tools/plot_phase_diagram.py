@@ -4,7 +4,8 @@
 usage: /usr/bin/python3 tools/plot_phase_diagram.py SWEEP_DIR [--out FIG_DIR] [--g-c 120] [--d 0.01]
 
 Reads SWEEP_DIR/results.csv, SWEEP_DIR/theory.json and SWEEP_DIR/runs/*/trajectory.csv; writes
-  phase_diagram.png    initial rise rate in the (f, A) plane, f_c and A_min lines, A omega = g_c contours
+  phase_diagram.png    initial rise rate in the (f, A) plane, f_c and A_min lines, A omega = g_c contours,
+                       and the sinking boundary estimated at each amplitude on its own
   rate_vs_a_omega.png  initial rise rate against A omega, every run
   rise_curves.png      rise(t) for A = 2 and A = 4 m/s at every frequency swept
   settling_depth.png   final depth against A and against f
@@ -113,6 +114,11 @@ def main():
     if g_c_sweep:
         ax.plot(ff, [g_c_sweep / (2 * math.pi * x) for x in ff], "m--", lw=1,
                 label=f"A omega = {g_c_sweep:.0f} ± {g_c_err:.0f} m/s² (this sweep)")
+    per_a = [r for r in theory.get("g_c_by_amplitude", []) if r.get("g_c") is not None]
+    if per_a:  # the sinking boundary of each amplitude on its own: constant A omega if the model holds
+        ax.errorbar([r["g_c"] / (2 * math.pi * r["A"]) for r in per_a], [r["A"] for r in per_a],
+                    xerr=[r["uncertainty"] / (2 * math.pi * r["A"]) for r in per_a], fmt="D", color="m", ms=5,
+                    capsize=3, label="sinking boundary at each A (this sweep)")
     ax.set_xlim(f_lo, f_hi)
     ax.set_ylim(a_lo, a_hi)
     ax.set_xlabel("f [Hz]")

@@ -309,8 +309,8 @@ std::optional<settings> parse(int argc, char** argv) {
 
 // --- theory ---------------------------------------------------------------------------------
 
-/// Reads (A omega, initial rise rate) of every run that has one from a results.csv.
-std::vector<talus::theory::rise_sample> read_rise_samples(const fs::path& results) {
+/// Reads (A, f, initial rise rate) of every run that has a rate from a results.csv.
+std::vector<talus::theory::sweep_sample> read_sweep_samples(const fs::path& results) {
     std::ifstream in(results);
     if (!in) throw usage_error("--theory-results: cannot read '" + results.string() + "'");
     std::string line;
@@ -326,22 +326,23 @@ std::vector<talus::theory::rise_sample> read_rise_samples(const fs::path& result
             if (header[k] == name) return k;
         throw usage_error("--theory-results: '" + results.string() + "' has no column " + name);
     };
-    const std::size_t c_a = column("A_omega"), c_rate = column("initial_rise_rate");
-    std::vector<talus::theory::rise_sample> samples;
+    const std::size_t c_amp = column("amplitude"), c_freq = column("frequency"), c_rate = column("initial_rise_rate");
+    const std::size_t needed = std::max({c_amp, c_freq, c_rate});
+    std::vector<talus::theory::sweep_sample> samples;
     while (std::getline(in, line)) {
         std::vector<std::string> fields;
         std::stringstream f(line);
         std::string v;
         while (std::getline(f, v, ',')) fields.push_back(v);
-        double a = 0, rate = 0;
-        if (fields.size() > std::max(c_a, c_rate) && talus::io::parse_number(fields[c_a], a) &&
-            talus::io::parse_number(fields[c_rate], rate) && std::isfinite(a) && std::isfinite(rate))
-            samples.push_back({a, rate});
+        double a = 0, freq = 0, rate = 0;
+        if (fields.size() > needed && talus::io::parse_number(fields[c_amp], a) && talus::io::parse_number(fields[c_freq], freq) &&
+            talus::io::parse_number(fields[c_rate], rate) && std::isfinite(a) && std::isfinite(freq) && std::isfinite(rate))
+            samples.push_back({a, freq, rate});
     }
     return samples;
 }
 
-nlohmann::json theory_json(const settings& s, const std::vector<talus::theory::rise_sample>* samples) {
+nlohmann::json theory_json(const settings& s, const std::vector<talus::theory::sweep_sample>* samples) {
     namespace th = talus::theory;
     const auto& p = s.cavity;
     nlohmann::json j{{"D", p.intruder_diameter},
@@ -355,8 +356,10 @@ nlohmann::json theory_json(const settings& s, const std::vector<talus::theory::r
                      {"g_c_from_phi_epsilon", th::critical_acceleration(p)}};
     if (samples) {
         j["runs_with_a_rate"] = samples->size();
+        std::vector<th::rise_sample> pooled;
+        for (const auto& r : *samples) pooled.push_back({r.acceleration(), r.rise_rate});
         try {
-            const auto est = th::estimate_critical_acceleration(*samples, s.sink_tolerance);
+            const auto est = th::estimate_critical_acceleration(pooled, s.sink_tolerance);
             j["g_c_from_sweep"] = est.value;
             j["g_c_from_sweep_uncertainty"] = est.uncertainty;
             j["g_c_misclassified_runs"] = est.misclassified;
@@ -364,6 +367,19 @@ nlohmann::json theory_json(const settings& s, const std::vector<talus::theory::r
         } catch (const talus::invalid_parameter& e) {
             j["g_c_from_sweep"] = nullptr;
             j["g_c_from_sweep_note"] = e.what();
+        }
+        auto& by_a = j["g_c_by_amplitude"] = nlohmann::json::array();
+        for (const auto& t : th::estimate_critical_acceleration_by_amplitude(*samples, s.sink_tolerance)) {
+            nlohmann::json row{{"A", t.amplitude}, {"runs", t.runs}};
+            if (t.estimate) {
+                row["g_c"] = t.estimate->value;
+                row["uncertainty"] = t.estimate->uncertainty;
+                row["misclassified_runs"] = t.estimate->misclassified;
+            } else {
+                row["g_c"] = nullptr;
+                row["note"] = t.note;
+            }
+            by_a.push_back(std::move(row));
         }
     }
     return j;
@@ -384,6 +400,14 @@ void print_theory(const nlohmann::json& j, std::ostream& out) {
                 << num("phi_from_sweep_g_c") << " N\n";
         else
             out << "no g_c: " << j["g_c_from_sweep_note"].get<std::string>() << "\n";
+        for (const auto& row : j["g_c_by_amplitude"]) {
+            out << "    at A = " << format_number(row["A"].get<double>()) << " m/s (" << row["runs"].get<std::size_t>() << " runs): ";
+            if (row["g_c"].is_number())
+                out << "g_c = " << format_number(row["g_c"].get<double>()) << " +- " << format_number(row["uncertainty"].get<double>())
+                    << " m/s^2 (" << row["misclassified_runs"].get<int>() << " on the wrong side)\n";
+            else
+                out << "no g_c (" << row["note"].get<std::string>() << ")\n";
+        }
     }
 }
 
@@ -734,7 +758,7 @@ nlohmann::json write_theory(const settings& s, const sc::bed& bed) {
     t.cavity.intruder_diameter = 2.0 * bed.particles.radius[bed.intruder];
     t.cavity.gravity = s.physics.gravity;
     t.cavity.intruder_mass = bed.particles.mass[bed.intruder] * s.mass_factor;
-    const auto samples = read_rise_samples(s.out / "results.csv");
+    const auto samples = read_sweep_samples(s.out / "results.csv");
     auto j = theory_json(t, &samples);
     talus::io::write_file_atomically(s.out / "theory.json", j.dump(2) + "\n");
     return j;
@@ -885,8 +909,8 @@ int main(int argc, char** argv) {
             const settings& s = *parsed;
             if (s.theory) {
                 if (world.rank == 0) {
-                    std::vector<talus::theory::rise_sample> samples;
-                    if (s.theory_results) samples = read_rise_samples(*s.theory_results);
+                    std::vector<talus::theory::sweep_sample> samples;
+                    if (s.theory_results) samples = read_sweep_samples(*s.theory_results);
                     print_theory(theory_json(s, s.theory_results ? &samples : nullptr), std::cout);
                 }
             } else {

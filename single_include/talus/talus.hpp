@@ -5843,8 +5843,8 @@ struct rise_sample {
 };
 
 /// g_c from sweep data: the threshold in A omega that best separates sinking runs
-/// (rise_rate < -tolerance) from the others, refined by linear interpolation of the rise rate
-/// between the two runs that bracket it. The uncertainty is half the bracketing interval, widened
+/// (rise_rate < -tolerance) from the others, refined by linear interpolation, between the two runs
+/// that bracket it, of where the rise rate crosses -tolerance. The uncertainty is half the bracketing interval, widened
 /// to cover every threshold that separates equally well.
 struct threshold_estimate {
     double value;
@@ -5876,8 +5876,9 @@ inline threshold_estimate estimate_critical_acceleration(std::vector<rise_sample
     auto crossing = [&](std::size_t k) {
         const rise_sample& lo = samples[k - 1];
         const rise_sample& hi = samples[k];
+        const double lo_excess = lo.rise_rate + tolerance;  // > 0 above the sinking line
         if (lo.rise_rate > hi.rise_rate && hi.acceleration > lo.acceleration)
-            return std::clamp(lo.acceleration + lo.rise_rate * (hi.acceleration - lo.acceleration) / (lo.rise_rate - hi.rise_rate),
+            return std::clamp(lo.acceleration + lo_excess * (hi.acceleration - lo.acceleration) / (lo.rise_rate - hi.rise_rate),
                               lo.acceleration, hi.acceleration);
         return 0.5 * (lo.acceleration + hi.acceleration);
     };
@@ -5887,6 +5888,53 @@ inline threshold_estimate estimate_critical_acceleration(std::vector<rise_sample
     for (std::size_t k = first; k <= last; ++k) value += crossing(k);
     value /= static_cast<double>(last - first + 1);
     return {value, 0.5 * (high - low), best};
+}
+
+/// One run of a sweep with its drive: the amplitude and the frequency, not only A omega.
+struct sweep_sample {
+    double amplitude;  ///< A [m/s]
+    double frequency;  ///< f [Hz]
+    double rise_rate;  ///< [m/s]; negative = sinking
+
+    [[nodiscard]] double acceleration() const { return amplitude * 2.0 * std::numbers::pi * frequency; }
+};
+
+/// The estimate of g_c from the runs of one amplitude; `estimate` is empty when those runs have
+/// no sinking/non-sinking boundary, and `note` says why.
+struct amplitude_threshold {
+    double amplitude;
+    std::size_t runs;
+    std::optional<threshold_estimate> estimate;
+    std::string note;
+};
+
+/// g_c at each amplitude on its own, in increasing A: estimate_critical_acceleration on the runs
+/// of that amplitude (along f, since A omega = 2 pi A f). The cavity model's sinking condition
+/// says the threshold in A omega does not depend on A; these estimates test that.
+inline std::vector<amplitude_threshold> estimate_critical_acceleration_by_amplitude(const std::vector<sweep_sample>& samples,
+                                                                                     double tolerance = 0.0) {
+    std::vector<double> amplitudes;
+    for (const auto& s : samples) {
+        require_finite("amplitude", s.amplitude);
+        require_finite("frequency", s.frequency);
+        amplitudes.push_back(s.amplitude);
+    }
+    std::sort(amplitudes.begin(), amplitudes.end());
+    amplitudes.erase(std::unique(amplitudes.begin(), amplitudes.end()), amplitudes.end());
+    std::vector<amplitude_threshold> out;
+    for (double a : amplitudes) {
+        std::vector<rise_sample> at_a;
+        for (const auto& s : samples)
+            if (s.amplitude == a) at_a.push_back({s.acceleration(), s.rise_rate});
+        amplitude_threshold t{a, at_a.size(), std::nullopt, {}};
+        try {
+            t.estimate = estimate_critical_acceleration(at_a, tolerance);
+        } catch (const invalid_parameter& e) {
+            t.note = e.what();
+        }
+        out.push_back(std::move(t));
+    }
+    return out;
 }
 
 }  // namespace talus::theory
