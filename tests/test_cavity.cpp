@@ -68,6 +68,18 @@ TEST_CASE("g_c estimator recovers a known threshold with an honest uncertainty")
     CHECK(t.misclassified == 0);
     CHECK(t.value == doctest::Approx(200.0 + 300.0 * 0.004 / 0.010));
     CHECK(t.uncertainty == doctest::Approx(150.0));
+    // Runs at one A omega (seeds, or A f products that coincide) are one value: no threshold splits
+    // them, the interpolation uses their mean rate, and the order of the runs does not matter.
+    std::vector<rise_sample> tied{{100, 0.004}, {150, 0.001}, {150, 0.003}, {150, -0.001}, {200, -0.002}};
+    const auto e1 = estimate_critical_acceleration(tied);
+    CHECK(e1.misclassified == 1);                         // the sinking run at 150
+    CHECK(e1.value == doctest::Approx(150.0 + 50.0 * 0.001 / 0.003));  // mean rate at 150: +0.001
+    CHECK(e1.uncertainty == doctest::Approx(25.0));
+    std::reverse(tied.begin(), tied.end());
+    const auto e2 = estimate_critical_acceleration(tied);
+    CHECK(e2.value == e1.value);
+    CHECK(e2.misclassified == e1.misclassified);
+    CHECK_THROWS_AS(estimate_critical_acceleration({{150, 0.01}, {150, -0.01}}), talus::invalid_parameter);
     // No boundary inside the data is an error, not a number.
     CHECK_THROWS_AS(estimate_critical_acceleration({{50, 0.01}, {100, 0.002}}), talus::invalid_parameter);
     CHECK_THROWS_AS(estimate_critical_acceleration({{50, 0.01}}), talus::invalid_parameter);

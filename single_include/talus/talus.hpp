@@ -5843,9 +5843,12 @@ struct rise_sample {
 };
 
 /// g_c from sweep data: the threshold in A omega that best separates sinking runs
-/// (rise_rate < -tolerance) from the others, refined by linear interpolation, between the two runs
-/// that bracket it, of where the rise rate crosses -tolerance. The uncertainty is half the bracketing interval, widened
-/// to cover every threshold that separates equally well.
+/// (rise_rate < -tolerance) from the others, refined by linear interpolation, between the two
+/// values of A omega that bracket it, of where the rise rate crosses -tolerance. Runs at the same
+/// A omega (seeds of one point, or A f products that coincide) are one value: the threshold lies
+/// between values, and the interpolation uses their mean rate, so the result depends only on the
+/// set of runs, not on their order. The uncertainty is half the bracketing interval, widened to
+/// cover every threshold that separates equally well.
 struct threshold_estimate {
     double value;
     double uncertainty;
@@ -5861,12 +5864,29 @@ inline threshold_estimate estimate_critical_acceleration(std::vector<rise_sample
     std::sort(samples.begin(), samples.end(), [](const rise_sample& a, const rise_sample& b) {
         return a.acceleration < b.acceleration;
     });
-    const std::size_t n = samples.size();
     auto sinking = [tolerance](const rise_sample& s) { return s.rise_rate < -tolerance; };
-    // Threshold between samples k-1 and k (k = 0: below all; k = n: above all).
+    struct level {
+        double acceleration, mean_rate;
+        int sinking, others;
+    };
+    std::vector<level> levels;
+    for (std::size_t m = 0; m < samples.size();) {
+        std::size_t end = m;
+        level l{samples[m].acceleration, 0.0, 0, 0};
+        for (; end < samples.size() && samples[end].acceleration == l.acceleration; ++end) {
+            l.mean_rate += samples[end].rise_rate;
+            (sinking(samples[end]) ? l.sinking : l.others) += 1;
+        }
+        l.mean_rate /= static_cast<double>(end - m);
+        levels.push_back(l);
+        m = end;
+    }
+    const std::size_t n = levels.size();
+    if (n < 2) throw invalid_parameter("samples", "at least two values of A omega are needed to estimate g_c");
+    // Threshold between levels k-1 and k (k = 0: below all; k = n: above all).
     std::vector<int> errors(n + 1, 0);
     for (std::size_t k = 0; k <= n; ++k)
-        for (std::size_t m = 0; m < n; ++m) errors[k] += (m < k) == sinking(samples[m]) ? 1 : 0;
+        for (std::size_t m = 0; m < n; ++m) errors[k] += m < k ? levels[m].sinking : levels[m].others;
     const int best = *std::min_element(errors.begin(), errors.end());
     std::size_t first = n + 1, last = 0;
     for (std::size_t k = 0; k <= n; ++k)
@@ -5874,16 +5894,16 @@ inline threshold_estimate estimate_critical_acceleration(std::vector<rise_sample
     if (first == 0 || last == n)
         throw invalid_parameter("samples", "no sinking/non-sinking boundary inside the sampled range of A omega");
     auto crossing = [&](std::size_t k) {
-        const rise_sample& lo = samples[k - 1];
-        const rise_sample& hi = samples[k];
-        const double lo_excess = lo.rise_rate + tolerance;  // > 0 above the sinking line
-        if (lo.rise_rate > hi.rise_rate && hi.acceleration > lo.acceleration)
-            return std::clamp(lo.acceleration + lo_excess * (hi.acceleration - lo.acceleration) / (lo.rise_rate - hi.rise_rate),
+        const level& lo = levels[k - 1];
+        const level& hi = levels[k];
+        const double lo_excess = lo.mean_rate + tolerance;  // > 0 above the sinking line
+        if (lo.mean_rate > hi.mean_rate)
+            return std::clamp(lo.acceleration + lo_excess * (hi.acceleration - lo.acceleration) / (lo.mean_rate - hi.mean_rate),
                               lo.acceleration, hi.acceleration);
         return 0.5 * (lo.acceleration + hi.acceleration);
     };
-    const double low = samples[first - 1].acceleration;
-    const double high = samples[last].acceleration;
+    const double low = levels[first - 1].acceleration;
+    const double high = levels[last].acceleration;
     double value = 0.0;
     for (std::size_t k = first; k <= last; ++k) value += crossing(k);
     value /= static_cast<double>(last - first + 1);
