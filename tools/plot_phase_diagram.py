@@ -93,7 +93,7 @@ def main():
     As = sorted({p[0] for p in rate})
     vmax = max(abs(v) for v in rate.values()) / d or 1.0
     norm = TwoSlopeNorm(vmin=-vmax, vcenter=0.0, vmax=vmax)
-    fig, ax = plt.subplots(figsize=(7, 5))
+    fig, ax = plt.subplots(figsize=(7, 6))
     sc = ax.scatter([p[1] for p in rate], [p[0] for p in rate], c=[v / d for v in rate.values()], cmap="RdBu_r", norm=norm,
                     s=260, marker="s", edgecolors="k")
     skipped = [r for r in rows if r["status"] == "stroke_too_wide"]
@@ -124,7 +124,7 @@ def main():
     ax.set_xlabel("f [Hz]")
     ax.set_ylabel("A [m/s]")
     ax.set_title("Initial rise rate (t ≤ window)" + suffix, fontsize=10)
-    ax.legend(fontsize=7, loc="upper right")
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=3)  # below: no marker hidden
     fig.tight_layout()
     talus_figures.save_atomically(fig, os.path.join(out, "phase_diagram.png"), 120)
 
