@@ -97,3 +97,14 @@ add_test(NAME "phase_diagram cli: a run locked by a live process is left to it, 
 # A sweep killed in the middle of a run continues that run from its checkpoint, bit-identical.
 add_test(NAME "phase_diagram cli: SIGKILL mid-run, the rerun continues from the run's checkpoint, identical results"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh ${tool} ${bed} ${work}/kill_resume)
+
+# The plot scripts (tools/) on a tiny sweep, with Debian's Python (python3-matplotlib, which
+# tools/install-deps installs); skipped, with a note, where matplotlib is not importable.
+set(debian_python /usr/bin/python3)
+execute_process(COMMAND ${debian_python} -c "import matplotlib" RESULT_VARIABLE no_matplotlib OUTPUT_QUIET ERROR_QUIET)
+if(no_matplotlib EQUAL 0)
+  add_test(NAME "phase_diagram cli: the plot scripts write every figure of a sweep and refuse bad input"
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plots.sh ${tool} ${bed} ${work}/plots ${debian_python} ${PROJECT_SOURCE_DIR}/tools)
+else()
+  message(STATUS "talus: ${debian_python} cannot import matplotlib: the plot-script test is left out")
+endif()

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# plots.sh PHASE_DIAGRAM BED WORK PYTHON TOOLS_DIR: the plot scripts on a tiny sweep write every
+# figure they promise as a whole PNG, and bad input is one line and a non-zero exit, no file.
+set -euo pipefail
+tool=$1 bed=$2 work=$3 python=$4 tools=$5
+rm -rf "$work"
+"$tool" --bed "$bed" --amplitudes 0.1,0.3 --frequencies 5,2 --duration 0.004 --dt 5e-7 --sample-every 5e-4 \
+  --quiet --out "$work/sweep"
+status=0
+fail() { echo "FAIL: $*" >&2; status=1; }
+is_png() { [[ -s $1 && $(head -c 8 "$1" | od -An -tx1 | tr -d ' \n') == 89504e470d0a1a0a ]]; }
+
+"$python" "$tools/plot_phase_diagram.py" "$work/sweep" --out "$work/fig" --title "plots.sh" >/dev/null
+for f in phase_diagram rate_vs_a_omega rise_curves settling_depth; do
+  is_png "$work/fig/$f.png" || fail "plot_phase_diagram.py did not write $f.png"
+done
+
+"$python" "$tools/plot_g_c_by_amplitude.py" --out "$work/g_c.png" "tiny sweep, e = 0.996=$work/sweep/theory.json" >/dev/null
+is_png "$work/g_c.png" || fail "plot_g_c_by_amplitude.py did not write g_c.png"
+
+# Bad input: no LABEL=, and a theory.json without the per-amplitude estimates.
+if err=$("$python" "$tools/plot_g_c_by_amplitude.py" --out "$work/bad.png" "$work/sweep/theory.json" 2>&1); then
+  fail "a sweep without LABEL= was accepted"
+fi
+[[ $err == "plot_g_c_by_amplitude: '$work/sweep/theory.json': expected LABEL=THEORY_JSON" ]] || fail "message: $err"
+echo '{"f_c": 9.04}' >"$work/old.json"
+if err=$("$python" "$tools/plot_g_c_by_amplitude.py" --out "$work/bad.png" "old=$work/old.json" 2>&1); then
+  fail "a theory.json without g_c_by_amplitude was accepted"
+fi
+[[ $err == *"no g_c_by_amplitude"* && $(wc -l <<<"$err") -eq 1 ]] || fail "message: $err"
+[[ ! -e $work/bad.png ]] || fail "a refused plot left bad.png"
+[[ $status -eq 0 ]] && echo "plots: every figure written, bad input refused"
+exit $status
