@@ -117,3 +117,36 @@ TEST_CASE("g_c per amplitude recovers an amplitude-dependent threshold and says 
     CHECK(estimate_critical_acceleration(pooled).misclassified > 0);
     CHECK_THROWS_AS(estimate_critical_acceleration_by_amplitude({{std::nan(""), 5.0, 0.0}}), talus::invalid_parameter);
 }
+
+TEST_CASE("rise frequency per amplitude recovers an amplitude-dependent bound, with a tolerance for runs that stay") {
+    // Truth: no rise above f_r(A) = 6 + 2 A Hz; the rate falls linearly in f through it.
+    auto truth = [](double a) { return 6.0 + 2.0 * a; };
+    std::vector<sweep_sample> runs;
+    for (double a : {1.0, 2.0, 4.0})
+        for (double f : {1.0, 2.5, 5.0, 8.0, 10.0, 12.0, 15.0, 20.0}) runs.push_back({a, f, 0.002 * (truth(a) - f)});
+    runs.push_back({0.5, 5.0, -0.001});  // one amplitude that never rises: no estimate
+    runs.push_back({0.5, 10.0, -0.002});
+    const auto by_a = estimate_rise_frequency_by_amplitude(runs);
+    REQUIRE(by_a.size() == 4);
+    CHECK_FALSE(by_a[0].estimate.has_value());
+    CHECK(by_a[0].note.find("no rising/non-rising boundary inside the sampled range of f") != std::string::npos);
+    for (std::size_t k = 1; k < by_a.size(); ++k) {
+        REQUIRE(by_a[k].estimate.has_value());
+        CHECK(by_a[k].estimate->misclassified == 0);
+        CHECK(by_a[k].estimate->value == doctest::Approx(truth(by_a[k].amplitude)).epsilon(1e-12));
+    }
+    CHECK(by_a[3].estimate->uncertainty == doctest::Approx(1.5));  // between 12 and 15 Hz
+
+    // The full-scale A = 1 m/s pattern: rises at 2.5 Hz, stays at 10 (-0.2 cm/s) and 20 Hz (+0.007 cm/s).
+    const std::vector<sweep_sample> a1{{1, 2.5, 0.0398}, {1, 10, -0.0021}, {1, 20, 0.00007}};
+    // By sign alone the +0.007 cm/s at 20 Hz rises: "rises at every f but 10 Hz" separates as well
+    // as a bound between 2.5 and 10 Hz (one run wrong either way), so there is no estimate.
+    const auto signed_only = estimate_rise_frequency_by_amplitude(a1, 0.0);
+    CHECK_FALSE(signed_only[0].estimate.has_value());
+    const auto tolerant = estimate_rise_frequency_by_amplitude(a1, 0.005);
+    REQUIRE(tolerant[0].estimate.has_value());
+    CHECK(tolerant[0].estimate->misclassified == 0);
+    // Interpolated where the rate crosses +0.005 m/s between 2.5 and 10 Hz.
+    CHECK(tolerant[0].estimate->value == doctest::Approx(2.5 + 7.5 * (0.0398 - 0.005) / (0.0398 + 0.0021)));
+    CHECK(tolerant[0].estimate->uncertainty == doctest::Approx(3.75));
+}

@@ -5,7 +5,7 @@ usage: /usr/bin/python3 tools/plot_phase_diagram.py SWEEP_DIR [--out FIG_DIR] [-
 
 Reads SWEEP_DIR/results.csv, SWEEP_DIR/theory.json and SWEEP_DIR/runs/*/trajectory.csv; writes
   phase_diagram.png    initial rise rate in the (f, A) plane, f_c and A_min lines, A omega = g_c contours,
-                       and the sinking boundary estimated at each amplitude on its own
+                       and the sinking and rising boundaries estimated at each amplitude on its own
   rate_vs_a_omega.png  initial rise rate against A omega, every run
   rise_curves.png      rise(t) for A = 2 and A = 4 m/s at every frequency swept
   settling_depth.png   final depth against A and against f
@@ -119,6 +119,10 @@ def main():
         ax.errorbar([r["g_c"] / (2 * math.pi * r["A"]) for r in per_a], [r["A"] for r in per_a],
                     xerr=[r["uncertainty"] / (2 * math.pi * r["A"]) for r in per_a], fmt="D", color="m", ms=5,
                     capsize=3, label="sinking boundary at each A (this sweep)")
+    rise_a = [r for r in theory.get("rise_frequency_by_amplitude", []) if r.get("f_rise") is not None]
+    if rise_a:  # where each amplitude stops rising: f_c for every A if the model holds
+        ax.errorbar([r["f_rise"] for r in rise_a], [r["A"] + 0.06 for r in rise_a], xerr=[r["uncertainty"] for r in rise_a],
+                    fmt="^", color="g", ms=5, capsize=3, label="rising stops at each A (this sweep)")
     ax.set_xlim(f_lo, f_hi)
     ax.set_ylim(a_lo, a_hi)
     ax.set_xlabel("f [Hz]")

@@ -125,6 +125,8 @@ struct settings {
     std::optional<fs::path> theory_results;
     talus::theory::cavity_parameters cavity;
     double sink_tolerance = 0.0;
+    double rise_tolerance = 0.0;
+    std::optional<fs::path> theory_out;  ///< --theory with --out: DIR/theory.json
 };
 
 std::vector<double> parse_list(const std::string& flag, const std::string& text, bool positive) {
@@ -191,7 +193,7 @@ std::optional<settings> parse(int argc, char** argv) {
     app.add_option("--damping-time", s.physics.damping_time, "a of the viscoelastic normal force [s] (default 1.5e-6, the paper's)")
         ->default_val(1.5e-6);
     app.add_option("--intruder-diameter", s.physics.intruder_diameter, "D [m] of a prepared bed's intruder (default 0.06)")->default_val(0.06);
-    app.add_option("--out", out, "output directory (default phase-diagram-out)");
+    auto* o_out = app.add_option("--out", out, "output directory (default phase-diagram-out; with --theory: writes DIR/theory.json if given)");
     app.add_option("--threads", s.threads, "runs in parallel on this rank (default 1; results do not depend on it)")->default_val(1);
     app.add_option("--threads-per-run", s.threads_per_run,
                    "worker threads of each run and of the bed preparation, for fewer runs than cores "
@@ -215,8 +217,11 @@ std::optional<settings> parse(int argc, char** argv) {
     app.add_option("--theory-alpha", s.cavity.alpha, "avalanche factor alpha (default 2)")->default_val(2.0);
     app.add_option("--theory-epsilon", s.cavity.epsilon, "fluidising fraction epsilon (default 0.5)")->default_val(0.5);
     app.add_option("--theory-phi", s.cavity.mobilising_force, "mobilising force phi [N] (default 3)")->default_val(3.0);
-    app.add_option("--theory-results", theory_results, "a results.csv: estimate g_c from its runs (A omega where the initial rise rate turns negative)");
+    app.add_option("--theory-results", theory_results,
+                   "a results.csv: estimate from its runs g_c (A omega where the initial rise rate turns negative), pooled and at "
+                   "each amplitude, and the frequency above which each amplitude stops rising");
     app.add_option("--sink-tolerance", s.sink_tolerance, "a run sinks when its initial rise rate < -this [m/s] (default 0)")->default_val(0.0);
+    app.add_option("--rise-tolerance", s.rise_tolerance, "a run rises when its initial rise rate > this [m/s] (default 0)")->default_val(0.0);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -227,13 +232,15 @@ std::optional<settings> parse(int argc, char** argv) {
     }
     (void)o_theory;
     if (!theory_results.empty()) s.theory_results = fs::path(theory_results);
+    if (!(s.sink_tolerance >= 0.0) || !std::isfinite(s.sink_tolerance)) throw usage_error("--sink-tolerance: must be finite and not negative");
+    if (!(s.rise_tolerance >= 0.0) || !std::isfinite(s.rise_tolerance)) throw usage_error("--rise-tolerance: must be finite and not negative");
     if (s.theory) {
         try {
             s.cavity.validate();
         } catch (const talus::invalid_parameter& e) {
             throw flag_error(e, true);
         }
-        if (!(s.sink_tolerance >= 0.0)) throw usage_error("--sink-tolerance: must not be negative");
+        if (o_out->count() > 0) s.theory_out = fs::path(out);
         return s;
     }
     s.amplitudes = parse_list("--amplitudes", amplitudes, false);
@@ -356,6 +363,8 @@ nlohmann::json theory_json(const settings& s, const std::vector<talus::theory::s
                      {"g_c_from_phi_epsilon", th::critical_acceleration(p)}};
     if (samples) {
         j["runs_with_a_rate"] = samples->size();
+        j["sink_tolerance"] = s.sink_tolerance;
+        j["rise_tolerance"] = s.rise_tolerance;
         std::vector<th::rise_sample> pooled;
         for (const auto& r : *samples) pooled.push_back({r.acceleration(), r.rise_rate});
         try {
@@ -368,19 +377,24 @@ nlohmann::json theory_json(const settings& s, const std::vector<talus::theory::s
             j["g_c_from_sweep"] = nullptr;
             j["g_c_from_sweep_note"] = e.what();
         }
-        auto& by_a = j["g_c_by_amplitude"] = nlohmann::json::array();
-        for (const auto& t : th::estimate_critical_acceleration_by_amplitude(*samples, s.sink_tolerance)) {
-            nlohmann::json row{{"A", t.amplitude}, {"runs", t.runs}};
-            if (t.estimate) {
-                row["g_c"] = t.estimate->value;
-                row["uncertainty"] = t.estimate->uncertainty;
-                row["misclassified_runs"] = t.estimate->misclassified;
-            } else {
-                row["g_c"] = nullptr;
-                row["note"] = t.note;
+        auto by_amplitude = [](const std::vector<th::amplitude_threshold>& estimates, const char* key) {
+            auto rows = nlohmann::json::array();
+            for (const auto& t : estimates) {
+                nlohmann::json row{{"A", t.amplitude}, {"runs", t.runs}};
+                if (t.estimate) {
+                    row[key] = t.estimate->value;
+                    row["uncertainty"] = t.estimate->uncertainty;
+                    row["misclassified_runs"] = t.estimate->misclassified;
+                } else {
+                    row[key] = nullptr;
+                    row["note"] = t.note;
+                }
+                rows.push_back(std::move(row));
             }
-            by_a.push_back(std::move(row));
-        }
+            return rows;
+        };
+        j["g_c_by_amplitude"] = by_amplitude(th::estimate_critical_acceleration_by_amplitude(*samples, s.sink_tolerance), "g_c");
+        j["rise_frequency_by_amplitude"] = by_amplitude(th::estimate_rise_frequency_by_amplitude(*samples, s.rise_tolerance), "f_rise");
     }
     return j;
 }
@@ -400,14 +414,21 @@ void print_theory(const nlohmann::json& j, std::ostream& out) {
                 << num("phi_from_sweep_g_c") << " N\n";
         else
             out << "no g_c: " << j["g_c_from_sweep_note"].get<std::string>() << "\n";
-        for (const auto& row : j["g_c_by_amplitude"]) {
-            out << "    at A = " << format_number(row["A"].get<double>()) << " m/s (" << row["runs"].get<std::size_t>() << " runs): ";
-            if (row["g_c"].is_number())
-                out << "g_c = " << format_number(row["g_c"].get<double>()) << " +- " << format_number(row["uncertainty"].get<double>())
-                    << " m/s^2 (" << row["misclassified_runs"].get<int>() << " on the wrong side)\n";
-            else
-                out << "no g_c (" << row["note"].get<std::string>() << ")\n";
-        }
+        auto by_amplitude = [&](const char* table, const char* key, const char* name, const char* unit) {
+            for (const auto& row : j[table]) {
+                out << "    at A = " << format_number(row["A"].get<double>()) << " m/s (" << row["runs"].get<std::size_t>() << " runs): ";
+                if (row[key].is_number())
+                    out << name << " = " << format_number(row[key].get<double>()) << " +- "
+                        << format_number(row["uncertainty"].get<double>()) << " " << unit << " ("
+                        << row["misclassified_runs"].get<int>() << " on the wrong side)\n";
+                else
+                    out << "no " << name << " (" << row["note"].get<std::string>() << ")\n";
+            }
+        };
+        out << "  sinking boundary at each amplitude:\n";
+        by_amplitude("g_c_by_amplitude", "g_c", "g_c", "m/s^2");
+        out << "  rising stops above, at each amplitude (cavity model: f_c for every A):\n";
+        by_amplitude("rise_frequency_by_amplitude", "f_rise", "f_rise", "Hz");
     }
 }
 
@@ -911,7 +932,12 @@ int main(int argc, char** argv) {
                 if (world.rank == 0) {
                     std::vector<talus::theory::sweep_sample> samples;
                     if (s.theory_results) samples = read_sweep_samples(*s.theory_results);
-                    print_theory(theory_json(s, s.theory_results ? &samples : nullptr), std::cout);
+                    const auto j = theory_json(s, s.theory_results ? &samples : nullptr);
+                    print_theory(j, std::cout);
+                    if (s.theory_out) {
+                        fs::create_directories(*s.theory_out);
+                        talus::io::write_file_atomically(*s.theory_out / "theory.json", j.dump(2) + "\n");
+                    }
                 }
             } else {
                 if (world.rank == 0)

@@ -5842,72 +5842,86 @@ struct rise_sample {
     double rise_rate;     ///< [m/s]; negative = sinking
 };
 
-/// g_c from sweep data: the threshold in A omega that best separates sinking runs
-/// (rise_rate < -tolerance) from the others, refined by linear interpolation, between the two
-/// values of A omega that bracket it, of where the rise rate crosses -tolerance. Runs at the same
-/// A omega (seeds of one point, or A f products that coincide) are one value: the threshold lies
-/// between values, and the interpolation uses their mean rate, so the result depends only on the
-/// set of runs, not on their order. The uncertainty is half the bracketing interval, widened to
-/// cover every threshold that separates equally well.
+/// A threshold estimated from sweep data, with its uncertainty.
 struct threshold_estimate {
     double value;
     double uncertainty;
     int misclassified;  ///< runs on the wrong side of the threshold
 };
 
-inline threshold_estimate estimate_critical_acceleration(std::vector<rise_sample> samples, double tolerance = 0.0) {
-    if (samples.size() < 2) throw invalid_parameter("samples", "at least two runs are needed to estimate g_c");
-    for (const auto& s : samples) {
-        require_finite("acceleration", s.acceleration);
-        require_finite("rise_rate", s.rise_rate);
-    }
-    std::sort(samples.begin(), samples.end(), [](const rise_sample& a, const rise_sample& b) {
-        return a.acceleration < b.acceleration;
-    });
-    auto sinking = [tolerance](const rise_sample& s) { return s.rise_rate < -tolerance; };
-    struct level {
-        double acceleration, mean_rate;
-        int sinking, others;
+namespace detail {
+
+struct rate_point {
+    double x;     ///< the swept variable: A omega, or f
+    double rate;  ///< initial rise rate [m/s]
+};
+
+/// The threshold in x above which runs are `beyond` it (sinking; or not rising) that best
+/// separates them from the others, refined by linear interpolation, between the two values of x
+/// that bracket it, of where the rate crosses `level`. Runs at one x are one value (no threshold
+/// between them; their mean rate in the interpolation), so the result depends on the set of runs,
+/// not their order. The uncertainty is half the bracketing interval, widened to cover every
+/// threshold that separates equally well.
+template <class Beyond>
+threshold_estimate separate(std::vector<rate_point> points, double level, Beyond beyond, const char* x_name, const char* what,
+                            const char* boundary) {
+    if (points.size() < 2) throw invalid_parameter("samples", std::string("at least two runs are needed to estimate ") + what);
+    std::sort(points.begin(), points.end(), [](const rate_point& a, const rate_point& b) { return a.x < b.x; });
+    struct group {
+        double x, mean_rate;
+        int beyond, others;
     };
-    std::vector<level> levels;
-    for (std::size_t m = 0; m < samples.size();) {
+    std::vector<group> groups;
+    for (std::size_t m = 0; m < points.size();) {
         std::size_t end = m;
-        level l{samples[m].acceleration, 0.0, 0, 0};
-        for (; end < samples.size() && samples[end].acceleration == l.acceleration; ++end) {
-            l.mean_rate += samples[end].rise_rate;
-            (sinking(samples[end]) ? l.sinking : l.others) += 1;
+        group g{points[m].x, 0.0, 0, 0};
+        for (; end < points.size() && points[end].x == g.x; ++end) {
+            g.mean_rate += points[end].rate;
+            (beyond(points[end].rate) ? g.beyond : g.others) += 1;
         }
-        l.mean_rate /= static_cast<double>(end - m);
-        levels.push_back(l);
+        g.mean_rate /= static_cast<double>(end - m);
+        groups.push_back(g);
         m = end;
     }
-    const std::size_t n = levels.size();
-    if (n < 2) throw invalid_parameter("samples", "at least two values of A omega are needed to estimate g_c");
-    // Threshold between levels k-1 and k (k = 0: below all; k = n: above all).
+    const std::size_t n = groups.size();
+    if (n < 2) throw invalid_parameter("samples", std::string("at least two values of ") + x_name + " are needed to estimate " + what);
+    // Threshold between groups k-1 and k (k = 0: below all; k = n: above all).
     std::vector<int> errors(n + 1, 0);
     for (std::size_t k = 0; k <= n; ++k)
-        for (std::size_t m = 0; m < n; ++m) errors[k] += m < k ? levels[m].sinking : levels[m].others;
+        for (std::size_t m = 0; m < n; ++m) errors[k] += m < k ? groups[m].beyond : groups[m].others;
     const int best = *std::min_element(errors.begin(), errors.end());
     std::size_t first = n + 1, last = 0;
     for (std::size_t k = 0; k <= n; ++k)
         if (errors[k] == best) first = std::min(first, k), last = std::max(last, k);
     if (first == 0 || last == n)
-        throw invalid_parameter("samples", "no sinking/non-sinking boundary inside the sampled range of A omega");
+        throw invalid_parameter("samples", std::string("no ") + boundary + " boundary inside the sampled range of " + x_name);
     auto crossing = [&](std::size_t k) {
-        const level& lo = levels[k - 1];
-        const level& hi = levels[k];
-        const double lo_excess = lo.mean_rate + tolerance;  // > 0 above the sinking line
+        const group& lo = groups[k - 1];
+        const group& hi = groups[k];
         if (lo.mean_rate > hi.mean_rate)
-            return std::clamp(lo.acceleration + lo_excess * (hi.acceleration - lo.acceleration) / (lo.mean_rate - hi.mean_rate),
-                              lo.acceleration, hi.acceleration);
-        return 0.5 * (lo.acceleration + hi.acceleration);
+            return std::clamp(lo.x + (lo.mean_rate - level) * (hi.x - lo.x) / (lo.mean_rate - hi.mean_rate), lo.x, hi.x);
+        return 0.5 * (lo.x + hi.x);
     };
-    const double low = levels[first - 1].acceleration;
-    const double high = levels[last].acceleration;
     double value = 0.0;
     for (std::size_t k = first; k <= last; ++k) value += crossing(k);
     value /= static_cast<double>(last - first + 1);
-    return {value, 0.5 * (high - low), best};
+    return {value, 0.5 * (groups[last].x - groups[first - 1].x), best};
+}
+
+}  // namespace detail
+
+/// g_c from sweep data: the threshold in A omega above which runs sink (rise_rate < -tolerance),
+/// interpolated where the rate crosses -tolerance (detail::separate).
+inline threshold_estimate estimate_critical_acceleration(const std::vector<rise_sample>& samples, double tolerance = 0.0) {
+    std::vector<detail::rate_point> points;
+    for (const auto& s : samples) {
+        require_finite("acceleration", s.acceleration);
+        require_finite("rise_rate", s.rise_rate);
+        points.push_back({s.acceleration, s.rise_rate});
+    }
+    return detail::separate(
+        std::move(points), -tolerance, [tolerance](double rate) { return rate < -tolerance; }, "A omega", "g_c",
+        "sinking/non-sinking");
 }
 
 /// One run of a sweep with its drive: the amplitude and the frequency, not only A omega.
@@ -5919,8 +5933,8 @@ struct sweep_sample {
     [[nodiscard]] double acceleration() const { return amplitude * 2.0 * std::numbers::pi * frequency; }
 };
 
-/// The estimate of g_c from the runs of one amplitude; `estimate` is empty when those runs have
-/// no sinking/non-sinking boundary, and `note` says why.
+/// An estimate from the runs of one amplitude; `estimate` is empty when those runs have no
+/// boundary, and `note` says why.
 struct amplitude_threshold {
     double amplitude;
     std::size_t runs;
@@ -5928,33 +5942,62 @@ struct amplitude_threshold {
     std::string note;
 };
 
-/// g_c at each amplitude on its own, in increasing A: estimate_critical_acceleration on the runs
-/// of that amplitude (along f, since A omega = 2 pi A f). The cavity model's sinking condition
-/// says the threshold in A omega does not depend on A; these estimates test that.
-inline std::vector<amplitude_threshold> estimate_critical_acceleration_by_amplitude(const std::vector<sweep_sample>& samples,
-                                                                                     double tolerance = 0.0) {
+namespace detail {
+
+/// `estimate(runs of one amplitude)` for each amplitude, in increasing A.
+template <class Estimate>
+std::vector<amplitude_threshold> by_amplitude(const std::vector<sweep_sample>& samples, Estimate estimate) {
     std::vector<double> amplitudes;
     for (const auto& s : samples) {
         require_finite("amplitude", s.amplitude);
         require_finite("frequency", s.frequency);
+        require_finite("rise_rate", s.rise_rate);
         amplitudes.push_back(s.amplitude);
     }
     std::sort(amplitudes.begin(), amplitudes.end());
     amplitudes.erase(std::unique(amplitudes.begin(), amplitudes.end()), amplitudes.end());
     std::vector<amplitude_threshold> out;
     for (double a : amplitudes) {
-        std::vector<rise_sample> at_a;
+        std::vector<sweep_sample> at_a;
         for (const auto& s : samples)
-            if (s.amplitude == a) at_a.push_back({s.acceleration(), s.rise_rate});
+            if (s.amplitude == a) at_a.push_back(s);
         amplitude_threshold t{a, at_a.size(), std::nullopt, {}};
         try {
-            t.estimate = estimate_critical_acceleration(at_a, tolerance);
+            t.estimate = estimate(at_a);
         } catch (const invalid_parameter& e) {
             t.note = e.what();
         }
         out.push_back(std::move(t));
     }
     return out;
+}
+
+}  // namespace detail
+
+/// g_c at each amplitude on its own [m/s^2]: estimate_critical_acceleration on the runs of that
+/// amplitude (along f, since A omega = 2 pi A f). The cavity model's sinking condition says the
+/// threshold in A omega does not depend on A; these estimates test that.
+inline std::vector<amplitude_threshold> estimate_critical_acceleration_by_amplitude(const std::vector<sweep_sample>& samples,
+                                                                                     double tolerance = 0.0) {
+    return detail::by_amplitude(samples, [tolerance](const std::vector<sweep_sample>& at_a) {
+        std::vector<rise_sample> runs;
+        for (const auto& s : at_a) runs.push_back({s.acceleration(), s.rise_rate});
+        return estimate_critical_acceleration(runs, tolerance);
+    });
+}
+
+/// The highest frequency of rising at each amplitude on its own [Hz]: the threshold in f above
+/// which runs do not rise (rise_rate <= tolerance), interpolated where the rate crosses
+/// +tolerance. The cavity model's f_c says no rise above 9.04 Hz whatever A; these test that.
+inline std::vector<amplitude_threshold> estimate_rise_frequency_by_amplitude(const std::vector<sweep_sample>& samples,
+                                                                             double tolerance = 0.0) {
+    return detail::by_amplitude(samples, [tolerance](const std::vector<sweep_sample>& at_a) {
+        std::vector<detail::rate_point> points;
+        for (const auto& s : at_a) points.push_back({s.frequency, s.rise_rate});
+        return detail::separate(
+            std::move(points), tolerance, [tolerance](double rate) { return !(rate > tolerance); }, "f", "the rise frequency",
+            "rising/non-rising");
+    });
 }
 
 }  // namespace talus::theory

@@ -57,15 +57,22 @@ pd_case("theory, the paper's intruder" "--theory" 0
 # D -> 2D: f_c / sqrt(2) = 6.393 Hz, A_min * sqrt(2) = 0.7672 m/s; M -> 2M halves g_c.
 pd_case("theory, 2D and 2M" "--theory|--theory-D|0.12|--theory-M|0.226" 0
   STDOUT "= 6\\.39[0-9]* Hz.*= 0\\.767[0-9]* m/s.*= 53\\.09[0-9]* m/s")
-# g_c per amplitude from a results.csv. The fixture's rates cross zero midway between 10 and 20 Hz:
-# A = 1 m/s at 2 pi 15 Hz x 1 m/s = 94.2 +- 31.4 m/s^2, A = 2 m/s at 188.5 +- 62.8. A = 0.5 m/s has no
-# sinking run; the pending row (NaN rate) is left out.
-pd_case("theory, g_c per amplitude from a results.csv" "--theory|--theory-results|${CMAKE_CURRENT_SOURCE_DIR}/g_c_results.csv" 0
+# The boundaries at each amplitude from a results.csv. The fixture's rates cross zero midway
+# between 10 and 20 Hz: sinking at A = 1 m/s from 2 pi 15 Hz x 1 m/s = 94.2 +- 31.4 m/s^2, at
+# A = 2 m/s from 188.5 +- 62.8; rising stops at 15 +- 5 Hz for both. A = 0.5 m/s rises at both of
+# its frequencies: no boundary of either kind. The pending row (NaN rate) is left out.
+pd_case("theory, the boundaries at each amplitude from a results.csv" "--theory|--theory-results|${CMAKE_CURRENT_SOURCE_DIR}/g_c_results.csv" 0
   STDOUT "from 8 runs: g_c = [^\n]*
+  sinking boundary at each amplitude:
     at A = 0\\.5 m/s \\(2 runs\\): no g_c \\(samples: no sinking/non-sinking boundary[^\n]*\\)
     at A = 1 m/s \\(3 runs\\): g_c = 94\\.24[0-9]* \\+- 31\\.41[0-9]* m/s\\^2 \\(0 on the wrong side\\)
     at A = 2 m/s \\(3 runs\\): g_c = 188\\.49[0-9]* \\+- 62\\.83[0-9]* m/s\\^2 \\(0 on the wrong side\\)
+  rising stops above, at each amplitude [^\n]*
+    at A = 0\\.5 m/s \\(2 runs\\): no f_rise \\(samples: no rising/non-rising boundary inside the sampled range of f\\)
+    at A = 1 m/s \\(3 runs\\): f_rise = 15 \\+- 5 Hz \\(0 on the wrong side\\)
+    at A = 2 m/s \\(3 runs\\): f_rise = 15 \\+- 5 Hz \\(0 on the wrong side\\)
 $")
+pd_case("--rise-tolerance negative" "--theory|--rise-tolerance|-1" 2 STDERR "^phase_diagram: --rise-tolerance: must be finite and not negative\n$")
 
 # Preparing a bed (an hour for a stiff one) shows each stage's kinetic energy against its target.
 pd_case("bed preparation shows its progress" "--particles|150|--width|12|--depth|5|--amplitudes|0.1|--frequencies|5|--duration|0.002|--sample-every|5e-4|--progress-every|1e-9|--out|${work}/prep_progress" 0

@@ -15,16 +15,24 @@ for f in phase_diagram rate_vs_a_omega rise_curves settling_depth; do
   is_png "$work/fig/$f.png" || fail "plot_phase_diagram.py did not write $f.png"
 done
 
-"$python" "$tools/plot_g_c_by_amplitude.py" --out "$work/g_c.png" "tiny sweep, e = 0.996=$work/sweep/theory.json" >/dev/null
-is_png "$work/g_c.png" || fail "plot_g_c_by_amplitude.py did not write g_c.png"
+"$python" "$tools/plot_bounds_by_amplitude.py" --out "$work/bounds.png" "tiny sweep, e = 0.996=$work/sweep/theory.json" >/dev/null
+is_png "$work/bounds.png" || fail "plot_bounds_by_amplitude.py did not write bounds.png"
+
+# --theory --out writes the estimates, with the tolerances they used, for the plot (the fixture's
+# rates give a boundary of both kinds at A = 1 and 2 m/s).
+"$tool" --theory --theory-results "$(dirname "$bed")/g_c_results.csv" --rise-tolerance 0.001 --out "$work/theory" >/dev/null
+grep -q '"rise_tolerance": 0.001' "$work/theory/theory.json" || fail "theory.json lacks the rise tolerance"
+grep -q '"f_rise": 15' "$work/theory/theory.json" && fail "--rise-tolerance 0.001 should move f_rise off 15 Hz"
+"$python" "$tools/plot_bounds_by_amplitude.py" --out "$work/bounds2.png" "fixture=$work/theory/theory.json" >/dev/null
+is_png "$work/bounds2.png" || fail "plot_bounds_by_amplitude.py did not write bounds2.png"
 
 # Bad input: no LABEL=, and a theory.json without the per-amplitude estimates.
-if err=$("$python" "$tools/plot_g_c_by_amplitude.py" --out "$work/bad.png" "$work/sweep/theory.json" 2>&1); then
+if err=$("$python" "$tools/plot_bounds_by_amplitude.py" --out "$work/bad.png" "$work/sweep/theory.json" 2>&1); then
   fail "a sweep without LABEL= was accepted"
 fi
-[[ $err == "plot_g_c_by_amplitude: '$work/sweep/theory.json': expected LABEL=THEORY_JSON" ]] || fail "message: $err"
+[[ $err == "plot_bounds_by_amplitude: '$work/sweep/theory.json': expected LABEL=THEORY_JSON" ]] || fail "message: $err"
 echo '{"f_c": 9.04}' >"$work/old.json"
-if err=$("$python" "$tools/plot_g_c_by_amplitude.py" --out "$work/bad.png" "old=$work/old.json" 2>&1); then
+if err=$("$python" "$tools/plot_bounds_by_amplitude.py" --out "$work/bad.png" "old=$work/old.json" 2>&1); then
   fail "a theory.json without g_c_by_amplitude was accepted"
 fi
 [[ $err == *"no g_c_by_amplitude"* && $(wc -l <<<"$err") -eq 1 ]] || fail "message: $err"
