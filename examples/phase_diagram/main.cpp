@@ -858,6 +858,14 @@ int sweep(const settings& s, const ranks& world) {
                                    (space == std::string::npos ? std::string("?") : holder.substr(space + 1)));
                     continue;
                 }
+                // Another invocation may have finished it since this one made its list.
+                if (finished_run(dir / "summary.json", keys[todo[n]], true)) {
+                    if (!s.quiet) {
+                        std::lock_guard guard(output);
+                        std::cerr << "phase_diagram: " << pt.id << " was finished by another invocation meanwhile; skipped\n";
+                    }
+                    continue;
+                }
                 const auto j = do_run(s, pt, beds[bed_of(pt.seed)], keys[todo[n]], column);
                 if (!s.quiet) {
                     std::lock_guard lock(output);

@@ -101,6 +101,10 @@ add_test(NAME "phase_diagram cli: --collect writes the finished runs and marks t
 add_test(NAME "phase_diagram cli: a run locked by a live process is left to it, a stale lock is taken over"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lock.sh ${tool} ${bed} ${work}/lock)
 
+# A run another invocation finished after this one made its list is skipped, not redone.
+add_test(NAME "phase_diagram cli: a run finished by another invocation meanwhile is skipped, not redone"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/finished_meanwhile.sh ${tool} ${bed} ${work}/finished_meanwhile)
+
 # A sweep killed in the middle of a run continues that run from its checkpoint, bit-identical.
 add_test(NAME "phase_diagram cli: SIGKILL mid-run, the rerun continues from the run's checkpoint, identical results"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh ${tool} ${bed} ${work}/kill_resume)
