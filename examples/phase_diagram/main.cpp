@@ -232,8 +232,11 @@ std::optional<settings> parse(int argc, char** argv) {
     }
     (void)o_theory;
     if (!theory_results.empty()) s.theory_results = fs::path(theory_results);
-    if (!(s.sink_tolerance >= 0.0) || !std::isfinite(s.sink_tolerance)) throw usage_error("--sink-tolerance: must be finite and not negative");
-    if (!(s.rise_tolerance >= 0.0) || !std::isfinite(s.rise_tolerance)) throw usage_error("--rise-tolerance: must be finite and not negative");
+    auto require_finite_non_negative = [](const char* flag, double v) {
+        if (!(v >= 0.0) || !std::isfinite(v)) throw usage_error(std::string(flag) + ": must be finite and not negative");
+    };
+    require_finite_non_negative("--sink-tolerance", s.sink_tolerance);
+    require_finite_non_negative("--rise-tolerance", s.rise_tolerance);
     if (s.theory) {
         try {
             s.cavity.validate();
@@ -248,12 +251,11 @@ std::optional<settings> parse(int argc, char** argv) {
     auto given = [](const CLI::Option* o) { return o->count() > 0; };
     if (s.seeds < 1 || s.seeds > 10000) throw usage_error("--seeds: must lie in 1..10000");
     if (s.ensemble != "kick" && s.ensemble != "beds") throw usage_error("--ensemble: must be kick or beds, got '" + s.ensemble + "'");
-    if (!(s.kick >= 0.0) || !std::isfinite(s.kick)) throw usage_error("--kick: must be finite and not negative");
+    require_finite_non_negative("--kick", s.kick);
     if (!(s.mass_factor > 0.0) || !std::isfinite(s.mass_factor)) throw usage_error("--mass-factor: must be positive and finite");
     if (s.threads < 1 || s.threads > 1024) throw usage_error("--threads: must lie in 1..1024");
     if (s.threads_per_run < 1 || s.threads_per_run > 1024) throw usage_error("--threads-per-run: must lie in 1..1024");
-    if (!(s.checkpoint_every >= 0.0) || !std::isfinite(s.checkpoint_every))
-        throw usage_error("--checkpoint-every: must be finite and not negative");
+    require_finite_non_negative("--checkpoint-every", s.checkpoint_every);
     if (!(s.progress_every > 0.0) || !std::isfinite(s.progress_every)) throw usage_error("--progress-every: must be positive");
     // No fixed upper bound: the time-step check against the bed's contact time decides (below).
     if (!(s.drive.dt > 0.0) || !std::isfinite(s.drive.dt)) throw usage_error("--dt: must be positive and finite, got " + format_number(s.drive.dt));
