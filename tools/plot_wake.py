@@ -8,9 +8,6 @@ the rms speed of the discs under the intruder (the cavity base), and the rise in
 The picture is written atomically (a temporary file renamed into place).
 """
 import argparse
-import csv
-import json
-import os
 
 import matplotlib
 
@@ -18,17 +15,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 import talus_figures  # noqa: E402 (tools/, next to this script)
-
-
-def load(path):
-    with open(os.path.join(path, "summary.json")) as f:
-        summary = json.load(f)
-    columns = {}
-    with open(os.path.join(path, "wake.csv"), newline="") as f:
-        for r in csv.DictReader(f):
-            for k, v in r.items():
-                columns.setdefault(k, []).append(float(v))
-    return summary, columns
+from wake_table import load  # noqa: E402
 
 
 def main():

@@ -17,3 +17,14 @@ add_test(NAME "wake cli: unreadable --bed" COMMAND ${CMAKE_COMMAND} -DTOOL=$<TAR
 add_test(NAME "wake cli: a short run writes wake.csv and summary.json"
   COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wake> -DBED=${bed} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/run
           -P ${CMAKE_CURRENT_SOURCE_DIR}/run_short.cmake)
+
+# tools/wake_table.py and tools/plot_wake.py with Debian's Python (plot_wake needs matplotlib).
+set(debian_python /usr/bin/python3)
+execute_process(COMMAND ${debian_python} -c "import matplotlib" RESULT_VARIABLE no_matplotlib OUTPUT_QUIET ERROR_QUIET)
+if(no_matplotlib EQUAL 0)
+  add_test(NAME "wake cli: wake_table.py gives a hand-made run's cavity figures and refuses bad input; plot_wake.py draws"
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/wake_table.sh $<TARGET_FILE:wake> ${bed} ${CMAKE_CURRENT_BINARY_DIR}/table
+            ${debian_python} ${PROJECT_SOURCE_DIR}/tools ${CMAKE_CURRENT_SOURCE_DIR}/fixture_run)
+else()
+  message(STATUS "talus: ${debian_python} cannot import matplotlib: the wake-table test is left out")
+endif()

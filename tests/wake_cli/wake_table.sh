@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# wake_table.sh WAKE BED WORK PYTHON TOOLS_DIR FIXTURE_RUN: tools/wake_table.py gives the known
+# cavity figures of a hand-made run, reads a real short run, and refuses bad input in one line;
+# tools/plot_wake.py draws the same runs.
+set -euo pipefail
+wake=$1 bed=$2 work=$3 python=$4 tools=$5 fixture=$6
+rm -rf "$work"
+mkdir -p "$work"
+status=0
+fail() { echo "FAIL: $*" >&2; status=1; }
+
+# The fixture: at rest 0.2 pi R^2 (fraction 0.1 of a 2 pi R^2 region), 0.8 at T/4, peak 1.0 at
+# 0.35 T, 0.6 at the turn (half of the 0.8 opened above rest refilled); a larger second-half
+# value (0.9) is not the outward stroke's peak.
+row=$("$python" "$tools/wake_table.py" "fx=$fixture" | tail -n 1)
+[[ $row == "| fx | 1, 10 | 63 | 0.20 | 0.80 | 1.00 at 0.35 T | 0.60 | 50 % | +0.20 |" ]] || fail "fixture row: $row"
+
+"$wake" --bed "$bed" --amplitude 0.1 --frequency 20 --periods 1 --samples-per-period 20 --out "$work/short" --quiet
+row=$("$python" "$tools/wake_table.py" "short=$work/short" | tail -n 1)
+[[ $row == "| short | 0.1, 20 | 13 | "* ]] || fail "short run row: $row"
+
+# Bad input: no LABEL=, a missing run, a run that stops before half a period.
+mkdir -p "$work/cut"
+cp "$fixture/summary.json" "$work/cut/"
+head -n 6 "$fixture/wake.csv" >"$work/cut/wake.csv"
+for spec in "$work/short" "missing=$work/none" "cut=$work/cut"; do
+  if err=$("$python" "$tools/wake_table.py" "$spec" 2>&1); then
+    fail "wake_table accepted '$spec'"
+  fi
+  [[ $err == "wake_table: "* && $(wc -l <<<"$err") -eq 1 ]] || fail "message for '$spec': $err"
+done
+[[ $err == *"does not reach half a period"* ]] || fail "message for the cut run: $err"
+
+"$python" "$tools/plot_wake.py" --out "$work/wake.png" "fixture=$fixture" "short=$work/short"
+[[ -s $work/wake.png && $(head -c 8 "$work/wake.png" | od -An -tx1 | tr -d ' \n') == 89504e470d0a1a0a ]] ||
+  fail "plot_wake.py did not write wake.png"
+[[ $status -eq 0 ]] && echo "wake_table: fixture figures exact, short run read, bad input refused; plot_wake drew both"
+exit $status

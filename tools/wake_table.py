@@ -1,0 +1,92 @@
+#!/usr/bin/python3
+"""The cavity behind the intruder in the first drive period of `wake` runs, as a Markdown table
+(claim iii: is the cavity still open when the intruder turns back?).
+
+usage: /usr/bin/python3 tools/wake_table.py [--intruder-diameter D] [--d d] LABEL=WAKE_DIR ...
+
+For each run (WAKE_DIR/{summary.json,wake.csv}), in units of the intruder's area pi R^2: the empty
+area of the wake region at rest, at t = T/4 (fastest outward stroke), its peak over the outward
+half-period t <= T/2 (and the phase of the peak), and at the turn t = T/2; then the part of the
+cavity (empty area above rest) refilled between the peak and the turn, and the rise after the
+period. Samples are taken nearest to the named phases. Needs only the standard library.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+
+def load(path):
+    """summary.json as a dict and wake.csv as {column: [float]} of one wake run directory."""
+    with open(os.path.join(path, "summary.json")) as f:
+        summary = json.load(f)
+    columns = {}
+    with open(os.path.join(path, "wake.csv"), newline="") as f:
+        for r in csv.DictReader(f):
+            for k, v in r.items():
+                columns.setdefault(k, []).append(float(v))
+    return summary, columns
+
+
+def nearest(times, t):
+    return min(range(len(times)), key=lambda k: abs(times[k] - t))
+
+
+def cavity(summary, c, intruder_area):
+    """The first period's cavity figures of one run (areas in units of intruder_area)."""
+    period = 1.0 / summary["frequency"]
+    times = c["t"]
+    if len(times) < 3 or times[-1] < 0.5 * period * (1 - 1e-9):
+        raise ValueError("wake.csv does not reach half a period")
+    area = [v / intruder_area for v in c["void_area"]]
+    rest = summary["void_fraction_at_rest"] * c["region_area"][0] / intruder_area
+    turn = nearest(times, 0.5 * period)
+    peak = max(range(turn + 1), key=lambda k: area[k])
+    opened = area[peak] - rest
+    return {
+        "rest": rest,
+        "quarter": area[nearest(times, 0.25 * period)],
+        "peak": area[peak],
+        "peak_phase": times[peak] / period,
+        "turn": area[turn],
+        "refilled": (area[peak] - area[turn]) / opened if opened > 0 else 0.0,
+        "rise": summary["rise"],
+    }
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("runs", nargs="+", help="LABEL=WAKE_DIR")
+    ap.add_argument("--intruder-diameter", type=float, default=0.06, help="D [m] (default 0.06)")
+    ap.add_argument("--d", type=float, default=0.01, help="mean bed-disc diameter [m] (default 0.01)")
+    args = ap.parse_args()
+    if not (args.intruder_diameter > 0 and math.isfinite(args.intruder_diameter)):
+        sys.exit(f"wake_table: --intruder-diameter: must be positive, got {args.intruder_diameter}")
+    if not (args.d > 0 and math.isfinite(args.d)):
+        sys.exit(f"wake_table: --d: must be positive, got {args.d}")
+    intruder_area = math.pi * (0.5 * args.intruder_diameter) ** 2
+    rows = []
+    for item in args.runs:
+        if "=" not in item:
+            sys.exit(f"wake_table: '{item}': expected LABEL=WAKE_DIR")
+        label, path = item.split("=", 1)
+        try:
+            summary, c = load(path)
+            r = cavity(summary, c, intruder_area)
+        except (OSError, ValueError, KeyError) as e:
+            sys.exit(f"wake_table: {path}: {e}")
+        rows.append(
+            f"| {label} | {summary['amplitude']:g}, {summary['frequency']:g} | {summary['A_omega']:.0f} | "
+            f"{r['rest']:.2f} | {r['quarter']:.2f} | {r['peak']:.2f} at {r['peak_phase']:.2f} T | {r['turn']:.2f} | "
+            f"{100 * r['refilled']:.0f} % | {r['rise'] / args.d:+.2f} |"
+        )
+    print("| run | A [m/s], f [Hz] | A omega [m/s²] | empty area at rest [pi R²] | at T/4 | peak (t <= T/2) | "
+          "at the turn T/2 | cavity refilled, peak to turn | rise after 1 period [d] |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    print("\n".join(rows))
+
+
+if __name__ == "__main__":
+    main()
