@@ -2,13 +2,15 @@
 """The cavity behind the intruder in the first drive period of `wake` runs, as a Markdown table
 (claim iii: is the cavity still open when the intruder turns back?).
 
-usage: /usr/bin/python3 tools/wake_table.py [--intruder-diameter D] [--d d] LABEL=WAKE_DIR ...
+usage: /usr/bin/python3 tools/wake_table.py [--intruder-diameter D] [--d d] [--rates RESULTS_CSV] LABEL=WAKE_DIR ...
 
 For each run (WAKE_DIR/{summary.json,wake.csv}), in units of the intruder's area pi R^2: the empty
 area of the wake region at rest, at t = T/4 (fastest outward stroke), its peak over the outward
 half-period t <= T/2 (and the phase of the peak), and at the turn t = T/2; then the part of the
 cavity (empty area above rest) refilled between the peak and the turn, and the rise after the
-period. Samples are taken nearest to the named phases. Needs only the standard library.
+period. Samples are taken nearest to the named phases. With --rates, a last column gives each
+run's initial rise rate from a phase_diagram results.csv (mean over the seeds finished at that
+A, f; "-" where none). Needs only the standard library.
 """
 import argparse
 import csv
@@ -56,17 +58,38 @@ def cavity(summary, c, intruder_area):
     }
 
 
+def sweep_rates(path):
+    """{(amplitude, frequency): mean initial rise rate [m/s]} over the finished rows of results.csv."""
+    sums = {}
+    with open(path, newline="") as f:
+        for r in csv.DictReader(f):
+            rate = float(r["initial_rise_rate"])
+            if r["status"] == "pending" or not math.isfinite(rate):
+                continue
+            key = (float(r["amplitude"]), float(r["frequency"]))
+            total, n = sums.get(key, (0.0, 0))
+            sums[key] = (total + rate, n + 1)
+    return {k: total / n for k, (total, n) in sums.items()}
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("runs", nargs="+", help="LABEL=WAKE_DIR")
     ap.add_argument("--intruder-diameter", type=float, default=0.06, help="D [m] (default 0.06)")
     ap.add_argument("--d", type=float, default=0.01, help="mean bed-disc diameter [m] (default 0.01)")
+    ap.add_argument("--rates", help="a phase_diagram results.csv: add each run's initial rise rate")
     args = ap.parse_args()
     if not (args.intruder_diameter > 0 and math.isfinite(args.intruder_diameter)):
         sys.exit(f"wake_table: --intruder-diameter: must be positive, got {args.intruder_diameter}")
     if not (args.d > 0 and math.isfinite(args.d)):
         sys.exit(f"wake_table: --d: must be positive, got {args.d}")
     intruder_area = math.pi * (0.5 * args.intruder_diameter) ** 2
+    rates = None
+    if args.rates:
+        try:
+            rates = sweep_rates(args.rates)
+        except (OSError, ValueError, KeyError) as e:
+            sys.exit(f"wake_table: --rates: {args.rates}: {e}")
     rows = []
     for item in args.runs:
         if "=" not in item:
@@ -77,14 +100,21 @@ def main():
             r = cavity(summary, c, intruder_area)
         except (OSError, ValueError, KeyError) as e:
             sys.exit(f"wake_table: {path}: {e}")
-        rows.append(
+        row = (
             f"| {label} | {summary['amplitude']:g}, {summary['frequency']:g} | {summary['A_omega']:.0f} | "
             f"{r['rest']:.2f} | {r['quarter']:.2f} | {r['peak']:.2f} at {r['peak_phase']:.2f} T | {r['turn']:.2f} | "
             f"{100 * r['refilled']:.0f} % | {r['rise'] / args.d:+.2f} |"
         )
-    print("| run | A [m/s], f [Hz] | A omega [m/s²] | empty area at rest [pi R²] | at T/4 | peak (t <= T/2) | "
-          "at the turn T/2 | cavity refilled, peak to turn | rise after 1 period [d] |")
-    print("|---|---|---|---|---|---|---|---|---|")
+        if rates is not None:
+            rate = rates.get((float(summary["amplitude"]), float(summary["frequency"])))
+            row += " - |" if rate is None else f" {rate / args.d:+.2f} |"
+        rows.append(row)
+    header = ("| run | A [m/s], f [Hz] | A omega [m/s²] | empty area at rest [pi R²] | at T/4 | peak (t <= T/2) | "
+              "at the turn T/2 | cavity refilled, peak to turn | rise after 1 period [d] |")
+    if rates is not None:
+        header += " initial rise rate (sweep) [d/s] |"
+    print(header)
+    print("|---" * header.count(" |") + "|")
     print("\n".join(rows))
 
 

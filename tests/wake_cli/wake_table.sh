@@ -15,21 +15,33 @@ fail() { echo "FAIL: $*" >&2; status=1; }
 row=$("$python" "$tools/wake_table.py" "fx=$fixture" | tail -n 1)
 [[ $row == "| fx | 1, 10 | 63 | 0.20 | 0.80 | 1.00 at 0.35 T | 0.60 | 50 % | +0.20 |" ]] || fail "fixture row: $row"
 
+# --rates: the mean over the finished seeds of the run's A, f (pending rows and other points ignored);
+# "-" for a run the sweep does not have.
+printf '%s\n' amplitude,frequency,seed,initial_rise_rate,final_rise,status 1,10,0,-0.002,0,settled 1,10,1,-0.004,0,settled \
+  1,10,2,nan,nan,pending 2,10,0,0.05,0,settled >"$work/results.csv"
+row=$("$python" "$tools/wake_table.py" --rates "$work/results.csv" "fx=$fixture" | tail -n 1)
+[[ $row == *"| +0.20 | -0.30 |" ]] || fail "--rates row: $row"
+printf '%s\n' amplitude,frequency,seed,initial_rise_rate,final_rise,status 2,10,0,0.05,0,settled >"$work/other.csv"
+row=$("$python" "$tools/wake_table.py" --rates "$work/other.csv" "fx=$fixture" | tail -n 1)
+[[ $row == *"| +0.20 | - |" ]] || fail "--rates row without the point: $row"
+
 "$wake" --bed "$bed" --amplitude 0.1 --frequency 20 --periods 1 --samples-per-period 20 --out "$work/short" --quiet
 row=$("$python" "$tools/wake_table.py" "short=$work/short" | tail -n 1)
 [[ $row == "| short | 0.1, 20 | 13 | "* ]] || fail "short run row: $row"
 
-# Bad input: no LABEL=, a missing run, a run that stops before half a period.
+# Bad input: no LABEL=, a missing run, a run that stops before half a period, a missing --rates.
 mkdir -p "$work/cut"
 cp "$fixture/summary.json" "$work/cut/"
 head -n 6 "$fixture/wake.csv" >"$work/cut/wake.csv"
-for spec in "$work/short" "missing=$work/none" "cut=$work/cut"; do
-  if err=$("$python" "$tools/wake_table.py" "$spec" 2>&1); then
+for spec in "$work/short" "missing=$work/none" "cut=$work/cut" "--rates=$work/none.csv"; do
+  if err=$("$python" "$tools/wake_table.py" "$spec" "fx=$fixture" 2>&1); then
     fail "wake_table accepted '$spec'"
   fi
   [[ $err == "wake_table: "* && $(wc -l <<<"$err") -eq 1 ]] || fail "message for '$spec': $err"
 done
-[[ $err == *"does not reach half a period"* ]] || fail "message for the cut run: $err"
+[[ $err == "wake_table: --rates: "* ]] || fail "message for a missing --rates: $err"
+err=$("$python" "$tools/wake_table.py" "cut=$work/cut" 2>&1) || true
+[[ $err == *"does not reach half a period" ]] || fail "message for the cut run: $err"
 
 "$python" "$tools/plot_wake.py" --out "$work/wake.png" "fixture=$fixture" "short=$work/short"
 [[ -s $work/wake.png && $(head -c 8 "$work/wake.png" | od -An -tx1 | tr -d ' \n') == 89504e470d0a1a0a ]] ||
