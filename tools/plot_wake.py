@@ -25,7 +25,8 @@ def main():
     ap.add_argument("--d", type=float, default=0.01, help="mean bed-disc diameter [m]")
     ap.add_argument("--title", default="")
     args = ap.parse_args()
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    rows = (len(args.runs) + 2) // 3  # legend rows, below the panels (it hid the curves inside)
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8 + 0.22 * rows))
     for k, spec in enumerate(args.runs):
         if "=" not in spec:
             ap.error(f"expected LABEL=WAKE_DIR, got '{spec}'")
@@ -46,10 +47,10 @@ def main():
         a.set_xlabel("t / T")
         a.grid(alpha=0.3)
     axes[0].set_ylim(0, 1)
-    axes[0].legend(fontsize=7, loc="upper left")
+    fig.legend(*axes[0].get_legend_handles_labels(), fontsize=8, loc="lower center", ncol=3, frameon=False)
     if args.title:
         fig.suptitle(args.title)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.22 * rows / (3.8 + 0.22 * rows) + 0.02, 1, 1))
     talus_figures.save_atomically(fig, args.out, 110)
 
 

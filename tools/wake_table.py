@@ -6,11 +6,12 @@ usage: /usr/bin/python3 tools/wake_table.py [--intruder-diameter D] [--d d] [--r
 
 For each run (WAKE_DIR/{summary.json,wake.csv}), in units of the intruder's area pi R^2: the empty
 area of the wake region at rest, at t = T/4 (fastest outward stroke), its peak over the outward
-half-period t <= T/2 (and the phase of the peak), and at the turn t = T/2; then the part of the
-cavity (empty area above rest) refilled between the peak and the turn, and the rise after the
-period. Samples are taken nearest to the named phases. With --rates, a last column gives each
-run's initial rise rate from a phase_diagram results.csv (mean over the seeds finished at that
-A, f; "-" where none). Needs only the standard library.
+stroke (and the phase of the peak), and at the turn (the stroke's last sample, v_x > 0, just before
+T/2: the region changes sides when v_x does); then the part of the cavity (empty area above rest)
+refilled between the peak and the turn, the peak rms speed of the discs under the intruder over the
+period (the cavity base), and the rise after the period. With --rates, a last
+column gives each run's initial rise rate from a phase_diagram results.csv (mean over the seeds
+finished at that A, f; "-" where none). Needs only the standard library.
 """
 import argparse
 import csv
@@ -37,14 +38,18 @@ def nearest(times, t):
 
 
 def cavity(summary, c, intruder_area):
-    """The first period's cavity figures of one run (areas in units of intruder_area)."""
+    """The first period's cavity figures of one run (areas in units of intruder_area). The outward
+    stroke is the samples after t = 0 with v_x > 0: at the turn the wake region changes sides (the
+    sample nearest T/2 may already have v_x < 0), so "the turn" is the stroke's last sample."""
     period = 1.0 / summary["frequency"]
-    times = c["t"]
-    if len(times) < 3 or times[-1] < 0.5 * period * (1 - 1e-9):
-        raise ValueError("wake.csv does not reach half a period")
+    times, vx = c["t"], c["vx"]
+    turn = 0
+    while turn + 1 < len(times) and vx[turn + 1] > 0:
+        turn += 1
+    if turn == 0 or turn + 1 == len(times):
+        raise ValueError("wake.csv does not hold a whole outward stroke (v_x > 0 from t = 0 to the turn)")
     area = [v / intruder_area for v in c["void_area"]]
     rest = summary["void_fraction_at_rest"] * c["region_area"][0] / intruder_area
-    turn = nearest(times, 0.5 * period)
     peak = max(range(turn + 1), key=lambda k: area[k])
     opened = area[peak] - rest
     return {
@@ -53,7 +58,9 @@ def cavity(summary, c, intruder_area):
         "peak": area[peak],
         "peak_phase": times[peak] / period,
         "turn": area[turn],
+        "turn_phase": times[turn] / period,
         "refilled": (area[peak] - area[turn]) / opened if opened > 0 else 0.0,
+        "base_speed": summary["first_period_peak_base_speed"],
         "rise": summary["rise"],
     }
 
@@ -102,15 +109,16 @@ def main():
             sys.exit(f"wake_table: {path}: {e}")
         row = (
             f"| {label} | {summary['amplitude']:g}, {summary['frequency']:g} | {summary['A_omega']:.0f} | "
-            f"{r['rest']:.2f} | {r['quarter']:.2f} | {r['peak']:.2f} at {r['peak_phase']:.2f} T | {r['turn']:.2f} | "
-            f"{100 * r['refilled']:.0f} % | {r['rise'] / args.d:+.2f} |"
+            f"{r['rest']:.2f} | {r['quarter']:.2f} | {r['peak']:.2f} at {r['peak_phase']:.2f} T | {r['turn']:.2f} at {r['turn_phase']:.2f} T | "
+            f"{100 * r['refilled']:.0f} % | {r['base_speed']:.2f} | {r['rise'] / args.d:+.2f} |"
         )
         if rates is not None:
             rate = rates.get((float(summary["amplitude"]), float(summary["frequency"])))
             row += " - |" if rate is None else f" {rate / args.d:+.2f} |"
         rows.append(row)
-    header = ("| run | A [m/s], f [Hz] | A omega [m/s²] | empty area at rest [pi R²] | at T/4 | peak (t <= T/2) | "
-              "at the turn T/2 | cavity refilled, peak to turn | rise after 1 period [d] |")
+    header = ("| run | A [m/s], f [Hz] | A omega [m/s²] | empty area at rest [pi R²] | at T/4 | peak over the stroke | "
+              "at the turn (last sample, v_x > 0) | cavity refilled, peak to turn | cavity base speed, peak [m/s] | "
+              "rise after 1 period [d] |")
     if rates is not None:
         header += " initial rise rate (sweep) [d/s] |"
     print(header)

@@ -10,10 +10,11 @@ status=0
 fail() { echo "FAIL: $*" >&2; status=1; }
 
 # The fixture: at rest 0.2 pi R^2 (fraction 0.1 of a 2 pi R^2 region), 0.8 at T/4, peak 1.0 at
-# 0.35 T, 0.6 at the turn (half of the 0.8 opened above rest refilled); a larger second-half
+# 0.35 T, 0.6 at the turn (the last sample with v_x > 0; half of the 0.8 opened above rest refilled;
+# the next sample, the region on the other side, has 0.25); a larger second-half
 # value (0.9) is not the outward stroke's peak.
 row=$("$python" "$tools/wake_table.py" "fx=$fixture" | tail -n 1)
-[[ $row == "| fx | 1, 10 | 63 | 0.20 | 0.80 | 1.00 at 0.35 T | 0.60 | 50 % | +0.20 |" ]] || fail "fixture row: $row"
+[[ $row == "| fx | 1, 10 | 63 | 0.20 | 0.80 | 1.00 at 0.35 T | 0.60 at 0.45 T | 50 % | 0.50 | +0.20 |" ]] || fail "fixture row: $row"
 
 # --rates: the mean over the finished seeds of the run's A, f (pending rows and other points ignored);
 # "-" for a run the sweep does not have.
@@ -41,7 +42,7 @@ for spec in "$work/short" "missing=$work/none" "cut=$work/cut" "--rates=$work/no
 done
 [[ $err == "wake_table: --rates: "* ]] || fail "message for a missing --rates: $err"
 err=$("$python" "$tools/wake_table.py" "cut=$work/cut" 2>&1) || true
-[[ $err == *"does not reach half a period" ]] || fail "message for the cut run: $err"
+[[ $err == *"does not hold a whole outward stroke (v_x > 0 from t = 0 to the turn)" ]] || fail "message for the cut run: $err"
 
 "$python" "$tools/plot_wake.py" --out "$work/wake.png" "fixture=$fixture" "short=$work/short"
 [[ -s $work/wake.png && $(head -c 8 "$work/wake.png" | od -An -tx1 | tr -d ' \n') == 89504e470d0a1a0a ]] ||
