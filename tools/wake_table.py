@@ -53,6 +53,9 @@ def cavity(summary, c, intruder_area):
     peak = max(range(turn + 1), key=lambda k: area[k])
     opened = area[peak] - rest
     return {
+        "amplitude": float(summary["amplitude"]),
+        "frequency": float(summary["frequency"]),
+        "A_omega": float(summary["A_omega"]),
         "rest": rest,
         "quarter": area[nearest(times, 0.25 * period)],
         "peak": area[peak],
@@ -103,17 +106,16 @@ def main():
             sys.exit(f"wake_table: '{item}': expected LABEL=WAKE_DIR")
         label, path = item.split("=", 1)
         try:
-            summary, c = load(path)
-            r = cavity(summary, c, intruder_area)
-        except (OSError, ValueError, KeyError) as e:
-            sys.exit(f"wake_table: {path}: {e}")
+            r = cavity(*load(path), intruder_area)
+        except (OSError, ValueError, KeyError, TypeError, ZeroDivisionError) as e:
+            sys.exit(f"wake_table: {path}: missing {e}" if isinstance(e, KeyError) else f"wake_table: {path}: {e}")
         row = (
-            f"| {label} | {summary['amplitude']:g}, {summary['frequency']:g} | {summary['A_omega']:.0f} | "
+            f"| {label} | {r['amplitude']:g}, {r['frequency']:g} | {r['A_omega']:.0f} | "
             f"{r['rest']:.2f} | {r['quarter']:.2f} | {r['peak']:.2f} at {r['peak_phase']:.2f} T | {r['turn']:.2f} at {r['turn_phase']:.2f} T | "
             f"{100 * r['refilled']:.0f} % | {r['base_speed']:.2f} | {r['rise'] / args.d:+.2f} |"
         )
         if rates is not None:
-            rate = rates.get((float(summary["amplitude"]), float(summary["frequency"])))
+            rate = rates.get((r["amplitude"], r["frequency"]))
             row += " - |" if rate is None else f" {rate / args.d:+.2f} |"
         rows.append(row)
     header = ("| run | A [m/s], f [Hz] | A omega [m/s²] | empty area at rest [pi R²] | at T/4 | peak over the stroke | "

@@ -30,11 +30,15 @@ row=$("$python" "$tools/wake_table.py" --rates "$work/other.csv" "fx=$fixture" |
 row=$("$python" "$tools/wake_table.py" "short=$work/short" | tail -n 1)
 [[ $row == "| short | 0.1, 20 | 13 | "* ]] || fail "short run row: $row"
 
-# Bad input: no LABEL=, a missing run, a run that stops before half a period, a missing --rates.
+# Bad input: no LABEL=, a missing run, a run that stops before half a period, a summary without
+# the amplitude, a missing --rates.
 mkdir -p "$work/cut"
 cp "$fixture/summary.json" "$work/cut/"
 head -n 6 "$fixture/wake.csv" >"$work/cut/wake.csv"
-for spec in "$work/short" "missing=$work/none" "cut=$work/cut" "--rates=$work/none.csv"; do
+mkdir -p "$work/nokey"
+cp "$fixture/wake.csv" "$work/nokey/"
+grep -v '"amplitude"' "$fixture/summary.json" >"$work/nokey/summary.json"
+for spec in "$work/short" "missing=$work/none" "cut=$work/cut" "nokey=$work/nokey" "--rates=$work/none.csv"; do
   if err=$("$python" "$tools/wake_table.py" "$spec" "fx=$fixture" 2>&1); then
     fail "wake_table accepted '$spec'"
   fi
@@ -43,6 +47,8 @@ done
 [[ $err == "wake_table: --rates: "* ]] || fail "message for a missing --rates: $err"
 err=$("$python" "$tools/wake_table.py" "cut=$work/cut" 2>&1) || true
 [[ $err == *"does not hold a whole outward stroke (v_x > 0 from t = 0 to the turn)" ]] || fail "message for the cut run: $err"
+err=$("$python" "$tools/wake_table.py" "nokey=$work/nokey" 2>&1) || true
+[[ $err == "wake_table: $work/nokey: missing 'amplitude'" ]] || fail "message for the summary without amplitude: $err"
 
 "$python" "$tools/plot_wake.py" --out "$work/wake.png" "fixture=$fixture" "short=$work/short"
 [[ -s $work/wake.png && $(head -c 8 "$work/wake.png" | od -An -tx1 | tr -d ' \n') == 89504e470d0a1a0a ]] ||
