@@ -348,6 +348,66 @@ struct recorder {
 };
 }  // namespace
 
+TEST_CASE("resize_intruder: D -> D' at the same mass in the same bed, the overlapped discs removed, then at rest") {
+    const physics ph;
+    auto spec = small_spec();
+    spec.relax_energy = 1e-13;  // a shorter settle before the rest check (which keeps the paper's 1e-15 J)
+    spec.check_time = 0.01;
+    const double d = ph.mean_diameter;
+    const bed& b = small_bed();
+    const std::size_t k = b.intruder;
+    const Eigen::Vector2d centre = b.particles.position[k];
+    const double radius = 4.0 * d;  // 6 d -> 8 d
+    // Brute force: the ids of the discs the new disc does not overlap by more than the intruder's
+    // deepest contact at rest (a Hertz overlap of a tiny fraction of d).
+    double rest_overlap = 0.0;
+    for (std::size_t i = 0; i < b.particles.size(); ++i)
+        if (i != k)
+            rest_overlap = std::max(rest_overlap, b.particles.radius[k] + b.particles.radius[i] - (b.particles.position[i] - centre).norm());
+    CHECK(rest_overlap < 0.05 * d);
+    std::vector<std::uint32_t> expected;
+    for (std::size_t i = 0; i < b.particles.size(); ++i)
+        if (i == k || (b.particles.position[i] - centre).norm() >= radius + b.particles.radius[i] - rest_overlap)
+            expected.push_back(b.particles.id[i]);
+    const std::size_t overlapped = b.particles.size() - expected.size();
+    REQUIRE(overlapped > 0);
+
+    const auto [r, report] = resize_intruder<paper_simulation>(ph, b, radius, spec);
+    CHECK(report.moved_discs == overlapped);
+    REQUIRE(r.particles.size() == expected.size());
+    const std::size_t j = r.intruder;
+    REQUIRE(j < r.particles.size());
+    CHECK(r.particles.material[j] == intruder_material);
+    CHECK(r.particles.radius[j] == radius);
+    CHECK(r.particles.mass[j] == b.particles.mass[k]);
+    CHECK(1.0 / r.particles.inverse_inertia[j] == doctest::Approx(0.4 * b.particles.mass[k] * radius * radius).epsilon(1e-14));
+    // The kept discs are the bed's own, in order (ids renumbered): same radii, close to where they were.
+    std::size_t w = 0;
+    for (std::size_t i = 0; i < b.particles.size() && w < r.particles.size(); ++i) {
+        if (w == j) { ++w; continue; }
+        if (i == k || b.particles.id[i] != expected[w]) continue;
+        CHECK(r.particles.radius[w] == b.particles.radius[i]);
+        ++w;
+    }
+    CHECK(report.metrics.kinetic_energy_per_particle < spec.rest_energy);
+    MESSAGE("resized 6 d -> 8 d: " << overlapped << " discs removed, intruder moved "
+                                   << (r.particles.position[j] - centre).norm() / d << " d, rest check "
+                                   << report.settle_time << " s simulated");
+    // The rest check closes the gaps around the larger disc; it does not move the intruder far.
+    CHECK((r.particles.position[j] - centre).norm() < 0.5 * d);
+    // At rest, every contact of the intruder is a small Hertz overlap.
+    for (std::size_t i = 0; i < r.particles.size(); ++i)
+        if (i != j) CHECK((r.particles.position[i] - r.particles.position[j]).norm() > radius + r.particles.radius[i] - 0.02 * d);
+
+    const auto [same, same_report] = resize_intruder<paper_simulation>(ph, b, b.particles.radius[k], spec);
+    CHECK(same_report.moved_discs == 0);
+    CHECK(same.particles.size() == b.particles.size());
+    CHECK((same.particles.position[same.intruder] - centre).norm() < 0.05 * d);
+
+    CHECK_THROWS_AS(resize_intruder<paper_simulation>(ph, b, 0.0, spec), invalid_parameter);
+    CHECK_THROWS_AS(resize_intruder<paper_simulation>(ph, b, 0.7 * b.width, spec), invalid_parameter);  // crosses the walls
+}
+
 TEST_CASE("the drive imposes v_x = A sin(2 pi f t) exactly, y and the rotation stay free") {
     const auto& b = small_bed();
     const physics ph;

@@ -110,6 +110,7 @@ struct settings {
     sc::bed_spec bed;
     sc::drive_spec drive;
     std::optional<fs::path> bed_file;
+    std::optional<double> resize_diameter;  ///< --resize-intruder: the --bed's intruder at this D, same mass [m]
     double mass_factor = 1.0;
     fs::path out = "phase-diagram-out";
     int threads = 1;
@@ -192,7 +193,11 @@ std::optional<settings> parse(int argc, char** argv) {
     app.add_option("--young-modulus", s.physics.young_modulus, "E of every body [Pa] (default 5e6, the paper's)")->default_val(5e6);
     app.add_option("--damping-time", s.physics.damping_time, "a of the viscoelastic normal force [s] (default 1.5e-6, the paper's)")
         ->default_val(1.5e-6);
-    app.add_option("--intruder-diameter", s.physics.intruder_diameter, "D [m] of a prepared bed's intruder (default 0.06)")->default_val(0.06);
+    auto* o_diameter = app.add_option("--intruder-diameter", s.physics.intruder_diameter, "D [m] of a prepared bed's intruder (default 0.06)")->default_val(0.06);
+    double resize_diameter = 0.0;
+    auto* o_resize = app.add_option("--resize-intruder", resize_diameter,
+                                    "with --bed: the bed's intruder at this D [m] and the same mass (the paper's D -> 2D), "
+                                    "the discs it overlaps removed, then settled and checked for rest; made once as DIR/bed-resized.data");
     auto* o_out = app.add_option("--out", out, "output directory (default phase-diagram-out; with --theory: writes DIR/theory.json if given)");
     app.add_option("--threads", s.threads, "runs in parallel on this rank (default 1; results do not depend on it)")->default_val(1);
     app.add_option("--threads-per-run", s.threads_per_run,
@@ -272,11 +277,20 @@ std::optional<settings> parse(int argc, char** argv) {
     if (given(o_bed)) {
         for (const auto* o : {o_particles, o_width, o_depth, o_x, o_bed_seed, o_tolerance})
             if (given(o)) throw usage_error(o->get_name() + ": the bed file fixes the bed; drop it or --bed");
+        if (given(o_diameter))
+            throw usage_error("--intruder-diameter: the bed file fixes the intruder; --resize-intruder resizes it");
+        if (given(o_resize)) {
+            if (!(resize_diameter > 0.0) || !std::isfinite(resize_diameter))
+                throw usage_error("--resize-intruder: must be a positive diameter [m]");
+            s.resize_diameter = resize_diameter;
+        }
         if (s.ensemble == "beds") throw usage_error("--ensemble: 'beds' prepares its beds; drop --bed");
         s.bed_file = fs::path(bed_file);
         std::error_code ec;
         if (!fs::is_regular_file(*s.bed_file, ec) || !std::ifstream(*s.bed_file)) throw usage_error("--bed: cannot read '" + bed_file + "'");
     }
+    if (given(o_resize) && !given(o_bed))
+        throw usage_error("--resize-intruder: resizes the intruder of a --bed (a prepared bed takes --intruder-diameter)");
     if (given(o_particles) && (particles < 1 || particles > 50'000'000)) throw usage_error("--particles: must lie in 1..50000000");
     if (given(o_particles)) s.bed.particles = static_cast<std::size_t>(particles);
     if (given(o_width)) s.bed.width = width;
@@ -725,7 +739,7 @@ std::size_t assemble(const settings& s, const std::vector<run_point>& points, co
 
 /// The bed file of ensemble member `seed` (prepared by rank 0 when missing or stale).
 fs::path bed_path(const settings& s, int seed) {
-    if (s.bed_file) return *s.bed_file;
+    if (s.bed_file) return s.resize_diameter ? s.out / "bed-resized.data" : *s.bed_file;
     const std::uint64_t bed_seed = s.bed.seed + (s.ensemble == "beds" ? static_cast<std::uint64_t>(seed) : 0u);
     return s.out / ("bed-seed" + std::to_string(bed_seed) + ".data");
 }
@@ -739,33 +753,68 @@ std::string bed_title(const settings& s, std::uint64_t seed) {
     return o.str();
 }
 
+/// The first line of a file ("" when it cannot be read): a bed file's title.
+std::string first_line(const fs::path& path) {
+    std::string first;
+    std::ifstream in(path);
+    std::getline(in, first);
+    return first;
+}
+
+/// A progress line every --progress-every wall seconds while a bed settles (a stiff bed can take an hour).
+sc::settle_observer settle_progress_lines(const settings& s, bool quiet) {
+    if (quiet) return {};
+    const auto start = std::chrono::steady_clock::now();
+    return [&s, start, last = start](const sc::settle_progress& p) mutable {
+        const auto now = std::chrono::steady_clock::now();
+        if (std::chrono::duration<double>(now - last).count() < s.progress_every) return;
+        last = now;
+        std::cerr << talus_programs::settle_text("phase_diagram", p.stage, p.time, p.kinetic_energy_per_particle, p.target,
+                                                 std::chrono::duration<double>(now - start).count())
+                  << '\n';
+    };
+}
+
+/// DIR/bed-resized.data: the --bed with its intruder at --resize-intruder (made when missing or
+/// made from another bed or diameter).
+void resize_bed(const settings& s, bool quiet) {
+    const fs::path path = bed_path(s, 0);
+    const std::string title = "talus phase_diagram resized bed source=" + fingerprint(file_text(*s.bed_file)) +
+                              " D=" + format_number(*s.resize_diameter);
+    if (first_line(path) == title) return;
+    sc::bed source;
+    try {
+        source = sc::load_bed(*s.bed_file);
+    } catch (const talus::invalid_parameter& e) {
+        throw usage_error(std::string("--bed: ") + e.what());
+    }
+    if (!quiet) std::cerr << "phase_diagram: resizing the intruder of " << s.bed_file->string() << " to D = "
+                          << format_number(*s.resize_diameter) << " m -> " << path.string() << "\n";
+    const Eigen::Vector2d before = source.particles.position[source.intruder];
+    auto [b, report] =
+        sc::resize_intruder<simulation_type>(s.physics, source, 0.5 * *s.resize_diameter, s.bed, settle_progress_lines(s, quiet));
+    if (!quiet)
+        std::cerr << "phase_diagram: resized in " << format_number(report.wall_seconds) << " s: " << report.moved_discs
+                  << " discs removed, the intruder moved "
+                  << format_number((b.particles.position[b.intruder] - before).norm() / s.physics.mean_diameter)
+                  << " d while settling, depth " << format_number(report.metrics.depth / s.physics.mean_diameter) << " d\n";
+    sc::save_bed(path, b, title);
+}
+
 void prepare_beds(const settings& s, bool quiet) {
-    if (s.bed_file) return;
+    if (s.bed_file) {
+        if (s.resize_diameter) resize_bed(s, quiet);
+        return;
+    }
     const int beds = s.ensemble == "beds" ? s.seeds : 1;
     for (int k = 0; k < beds; ++k) {
         sc::bed_spec spec = s.bed;
         spec.seed = s.bed.seed + static_cast<std::uint64_t>(k);
         const fs::path path = bed_path(s, k);
         const std::string title = bed_title(s, spec.seed);
-        std::string first;
-        {
-            std::ifstream in(path);
-            std::getline(in, first);
-        }
-        if (first == title) continue;
+        if (first_line(path) == title) continue;
         if (!quiet) std::cerr << "phase_diagram: preparing " << path.string() << " (" << spec.particles << " discs)\n";
-        const auto start = std::chrono::steady_clock::now();
-        auto last = start;
-        auto observe = [&](const sc::settle_progress& p) {  // a stiff bed can take an hour
-            const auto now = std::chrono::steady_clock::now();
-            if (quiet || std::chrono::duration<double>(now - last).count() < s.progress_every) return;
-            last = now;
-            const double wall = std::chrono::duration<double>(now - start).count();
-            std::cerr << talus_programs::settle_text("phase_diagram", p.stage, p.time, p.kinetic_energy_per_particle,
-                                                     p.target, wall)
-                      << '\n';
-        };
-        auto [b, report] = sc::prepare_bed<simulation_type>(s.physics, spec, observe);
+        auto [b, report] = sc::prepare_bed<simulation_type>(s.physics, spec, settle_progress_lines(s, quiet));
         if (!quiet)
             std::cerr << "phase_diagram: bed ready in " << format_number(report.wall_seconds) << " s: height "
                       << format_number(report.metrics.bed_height / s.physics.mean_diameter) << " d, depth "

@@ -51,6 +51,13 @@ pd_case("--theory-D named as its flag" "--theory|--theory-D|0" 2 STDERR "^phase_
 pd_case("unreadable --bed" "--bed|/nonexistent/bed.data" 2 STDERR "^phase_diagram: --bed: cannot read")
 pd_case("--bed with --particles" "--bed|${bed}|--particles|100" 2 STDERR "^phase_diagram: --particles: the bed file fixes the bed")
 pd_case("--ensemble unknown" "--ensemble|foo" 2 STDERR "^phase_diagram: --ensemble: must be kick or beds")
+pd_case("--bed with --intruder-diameter" "--bed|${bed}|--intruder-diameter|0.12" 2
+  STDERR "^phase_diagram: --intruder-diameter: the bed file fixes the intruder; --resize-intruder resizes it\n$")
+pd_case("--resize-intruder without --bed" "--resize-intruder|0.12" 2
+  STDERR "^phase_diagram: --resize-intruder: resizes the intruder of a --bed \\(a prepared bed takes --intruder-diameter\\)\n$")
+pd_case("--resize-intruder 0" "--bed|${bed}|--resize-intruder|0" 2 STDERR "^phase_diagram: --resize-intruder: must be a positive diameter \\[m\\]\n$")
+add_test(NAME "phase_diagram cli: --resize-intruder makes the resized bed once, and its runs are not the original bed's"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resize.sh ${tool} ${bed} ${work}/resize)
 # The paper's numbers (section IV): f_c = 9.04 Hz, A_min = 0.54 m/s; g_c = 2 phi/(eps M) = 2*3/(0.5*0.113) = 106.19 m/s^2.
 pd_case("theory, the paper's intruder" "--theory" 0
   STDOUT "f_c   = \\(alpha/2\\) sqrt\\(g/\\(2D\\)\\)  = 9\\.04[0-9]* Hz.*A_min = sqrt\\(g D / 2\\)           = 0\\.542[0-9]* m/s.*g_c   = 2 phi / \\(epsilon M\\)     = 106\\.19[0-9]* m/s")

@@ -481,4 +481,70 @@ std::pair<bed, preparation_report> prepare_bed(const physics& ph, const bed_spec
     return {std::move(placed), report};
 }
 
+/// The paper's D -> D' test in one settled bed: the intruder of `b` gets `radius` at the same
+/// centre and the same mass (its moment of inertia the body model's at the new radius), the bed
+/// discs the new disc overlaps (more deeply than the intruder's contacts at rest) are removed, the bed settles (damped, quenched, with friction: spec's
+/// pour_dt, settle_damping_time, pour_tangential_damping, relax_energy, relax_quiet_time) and is
+/// checked for rest at the paper's parameters as prepare_bed ends (check_dt, check_time,
+/// rest_energy; max_stage_time, threads). Everything else is the bed's own, so a run in it differs from one in `b` only by
+/// the intruder's size (and the discs removed; report.moved_discs counts them).
+template <class Simulation>
+std::pair<bed, preparation_report> resize_intruder(const physics& ph, bed b, double radius, const bed_spec& spec,
+                                                   const settle_observer& observe = {}) {
+    const auto wall_start = std::chrono::steady_clock::now();
+    ph.validate();
+    spec.validate();
+    require_positive("intruder radius", radius);
+    if (!b.has_intruder()) throw invalid_parameter("bed", "has no intruder");
+    const std::size_t k = b.intruder;
+    const Eigen::Vector2d centre = b.particles.position[k];
+    if (centre.x() - radius < 0.0 || centre.x() + radius > b.width || centre.y() - radius < 0.0)
+        throw invalid_parameter("intruder radius", format_number(radius) + " m: the intruder would cross a wall or the floor");
+    // A disc goes when the new disc would overlap it by more than the deepest contact the intruder
+    // has at rest (Hertz overlaps; so the same radius removes nothing).
+    double rest_overlap = 0.0;
+    for (std::size_t i = 0; i < b.particles.size(); ++i)
+        if (i != k)
+            rest_overlap = std::max(rest_overlap, b.particles.radius[k] + b.particles.radius[i] -
+                                                      (b.particles.position[i] - centre).norm());
+    std::vector<char> keep(b.particles.size(), 1);
+    std::size_t removed = 0, removed_before = 0;
+    for (std::size_t i = 0; i < b.particles.size(); ++i) {
+        if (i == k || radius + b.particles.radius[i] - (b.particles.position[i] - centre).norm() <= rest_overlap) continue;
+        keep[i] = 0;
+        ++removed;
+        removed_before += i < k;
+    }
+    b.particles.radius[k] = radius;
+    b.particles.inverse_inertia[k] = 1.0 / ph.body.inertia(b.particles.mass[k], radius);
+    b.particles = detail::kept(b.particles, keep);
+    b.intruder = k - removed_before;
+
+    preparation_report report;
+    report.moved_discs = removed;
+    // The discs around the larger disc fall into the gaps; at the paper's restitution (0.996) they
+    // would rattle for seconds. So first a damped, quenched settle with friction (the pour's law:
+    // friction keeps the intruder where it is, which a frictionless relaxation would not), then
+    // the rest check at the paper's parameters.
+    physics settling = ph;
+    settling.tangential_damping = spec.pour_tangential_damping;
+    for (const bool damped : {true, false}) {
+        auto sim = make_simulation<undriven_t<Simulation>>(damped ? settling : ph, b.width, drive::none{},
+                                                           damped ? spec.settle_damping_time : 0.0);
+        sim.particles() = std::move(b.particles);
+        sim.set_threads(spec.threads);
+        report.settle_steps +=
+            damped ? settle_stage(sim, spec.pour_dt, spec.relax_energy, 0.0, spec.max_stage_time, spec.check_every, true,
+                                  "settle", observe, spec.relax_quiet_time)
+                   : settle_stage(sim, spec.check_dt, spec.rest_energy, spec.check_time, spec.max_stage_time,
+                                  std::min(spec.check_every, spec.check_time), false, "rest check", observe);
+        report.settle_time += sim.time();
+        b.particles = std::move(sim.particles());
+    }
+    report.placement_attempts = 1;
+    report.metrics = measure(b, spec.surface_column * ph.mean_diameter);
+    report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    return {std::move(b), report};
+}
+
 }  // namespace talus::scenario

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# resize.sh PHASE_DIAGRAM BED WORK: --resize-intruder makes DIR/bed-resized.data once (the bed's
+# intruder at the new D, same mass), the runs use it, a rerun reuses it, and the original bed's
+# runs are different runs (their key names the bed).
+set -euo pipefail
+tool=$1 bed=$2 work=$3
+rm -rf "$work"
+status=0
+fail() { echo "FAIL: $*" >&2; status=1; }
+run=(--bed "$bed" --amplitudes 0.1 --frequencies 20 --duration 0.002 --dt 5e-7 --sample-every 5e-4 --out "$work")
+
+err=$("$tool" "${run[@]}" --resize-intruder 0.07 2>&1 >/dev/null)
+[[ $err == *"resized in "*" discs removed"* ]] || fail "no resize report: $err"
+[[ $(head -n 1 "$work/bed-resized.data") == "talus phase_diagram resized bed source="*" D=0.07" ]] ||
+  fail "title: $(head -n 1 "$work/bed-resized.data")"
+grep -q '"D": 0.07' "$work/theory.json" || fail "theory.json is not for D = 0.07 m"
+cp "$work/results.csv" "$work/first.csv"
+
+err=$("$tool" "${run[@]}" --resize-intruder 0.07 2>&1 >/dev/null)
+[[ $err != *"resizing"* ]] || fail "the rerun resized again: $err"
+[[ $err == *"1 already finished, 0 to do"* ]] || fail "the rerun did not find its run: $err"
+cmp -s "$work/results.csv" "$work/first.csv" || fail "the rerun changed results.csv"
+
+err=$("$tool" "${run[@]}" 2>&1 >/dev/null)
+[[ $err == *"0 already finished, 1 to do"* ]] || fail "the original bed's run was taken for the resized one: $err"
+[[ $status -eq 0 ]] && echo "resize: made once, reused, its runs distinct from the original bed's"
+exit $status
