@@ -25,8 +25,9 @@ def main():
     ap.add_argument("--title", default="")
     ap.add_argument("--d", type=float, default=0.01, help="length unit of the rise axis [m]")
     args = ap.parse_args()
-    fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    for spec in args.runs:
+    many = len(args.runs) > 8  # then the legend goes beside the plot and 20 colours x 3 line styles
+    fig, ax = plt.subplots(figsize=(10.5, 5.2) if many else (6.4, 4.2))
+    for k, spec in enumerate(args.runs):
         if "=" not in spec:
             ap.error(f"expected LABEL=TRAJECTORY.csv, got '{spec}'")
         label, path = spec.rsplit("=", 1)
@@ -35,11 +36,15 @@ def main():
             for r in csv.DictReader(f):
                 t.append(float(r["t"]))
                 rise.append(float(r["rise"]) / args.d)
-        ax.plot(t, rise, label=label)
+        style = {"color": plt.cm.tab20(k % 20), "ls": ("-", "--", ":")[k // 20 % 3]} if many else {}
+        ax.plot(t, rise, label=label, **style)
     ax.set_xlabel("t [s]")
     ax.set_ylabel(f"rise [{args.d:g} m]")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    if many:
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), ncol=1 + len(args.runs) // 26, frameon=False)
+    else:
+        ax.legend(fontsize=8)
     if args.title:
         ax.set_title(args.title, fontsize=10)
     fig.tight_layout()
