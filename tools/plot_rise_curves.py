@@ -9,6 +9,7 @@ The picture is written atomically.
 """
 import argparse
 import csv
+import sys
 
 import matplotlib
 
@@ -29,13 +30,16 @@ def main():
     fig, ax = plt.subplots(figsize=(10.5, 5.2) if many else (6.4, 4.2))
     for k, spec in enumerate(args.runs):
         if "=" not in spec:
-            ap.error(f"expected LABEL=TRAJECTORY.csv, got '{spec}'")
+            sys.exit(f"plot_rise_curves: '{spec}': expected LABEL=TRAJECTORY.csv")
         label, path = spec.rsplit("=", 1)
         t, rise = [], []
-        with open(path, newline="") as f:
-            for r in csv.DictReader(f):
-                t.append(float(r["t"]))
-                rise.append(float(r["rise"]) / args.d)
+        try:
+            with open(path, newline="") as f:
+                for r in csv.DictReader(f):
+                    t.append(float(r["t"]))
+                    rise.append(float(r["rise"]) / args.d)
+        except (OSError, KeyError, ValueError) as e:
+            sys.exit(f"plot_rise_curves: {path}: {'missing column ' if isinstance(e, KeyError) else ''}{e}")
         style = {"color": plt.cm.tab20(k % 20), "ls": ("-", "--", ":")[k // 20 % 3]} if many else {}
         ax.plot(t, rise, label=label, **style)
     ax.set_xlabel("t [s]")

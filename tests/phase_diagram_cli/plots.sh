@@ -26,6 +26,20 @@ grep -q '"f_rise": 15' "$work/theory/theory.json" && fail "--rise-tolerance 0.00
 "$python" "$tools/plot_bounds_by_amplitude.py" --out "$work/bounds2.png" "fixture=$work/theory/theory.json" >/dev/null
 is_png "$work/bounds2.png" || fail "plot_bounds_by_amplitude.py did not write bounds2.png"
 
+# Rise curves: many runs (the legend beside the plot), and bad input in one line with no file.
+traj=$(ls "$work"/sweep/runs/*/trajectory.csv | head -n 1)
+curves=()
+for k in $(seq 1 12); do curves+=("run $k=$traj"); done
+"$python" "$tools/plot_rise_curves.py" --out "$work/rise.png" --title "12 curves" "${curves[@]}" >/dev/null
+is_png "$work/rise.png" || fail "plot_rise_curves.py did not write rise.png"
+for spec in "$traj" "missing=$work/none.csv" "header=$work/sweep/results.csv"; do
+  if err=$("$python" "$tools/plot_rise_curves.py" --out "$work/bad-rise.png" "$spec" 2>&1); then
+    fail "plot_rise_curves.py accepted '$spec'"
+  fi
+  [[ $err == "plot_rise_curves: "* && $(wc -l <<<"$err") -eq 1 ]] || fail "plot_rise_curves message for '$spec': $err"
+done
+[[ ! -e $work/bad-rise.png ]] || fail "a refused rise plot left bad-rise.png"
+
 # Bad input: no LABEL=, and a theory.json without the per-amplitude estimates.
 if err=$("$python" "$tools/plot_bounds_by_amplitude.py" --out "$work/bad.png" "$work/sweep/theory.json" 2>&1); then
   fail "a sweep without LABEL= was accepted"
