@@ -483,11 +483,13 @@ std::pair<bed, preparation_report> prepare_bed(const physics& ph, const bed_spec
 
 /// The paper's D -> D' test in one settled bed: the intruder of `b` gets `radius` at the same
 /// centre and the same mass (its moment of inertia the body model's at the new radius), the bed
-/// discs the new disc overlaps (more deeply than the intruder's contacts at rest) are removed, the bed settles (damped, quenched, with friction: spec's
-/// pour_dt, settle_damping_time, pour_tangential_damping, relax_energy, relax_quiet_time) and is
-/// checked for rest at the paper's parameters as prepare_bed ends (check_dt, check_time,
-/// rest_energy; max_stage_time, threads). Everything else is the bed's own, so a run in it differs from one in `b` only by
-/// the intruder's size (and the discs removed; report.moved_discs counts them).
+/// discs the new disc overlaps (more deeply than the intruder's contacts at rest) are removed, the
+/// bed settles (damped, quenched, with friction: spec's pour_dt, settle_damping_time,
+/// pour_tangential_damping, relax_energy, relax_quiet_time) and is checked for rest at the
+/// paper's parameters as prepare_bed ends (check_dt, check_time, rest_energy; max_stage_time,
+/// threads). Everything else is the bed's own, so a run in it differs from one in `b` only by the
+/// intruder's size (and the discs removed; report.moved_discs counts them). On a 20,000-disc bed
+/// the settle has not yet been seen to finish (docs/reproduction.md, "Full-scale plan").
 template <class Simulation>
 std::pair<bed, preparation_report> resize_intruder(const physics& ph, bed b, double radius, const bed_spec& spec,
                                                    const settle_observer& observe = {}) {
