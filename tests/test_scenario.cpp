@@ -393,7 +393,7 @@ TEST_CASE("resize_intruder: D -> D' at the same mass in the same bed, the overla
     MESSAGE("resized 6 d -> 8 d: " << overlapped << " discs removed, intruder moved "
                                    << (r.particles.position[j] - centre).norm() / d << " d, rest check "
                                    << report.settle_time << " s simulated");
-    // The rest check closes the gaps around the larger disc; it does not move the intruder far.
+    // The relaxation closes the gaps around the larger disc with the intruder held; released, it hardly moves.
     CHECK((r.particles.position[j] - centre).norm() < 0.5 * d);
     // At rest, every contact of the intruder is a small Hertz overlap.
     for (std::size_t i = 0; i < r.particles.size(); ++i)

@@ -308,6 +308,39 @@ std::uint64_t settle_stage(Undriven& sim, double dt, double target, double min_t
     }
 }
 
+namespace detail {
+
+/// One settling stage of `b` in an undriven `Simulation` with contact law `law` and damping time
+/// `damping_time`: `stage(sim)` runs it and returns its steps; steps and simulated time go to `report`.
+template <class Simulation, class Stage>
+void settle_in(bed& b, const physics& law, double damping_time, int threads, preparation_report& report, Stage&& stage) {
+    auto sim = make_simulation<undriven_t<Simulation>>(law, b.width, drive::none{}, damping_time);
+    sim.particles() = std::move(b.particles);
+    sim.set_threads(threads);
+    report.settle_steps += stage(sim);
+    report.settle_time += sim.time();
+    b.particles = std::move(sim.particles());
+}
+
+/// The frictionless, quenched relaxation (relax_dt, relax_energy, relax_quiet_time); the spins
+/// are dropped first, since without friction nothing can change them.
+template <class Undriven>
+std::uint64_t relax(Undriven& sim, const bed_spec& spec, std::string_view stage, const settle_observer& observe) {
+    for (auto& w : sim.particles().angular_velocity) w = 0.0;
+    return settle_stage(sim, spec.relax_dt, spec.relax_energy, 0.0, spec.max_stage_time, spec.check_every, true, stage,
+                        observe, spec.relax_quiet_time);
+}
+
+/// The paper's rest check: check_time at check_dt with the paper's parameters, then the kinetic
+/// energy per particle below rest_energy.
+template <class Undriven>
+std::uint64_t rest_check(Undriven& sim, const bed_spec& spec, const settle_observer& observe) {
+    return settle_stage(sim, spec.check_dt, spec.rest_energy, spec.check_time, spec.max_stage_time,
+                        std::min(spec.check_every, spec.check_time), false, "rest check", observe);
+}
+
+}  // namespace detail
+
 /// Refuses a bed spec that cannot work before any time is spent: bad values, an intruder within
 /// 1 d of a wall, a depth outside the expected bed (packing fraction about 0.82).
 inline void check_bed_spec(const physics& ph, const bed_spec& spec) {
@@ -346,7 +379,6 @@ std::pair<bed, preparation_report> prepare_bed(const physics& ph, const bed_spec
                                                const settle_observer& observe = {}) {
     const auto wall_start = std::chrono::steady_clock::now();
     check_bed_spec(ph, spec);
-    using undriven_sim = undriven_t<Simulation>;
     const double d = ph.mean_diameter;
     const double width = spec.width * d;
     const double R = ph.intruder_radius();
@@ -368,30 +400,16 @@ std::pair<bed, preparation_report> prepare_bed(const physics& ph, const bed_spec
     auto run_stage = [&](bed& b, stage which) {
         const physics& law = which == stage::pour ? pouring : which == stage::relax ? frictionless : ph;
         const double a = which == stage::check ? 0.0 : spec.settle_damping_time;
-        auto sim = make_simulation<undriven_sim>(law, width, drive::none{}, a);
-        sim.particles() = std::move(b.particles);
-        sim.set_threads(spec.threads);
-        // Without friction nothing can change a spin: drop those left by the pour.
-        if (which == stage::relax)
-            for (auto& w : sim.particles().angular_velocity) w = 0.0;
-        switch (which) {
-            case stage::pour:
-                report.settle_steps += settle_stage(sim, spec.pour_dt, spec.pour_energy, 0.0, spec.max_stage_time,
-                                                    spec.check_every, false, "pour", observe);
-                break;
-            case stage::relax:
-                report.settle_steps += settle_stage(sim, spec.relax_dt, spec.relax_energy, 0.0,
-                                                    spec.max_stage_time, spec.check_every, true, "relax", observe,
-                                                    spec.relax_quiet_time);
-                break;
-            case stage::check:
-                report.settle_steps += settle_stage(sim, spec.check_dt, spec.rest_energy, spec.check_time,
-                                                    spec.max_stage_time, std::min(spec.check_every, spec.check_time),
-                                                    false, "rest check", observe);
-                break;
-        }
-        report.settle_time += sim.time();
-        b.particles = std::move(sim.particles());
+        detail::settle_in<Simulation>(b, law, a, spec.threads, report, [&](auto& sim) {
+            switch (which) {
+                case stage::pour:
+                    return settle_stage(sim, spec.pour_dt, spec.pour_energy, 0.0, spec.max_stage_time, spec.check_every,
+                                        false, "pour", observe);
+                case stage::relax: return detail::relax(sim, spec, "relax", observe);
+                case stage::check: break;
+            }
+            return detail::rest_check(sim, spec, observe);
+        });
     };
 
     // 1. Deposit the discs and let them come to rest.
@@ -483,13 +501,12 @@ std::pair<bed, preparation_report> prepare_bed(const physics& ph, const bed_spec
 
 /// The paper's D -> D' test in one settled bed: the intruder of `b` gets `radius` at the same
 /// centre and the same mass (its moment of inertia the body model's at the new radius), the bed
-/// discs the new disc overlaps (more deeply than the intruder's contacts at rest) are removed, the
-/// bed settles (damped, quenched, with friction: spec's pour_dt, settle_damping_time,
-/// pour_tangential_damping, relax_energy, relax_quiet_time) and is checked for rest at the
-/// paper's parameters as prepare_bed ends (check_dt, check_time, rest_energy; max_stage_time,
-/// threads). Everything else is the bed's own, so a run in it differs from one in `b` only by the
-/// intruder's size (and the discs removed; report.moved_discs counts them). On a 20,000-disc bed
-/// the settle has not yet been seen to finish (docs/reproduction.md, "Full-scale plan").
+/// discs the new disc overlaps (more deeply than the intruder's contacts at rest) are removed, and
+/// the bed settles as prepare_bed's does: the frictionless, quenched relaxation (relax_dt,
+/// settle_damping_time, relax_energy, relax_quiet_time), first with the intruder held, then
+/// free, and the rest check at the paper's parameters (check_dt, check_time, rest_energy;
+/// max_stage_time, threads). Everything else is the bed's own, so a run in it differs from one in
+/// `b` only by the intruder's size (and the discs removed; report.moved_discs counts them).
 template <class Simulation>
 std::pair<bed, preparation_report> resize_intruder(const physics& ph, bed b, double radius, const bed_spec& spec,
                                                    const settle_observer& observe = {}) {
@@ -524,25 +541,23 @@ std::pair<bed, preparation_report> resize_intruder(const physics& ph, bed b, dou
 
     preparation_report report;
     report.moved_discs = removed;
-    // The discs around the larger disc fall into the gaps; at the paper's restitution (0.996) they
-    // would rattle for seconds. So first a damped, quenched settle with friction (the pour's law:
-    // friction keeps the intruder where it is, which a frictionless relaxation would not), then
-    // the rest check at the paper's parameters.
-    physics settling = ph;
-    settling.tangential_damping = spec.pour_tangential_damping;
-    for (const bool damped : {true, false}) {
-        auto sim = make_simulation<undriven_t<Simulation>>(damped ? settling : ph, b.width, drive::none{},
-                                                           damped ? spec.settle_damping_time : 0.0);
-        sim.particles() = std::move(b.particles);
-        sim.set_threads(spec.threads);
-        report.settle_steps +=
-            damped ? settle_stage(sim, spec.pour_dt, spec.relax_energy, 0.0, spec.max_stage_time, spec.check_every, true,
-                                  "settle", observe, spec.relax_quiet_time)
-                   : settle_stage(sim, spec.check_dt, spec.rest_energy, spec.check_time, spec.max_stage_time,
-                                  std::min(spec.check_every, spec.check_time), false, "rest check", observe);
-        report.settle_time += sim.time();
-        b.particles = std::move(sim.particles());
-    }
+    // As prepare_bed ends: frictionless, quenched relaxations, then the rest check with friction
+    // (a frictional settle does not come to rest: a viscous tangential force holds nothing at zero
+    // sliding speed, so the bed creeps). First with the intruder held (zero inverse mass), so the
+    // discs close the gaps around it and it stays where it was; then free, so it finds its force
+    // balance (released unbalanced, it would ring for seconds at the paper's restitution).
+    physics frictionless = ph;
+    frictionless.friction_bed = frictionless.friction_intruder = frictionless.friction_wall = 0.0;
+    b.particles.inverse_mass[b.intruder] = 0.0;
+    b.particles.velocity[b.intruder].setZero();
+    detail::settle_in<Simulation>(b, frictionless, spec.settle_damping_time, spec.threads, report,
+                                  [&](auto& sim) { return detail::relax(sim, spec, "relax, intruder held", observe); });
+    b.particles.inverse_mass[b.intruder] = 1.0 / b.particles.mass[b.intruder];
+    b.particles.velocity[b.intruder].setZero();
+    detail::settle_in<Simulation>(b, frictionless, spec.settle_damping_time, spec.threads, report,
+                                  [&](auto& sim) { return detail::relax(sim, spec, "relax", observe); });
+    detail::settle_in<Simulation>(b, ph, 0.0, spec.threads, report,
+                                  [&](auto& sim) { return detail::rest_check(sim, spec, observe); });
     report.placement_attempts = 1;
     report.metrics = measure(b, spec.surface_column * ph.mean_diameter);
     report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
