@@ -14,6 +14,17 @@ function(talus_add_test name source)
   endif()
   target_compile_definitions(${name} PRIVATE DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
     TALUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TALUS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  # Parsing talus, Eigen, Boost and doctest is half of each test's compile time: one precompiled
+  # header for every test built with the same options.
+  get_property(pch_owner GLOBAL PROPERTY talus_test_pch_owner)
+  if(ARGN OR NOT pch_owner)
+    target_precompile_headers(${name} PRIVATE talus_include.hpp <doctest/doctest.h>)
+    if(NOT ARGN)
+      set_property(GLOBAL PROPERTY talus_test_pch_owner ${name})
+    endif()
+  else()
+    target_precompile_headers(${name} REUSE_FROM ${pch_owner})
+  endif()
   # Passive OpenMP waits: spinning threads starve each other on a loaded 2-core CI machine.
   doctest_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endfunction()
