@@ -6977,6 +6977,12 @@ std::uint64_t settle_stage(Undriven& sim, double dt, double target, double min_t
 
 namespace detail {
 
+/// `ph` with every friction coefficient zero (the relaxation's law).
+inline physics without_friction(physics ph) {
+    ph.friction_bed = ph.friction_intruder = ph.friction_wall = 0.0;
+    return ph;
+}
+
 /// One settling stage of `b` in an undriven `Simulation` with contact law `law` and damping time
 /// `damping_time`: `stage(sim)` runs it and returns its steps; steps and simulated time go to `report`.
 template <class Simulation, class Stage>
@@ -7061,8 +7067,7 @@ std::pair<bed, preparation_report> prepare_bed(const physics& ph, const bed_spec
     preparation_report report;
     physics pouring = ph;
     pouring.tangential_damping = spec.pour_tangential_damping;
-    physics frictionless = ph;
-    frictionless.friction_bed = frictionless.friction_intruder = frictionless.friction_wall = 0.0;
+    const physics frictionless = detail::without_friction(ph);
     enum class stage { pour, relax, check };
     auto run_stage = [&](bed& b, stage which) {
         const physics& law = which == stage::pour ? pouring : which == stage::relax ? frictionless : ph;
@@ -7213,8 +7218,7 @@ std::pair<bed, preparation_report> resize_intruder(const physics& ph, bed b, dou
     // sliding speed, so the bed creeps). First with the intruder held (zero inverse mass), so the
     // discs close the gaps around it and it stays where it was; then free, so it finds its force
     // balance (released unbalanced, it would ring for seconds at the paper's restitution).
-    physics frictionless = ph;
-    frictionless.friction_bed = frictionless.friction_intruder = frictionless.friction_wall = 0.0;
+    const physics frictionless = detail::without_friction(ph);
     b.particles.inverse_mass[b.intruder] = 0.0;
     b.particles.velocity[b.intruder].setZero();
     detail::settle_in<Simulation>(b, frictionless, spec.settle_damping_time, spec.threads, report,
