@@ -391,8 +391,8 @@ TEST_CASE("resize_intruder: D -> D' at the same mass in the same bed, the overla
     }
     CHECK(report.metrics.kinetic_energy_per_particle < spec.rest_energy);
     MESSAGE("resized 6 d -> 8 d: " << overlapped << " discs removed, intruder moved "
-                                   << (r.particles.position[j] - centre).norm() / d << " d, rest check "
-                                   << report.settle_time << " s simulated");
+                                   << (r.particles.position[j] - centre).norm() / d << " d, "
+                                   << report.settle_time << " s simulated (relaxations and rest check)");
     // The relaxation closes the gaps around the larger disc with the intruder held; released, it hardly moves.
     CHECK((r.particles.position[j] - centre).norm() < 0.5 * d);
     // At rest, every contact of the intruder is a small Hertz overlap.

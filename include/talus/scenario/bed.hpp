@@ -406,13 +406,10 @@ std::pair<bed, preparation_report> prepare_bed(const physics& ph, const bed_spec
         const physics& law = which == stage::pour ? pouring : which == stage::relax ? frictionless : ph;
         const double a = which == stage::check ? 0.0 : spec.settle_damping_time;
         detail::settle_in<Simulation>(b, law, a, spec.threads, report, [&](auto& sim) {
-            switch (which) {
-                case stage::pour:
-                    return settle_stage(sim, spec.pour_dt, spec.pour_energy, 0.0, spec.max_stage_time, spec.check_every,
-                                        false, "pour", observe);
-                case stage::relax: return detail::relax(sim, spec, "relax", observe);
-                case stage::check: break;
-            }
+            if (which == stage::pour)
+                return settle_stage(sim, spec.pour_dt, spec.pour_energy, 0.0, spec.max_stage_time, spec.check_every,
+                                    false, "pour", observe);
+            if (which == stage::relax) return detail::relax(sim, spec, "relax", observe);
             return detail::rest_check(sim, spec, observe);
         });
     };
@@ -557,7 +554,6 @@ std::pair<bed, preparation_report> resize_intruder(const physics& ph, bed b, dou
     detail::settle_in<Simulation>(b, frictionless, spec.settle_damping_time, spec.threads, report,
                                   [&](auto& sim) { return detail::relax(sim, spec, "relax, intruder held", observe); });
     b.particles.inverse_mass[b.intruder] = 1.0 / b.particles.mass[b.intruder];
-    b.particles.velocity[b.intruder].setZero();
     detail::settle_in<Simulation>(b, frictionless, spec.settle_damping_time, spec.threads, report,
                                   [&](auto& sim) { return detail::relax(sim, spec, "relax", observe); });
     detail::settle_in<Simulation>(b, ph, 0.0, spec.threads, report,
