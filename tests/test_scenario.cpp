@@ -2,10 +2,6 @@
 // rise analysis. One small bed (150 discs) is prepared once and shared by the cases.
 #include "talus_include.hpp"
 
-#if __has_include(<talus/scenario/scenario.hpp>)
-#include <talus/scenario/scenario.hpp>
-#endif
-
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -15,8 +11,6 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#ifdef TALUS_SCENARIO_AVAILABLE
 
 using namespace talus;
 using namespace talus::scenario;
@@ -596,11 +590,3 @@ TEST_CASE("trajectory columns") {
     const std::vector<std::string> expected{"t", "x", "y", "rise", "vx", "vy", "omega", "depth"};
     CHECK(sample_columns() == expected);
 }
-
-#else
-
-TEST_CASE("scenario headers are not in this build's talus.hpp") {
-    WARN_MESSAGE(false, "talus/scenario is not part of the umbrella header used by this build; scenario tests skipped");
-}
-
-#endif

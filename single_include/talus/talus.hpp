@@ -6479,8 +6479,6 @@ inline void require_time_step(const time_step_report& report) {
 // The paper's experiment (Huang, Ran, Blumenfeld): the composed model, bed preparation, the
 // oscillating-intruder run and its analysis, beds as LAMMPS data files. docs/scenario.md.
 
-#define TALUS_SCENARIO_AVAILABLE 1
-
 // ---- begin talus/scenario/bed.hpp ----
 // Bed preparation: deposit polydisperse discs on a jittered lattice, settle them under gravity,
 // cut a hole at the target depth below the free surface for the intruder, settle again, and

@@ -2,8 +2,6 @@
 // The paper's experiment (Huang, Ran, Blumenfeld): the composed model, bed preparation, the
 // oscillating-intruder run and its analysis, beds as LAMMPS data files. docs/scenario.md.
 
-#define TALUS_SCENARIO_AVAILABLE 1
-
 #include <talus/scenario/bed.hpp>
 #include <talus/scenario/bed_file.hpp>
 #include <talus/scenario/experiment.hpp>
