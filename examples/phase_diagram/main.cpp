@@ -237,8 +237,13 @@ std::optional<settings> parse(int argc, char** argv) {
     }
     (void)o_theory;
     if (!theory_results.empty()) s.theory_results = fs::path(theory_results);
+    // The library's wording (talus::invalid_parameter), so every refusal of a number reads alike.
     auto require_finite_non_negative = [](const char* flag, double v) {
-        if (!(v >= 0.0) || !std::isfinite(v)) throw usage_error(std::string(flag) + ": must be finite and not negative");
+        if (!(v >= 0.0) || !std::isfinite(v))
+            throw usage_error(std::string(flag) + ": must be finite and not negative, got " + format_number(v));
+    };
+    auto require_positive_finite = [](const char* flag, double v) {
+        if (!(v > 0.0) || !std::isfinite(v)) throw usage_error(std::string(flag) + ": must be positive and finite, got " + format_number(v));
     };
     require_finite_non_negative("--sink-tolerance", s.sink_tolerance);
     require_finite_non_negative("--rise-tolerance", s.rise_tolerance);
@@ -257,18 +262,18 @@ std::optional<settings> parse(int argc, char** argv) {
     if (s.seeds < 1 || s.seeds > 10000) throw usage_error("--seeds: must lie in 1..10000");
     if (s.ensemble != "kick" && s.ensemble != "beds") throw usage_error("--ensemble: must be kick or beds, got '" + s.ensemble + "'");
     require_finite_non_negative("--kick", s.kick);
-    if (!(s.mass_factor > 0.0) || !std::isfinite(s.mass_factor)) throw usage_error("--mass-factor: must be positive and finite");
+    require_positive_finite("--mass-factor", s.mass_factor);
     if (s.threads < 1 || s.threads > 1024) throw usage_error("--threads: must lie in 1..1024");
     if (s.threads_per_run < 1 || s.threads_per_run > 1024) throw usage_error("--threads-per-run: must lie in 1..1024");
     require_finite_non_negative("--checkpoint-every", s.checkpoint_every);
-    if (!(s.progress_every > 0.0) || !std::isfinite(s.progress_every)) throw usage_error("--progress-every: must be positive");
+    require_positive_finite("--progress-every", s.progress_every);
     // No fixed upper bound: the time-step check against the bed's contact time decides (below).
-    if (!(s.drive.dt > 0.0) || !std::isfinite(s.drive.dt)) throw usage_error("--dt: must be positive and finite, got " + format_number(s.drive.dt));
-    if (!(s.drive.duration > 0.0) || !std::isfinite(s.drive.duration)) throw usage_error("--duration: must be positive and finite");
+    require_positive_finite("--dt", s.drive.dt);
+    require_positive_finite("--duration", s.drive.duration);
     if (s.drive.duration / s.drive.dt > 1e12) throw usage_error("--duration: more than 1e12 steps of --dt");
     if (!(s.drive.sample_every >= s.drive.dt * (1 - 1e-9)) || !std::isfinite(s.drive.sample_every))
         throw usage_error("--sample-every: must be finite and not shorter than --dt");
-    if (!(s.drive.initial_window > 0.0) || !std::isfinite(s.drive.initial_window)) throw usage_error("--initial-window: must be positive");
+    require_positive_finite("--initial-window", s.drive.initial_window);
     try {
         s.physics.validate();
     } catch (const talus::invalid_parameter& e) {
@@ -280,8 +285,7 @@ std::optional<settings> parse(int argc, char** argv) {
         if (given(o_diameter))
             throw usage_error("--intruder-diameter: the bed file fixes the intruder; --resize-intruder resizes it");
         if (given(o_resize)) {
-            if (!(resize_diameter > 0.0) || !std::isfinite(resize_diameter))
-                throw usage_error("--resize-intruder: must be a positive diameter [m]");
+            require_positive_finite("--resize-intruder", resize_diameter);
             s.resize_diameter = resize_diameter;
         }
         if (s.ensemble == "beds") throw usage_error("--ensemble: 'beds' prepares its beds; drop --bed");

@@ -55,7 +55,9 @@ pd_case("--bed with --intruder-diameter" "--bed|${bed}|--intruder-diameter|0.12"
   STDERR "^phase_diagram: --intruder-diameter: the bed file fixes the intruder; --resize-intruder resizes it\n$")
 pd_case("--resize-intruder without --bed" "--resize-intruder|0.12" 2
   STDERR "^phase_diagram: --resize-intruder: resizes the intruder of a --bed \\(a prepared bed takes --intruder-diameter\\)\n$")
-pd_case("--resize-intruder 0" "--bed|${bed}|--resize-intruder|0" 2 STDERR "^phase_diagram: --resize-intruder: must be a positive diameter \\[m\\]\n$")
+pd_case("--resize-intruder 0" "--bed|${bed}|--resize-intruder|0" 2 STDERR "^phase_diagram: --resize-intruder: must be positive and finite, got 0\n$")
+pd_case("--mass-factor negative" "--mass-factor|-2" 2 STDERR "^phase_diagram: --mass-factor: must be positive and finite, got -2\n$")
+pd_case("--initial-window 0" "--initial-window|0" 2 STDERR "^phase_diagram: --initial-window: must be positive and finite, got 0\n$")
 add_test(NAME "phase_diagram cli: --resize-intruder makes the resized bed once, and its runs are not the original bed's"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resize.sh ${tool} ${bed} ${work}/resize)
 # The paper's numbers (section IV): f_c = 9.04 Hz, A_min = 0.54 m/s; g_c = 2 phi/(eps M) = 2*3/(0.5*0.113) = 106.19 m/s^2.
@@ -79,7 +81,7 @@ pd_case("theory, the boundaries at each amplitude from a results.csv" "--theory|
     at A = 1 m/s \\(3 runs\\): f_rise = 15 \\+- 5 Hz \\(0 on the wrong side\\)
     at A = 2 m/s \\(3 runs\\): f_rise = 15 \\+- 5 Hz \\(0 on the wrong side\\)
 $")
-pd_case("--rise-tolerance negative" "--theory|--rise-tolerance|-1" 2 STDERR "^phase_diagram: --rise-tolerance: must be finite and not negative\n$")
+pd_case("--rise-tolerance negative" "--theory|--rise-tolerance|-1" 2 STDERR "^phase_diagram: --rise-tolerance: must be finite and not negative, got -1\n$")
 
 # Preparing a bed (an hour for a stiff one) shows each stage's kinetic energy against its target.
 pd_case("bed preparation shows its progress" "--particles|150|--width|12|--depth|5|--amplitudes|0.1|--frequencies|5|--duration|0.002|--sample-every|5e-4|--progress-every|1e-9|--out|${work}/prep_progress" 0
