@@ -61,9 +61,9 @@ TEST_CASE("material::validate: the Poisson ratio must lie in the open interval (
         CHECK_THROWS_WITH_AS(m.validate(), doctest::Contains("material 'glass' poisson_ratio: must lie in (-1, 0.5)"), invalid_parameter);
     }
     m.poisson_ratio = 0.5;
-    CHECK(refusal([&] { m.validate(); }).second == "material 'glass' poisson_ratio: must lie in (-1, 0.5), got 0.500000");
+    CHECK(refusal([&] { m.validate(); }).second == "material 'glass' poisson_ratio: must lie in (-1, 0.5), got 0.5");
     m.poisson_ratio = -1.0;
-    CHECK(refusal([&] { m.validate(); }).second == "material 'glass' poisson_ratio: must lie in (-1, 0.5), got -1.000000");
+    CHECK(refusal([&] { m.validate(); }).second == "material 'glass' poisson_ratio: must lie in (-1, 0.5), got -1");
     for (double good : {0.4999, -0.9999, 0.0}) {
         CAPTURE(good);
         m.poisson_ratio = good;
@@ -101,14 +101,19 @@ TEST_CASE("scenario::physics::validate: moduli, densities and the Poisson ratio"
     };
     const std::vector<bad_case> cases{
         {"young modulus", [](scenario::physics& p) { p.young_modulus = 0.0; }, "must be positive and finite, got 0"},
-        {"young modulus", [](scenario::physics& p) { p.young_modulus = -5e6; }, "must be positive and finite, got -5000000"},
-        {"young modulus", [](scenario::physics& p) { p.young_modulus = not_a_number; }, "must be positive and finite"},
+        {"young modulus", [](scenario::physics& p) { p.young_modulus = -5e6; }, "must be positive and finite, got -5e+06"},
+        {"young modulus", [](scenario::physics& p) { p.young_modulus = not_a_number; }, "must be positive and finite, got nan"},
+        {"young modulus", [](scenario::physics& p) { p.young_modulus = -inf; }, "must be positive and finite, got -inf"},
         {"bed density", [](scenario::physics& p) { p.bed_density = 0.0; }, "must be positive and finite, got 0"},
         {"bed density", [](scenario::physics& p) { p.bed_density = -2500.0; }, "must be positive and finite, got -2500"},
         {"intruder density", [](scenario::physics& p) { p.intruder_density = 0.0; }, "must be positive and finite, got 0"},
         {"intruder density", [](scenario::physics& p) { p.intruder_density = -1.0; }, "must be positive and finite, got -1"},
         {"poisson ratio", [](scenario::physics& p) { p.poisson_ratio = 0.5; }, "must lie in (-1, 0.5), got 0.5"},
         {"poisson ratio", [](scenario::physics& p) { p.poisson_ratio = -1.0; }, "must lie in (-1, 0.5), got -1"},
+        // The value exactly as given (shortest round-trip text), not rounded to six decimals.
+        {"bed friction", [](scenario::physics& p) { p.friction_bed = -0.3; }, "must be finite and not negative, got -0.3"},
+        {"wall friction", [](scenario::physics& p) { p.friction_wall = inf; }, "must be finite and not negative, got inf"},
+        {"gravity", [](scenario::physics& p) { p.gravity = -1e-9; }, "must be positive and finite, got -1e-09"},
     };
     for (const auto& c : cases) {
         CAPTURE(c.parameter);
@@ -117,7 +122,7 @@ TEST_CASE("scenario::physics::validate: moduli, densities and the Poisson ratio"
         c.spoil(p);
         const auto [parameter, message] = refusal([&] { p.validate(); });
         CHECK(parameter == c.parameter);
-        CHECK(message.rfind(std::string(c.parameter) + ": " + c.problem, 0) == 0);
+        CHECK(message == std::string(c.parameter) + ": " + c.problem);
         // make_simulation validates too: no simulation is built from bad constants.
         const std::string expected = std::string(c.parameter) + ": " + c.problem;
         CHECK_THROWS_WITH_AS(scenario::make_simulation<scenario::paper_simulation>(p, 0.2), doctest::Contains(expected.c_str()),

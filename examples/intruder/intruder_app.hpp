@@ -189,14 +189,13 @@ inline std::optional<settings> parse(int argc, char** argv) {
         throw usage_error("--seed", "must be an integer in 0.." + std::to_string(UINT64_MAX) + ", got '" + seed + "'");
     // A preset's intruder position belongs to its own bed size.
     s.bed.intruder_x = given(o_intruder_x) ? intruder_x : given(o_width) ? -1.0 : p.intruder_x;
-    if (!(s.bed.width > 0.0) || !std::isfinite(s.bed.width)) throw usage_error("--width", "must be positive and finite");
+    talus::require_positive("--width", s.bed.width);
     if (s.bed.width < 3.0 + s.physics.intruder_diameter / s.physics.mean_diameter)
         throw usage_error("--width", "must be at least " +
                                          talus::io::format_number(3.0 + s.physics.intruder_diameter / s.physics.mean_diameter) +
                                          " d to hold the intruder and a disc beside it, got " + talus::io::format_number(s.bed.width));
-    if (!(s.bed.depth > 0.0) || !std::isfinite(s.bed.depth)) throw usage_error("--depth", "must be positive and finite");
-    if (given(o_intruder_x) && (!std::isfinite(intruder_x) || intruder_x < 0.0))
-        throw usage_error("--intruder-x", "must be finite and not negative");
+    talus::require_positive("--depth", s.bed.depth);
+    if (given(o_intruder_x)) talus::require_non_negative("--intruder-x", intruder_x);
 
     // Drive.
     s.drive.amplitude = given(o_amplitude) ? amplitude : p.amplitude;
@@ -204,13 +203,13 @@ inline std::optional<settings> parse(int argc, char** argv) {
     s.drive.duration = given(o_duration) ? duration : p.duration;
     s.drive.dt = given(o_dt) ? dt : p.dt;
     s.drive.sample_every = given(o_sample) ? sample_every : p.sample_every;
-    if (!std::isfinite(s.drive.amplitude)) throw usage_error("--amplitude", "must be finite");
-    if (!(s.drive.frequency > 0.0) || !std::isfinite(s.drive.frequency)) throw usage_error("--frequency", "must be positive and finite");
-    if (!(s.drive.duration >= 0.0) || !std::isfinite(s.drive.duration)) throw usage_error("--duration", "must be finite and not negative");
-    if (!(s.drive.dt > 0.0) || !std::isfinite(s.drive.dt)) throw usage_error("--dt", "must be positive and finite");
+    talus::require_finite("--amplitude", s.drive.amplitude);
+    talus::require_positive("--frequency", s.drive.frequency);
+    talus::require_non_negative("--duration", s.drive.duration);
+    talus::require_positive("--dt", s.drive.dt);
     // No fixed upper bound: the time-step check against the bed's contact time decides (run()).
     if (s.drive.duration / s.drive.dt > 1e12) throw usage_error("--duration", "more than 1e12 steps of --dt");
-    if (!(s.drive.sample_every > 0.0) || !std::isfinite(s.drive.sample_every)) throw usage_error("--sample-every", "must be positive and finite");
+    talus::require_positive("--sample-every", s.drive.sample_every);
     if (s.drive.sample_every < s.drive.dt * (1.0 - 1e-9)) throw usage_error("--sample-every", "must not be shorter than --dt");
     if (threads < 1 || threads > 1024) throw usage_error("--threads", "must lie in 1..1024");
     s.drive.threads = s.bed.threads = threads;

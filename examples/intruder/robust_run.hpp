@@ -64,7 +64,7 @@ inline void add_options(CLI::App& app, options& o) {
 inline void validate(const options& o, double dt) {
     const auto interval = [&](const char* flag, const std::optional<double>& v) {
         if (!v) return;
-        if (!(*v > 0.0) || !std::isfinite(*v)) throw talus::invalid_parameter(flag, "must be positive and finite, got " + talus::io::format_number(*v));
+        talus::require_positive(flag, *v);
         if (*v < dt * (1.0 - 1e-9)) throw talus::invalid_parameter(flag, "must not be shorter than --dt");
     };
     if (!o.checkpoint && o.checkpoint_every) throw talus::invalid_parameter("--checkpoint-every", "needs --checkpoint FILE");

@@ -237,101 +237,89 @@ std::optional<settings> parse(int argc, char** argv) {
     }
     (void)o_theory;
     if (!theory_results.empty()) s.theory_results = fs::path(theory_results);
-    // The library's wording (talus::invalid_parameter), so every refusal of a number reads alike.
-    auto require_finite_non_negative = [](const char* flag, double v) {
-        if (!(v >= 0.0) || !std::isfinite(v))
-            throw usage_error(std::string(flag) + ": must be finite and not negative, got " + format_number(v));
-    };
-    auto require_positive_finite = [](const char* flag, double v) {
-        if (!(v > 0.0) || !std::isfinite(v)) throw usage_error(std::string(flag) + ": must be positive and finite, got " + format_number(v));
-    };
-    require_finite_non_negative("--sink-tolerance", s.sink_tolerance);
-    require_finite_non_negative("--rise-tolerance", s.rise_tolerance);
-    if (s.theory) {
-        try {
-            s.cavity.validate();
-        } catch (const talus::invalid_parameter& e) {
-            throw flag_error(e, true);
-        }
-        if (o_out->count() > 0) s.theory_out = fs::path(out);
-        return s;
-    }
-    s.amplitudes = parse_list("--amplitudes", amplitudes, false);
-    s.frequencies = parse_list("--frequencies", frequencies, true);
-    auto given = [](const CLI::Option* o) { return o->count() > 0; };
-    if (s.seeds < 1 || s.seeds > 10000) throw usage_error("--seeds: must lie in 1..10000");
-    if (s.ensemble != "kick" && s.ensemble != "beds") throw usage_error("--ensemble: must be kick or beds, got '" + s.ensemble + "'");
-    require_finite_non_negative("--kick", s.kick);
-    require_positive_finite("--mass-factor", s.mass_factor);
-    if (s.threads < 1 || s.threads > 1024) throw usage_error("--threads: must lie in 1..1024");
-    if (s.threads_per_run < 1 || s.threads_per_run > 1024) throw usage_error("--threads-per-run: must lie in 1..1024");
-    require_finite_non_negative("--checkpoint-every", s.checkpoint_every);
-    require_positive_finite("--progress-every", s.progress_every);
-    // No fixed upper bound: the time-step check against the bed's contact time decides (below).
-    require_positive_finite("--dt", s.drive.dt);
-    require_positive_finite("--duration", s.drive.duration);
-    if (s.drive.duration / s.drive.dt > 1e12) throw usage_error("--duration: more than 1e12 steps of --dt");
-    if (!(s.drive.sample_every >= s.drive.dt * (1 - 1e-9)) || !std::isfinite(s.drive.sample_every))
-        throw usage_error("--sample-every: must be finite and not shorter than --dt");
-    require_positive_finite("--initial-window", s.drive.initial_window);
+    // The library's checks (talus::invalid_parameter) with the parameter spelled as its flag, so
+    // every refusal of a number reads alike and names the value.
     try {
-        s.physics.validate();
-    } catch (const talus::invalid_parameter& e) {
-        throw flag_error(e);
-    }
-    if (given(o_bed)) {
-        for (const auto* o : {o_particles, o_width, o_depth, o_x, o_bed_seed, o_tolerance})
-            if (given(o)) throw usage_error(o->get_name() + ": the bed file fixes the bed; drop it or --bed");
-        if (given(o_diameter))
-            throw usage_error("--intruder-diameter: the bed file fixes the intruder; --resize-intruder resizes it");
-        if (given(o_resize)) {
-            require_positive_finite("--resize-intruder", resize_diameter);
-            s.resize_diameter = resize_diameter;
-        }
-        if (s.ensemble == "beds") throw usage_error("--ensemble: 'beds' prepares its beds; drop --bed");
-        s.bed_file = fs::path(bed_file);
-        std::error_code ec;
-        if (!fs::is_regular_file(*s.bed_file, ec) || !std::ifstream(*s.bed_file)) throw usage_error("--bed: cannot read '" + bed_file + "'");
-    }
-    if (given(o_resize) && !given(o_bed))
-        throw usage_error("--resize-intruder: resizes the intruder of a --bed (a prepared bed takes --intruder-diameter)");
-    if (given(o_particles) && (particles < 1 || particles > 50'000'000)) throw usage_error("--particles: must lie in 1..50000000");
-    if (given(o_particles)) s.bed.particles = static_cast<std::size_t>(particles);
-    if (given(o_width)) s.bed.width = width;
-    if (given(o_depth)) s.bed.depth = depth;
-    s.bed.intruder_x = given(o_x) ? intruder_x : -1.0;
-    if (!talus::io::parse_integer(bed_seed, s.bed.seed)) throw usage_error("--bed-seed: must be an unsigned integer, got '" + bed_seed + "'");
-    s.bed.scale_to_young_modulus(s.physics.young_modulus);  // a stiffer bed needs shorter steps and damping to settle
-    s.bed.check_dt = std::min(s.bed.check_dt, s.drive.dt);
-    try {
-        s.bed.validate();
-    } catch (const talus::invalid_parameter& e) {
-        throw flag_error(e);
-    }
-    // The time-step check at the largest amplitude, before any bed is prepared: on the --bed file's
-    // bed, or on the planned bed (its smallest disc d (1 - spread), the intruder, the walls).
-    double largest_amplitude = 0.0;
-    for (double a : s.amplitudes) largest_amplitude = std::max(largest_amplitude, std::abs(a));
-    try {
-        sc::bed checked;
-        if (s.bed_file) {
+        talus::require_non_negative("--sink-tolerance", s.sink_tolerance);
+        talus::require_non_negative("--rise-tolerance", s.rise_tolerance);
+        if (s.theory) {
             try {
-                checked = sc::load_bed(*s.bed_file);
+                s.cavity.validate();
             } catch (const talus::invalid_parameter& e) {
-                throw usage_error(std::string("--bed: ") + e.what());
+                throw flag_error(e, true);
             }
-        } else {
-            checked = talus_programs::planned_bed(s.physics, s.bed);
+            if (o_out->count() > 0) s.theory_out = fs::path(out);
+            return s;
         }
-        scale_intruder_mass(checked, s.mass_factor);  // as the runs do: a lighter intruder has shorter contacts
-        s.time_step_notes = talus_programs::check_time_step<simulation_type>(s.physics, checked, s.drive.dt, largest_amplitude, s.force);
+        s.amplitudes = parse_list("--amplitudes", amplitudes, false);
+        s.frequencies = parse_list("--frequencies", frequencies, true);
+        auto given = [](const CLI::Option* o) { return o->count() > 0; };
+        if (s.seeds < 1 || s.seeds > 10000) throw usage_error("--seeds: must lie in 1..10000");
+        if (s.ensemble != "kick" && s.ensemble != "beds") throw usage_error("--ensemble: must be kick or beds, got '" + s.ensemble + "'");
+        talus::require_non_negative("--kick", s.kick);
+        talus::require_positive("--mass-factor", s.mass_factor);
+        if (s.threads < 1 || s.threads > 1024) throw usage_error("--threads: must lie in 1..1024");
+        if (s.threads_per_run < 1 || s.threads_per_run > 1024) throw usage_error("--threads-per-run: must lie in 1..1024");
+        talus::require_non_negative("--checkpoint-every", s.checkpoint_every);
+        talus::require_positive("--progress-every", s.progress_every);
+        // No fixed upper bound: the time-step check against the bed's contact time decides (below).
+        talus::require_positive("--dt", s.drive.dt);
+        talus::require_positive("--duration", s.drive.duration);
+        if (s.drive.duration / s.drive.dt > 1e12) throw usage_error("--duration: more than 1e12 steps of --dt");
+        if (!(s.drive.sample_every >= s.drive.dt * (1 - 1e-9)) || !std::isfinite(s.drive.sample_every))
+            throw usage_error("--sample-every: must be finite and not shorter than --dt");
+        talus::require_positive("--initial-window", s.drive.initial_window);
+        s.physics.validate();
+        if (given(o_bed)) {
+            for (const auto* o : {o_particles, o_width, o_depth, o_x, o_bed_seed, o_tolerance})
+                if (given(o)) throw usage_error(o->get_name() + ": the bed file fixes the bed; drop it or --bed");
+            if (given(o_diameter))
+                throw usage_error("--intruder-diameter: the bed file fixes the intruder; --resize-intruder resizes it");
+            if (given(o_resize)) {
+                talus::require_positive("--resize-intruder", resize_diameter);
+                s.resize_diameter = resize_diameter;
+            }
+            if (s.ensemble == "beds") throw usage_error("--ensemble: 'beds' prepares its beds; drop --bed");
+            s.bed_file = fs::path(bed_file);
+            std::error_code ec;
+            if (!fs::is_regular_file(*s.bed_file, ec) || !std::ifstream(*s.bed_file)) throw usage_error("--bed: cannot read '" + bed_file + "'");
+        }
+        if (given(o_resize) && !given(o_bed))
+            throw usage_error("--resize-intruder: resizes the intruder of a --bed (a prepared bed takes --intruder-diameter)");
+        if (given(o_particles) && (particles < 1 || particles > 50'000'000)) throw usage_error("--particles: must lie in 1..50000000");
+        if (given(o_particles)) s.bed.particles = static_cast<std::size_t>(particles);
+        if (given(o_width)) s.bed.width = width;
+        if (given(o_depth)) s.bed.depth = depth;
+        s.bed.intruder_x = given(o_x) ? intruder_x : -1.0;
+        if (!talus::io::parse_integer(bed_seed, s.bed.seed)) throw usage_error("--bed-seed: must be an unsigned integer, got '" + bed_seed + "'");
+        s.bed.scale_to_young_modulus(s.physics.young_modulus);  // a stiffer bed needs shorter steps and damping to settle
+        s.bed.check_dt = std::min(s.bed.check_dt, s.drive.dt);
+        s.bed.validate();
+        // The time-step check at the largest amplitude, before any bed is prepared: on the --bed file's
+        // bed, or on the planned bed (its smallest disc d (1 - spread), the intruder, the walls).
+        double largest_amplitude = 0.0;
+        for (double a : s.amplitudes) largest_amplitude = std::max(largest_amplitude, std::abs(a));
+        {
+            sc::bed checked;
+            if (s.bed_file) {
+                try {
+                    checked = sc::load_bed(*s.bed_file);
+                } catch (const talus::invalid_parameter& e) {
+                    throw usage_error(std::string("--bed: ") + e.what());
+                }
+            } else {
+                checked = talus_programs::planned_bed(s.physics, s.bed);
+            }
+            scale_intruder_mass(checked, s.mass_factor);  // as the runs do: a lighter intruder has shorter contacts
+            s.time_step_notes = talus_programs::check_time_step<simulation_type>(s.physics, checked, s.drive.dt, largest_amplitude, s.force);
+        }
+        s.drive.threads = s.threads_per_run;
+        s.bed.threads = s.threads_per_run;
+        s.out = fs::path(out);
+        return s;
     } catch (const talus::invalid_parameter& e) {
         throw flag_error(e);
     }
-    s.drive.threads = s.threads_per_run;
-    s.bed.threads = s.threads_per_run;
-    s.out = fs::path(out);
-    return s;
 }
 
 // --- theory ---------------------------------------------------------------------------------

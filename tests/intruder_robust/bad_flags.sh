@@ -57,9 +57,9 @@ case_() {  # case_ NAME FLAG-REGEX ARGS...
   fi
 }
 case_ every_without_file '^intruder: --checkpoint-every: needs --checkpoint' --duration 0.01 --checkpoint-every 0.01
-case_ zero_every '^intruder: --checkpoint-every: must be positive' --duration 0.01 --checkpoint "$work/x.checkpoint" --checkpoint-every 0
-case_ negative_vtk '^intruder: --vtk-every: must be positive' --duration 0.01 --vtk-every -1
-case_ nan_dump '^intruder: --dump-every: must be positive' --duration 0.01 --dump-every nan
+case_ zero_every '^intruder: --checkpoint-every: must be positive and finite, got 0$' --duration 0.01 --checkpoint "$work/x.checkpoint" --checkpoint-every 0
+case_ negative_vtk '^intruder: --vtk-every: must be positive and finite, got -1$' --duration 0.01 --vtk-every -1
+case_ nan_dump '^intruder: --dump-every: must be positive and finite, got nan$' --duration 0.01 --dump-every nan
 case_ dump_below_dt '^intruder: --dump-every: must not be shorter than --dt' --duration 0.01 --dump-every 1e-9
 case_ checkpoint_dir '^intruder: --checkpoint: directory .* does not exist' --duration 0.01 --checkpoint "$work/no/such/dir/c"
 case_ checkpoint_is_dir '^intruder: --checkpoint: .* is a directory' --duration 0.01 --checkpoint "$work"

@@ -46,8 +46,8 @@ pd_case("--dt at the contact time refused even with --force" "--dt|1e-3|--force"
 set_tests_properties("phase_diagram cli: --dt at the contact time refused even with --force" PROPERTIES TIMEOUT 30)
 pd_case("--force runs a refused --dt, warned" "--bed|${bed}|--dt|5e-5|--force|--amplitudes|0.1|--frequencies|5|--duration|0.002|--sample-every|5e-4|--out|${work}/forced|--quiet" 0
   STDERR "^phase_diagram: warning: --force: 5e-05 s resolves the shortest contact .*recommended dt <= 2\\.04e-05 s\n")
-pd_case("--young-modulus named as its flag" "--young-modulus|-1" 2 STDERR "^phase_diagram: --young-modulus: must be positive and finite, got -1[^\n]*\n$")
-pd_case("--theory-D named as its flag" "--theory|--theory-D|0" 2 STDERR "^phase_diagram: --theory-D: must be positive and finite, got 0[^\n]*\n$")
+pd_case("--young-modulus named as its flag" "--young-modulus|-1" 2 STDERR "^phase_diagram: --young-modulus: must be positive and finite, got -1\n$")
+pd_case("--theory-D named as its flag" "--theory|--theory-D|0" 2 STDERR "^phase_diagram: --theory-D: must be positive and finite, got 0\n$")
 pd_case("unreadable --bed" "--bed|/nonexistent/bed.data" 2 STDERR "^phase_diagram: --bed: cannot read")
 pd_case("--bed with --particles" "--bed|${bed}|--particles|100" 2 STDERR "^phase_diagram: --particles: the bed file fixes the bed")
 pd_case("--ensemble unknown" "--ensemble|foo" 2 STDERR "^phase_diagram: --ensemble: must be kick or beds")

@@ -1,6 +1,9 @@
 #pragma once
 // One exception type for bad input: the message names the offending parameter.
 
+#include <talus/core/format_number.hpp>
+
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -23,16 +26,21 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+// The checks every validate() uses, so each refusal of a number reads alike and names the value
+// exactly as given.
+
 inline void require_positive(const std::string& parameter, double value) {
-    if (!(value > 0.0) || value != value || value > 1e300) {
-        throw invalid_parameter(parameter, "must be positive and finite, got " + std::to_string(value));
-    }
+    if (!(value > 0.0) || !std::isfinite(value))
+        throw invalid_parameter(parameter, "must be positive and finite, got " + format_number(value));
+}
+
+inline void require_non_negative(const std::string& parameter, double value) {
+    if (!(value >= 0.0) || !std::isfinite(value))
+        throw invalid_parameter(parameter, "must be finite and not negative, got " + format_number(value));
 }
 
 inline void require_finite(const std::string& parameter, double value) {
-    if (!(value == value) || value > 1e300 || value < -1e300) {
-        throw invalid_parameter(parameter, "must be finite");
-    }
+    if (!std::isfinite(value)) throw invalid_parameter(parameter, "must be finite, got " + format_number(value));
 }
 
 }  // namespace talus

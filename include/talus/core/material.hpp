@@ -21,7 +21,7 @@ struct material {
         require_positive(p + " young_modulus", young_modulus);
         require_positive(p + " density", density);
         if (!(poisson_ratio > -1.0 && poisson_ratio < 0.5)) {
-            throw invalid_parameter(p + " poisson_ratio", "must lie in (-1, 0.5), got " + std::to_string(poisson_ratio));
+            throw invalid_parameter(p + " poisson_ratio", "must lie in (-1, 0.5), got " + format_number(poisson_ratio));
         }
     }
 };

@@ -75,16 +75,14 @@ struct bed_spec {
         require_positive("depth tolerance", depth_tolerance);
         require_finite("intruder x", intruder_x);
         if (!(lattice_spacing > 1.0)) throw invalid_parameter("lattice spacing", "must exceed 1 (in d)");
-        if (!(deposit_speed >= 0.0) || !std::isfinite(deposit_speed))
-            throw invalid_parameter("deposit speed", "must be finite and not negative");
+        require_non_negative("deposit speed", deposit_speed);
         require_positive("settle damping time", settle_damping_time);
         require_positive("pour tangential damping", pour_tangential_damping);
         require_positive("pour dt", pour_dt);
         require_positive("pour energy", pour_energy);
         require_positive("relax dt", relax_dt);
         require_positive("relax energy", relax_energy);
-        if (!(relax_quiet_time >= 0.0) || !std::isfinite(relax_quiet_time))
-            throw invalid_parameter("relax quiet time", "must be finite and not negative");
+        require_non_negative("relax quiet time", relax_quiet_time);
         require_positive("rest energy", rest_energy);
         require_positive("check dt", check_dt);
         require_positive("check time", check_time);
@@ -184,8 +182,9 @@ struct preparation_report {
     double wall_seconds = 0.0;
 };
 
-/// A number for a message: 6 significant digits, exponent when needed.
-inline std::string format_number(double v) {
+/// A computed number for a message: 6 significant digits, exponent when needed (format_number
+/// gives every digit, for values the user typed).
+inline std::string format_rounded(double v) {
     char buffer[32];
     std::snprintf(buffer, sizeof buffer, "%.6g", v);
     return buffer;
@@ -288,14 +287,14 @@ std::uint64_t settle_stage(Undriven& sim, double dt, double target, double min_t
         if (observe) observe({stage, sim.time(), e, target, steps});
         if (!std::isfinite(e))
             throw simulation_failure("bed preparation (" + std::string(stage) + "): non-finite kinetic energy at t = " +
-                                     format_number(sim.time()) + " s");
+                                     format_rounded(sim.time()) + " s");
         if (e < target && sim.time() >= min_time * (1.0 - 1e-12) &&
             (!quench || sim.time() - last_quench >= quiet_time * (1.0 - 1e-12)))
             return steps;
         if (sim.time() > max_time)
             throw simulation_failure("bed preparation (" + std::string(stage) + "): kinetic energy per particle still " +
-                                     format_number(e) + " J after " + format_number(sim.time()) +
-                                     " s simulated (target " + format_number(target) + " J)");
+                                     format_rounded(e) + " J after " + format_rounded(sim.time()) +
+                                     " s simulated (target " + format_rounded(target) + " J)");
         if (quench && e < previous) {
             auto& p = sim.particles();
             for (std::size_t i = 0; i < p.size(); ++i) p.velocity[i].setZero(), p.angular_velocity[i] = 0.0;
@@ -358,24 +357,24 @@ inline void check_bed_spec(const physics& ph, const bed_spec& spec) {
     const double x_c = spec.intruder_x < 0.0 ? 0.5 * width : spec.intruder_x * d;
     if (x_c - R < d || x_c + R > width - d)
         throw invalid_parameter("intruder x", "the intruder must sit at least 1 d from both walls (width " +
-                                                   format_number(spec.width) + " d)");
+                                                   format_rounded(spec.width) + " d)");
     const double disc_area = std::numbers::pi / 4.0 * d * d * (1.0 + ph.diameter_spread * ph.diameter_spread / 3.0);
     const double expected_height = static_cast<double>(spec.particles) * disc_area / (0.82 * width);
     if (expected_height - R - 2.0 * d < R + d) {
         // No depth fits (the range below would be empty): too few discs for the width.
         const double needed_height = std::max(spec.depth * d, R + d) + R + 2.0 * d;
         const double needed = std::ceil(needed_height * 0.82 * width / disc_area);
-        throw invalid_parameter("particles", std::to_string(spec.particles) + " discs fill a " + format_number(spec.width) +
-                                                 " d wide box only about " + format_number(expected_height / d) +
+        throw invalid_parameter("particles", std::to_string(spec.particles) + " discs fill a " + format_rounded(spec.width) +
+                                                 " d wide box only about " + format_rounded(expected_height / d) +
                                                  " d high, no depth fits the intruder: at least " +
-                                                 format_number(needed) + " discs (a bed about " +
-                                                 format_number(needed_height / d) + " d high)");
+                                                 format_rounded(needed) + " discs (a bed about " +
+                                                 format_rounded(needed_height / d) + " d high)");
     }
     if (spec.depth * d < R + d || spec.depth * d > expected_height - R - 2.0 * d)
-        throw invalid_parameter("depth", "target " + format_number(spec.depth) + " d does not fit a bed about " +
-                                              format_number(expected_height / d) + " d high: it must lie in [" +
-                                              format_number((R + d) / d) + ", " +
-                                              format_number((expected_height - R - 2.0 * d) / d) + "] d");
+        throw invalid_parameter("depth", "target " + format_rounded(spec.depth) + " d does not fit a bed about " +
+                                              format_rounded(expected_height / d) + " d high: it must lie in [" +
+                                              format_rounded((R + d) / d) + ", " +
+                                              format_rounded((expected_height - R - 2.0 * d) / d) + "] d");
 }
 
 /// Prepares a bed by the protocol of docs/scenario.md with the simulation type `Simulation`
@@ -401,17 +400,9 @@ std::pair<bed, preparation_report> prepare_bed(const physics& ph, const bed_spec
     physics pouring = ph;
     pouring.tangential_damping = spec.pour_tangential_damping;
     const physics frictionless = detail::without_friction(ph);
-    enum class stage { pour, relax, check };
-    auto run_stage = [&](bed& b, stage which) {
-        const physics& law = which == stage::pour ? pouring : which == stage::relax ? frictionless : ph;
-        const double a = which == stage::check ? 0.0 : spec.settle_damping_time;
-        detail::settle_in<Simulation>(b, law, a, spec.threads, report, [&](auto& sim) {
-            if (which == stage::pour)
-                return settle_stage(sim, spec.pour_dt, spec.pour_energy, 0.0, spec.max_stage_time, spec.check_every,
-                                    false, "pour", observe);
-            if (which == stage::relax) return detail::relax(sim, spec, "relax", observe);
-            return detail::rest_check(sim, spec, observe);
-        });
+    auto relax = [&](bed& b) {
+        detail::settle_in<Simulation>(b, frictionless, spec.settle_damping_time, spec.threads, report,
+                                      [&](auto& sim) { return detail::relax(sim, spec, "relax", observe); });
     };
 
     // 1. Deposit the discs and let them come to rest.
@@ -419,14 +410,17 @@ std::pair<bed, preparation_report> prepare_bed(const physics& ph, const bed_spec
     pile.width = width;
     pile.particles.reserve(spec.particles + 1);
     detail::deposit_lattice(pile.particles, diameters, ph, width, 0.0, spacing, spec.deposit_speed, rng);
-    run_stage(pile, stage::pour);
-    run_stage(pile, stage::relax);
+    detail::settle_in<Simulation>(pile, pouring, spec.settle_damping_time, spec.threads, report, [&](auto& sim) {
+        return settle_stage(sim, spec.pour_dt, spec.pour_energy, 0.0, spec.max_stage_time, spec.check_every, false,
+                            "pour", observe);
+    });
+    relax(pile);
 
     const double column = spec.surface_column * d;
     const double surface0 = free_surface(pile.particles, width, column);
     if (spec.depth * d > surface0 - R - d)
-        throw invalid_parameter("depth", "target " + format_number(spec.depth) + " d does not fit the settled bed (" +
-                                              format_number(surface0 / d) + " d high)");
+        throw invalid_parameter("depth", "target " + format_rounded(spec.depth) + " d does not fit the settled bed (" +
+                                              format_rounded(surface0 / d) + " d high)");
     const double packing = [&] {
         double a = 0.0;
         for (double r : pile.particles.radius) a += std::numbers::pi * r * r;
@@ -461,7 +455,7 @@ std::pair<bed, preparation_report> prepare_bed(const physics& ph, const bed_spec
                                 spec.deposit_speed, rng);
         placed.intruder =
             placed.particles.add(Eigen::Vector2d(x_c, y_c), R, ph.intruder_density, intruder_material, ph.body);
-        run_stage(placed, stage::relax);
+        relax(placed);
         // Aim within half the tolerance (leaving the other half to the rest check), except at
         // the last attempt.
         const bool last = attempt == spec.max_placement_attempts;
@@ -482,16 +476,17 @@ std::pair<bed, preparation_report> prepare_bed(const physics& ph, const bed_spec
             report.moved_discs = fallback_moved;
         }
         if (std::abs(error) <= aim * tolerance) {
-            run_stage(placed, stage::check);
+            detail::settle_in<Simulation>(placed, ph, 0.0, spec.threads, report,
+                                          [&](auto& sim) { return detail::rest_check(sim, spec, observe); });
             if (std::abs(measure(placed, column).depth - target) <= spec.depth_tolerance * d) break;
         }
         if (last) {
             std::string errors;
-            for (double e : report.depth_errors) errors += (errors.empty() ? "" : ", ") + format_number(e / d);
+            for (double e : report.depth_errors) errors += (errors.empty() ? "" : ", ") + format_rounded(e / d);
             throw simulation_failure("bed preparation: intruder depth " +
-                                     format_number(measure(placed, column).depth / d) + " d misses the target " +
-                                     format_number(spec.depth) + " +- " + format_number(spec.depth_tolerance) +
-                                     " d after " + format_number(attempt) + " attempts (relaxed depth errors " + errors +
+                                     format_rounded(measure(placed, column).depth / d) + " d misses the target " +
+                                     format_rounded(spec.depth) + " +- " + format_rounded(spec.depth_tolerance) +
+                                     " d after " + format_rounded(attempt) + " attempts (relaxed depth errors " + errors +
                                      " d; in a shallow bed they scatter by ~1 d: another seed or a deeper target may fit)");
         }
         offset += measure(placed, column).depth - target;
@@ -520,7 +515,7 @@ std::pair<bed, preparation_report> resize_intruder(const physics& ph, bed b, dou
     const std::size_t k = b.intruder;
     const Eigen::Vector2d centre = b.particles.position[k];
     if (centre.x() - radius < 0.0 || centre.x() + radius > b.width || centre.y() - radius < 0.0)
-        throw invalid_parameter("intruder radius", format_number(radius) + " m: the intruder would cross a wall or the floor");
+        throw invalid_parameter("intruder radius", format_rounded(radius) + " m: the intruder would cross a wall or the floor");
     // A disc goes when the new disc would overlap it by more than the deepest contact the intruder
     // has at rest (Hertz overlaps; so the same radius removes nothing).
     double rest_overlap = 0.0;

@@ -42,13 +42,12 @@ struct drive_spec {
     void validate() const {
         require_finite("amplitude", amplitude);
         require_positive("frequency", frequency);
-        if (!(duration >= 0.0) || !std::isfinite(duration))
-            throw invalid_parameter("duration", "must be finite and not negative");
+        require_non_negative("duration", duration);
         require_positive("dt", dt);
         require_positive("sample every", sample_every);
         require_positive("initial window", initial_window);
         require_positive("settled rate", settled_rate);
-        if (!(wall_margin >= 0.0)) throw invalid_parameter("wall margin", "must not be negative");
+        require_non_negative("wall margin", wall_margin);
         if (threads < 1) throw invalid_parameter("threads", "must be at least 1");
         require_positive("max overlap fraction", max_overlap_fraction);
         if (sample_every < dt * (1.0 - 1e-9))
@@ -210,10 +209,10 @@ inline void check_stroke(const bed& b, const physics& ph, const drive_spec& spec
     const auto [lo, hi] = spec.stroke();
     const double margin = spec.wall_margin * ph.mean_diameter;
     if (x0 + lo - R < margin || x0 + hi + R > b.width - margin)
-        throw invalid_parameter("amplitude", "the stroke 2A/(2 pi f) = " + format_number((hi - lo) / ph.mean_diameter) +
-                                                 " d from x0 = " + format_number(x0 / ph.mean_diameter) +
-                                                 " d brings the intruder within " + format_number(spec.wall_margin) +
-                                                 " d of a wall (width " + format_number(b.width / ph.mean_diameter) +
+        throw invalid_parameter("amplitude", "the stroke 2A/(2 pi f) = " + format_rounded((hi - lo) / ph.mean_diameter) +
+                                                 " d from x0 = " + format_rounded(x0 / ph.mean_diameter) +
+                                                 " d brings the intruder within " + format_rounded(spec.wall_margin) +
+                                                 " d of a wall (width " + format_rounded(b.width / ph.mean_diameter) +
                                                  " d); use a wider bed, another intruder x, a smaller amplitude or a higher frequency");
 }
 
@@ -241,8 +240,7 @@ run_result run_experiment(const physics& ph, const bed& b, const drive_spec& spe
     spec.validate();
     if (!b.has_intruder()) throw invalid_parameter("bed", "has no intruder");
     check_stroke(b, ph, spec);
-    if (!checkpoint.file.empty() && !(checkpoint.every > 0.0 && std::isfinite(checkpoint.every)))
-        throw invalid_parameter("checkpoint every", "must be positive and finite");
+    if (!checkpoint.file.empty()) require_positive("checkpoint every", checkpoint.every);
     const double column = surface_column * ph.mean_diameter;
 
     auto sim = make_simulation<Simulation>(

@@ -56,10 +56,6 @@ concept intruder_system = std::is_same_v<typename S::space_type, space2> &&
 /// Material slots of the experiment.
 enum material_slot : std::uint16_t { bed_material = 0, intruder_material = 1, wall_material = 2 };
 
-inline void require_non_negative(const std::string& parameter, double value) {
-    if (!(value >= 0.0) || !std::isfinite(value)) throw invalid_parameter(parameter, "must be finite and not negative");
-}
-
 /// The physical constants of the experiment (SI). Defaults are the paper's values; where the
 /// paper is silent the choice is marked and explained in docs/scenario.md.
 struct physics {
@@ -86,13 +82,13 @@ struct physics {
     void validate() const {
         require_positive("mean diameter", mean_diameter);
         if (!(diameter_spread >= 0.0 && diameter_spread < 1.0))
-            throw invalid_parameter("diameter spread", "must lie in [0, 1), got " + std::to_string(diameter_spread));
+            throw invalid_parameter("diameter spread", "must lie in [0, 1), got " + format_number(diameter_spread));
         require_positive("bed density", bed_density);
         require_positive("intruder diameter", intruder_diameter);
         require_positive("intruder density", intruder_density);
         require_positive("young modulus", young_modulus);
         if (!(poisson_ratio > -1.0 && poisson_ratio < 0.5))
-            throw invalid_parameter("poisson ratio", "must lie in (-1, 0.5), got " + std::to_string(poisson_ratio));
+            throw invalid_parameter("poisson ratio", "must lie in (-1, 0.5), got " + format_number(poisson_ratio));
         require_positive("damping time", damping_time);
         require_positive("tangential damping", tangential_damping);
         require_non_negative("bed friction", friction_bed);
