@@ -1,7 +1,8 @@
 // Validation of the physical constants: material::validate (core/material.hpp, also run by
 // simulation::initialize) and scenario::physics::validate (scenario/model.hpp, also run by
-// scenario::make_simulation) refuse non-positive or non-finite moduli and densities and Poisson
-// ratios outside (-1, 0.5), with one message naming the parameter; the boundaries' neighbours pass.
+// scenario::make_simulation) refuse non-positive or non-finite moduli, densities and gravity,
+// negative or non-finite friction and Poisson ratios outside (-1, 0.5), with one message naming
+// the parameter and the value as given; the boundaries' neighbours pass.
 #include "talus_include.hpp"
 
 #include <doctest/doctest.h>
@@ -91,7 +92,7 @@ TEST_CASE("simulation::initialize refuses an invalid material") {
     CHECK_THROWS_WITH_AS(initialized(bad), doctest::Contains("material 'glass' density: must be positive"), invalid_parameter);
 }
 
-TEST_CASE("scenario::physics::validate: moduli, densities and the Poisson ratio") {
+TEST_CASE("scenario::physics::validate: moduli, densities, friction, gravity and the Poisson ratio, each refusal naming the value") {
     const scenario::physics paper;
     CHECK_NOTHROW(paper.validate());
     struct bad_case {
