@@ -312,7 +312,8 @@ TEST_CASE("damping_for_restitution inverts the collision") {
     // The simulation agrees with the reference integration at that damping.
     const double dt = theory::elastic_contact_time(pair, 1.0) / 2000.0;
     CHECK(hertz_collision(a_pair, bed, &bed, 1.0, dt).restitution == approx(0.8, 5e-6));
-    CHECK_THROWS_AS(theory::damping_for_restitution(1.0, pair, 1.0), invalid_parameter);
+    CHECK_THROWS_WITH_AS(theory::damping_for_restitution(1.0, pair, 1.0), "restitution: must lie in [0.05, 1), got 1", invalid_parameter);
+    CHECK_THROWS_WITH_AS(theory::damping_for_restitution(0.04, pair, 1.0), "restitution: must lie in [0.05, 1), got 0.04", invalid_parameter);
     CHECK_THROWS_AS(theory::damping_for_restitution(0.8, pair, -1.0), invalid_parameter);
 }
 

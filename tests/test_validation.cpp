@@ -1,4 +1,5 @@
-// Validation of the physical constants: material::validate (core/material.hpp, also run by
+// Validation of the physical constants: require_in_interval (core/error.hpp, the range check they
+// share), material::validate (core/material.hpp, also run by
 // simulation::initialize) and scenario::physics::validate (scenario/model.hpp, also run by
 // scenario::make_simulation) refuse non-positive or non-finite moduli, densities and gravity,
 // negative or non-finite friction and Poisson ratios outside (-1, 0.5), with one message naming
@@ -33,6 +34,27 @@ const double not_a_number = std::numeric_limits<double>::quiet_NaN();
 const double inf = std::numeric_limits<double>::infinity();
 
 }  // namespace
+
+TEST_CASE("require_in_interval: each end open or closed as asked, NaN never inside, the interval and value in the message") {
+    using ends = interval_ends;
+    const auto message = [](double value, ends e) { return refusal([&] { require_in_interval("x", value, -1.0, 0.5, e); }); };
+    // The ends themselves: in exactly when that end is closed.
+    CHECK(message(-1.0, ends::open).second == "x: must lie in (-1, 0.5), got -1");
+    CHECK(message(0.5, ends::open).second == "x: must lie in (-1, 0.5), got 0.5");
+    CHECK(message(-1.0, ends::closed).first.empty());
+    CHECK(message(0.5, ends::closed).first.empty());
+    CHECK(message(-1.0, ends::closed_open).first.empty());
+    CHECK(message(0.5, ends::closed_open).second == "x: must lie in [-1, 0.5), got 0.5");
+    CHECK(message(-1.0, ends::open_closed).second == "x: must lie in (-1, 0.5], got -1");
+    CHECK(message(0.5, ends::open_closed).first.empty());
+    for (ends e : {ends::open, ends::closed, ends::closed_open, ends::open_closed}) {
+        CAPTURE(static_cast<int>(e));
+        CHECK(message(0.0, e).first.empty());
+        CHECK(message(0.75, e).first == "x");
+        CHECK(message(-inf, e).first == "x");
+        CHECK(message(not_a_number, e).second.ends_with("got nan"));
+    }
+}
 
 TEST_CASE("material::validate: modulus and density must be positive and finite") {
     const material glass{"glass", 5e6, 0.45, 2500};
@@ -111,6 +133,8 @@ TEST_CASE("scenario::physics::validate: moduli, densities, friction, gravity and
         {"intruder density", [](scenario::physics& p) { p.intruder_density = -1.0; }, "must be positive and finite, got -1"},
         {"poisson ratio", [](scenario::physics& p) { p.poisson_ratio = 0.5; }, "must lie in (-1, 0.5), got 0.5"},
         {"poisson ratio", [](scenario::physics& p) { p.poisson_ratio = -1.0; }, "must lie in (-1, 0.5), got -1"},
+        {"diameter spread", [](scenario::physics& p) { p.diameter_spread = 1.0; }, "must lie in [0, 1), got 1"},
+        {"diameter spread", [](scenario::physics& p) { p.diameter_spread = -0.01; }, "must lie in [0, 1), got -0.01"},
         // The value exactly as given (shortest round-trip text), not rounded to six decimals.
         {"bed friction", [](scenario::physics& p) { p.friction_bed = -0.3; }, "must be finite and not negative, got -0.3"},
         {"wall friction", [](scenario::physics& p) { p.friction_wall = inf; }, "must be finite and not negative, got inf"},

@@ -151,6 +151,23 @@ inline void require_finite(const std::string& parameter, double value) {
     if (!std::isfinite(value)) throw invalid_parameter(parameter, "must be finite, got " + format_number(value));
 }
 
+/// Which ends of an interval belong to it: `closed_open` is [lower, upper).
+enum class interval_ends { open, closed, closed_open, open_closed };
+
+/// `value` must lie in the interval from `lower` to `upper` ("must lie in (-1, 0.5), got 0.5");
+/// NaN never does.
+inline void require_in_interval(const std::string& parameter, double value, double lower, double upper,
+                                interval_ends ends) {
+    const bool lower_closed = ends == interval_ends::closed || ends == interval_ends::closed_open;
+    const bool upper_closed = ends == interval_ends::closed || ends == interval_ends::open_closed;
+    const bool above = lower_closed ? value >= lower : value > lower;
+    const bool below = upper_closed ? value <= upper : value < upper;
+    if (!(above && below))
+        throw invalid_parameter(parameter, std::string("must lie in ") + (lower_closed ? "[" : "(") + format_number(lower) +
+                                               ", " + format_number(upper) + (upper_closed ? "]" : ")") + ", got " +
+                                               format_number(value));
+}
+
 }  // namespace talus
 // ---- end talus/core/error.hpp ----
 
@@ -300,6 +317,11 @@ public:
 
 namespace talus {
 
+/// Poisson's ratio of a stable isotropic elastic solid lies in (-1, 0.5).
+inline void require_poisson_ratio(const std::string& parameter, double poisson_ratio) {
+    require_in_interval(parameter, poisson_ratio, -1.0, 0.5, interval_ends::open);
+}
+
 /// Bulk properties of a particle or wall material (SI units).
 struct material {
     std::string name;
@@ -311,9 +333,7 @@ struct material {
         const std::string p = name.empty() ? std::string("material") : "material '" + name + "'";
         require_positive(p + " young_modulus", young_modulus);
         require_positive(p + " density", density);
-        if (!(poisson_ratio > -1.0 && poisson_ratio < 0.5)) {
-            throw invalid_parameter(p + " poisson_ratio", "must lie in (-1, 0.5), got " + format_number(poisson_ratio));
-        }
+        require_poisson_ratio(p + " poisson_ratio", poisson_ratio);
     }
 };
 
@@ -6248,8 +6268,7 @@ inline collision_outcome viscoelastic_collision(double damping_time, const head_
 /// (then regula falsi) on beta over `dimensionless_collision`, the accurate integration of the
 /// collision, not on the series (which is poor below e ~ 0.95). Valid for e in [0.05, 1).
 inline double damping_for_restitution(double restitution, const head_on_contact& c, double impact_speed) {
-    if (!(restitution >= 0.05 && restitution < 1.0))
-        throw invalid_parameter("restitution", "must lie in [0.05, 1)");
+    require_in_interval("restitution", restitution, 0.05, 1.0, interval_ends::closed_open);
     require_positive("impact speed", impact_speed);
     const auto e_of = [](double beta) { return dimensionless_collision(beta, 1000).restitution; };
     double lo = 0.0, hi = 0.1;
@@ -6298,8 +6317,7 @@ inline double rayleigh_time(double radius, double density, double shear_modulus,
     require_positive("radius", radius);
     require_positive("density", density);
     require_positive("shear modulus", shear_modulus);
-    if (!(poisson_ratio > -1.0 && poisson_ratio < 0.5))
-        throw invalid_parameter("poisson_ratio", "must lie in (-1, 0.5)");
+    require_poisson_ratio("poisson_ratio", poisson_ratio);
     return std::numbers::pi * radius * std::sqrt(density / shear_modulus) / (0.1631 * poisson_ratio + 0.8766);
 }
 inline double rayleigh_time(double radius, const material& m) {
@@ -6564,14 +6582,12 @@ struct physics {
 
     void validate() const {
         require_positive("mean diameter", mean_diameter);
-        if (!(diameter_spread >= 0.0 && diameter_spread < 1.0))
-            throw invalid_parameter("diameter spread", "must lie in [0, 1), got " + format_number(diameter_spread));
+        require_in_interval("diameter spread", diameter_spread, 0.0, 1.0, interval_ends::closed_open);
         require_positive("bed density", bed_density);
         require_positive("intruder diameter", intruder_diameter);
         require_positive("intruder density", intruder_density);
         require_positive("young modulus", young_modulus);
-        if (!(poisson_ratio > -1.0 && poisson_ratio < 0.5))
-            throw invalid_parameter("poisson ratio", "must lie in (-1, 0.5), got " + format_number(poisson_ratio));
+        require_poisson_ratio("poisson ratio", poisson_ratio);
         require_positive("damping time", damping_time);
         require_positive("tangential damping", tangential_damping);
         require_non_negative("bed friction", friction_bed);

@@ -43,4 +43,21 @@ inline void require_finite(const std::string& parameter, double value) {
     if (!std::isfinite(value)) throw invalid_parameter(parameter, "must be finite, got " + format_number(value));
 }
 
+/// Which ends of an interval belong to it: `closed_open` is [lower, upper).
+enum class interval_ends { open, closed, closed_open, open_closed };
+
+/// `value` must lie in the interval from `lower` to `upper` ("must lie in (-1, 0.5), got 0.5");
+/// NaN never does.
+inline void require_in_interval(const std::string& parameter, double value, double lower, double upper,
+                                interval_ends ends) {
+    const bool lower_closed = ends == interval_ends::closed || ends == interval_ends::closed_open;
+    const bool upper_closed = ends == interval_ends::closed || ends == interval_ends::open_closed;
+    const bool above = lower_closed ? value >= lower : value > lower;
+    const bool below = upper_closed ? value <= upper : value < upper;
+    if (!(above && below))
+        throw invalid_parameter(parameter, std::string("must lie in ") + (lower_closed ? "[" : "(") + format_number(lower) +
+                                               ", " + format_number(upper) + (upper_closed ? "]" : ")") + ", got " +
+                                               format_number(value));
+}
+
 }  // namespace talus

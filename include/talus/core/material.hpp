@@ -9,6 +9,11 @@
 
 namespace talus {
 
+/// Poisson's ratio of a stable isotropic elastic solid lies in (-1, 0.5).
+inline void require_poisson_ratio(const std::string& parameter, double poisson_ratio) {
+    require_in_interval(parameter, poisson_ratio, -1.0, 0.5, interval_ends::open);
+}
+
 /// Bulk properties of a particle or wall material (SI units).
 struct material {
     std::string name;
@@ -20,9 +25,7 @@ struct material {
         const std::string p = name.empty() ? std::string("material") : "material '" + name + "'";
         require_positive(p + " young_modulus", young_modulus);
         require_positive(p + " density", density);
-        if (!(poisson_ratio > -1.0 && poisson_ratio < 0.5)) {
-            throw invalid_parameter(p + " poisson_ratio", "must lie in (-1, 0.5), got " + format_number(poisson_ratio));
-        }
+        require_poisson_ratio(p + " poisson_ratio", poisson_ratio);
     }
 };
 

@@ -81,14 +81,12 @@ struct physics {
 
     void validate() const {
         require_positive("mean diameter", mean_diameter);
-        if (!(diameter_spread >= 0.0 && diameter_spread < 1.0))
-            throw invalid_parameter("diameter spread", "must lie in [0, 1), got " + format_number(diameter_spread));
+        require_in_interval("diameter spread", diameter_spread, 0.0, 1.0, interval_ends::closed_open);
         require_positive("bed density", bed_density);
         require_positive("intruder diameter", intruder_diameter);
         require_positive("intruder density", intruder_density);
         require_positive("young modulus", young_modulus);
-        if (!(poisson_ratio > -1.0 && poisson_ratio < 0.5))
-            throw invalid_parameter("poisson ratio", "must lie in (-1, 0.5), got " + format_number(poisson_ratio));
+        require_poisson_ratio("poisson ratio", poisson_ratio);
         require_positive("damping time", damping_time);
         require_positive("tangential damping", tangential_damping);
         require_non_negative("bed friction", friction_bed);

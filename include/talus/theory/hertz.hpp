@@ -238,8 +238,7 @@ inline collision_outcome viscoelastic_collision(double damping_time, const head_
 /// (then regula falsi) on beta over `dimensionless_collision`, the accurate integration of the
 /// collision, not on the series (which is poor below e ~ 0.95). Valid for e in [0.05, 1).
 inline double damping_for_restitution(double restitution, const head_on_contact& c, double impact_speed) {
-    if (!(restitution >= 0.05 && restitution < 1.0))
-        throw invalid_parameter("restitution", "must lie in [0.05, 1)");
+    require_in_interval("restitution", restitution, 0.05, 1.0, interval_ends::closed_open);
     require_positive("impact speed", impact_speed);
     const auto e_of = [](double beta) { return dimensionless_collision(beta, 1000).restitution; };
     double lo = 0.0, hi = 0.1;
@@ -288,8 +287,7 @@ inline double rayleigh_time(double radius, double density, double shear_modulus,
     require_positive("radius", radius);
     require_positive("density", density);
     require_positive("shear modulus", shear_modulus);
-    if (!(poisson_ratio > -1.0 && poisson_ratio < 0.5))
-        throw invalid_parameter("poisson_ratio", "must lie in (-1, 0.5)");
+    require_poisson_ratio("poisson_ratio", poisson_ratio);
     return std::numbers::pi * radius * std::sqrt(density / shear_modulus) / (0.1631 * poisson_ratio + 0.8766);
 }
 inline double rayleigh_time(double radius, const material& m) {
