@@ -383,6 +383,10 @@ TEST_CASE("write_lammps_data refuses what LAMMPS would refuse and leaves the old
     d.atoms[2].position.x() = 0.1;
     d.atoms[3].id = d.atoms[4].id;
     CHECK_THROWS_AS(io::write_lammps_data(f, d), invalid_parameter);
+    d = io::to_lammps_data(sample_bed(5), box_lower, box_upper, {1, 2});
+    d.atoms[1].type = 3;  // the file declares 2 atom types
+    const std::string bad_type = ": atom " + std::to_string(d.atoms[1].id) + " type: must lie in 1..2, got 3";
+    CHECK_THROWS_WITH_AS(io::write_lammps_data(f, d), doctest::Contains(bad_type.c_str()), invalid_parameter);
     CHECK(slurp(f) == "old\n");
     CHECK(dir.entries() == std::vector<std::string>{"bed.data"});
     CHECK_THROWS_AS(io::to_lammps_data(sample_bed(5), box_lower, box_upper, {1}), invalid_parameter);  // no type for material 1

@@ -56,6 +56,15 @@ TEST_CASE("require_in_interval: each end open or closed as asked, NaN never insi
     }
 }
 
+TEST_CASE("require_integer_in_range: both ends included, the range and the value in the message") {
+    const auto message = [](long long value) { return refusal([&] { require_integer_in_range("threads", value, 1, 1024); }); };
+    CHECK(message(1).first.empty());
+    CHECK(message(1024).first.empty());
+    CHECK(message(0).second == "threads: must lie in 1..1024, got 0");
+    CHECK(message(1025).second == "threads: must lie in 1..1024, got 1025");
+    CHECK(message(-5).second == "threads: must lie in 1..1024, got -5");
+}
+
 TEST_CASE("material::validate: modulus and density must be positive and finite") {
     const material glass{"glass", 5e6, 0.45, 2500};
     CHECK_NOTHROW(glass.validate());

@@ -180,8 +180,7 @@ inline std::optional<settings> parse(int argc, char** argv) {
         if (!fs::is_regular_file(*s.bed_file, ec) || !std::ifstream(*s.bed_file))
             throw usage_error("--bed", "cannot read '" + bed_file + "'");
     }
-    if (given(o_particles) && (particles < 1 || particles > 50'000'000))
-        throw usage_error("--particles", "must lie in 1..50000000, got " + std::to_string(particles));
+    if (given(o_particles)) talus::require_integer_in_range("--particles", particles, 1, 50'000'000);
     s.bed.particles = given(o_particles) ? static_cast<std::size_t>(particles) : p.particles;
     s.bed.width = given(o_width) ? width : p.width;
     s.bed.depth = given(o_depth) ? depth : p.depth;
@@ -211,13 +210,13 @@ inline std::optional<settings> parse(int argc, char** argv) {
     if (s.drive.duration / s.drive.dt > 1e12) throw usage_error("--duration", "more than 1e12 steps of --dt");
     talus::require_positive("--sample-every", s.drive.sample_every);
     if (s.drive.sample_every < s.drive.dt * (1.0 - 1e-9)) throw usage_error("--sample-every", "must not be shorter than --dt");
-    if (threads < 1 || threads > 1024) throw usage_error("--threads", "must lie in 1..1024");
+    talus::require_integer_in_range("--threads", threads, 1, 1024);
     s.drive.threads = s.bed.threads = threads;
     s.bed.scale_to_young_modulus(s.physics.young_modulus);  // a stiffer bed needs shorter steps and damping to settle
     // The bed's rest check runs at the smaller of its own step and the run's.
     s.bed.check_dt = std::min(s.bed.check_dt, s.drive.dt);
     s.snapshots = given(o_snapshots) ? snapshots : p.snapshots;
-    if (s.snapshots < 0 || s.snapshots > 100) throw usage_error("--snapshots", "must lie in 0..100");
+    talus::require_integer_in_range("--snapshots", s.snapshots, 0, 100);
     s.plots = !no_plots;
     intruder_robust::validate(s.robust, s.drive.dt);
     talus_programs::prefer_bounded_spinning(threads, argv);  // before anything is written

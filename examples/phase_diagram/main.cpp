@@ -254,12 +254,12 @@ std::optional<settings> parse(int argc, char** argv) {
         s.amplitudes = parse_list("--amplitudes", amplitudes, false);
         s.frequencies = parse_list("--frequencies", frequencies, true);
         auto given = [](const CLI::Option* o) { return o->count() > 0; };
-        if (s.seeds < 1 || s.seeds > 10000) throw usage_error("--seeds: must lie in 1..10000");
+        talus::require_integer_in_range("--seeds", s.seeds, 1, 10000);
         if (s.ensemble != "kick" && s.ensemble != "beds") throw usage_error("--ensemble: must be kick or beds, got '" + s.ensemble + "'");
         talus::require_non_negative("--kick", s.kick);
         talus::require_positive("--mass-factor", s.mass_factor);
-        if (s.threads < 1 || s.threads > 1024) throw usage_error("--threads: must lie in 1..1024");
-        if (s.threads_per_run < 1 || s.threads_per_run > 1024) throw usage_error("--threads-per-run: must lie in 1..1024");
+        talus::require_integer_in_range("--threads", s.threads, 1, 1024);
+        talus::require_integer_in_range("--threads-per-run", s.threads_per_run, 1, 1024);
         talus::require_non_negative("--checkpoint-every", s.checkpoint_every);
         talus::require_positive("--progress-every", s.progress_every);
         // No fixed upper bound: the time-step check against the bed's contact time decides (below).
@@ -286,7 +286,7 @@ std::optional<settings> parse(int argc, char** argv) {
         }
         if (given(o_resize) && !given(o_bed))
             throw usage_error("--resize-intruder: resizes the intruder of a --bed (a prepared bed takes --intruder-diameter)");
-        if (given(o_particles) && (particles < 1 || particles > 50'000'000)) throw usage_error("--particles: must lie in 1..50000000");
+        if (given(o_particles)) talus::require_integer_in_range("--particles", particles, 1, 50'000'000);
         if (given(o_particles)) s.bed.particles = static_cast<std::size_t>(particles);
         if (given(o_width)) s.bed.width = width;
         if (given(o_depth)) s.bed.depth = depth;

@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
     app.add_flag("--quiet", quiet, "no progress lines");
     if (const auto code = talus_programs::parse_or_exit_code(app, argc, argv, "variants")) return *code;
     try {
-        if (particles < 1 || particles > 1'000'000) throw talus::invalid_parameter("particles", "must lie in 1..1000000");
+        talus::require_integer_in_range("particles", particles, 1, 1'000'000);
         bed_spec.particles = static_cast<std::size_t>(particles);
         bed_spec.check_dt = std::min(bed_spec.check_dt, spec.dt);
         spec.validate();

@@ -151,6 +151,13 @@ inline void require_finite(const std::string& parameter, double value) {
     if (!std::isfinite(value)) throw invalid_parameter(parameter, "must be finite, got " + format_number(value));
 }
 
+/// An integer count or index in lower..upper, both included ("must lie in 1..1024, got 0").
+inline void require_integer_in_range(const std::string& parameter, long long value, long long lower, long long upper) {
+    if (value < lower || value > upper)
+        throw invalid_parameter(parameter, "must lie in " + std::to_string(lower) + ".." + std::to_string(upper) + ", got " +
+                                               std::to_string(value));
+}
+
 /// Which ends of an interval belong to it: `closed_open` is [lower, upper).
 enum class interval_ends { open, closed, closed_open, open_closed };
 
@@ -3373,10 +3380,7 @@ inline void write_lammps_data(const std::filesystem::path& path, const lammps_da
         for (const auto& a : data.atoms) {
             const std::string atom = where + ": atom " + std::to_string(a.id);
             if (a.id == 0) throw invalid_parameter(where + ": atom id", "LAMMPS atom ids start at 1, got 0");
-            if (a.type < 1 || a.type > data.atom_types) {
-                throw invalid_parameter(atom + " type", "must lie in 1.." + std::to_string(data.atom_types) + ", got " +
-                                                            std::to_string(a.type));
-            }
+            require_integer_in_range(atom + " type", a.type, 1, static_cast<long long>(data.atom_types));
             require_positive(atom + " diameter", a.diameter);
             require_positive(atom + " density", a.density);
             if (!a.position.allFinite() || !a.velocity.allFinite() || !a.angular_velocity.allFinite()) {

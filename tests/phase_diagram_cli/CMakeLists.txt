@@ -33,8 +33,8 @@ endfunction()
 pd_case("--help exits 0" "--help" 0 STDOUT "--amplitudes")
 pd_case("non-numeric --amplitudes" "--amplitudes|1,x" 2 STDERR "^phase_diagram: --amplitudes: 'x' is not a finite number\n$")
 pd_case("zero frequency" "--frequencies|0,1" 2 STDERR "^phase_diagram: --frequencies: values must be positive, got 0\n$")
-pd_case("--seeds 0" "--seeds|0" 2 STDERR "^phase_diagram: --seeds: must lie in 1..10000\n$")
-pd_case("--threads-per-run 0" "--threads-per-run|0" 2 STDERR "^phase_diagram: --threads-per-run: must lie in 1..1024\n$")
+pd_case("--seeds 0" "--seeds|0" 2 STDERR "^phase_diagram: --seeds: must lie in 1..10000, got 0\n$")
+pd_case("--threads-per-run 0" "--threads-per-run|0" 2 STDERR "^phase_diagram: --threads-per-run: must lie in 1..1024, got 0\n$")
 # The time-step check (examples/common/time_step_check.hpp) on the planned 20,000-disc bed, before
 # preparing it (the timeout fails a preparation): refused with the recommended dt; dt >= t_c even
 # with --force; --force runs a refused dt on the tiny bed, warned. Flags named as flags.

@@ -43,6 +43,13 @@ inline void require_finite(const std::string& parameter, double value) {
     if (!std::isfinite(value)) throw invalid_parameter(parameter, "must be finite, got " + format_number(value));
 }
 
+/// An integer count or index in lower..upper, both included ("must lie in 1..1024, got 0").
+inline void require_integer_in_range(const std::string& parameter, long long value, long long lower, long long upper) {
+    if (value < lower || value > upper)
+        throw invalid_parameter(parameter, "must lie in " + std::to_string(lower) + ".." + std::to_string(upper) + ", got " +
+                                               std::to_string(value));
+}
+
 /// Which ends of an interval belong to it: `closed_open` is [lower, upper).
 enum class interval_ends { open, closed, closed_open, open_closed };
 

@@ -257,10 +257,7 @@ inline void write_lammps_data(const std::filesystem::path& path, const lammps_da
         for (const auto& a : data.atoms) {
             const std::string atom = where + ": atom " + std::to_string(a.id);
             if (a.id == 0) throw invalid_parameter(where + ": atom id", "LAMMPS atom ids start at 1, got 0");
-            if (a.type < 1 || a.type > data.atom_types) {
-                throw invalid_parameter(atom + " type", "must lie in 1.." + std::to_string(data.atom_types) + ", got " +
-                                                            std::to_string(a.type));
-            }
+            require_integer_in_range(atom + " type", a.type, 1, static_cast<long long>(data.atom_types));
             require_positive(atom + " diameter", a.diameter);
             require_positive(atom + " density", a.density);
             if (!a.position.allFinite() || !a.velocity.allFinite() || !a.angular_velocity.allFinite()) {
