@@ -1,5 +1,5 @@
-// Validation of the physical constants: require_in_interval (core/error.hpp, the range check they
-// share), material::validate (core/material.hpp, also run by
+// Validation of the physical constants: the shared range checks (require_in_interval and
+// require_integer_in_range, core/error.hpp), material::validate (core/material.hpp, also run by
 // simulation::initialize) and scenario::physics::validate (scenario/model.hpp, also run by
 // scenario::make_simulation) refuse non-positive or non-finite moduli, densities and gravity,
 // negative or non-finite friction and Poisson ratios outside (-1, 0.5), with one message naming

@@ -183,22 +183,20 @@ int main(int argc, char** argv) {
     app.add_option("--target-e", target_e, "restitution to calibrate the damping for, in [0.05, 1)");
     if (const auto code = talus_programs::parse_or_exit_code(app, argc, argv, "restitution")) return *code;
 
-    const auto positive = [](double x) { return x > 0.0 && std::isfinite(x); };
-    const auto bad = [](const char* flag, const char* rule, double x) {
-        char value[32];
-        std::snprintf(value, sizeof value, "%g", x);
-        return fail(std::string(flag) + ": must be " + rule + ", got " + value);
-    };
-    if (!positive(s.young)) return bad("--young", "positive", s.young);
-    if (!(s.poisson > -1.0 && s.poisson < 0.5)) return bad("--poisson", "in (-1, 0.5)", s.poisson);
-    if (!(s.damping >= 0.0 && std::isfinite(s.damping))) return bad("--damping", ">= 0 and finite", s.damping);
-    if (!positive(s.diameter)) return bad("--diameter", "positive", s.diameter);
-    if (!positive(s.density)) return bad("--density", "positive", s.density);
-    if (!positive(s.diameter2)) return bad("--diameter2", "positive", s.diameter2);
-    if (!positive(s.density2)) return bad("--density2", "positive", s.density2);
-    if (!positive(s.velocity)) return bad("--velocity", "positive", s.velocity);
     const bool calibrating = app.count("--target-e") > 0;
-    if (calibrating && !(target_e >= 0.05 && target_e < 1.0)) return bad("--target-e", "in [0.05, 1)", target_e);
+    try {  // the library's checks, the parameter spelled as its flag
+        talus::require_positive("--young", s.young);
+        talus::require_poisson_ratio("--poisson", s.poisson);
+        talus::require_non_negative("--damping", s.damping);
+        talus::require_positive("--diameter", s.diameter);
+        talus::require_positive("--density", s.density);
+        talus::require_positive("--diameter2", s.diameter2);
+        talus::require_positive("--density2", s.density2);
+        talus::require_positive("--velocity", s.velocity);
+        if (calibrating) talus::require_in_interval("--target-e", target_e, 0.05, 1.0, talus::interval_ends::closed_open);
+    } catch (const talus::invalid_parameter& e) {
+        return fail(e.what());
+    }
 
     // Hertz theory needs overlaps well below the radius; beyond it the geometry is meaningless.
     const double overlap = talus::theory::elastic_max_overlap(contact_of(s), s.velocity);

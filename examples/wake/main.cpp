@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
     app.add_flag("--quiet", quiet, "no progress lines");
     if (const auto code = talus_programs::parse_or_exit_code(app, argc, argv, "wake")) return *code;
     try {
-        if (!(periods > 0.0) || !std::isfinite(periods) || periods > 1e4) throw talus::invalid_parameter("periods", "must lie in (0, 1e4]");
+        talus::require_in_interval("periods", periods, 0.0, 1e4, talus::interval_ends::open_closed);
         if (!(samples_per_period >= 1.0) || !std::isfinite(samples_per_period))
             throw talus::invalid_parameter("samples-per-period", "must be at least 1");
         talus::require_positive("length", wake.length);

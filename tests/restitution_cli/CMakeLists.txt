@@ -25,13 +25,14 @@ endfunction()
 
 restitution_case("--help exits 0" "--help" 0 STDOUT "--target-e")
 restitution_case("unknown flag" "--no-such-flag" 2 STDERR "--no-such-flag" ONE_ERROR_LINE)
-restitution_case("negative --young" "--young|-1" 2 STDERR "--young" ONE_ERROR_LINE)
-restitution_case("--poisson above 0.5" "--poisson|0.7" 2 STDERR "--poisson" ONE_ERROR_LINE)
+restitution_case("negative --young" "--young|-1" 2 STDERR "^restitution: --young: must be positive and finite, got -1" ONE_ERROR_LINE)
+restitution_case("--poisson above 0.5" "--poisson|0.7" 2 STDERR "^restitution: --poisson: must lie in \\(-1, 0\\.5\\), got 0\\.7" ONE_ERROR_LINE)
 restitution_case("non-numeric --velocity" "--velocity|abc" 2 STDERR "--velocity" ONE_ERROR_LINE)
 restitution_case("--velocity without value" "--velocity" 2 STDERR "--velocity" ONE_ERROR_LINE)
-restitution_case("--target-e out of range" "--target-e|1.2" 2 STDERR "--target-e" ONE_ERROR_LINE)
-restitution_case("negative --damping" "--damping|-1e-6" 2 STDERR "--damping" ONE_ERROR_LINE)
-restitution_case("--diameter2 zero" "--diameter2|0" 2 STDERR "--diameter2" ONE_ERROR_LINE)
+# "." stands for the "[" of "[0.05, 1)": an unmatched bracket would stop CMake splitting the arguments.
+restitution_case("--target-e out of range" "--target-e|1.2" 2 STDERR "^restitution: --target-e: must lie in .0\\.05, 1\\), got 1\\.2" ONE_ERROR_LINE)
+restitution_case("negative --damping" "--damping|-1e-6" 2 STDERR "^restitution: --damping: must be finite and not negative, got -1e-06" ONE_ERROR_LINE)
+restitution_case("--diameter2 zero" "--diameter2|0" 2 STDERR "^restitution: --diameter2: must be positive and finite, got 0" ONE_ERROR_LINE)
 
 # The paper's bed discs at 1 m/s. Reference integration (theory::viscoelastic_collision):
 # pair e = 0.995649, t = 1.27524e-3 s, d_max = 4.32836e-4 m; wall e = 0.996211, t = 1.46500e-3 s.

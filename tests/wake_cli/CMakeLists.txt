@@ -12,6 +12,10 @@ foreach(case IN ITEMS "--periods|0;--periods" "--resolution|-1;--resolution" "--
   add_test(NAME "wake cli: bad ${flag}" COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wake> "-DARGS=--bed|${bed}|${arguments}"
            -DEXPECT_RC=2 "-DSTDERR_REGEX=^wake: ${flag}[^\n]*\n$" -P ${run_case})
 endforeach()
+# The range and the value exactly ("." for the "]": brackets would stop CMake splitting the arguments).
+add_test(NAME "wake cli: --periods above 1e4 names the range and the value" COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wake>
+         "-DARGS=--bed|${bed}|--periods|20000" -DEXPECT_RC=2 "-DSTDERR_REGEX=^wake: --periods: must lie in \\(0, 10000., got 20000\n$"
+         -P ${run_case})
 add_test(NAME "wake cli: unreadable --bed" COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wake> "-DARGS=--bed|/nonexistent.data"
          -DEXPECT_RC=2 "-DSTDERR_REGEX=^wake: --bed: cannot read[^\n]*\n$" -P ${run_case})
 add_test(NAME "wake cli: a short run writes wake.csv and summary.json"
