@@ -1,5 +1,7 @@
 #pragma once
 // The programs' command-line parsing: every refusal is one line, "<program>: <message>", exit 2.
+#include <talus/core/error.hpp>
+
 #include <CLI/CLI.hpp>
 
 #include <exception>
@@ -14,6 +16,22 @@ inline std::string one_line(std::string message) {
     for (auto& c : message)
         if (c == '\n') c = ' ';
     return message;
+}
+
+/// A library parameter spelled as a flag: "initial window" -> "--initial-window" ("--dt" stays).
+inline std::string flag_spelling(std::string parameter) {
+    if (parameter.rfind("--", 0) == 0) return parameter;
+    for (auto& c : parameter)
+        if (c == ' ' || c == '_') c = '-';
+    return "--" + parameter;
+}
+
+/// The library's refusal ("initial window: must be ...") with its parameter spelled as `app`'s
+/// flag when the app has that flag; otherwise as the library wrote it (a bed file's line, say).
+inline std::string with_flag(const CLI::App& app, const talus::invalid_parameter& e) {
+    const std::string flag = flag_spelling(e.parameter());
+    if (app.get_option_no_throw(flag) == nullptr) return e.what();
+    return flag + std::string(e.what()).substr(e.parameter().size());
 }
 
 /// A check for options that must be positive and finite, with a message that says so (CLI11's

@@ -68,10 +68,8 @@ usage_error flag_error(const talus::invalid_parameter& e, bool theory = false) {
         for (const auto& [parameter, name] : names)
             if (flag == parameter) flag = name;
         flag = "--theory-" + flag;
-    } else if (flag.rfind("--", 0) != 0) {
-        for (auto& c : flag)
-            if (c == ' ' || c == '_') c = '-';
-        flag = "--" + flag;
+    } else {
+        flag = talus_programs::flag_spelling(flag);
     }
     return usage_error(flag + std::string(e.what()).substr(e.parameter().size()));
 }

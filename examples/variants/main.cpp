@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
         if (!out.empty()) talus::io::write_file_atomically(out, csv.str());
         return 0;
     } catch (const talus::invalid_parameter& e) {
-        std::cerr << "variants: --" << e.what() << "\n";
+        std::cerr << "variants: " << talus_programs::with_flag(app, e) << "\n";
         return 2;
     } catch (const std::exception& e) {
         std::cerr << "variants: error: " << e.what() << "\n";

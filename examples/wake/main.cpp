@@ -153,7 +153,7 @@ int main(int argc, char** argv) {
                          observe.rows.front()[8], peak_void, peak_base, r.analysis.final_rise / ph.mean_diameter, out.c_str());
         return 0;
     } catch (const talus::invalid_parameter& e) {
-        std::cerr << "wake: --" << e.what() << "\n";
+        std::cerr << "wake: " << talus_programs::with_flag(app, e) << "\n";
         return 2;
     } catch (const std::exception& e) {
         std::cerr << "wake: error: " << e.what() << "\n";

@@ -95,7 +95,9 @@ add_test(NAME "phase_diagram cli: sweep, resume, threads and MPI agree"
           -DMPIEXEC=${mpiexec} -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_case.cmake)
 
 # examples/variants: bad input is one line and exit code 2.
-foreach(case IN ITEMS "--dt|-1;--dt" "--bed|/nonexistent/bed.data;--bed" "--particles|0;--particles")
+# A library parameter of two words is named as the flag ("initial window" as --initial-window).
+foreach(case IN ITEMS "--dt|-1;--dt" "--bed|/nonexistent/bed.data;--bed" "--particles|0;--particles"
+                      "--initial-window|0;--initial-window" "--tangential-stiffness|-1;--tangential-stiffness")
   list(GET case 0 arguments)
   list(GET case 1 flag)
   add_test(NAME "variants cli: bad ${flag}" COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:variants> "-DARGS=${arguments}"

@@ -6,7 +6,7 @@ endif()
 set(run_case ${CMAKE_CURRENT_SOURCE_DIR}/../phase_diagram_cli/run_case.cmake)
 set(bed ${CMAKE_CURRENT_SOURCE_DIR}/../phase_diagram_cli/tiny_bed.data)
 foreach(case IN ITEMS "--periods|0;--periods" "--resolution|-1;--resolution" "--frequency|0;--frequency"
-                      "--samples-per-period|0.5;--samples-per-period")
+                      "--samples-per-period|0.5;--samples-per-period" "--damping-time|-1;--damping-time")
   list(GET case 0 arguments)
   list(GET case 1 flag)
   add_test(NAME "wake cli: bad ${flag}" COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wake> "-DARGS=--bed|${bed}|${arguments}"
