@@ -193,7 +193,7 @@ int main(int argc, char** argv) {
         talus::require_positive("--diameter2", s.diameter2);
         talus::require_positive("--density2", s.density2);
         talus::require_positive("--velocity", s.velocity);
-        if (calibrating) talus::require_in_interval("--target-e", target_e, 0.05, 1.0, talus::interval_ends::closed_open);
+        if (calibrating) talus::theory::require_calibratable_restitution("--target-e", target_e);
     } catch (const talus::invalid_parameter& e) {
         return fail(e.what());
     }

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstddef>
 #include <numbers>
+#include <string>
 
 namespace talus::theory {
 
@@ -234,11 +235,17 @@ inline collision_outcome viscoelastic_collision(double damping_time, const head_
     return {u.restitution, u.contact_time * length / impact_speed, u.max_overlap * length};
 }
 
+/// The restitutions `damping_for_restitution` calibrates, [0.05, 1): below 0.05 the damping
+/// needed grows past what the bisection brackets; e = 1 needs no damping at all.
+inline void require_calibratable_restitution(const std::string& parameter, double restitution) {
+    require_in_interval(parameter, restitution, 0.05, 1.0, interval_ends::closed_open);
+}
+
 /// The damping time a [s] that gives restitution `restitution` at `impact_speed` [m/s]: bisection
 /// (then regula falsi) on beta over `dimensionless_collision`, the accurate integration of the
 /// collision, not on the series (which is poor below e ~ 0.95). Valid for e in [0.05, 1).
 inline double damping_for_restitution(double restitution, const head_on_contact& c, double impact_speed) {
-    require_in_interval("restitution", restitution, 0.05, 1.0, interval_ends::closed_open);
+    require_calibratable_restitution("restitution", restitution);
     require_positive("impact speed", impact_speed);
     const auto e_of = [](double beta) { return dimensionless_collision(beta, 1000).restitution; };
     double lo = 0.0, hi = 0.1;
