@@ -39,6 +39,16 @@ for spec in "$traj" "missing=$work/none.csv" "header=$work/sweep/results.csv"; d
   [[ $err == "plot_rise_curves: "* && $(wc -l <<<"$err") -eq 1 ]] || fail "plot_rise_curves message for '$spec': $err"
 done
 [[ ! -e $work/bad-rise.png ]] || fail "a refused rise plot left bad-rise.png"
+# Against the horizontal path travelled: needs the x column (a t,rise file is refused in one line).
+"$python" "$tools/plot_rise_curves.py" --out "$work/rise-path.png" --against path "run=$traj" >/dev/null
+is_png "$work/rise-path.png" || fail "plot_rise_curves.py --against path did not write rise-path.png"
+cut -d, -f1,4 "$traj" > "$work/t-rise.csv"
+"$python" "$tools/plot_rise_curves.py" --out "$work/t-rise.png" "t only=$work/t-rise.csv" >/dev/null || fail "a t,rise file was refused against t"
+if err=$("$python" "$tools/plot_rise_curves.py" --out "$work/bad-path.png" --against path "t only=$work/t-rise.csv" 2>&1); then
+  fail "plot_rise_curves.py --against path accepted a file without x"
+fi
+[[ $err == "plot_rise_curves: "*"missing column"*"x"* && $(wc -l <<<"$err") -eq 1 && ! -e $work/bad-path.png ]] ||
+  fail "plot_rise_curves --against path without x: $err"
 
 # Bad input: no LABEL=, and a theory.json without the per-amplitude estimates.
 if err=$("$python" "$tools/plot_bounds_by_amplitude.py" --out "$work/bad.png" "$work/sweep/theory.json" 2>&1); then
