@@ -235,8 +235,8 @@ inline collision_outcome viscoelastic_collision(double damping_time, const head_
     return {u.restitution, u.contact_time * length / impact_speed, u.max_overlap * length};
 }
 
-/// The restitutions `damping_for_restitution` calibrates, [0.05, 1): below 0.05 the damping
-/// needed grows past what the bisection brackets; e = 1 needs no damping at all.
+/// The restitutions `damping_for_restitution` accepts, [0.05, 1) (e = 1 needs no damping); a
+/// function of its own so that a program can check its flag against the same range.
 inline void require_calibratable_restitution(const std::string& parameter, double restitution) {
     require_in_interval(parameter, restitution, 0.05, 1.0, interval_ends::closed_open);
 }
