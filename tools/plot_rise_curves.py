@@ -36,7 +36,7 @@ def main():
         if "=" not in spec:
             sys.exit(f"plot_rise_curves: '{spec}': expected LABEL=TRAJECTORY.csv")
         label, path = spec.rsplit("=", 1)
-        t, rise = [], []
+        along, rise = [], []  # the horizontal axis: t or the path travelled
         travelled, last_x = 0.0, None
         try:
             with open(path, newline="") as f:
@@ -45,14 +45,14 @@ def main():
                         x = float(r["x"])
                         travelled += 0.0 if last_x is None else abs(x - last_x) / args.d
                         last_x = x
-                        t.append(travelled)
+                        along.append(travelled)
                     else:
-                        t.append(float(r["t"]))
+                        along.append(float(r["t"]))
                     rise.append(float(r["rise"]) / args.d)
         except (OSError, KeyError, ValueError) as e:
             sys.exit(f"plot_rise_curves: {path}: {'missing column ' if isinstance(e, KeyError) else ''}{e}")
         style = {"color": plt.cm.tab20(k % 20), "ls": ("-", "--", ":")[k // 20 % 3]} if many else {}
-        ax.plot(t, rise, label=label, **style)
+        ax.plot(along, rise, label=label, **style)
     ax.set_xlabel("t [s]" if args.against == "t" else f"horizontal path travelled [{args.d:g} m]")
     ax.set_ylabel(f"rise [{args.d:g} m]")
     ax.grid(alpha=0.3)
