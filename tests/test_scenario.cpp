@@ -4,6 +4,7 @@
 
 #include <doctest/doctest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -94,6 +95,56 @@ TEST_CASE("the paper's pair parameters and materials") {
     static_assert(intruder_system<paper_simulation>);
     static_assert(intruder_system<intruder_simulation<variant>>);
     static_assert(!intruder_system<undriven_t<paper_simulation>>);
+    static_assert(intruder_system<drag_simulation>);
+    static_assert(!intruder_system<undriven_t<drag_simulation>>);
+    static_assert(std::is_same_v<motion_profile_t<drag_simulation>, drive::constant_velocity>);
+}
+
+namespace {
+/// A profile the runner has no intruder_motion for.
+struct ramp_and_hold {
+    std::array<double, 6> derivatives(double) const { return {}; }
+};
+}  // namespace
+// A prescribed velocity whose motion the runner does not know is not an intruder system.
+static_assert(!intruder_system<intruder_simulation<paper_contact, integrate::gear<>, neighbor::verlet_list,
+                                                   drive::prescribed_velocity<ramp_and_hold>>>);
+
+TEST_CASE("constant_velocity: a half-cosine ramp to v, each element the time derivative of the one before") {
+    const double v = 0.4, t0 = 0.1, ramp = 0.05;
+    const drive::constant_velocity p{v, t0, ramp};
+    // Before the start nothing moves; after the ramp x = v (t - t0 - ramp / 2).
+    CHECK(p.derivatives(0.05) == std::array<double, 6>{});
+    const auto after = p.derivatives(0.3);
+    CHECK(after[0] == doctest::Approx(v * (0.3 - t0 - 0.5 * ramp)).epsilon(1e-14));
+    CHECK(after[1] == v);
+    for (int k = 2; k < 6; ++k) CHECK(after[k] == 0.0);
+    // Inside the ramp: central differences of element k give element k + 1 (error ~ h^2).
+    const double h = 1e-6;
+    for (double t : {0.101, 0.11, 0.125, 0.14, 0.149}) {
+        const auto lo = p.derivatives(t - h), hi = p.derivatives(t + h), mid = p.derivatives(t);
+        for (int k = 0; k < 5; ++k) {
+            const double scale = std::abs(v) * std::pow(std::numbers::pi / ramp, k);  // the size of element k + 1
+            CHECK((hi[k] - lo[k]) / (2 * h) == doctest::Approx(mid[k + 1]).scale(scale).epsilon(1e-6));
+        }
+    }
+    // The ramp starts and ends with the position, velocity and acceleration continuous: across
+    // 2 ns each changes by its largest rate of change times 2 ns at most (|jerk| <= v (pi / ramp)^2 / 2;
+    // 1 % for rounding).
+    for (double edge : {t0, t0 + ramp}) {
+        const auto a = p.derivatives(edge - 1e-9), b = p.derivatives(edge + 1e-9);
+        const double span = 1.01 * 2e-9;
+        CHECK(std::abs(a[0] - b[0]) <= span * v);
+        CHECK(std::abs(a[1] - b[1]) <= span * std::numbers::pi * v / (2 * ramp));
+        CHECK(std::abs(a[2] - b[2]) <= span * 0.5 * v * std::pow(std::numbers::pi / ramp, 2));
+    }
+    // Peak acceleration pi v / (2 ramp) at the middle; the ramp's distance is v ramp / 2.
+    CHECK(p.derivatives(t0 + 0.5 * ramp)[2] == doctest::Approx(std::numbers::pi * v / (2 * ramp)).epsilon(1e-12));
+    CHECK(p.derivatives(t0 + ramp)[0] == doctest::Approx(0.5 * v * ramp).epsilon(1e-12));
+    // No ramp: v from t0 on, as before t0 too.
+    const drive::constant_velocity at_once{v, t0};
+    CHECK(at_once.derivatives(0.3) == std::array<double, 6>{v * (0.3 - t0), v, 0, 0, 0, 0});
+    CHECK(at_once.derivatives(0.0)[0] == doctest::Approx(-v * t0).epsilon(1e-15));
 }
 
 TEST_CASE("bed protocol: time steps and damping time follow t_c ~ E^(-2/5) above the paper's 5 MPa") {
@@ -441,6 +492,68 @@ TEST_CASE("the drive imposes v_x = A sin(2 pi f t) exactly, y and the rotation s
     } catch (const invalid_parameter& e) {
         CHECK(e.parameter() == "amplitude");
     }
+}
+
+TEST_CASE("a drag imposes the ramp to v_x = v exactly, y and the rotation stay free, and a drag into a wall is refused") {
+    const auto& b = small_bed();
+    const physics ph;
+    drive_spec spec;
+    spec.speed = 0.2;
+    spec.ramp_time = 0.01;
+    spec.duration = 0.03;  // 0.2 m/s (0.03 - 0.005) s = 0.5 d
+    spec.sample_every = 1e-4;
+    spec.frequency = 0.0;  // not the drag's: not looked at
+    recorder rec;
+    const auto result = run_experiment<drag_simulation>(ph, b, spec, rec);
+    REQUIRE(rec.samples.size() == 301);
+    const drive::constant_velocity profile{0.2, 0.0, 0.01};
+    const double x0 = b.particles.position[b.intruder].x(), y0 = b.particles.position[b.intruder].y();
+    double max_vy = 0.0, max_omega = 0.0;
+    for (const auto& s : rec.samples) {
+        const auto k = profile.derivatives(s.t);
+        CHECK(s.vx == doctest::Approx(k[1]).epsilon(1e-12).scale(1e-12));
+        CHECK(s.x == doctest::Approx(x0 + k[0]).epsilon(1e-12));
+        CHECK(s.rise == s.y - y0);
+        max_vy = std::max(max_vy, std::abs(s.vy));
+        max_omega = std::max(max_omega, std::abs(s.omega));
+    }
+    CHECK(rec.samples.back().x == doctest::Approx(x0 + 0.2 * 0.025).epsilon(1e-12));
+    CHECK(max_vy > 1e-4);  // pushed into the discs ahead, the intruder moves vertically and turns
+    CHECK(max_omega > 1e-2);
+    CHECK(result.stroke_lower == x0);
+    CHECK(result.stroke_upper == doctest::Approx(x0 + 0.2 * 0.025).epsilon(1e-14));
+    // No period to average over: the final rise is the last sample's.
+    CHECK(result.analysis.final_rise == rec.samples.back().rise);
+    // Towards the left wall.
+    spec.speed = -0.2;
+    spec.duration = 0.004;  // still in the ramp: x - x0 = v/2 (t - sin(pi t / ramp) ramp / pi)
+    const auto left = run_experiment<drag_simulation>(ph, b, spec);
+    CHECK(left.stroke_upper == x0);
+    CHECK(left.stroke_lower ==
+          doctest::Approx(x0 - 0.1 * (0.004 - std::sin(std::numbers::pi * 0.4) * 0.01 / std::numbers::pi)).epsilon(1e-14));
+    CHECK(left.samples.back().x < x0);
+    // Refusals name the drag's own fields.
+    const auto refused = [&](drive_spec bad) {
+        try {
+            run_experiment<drag_simulation>(ph, b, bad);
+        } catch (const invalid_parameter& e) {
+            return e.parameter();
+        }
+        return std::string("nothing");
+    };
+    spec.speed = 2.0;
+    spec.duration = 0.03;  // 5 d: into the wall
+    CHECK(refused(spec) == "speed");
+    spec.speed = 0.2;
+    spec.ramp_time = -0.01;
+    CHECK(refused(spec) == "ramp time");
+    spec.ramp_time = 0.01;
+    spec.speed = std::nan("");
+    CHECK(refused(spec) == "speed");
+    // The oscillation checks its own fields: a zero frequency is refused there.
+    drive_spec oscillation;
+    oscillation.frequency = 0.0;
+    CHECK_THROWS_AS(check_stroke(b, ph, oscillation), invalid_parameter);
 }
 
 TEST_CASE("a saved bed reloads bit-identically and runs identically") {

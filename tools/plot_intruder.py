@@ -35,8 +35,12 @@ def read_csv(path):
 def title_of(summary):
     p = summary["parameters"]
     bed = summary["bed"]
-    return "A = %g m/s, f = %g Hz: %d discs, width %g d, bed %.1f d high, intruder %.1f d deep" % (
-        p["amplitude"], p["frequency"], bed["particles"], bed["width_d"], bed["bed_height_d"], bed["depth_d"])
+    if p.get("motion") == "drag":
+        drive = "dragged at v = %g m/s (ramp %g s)" % (p["speed"], p["ramp_time"])
+    else:
+        drive = "A = %g m/s, f = %g Hz" % (p["amplitude"], p["frequency"])
+    return "%s: %d discs, width %g d, bed %.1f d high, intruder %.1f d deep" % (
+        drive, bed["particles"], bed["width_d"], bed["bed_height_d"], bed["depth_d"])
 
 
 def plot_rise(out, summary, trajectory):

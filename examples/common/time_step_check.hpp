@@ -46,11 +46,11 @@ inline std::string short_number(double v) {
 }
 
 /// Checks `dt` on bed `b` at impact speed max(1 m/s, `max_amplitude`) (the intruder hits discs at
-/// up to A; discs hit each other more slowly). Throws talus::invalid_parameter("--dt", ...);
+/// up to its peak speed; discs hit each other more slowly). Throws talus::invalid_parameter("--dt", ...);
 /// returns the warning lines.
 template <class Simulation>
 std::vector<std::string> check_time_step(const sc::physics& ph, const sc::bed& b, double dt, double max_amplitude, bool force) {
-    auto sim = sc::make_simulation<Simulation>(ph, b.width, talus::drive::oscillating(b.intruder, 0, talus::drive::sinusoid{0.0, 1.0, 0.0}));
+    auto sim = sc::make_simulation<Simulation>(ph, b.width);  // the contacts are what is checked, not the drive
     sim.particles() = b.particles;
     const auto report = talus::theory::assess_time_step(sim, dt, std::max(1.0, std::abs(max_amplitude)));
     if (!(dt < report.contact_time))

@@ -1,7 +1,8 @@
 #pragma once
-// The `intruder` program: command line, presets, bed preparation or loading, the run, and its
-// outputs (trajectory.csv, summary.json, snapshots, PNG pictures). The physics is the library's
-// (talus/scenario); main.cpp names the simulation type. Flags and outputs: docs/scenario.md.
+// The `intruder` program (and `drag`, the same program for a dragged intruder): command line,
+// presets, bed preparation or loading, the run, and its outputs (trajectory.csv, summary.json,
+// snapshots, PNG pictures). The physics is the library's (talus/scenario); main.cpp names the
+// simulation type, whose intruder motion decides the drive's flags. Flags and outputs: docs/scenario.md.
 
 #include <talus/io/atomic_file.hpp>
 #include <talus/io/csv.hpp>
@@ -32,6 +33,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #ifndef INTRUDER_PLOT_SCRIPT
@@ -45,16 +47,24 @@ namespace sc = talus::scenario;
 using talus_programs::clock_text;
 using talus_programs::progress_line;
 
+/// The program's name, the prefix of its messages ("intruder", "drag"); set by run().
+inline std::string& program_name() {
+    static std::string name = "intruder";
+    return name;
+}
+inline std::string said(const std::string& text) { return program_name() + ": " + text; }
+
 /// Bad input: one line naming the flag, exit code 2.
 struct usage_error : std::runtime_error {
     usage_error(const std::string& flag, const std::string& problem)
         : std::runtime_error(flag.empty() ? problem : flag + ": " + problem) {}
 };
 
-/// The sizes and drive a preset fills in for flags that are not given.
+/// The sizes and drive a preset fills in for flags that are not given (amplitude and frequency
+/// drive an oscillation; speed and ramp_time a drag).
 struct preset {
     std::size_t particles;
-    double width, depth, intruder_x, duration, amplitude, frequency, dt, sample_every;
+    double width, depth, intruder_x, duration, amplitude, frequency, speed, ramp_time, dt, sample_every;
     int snapshots;
 };
 
@@ -64,16 +74,24 @@ struct preset {
 /// under 3 minutes on two busy cores, docs/scenario.md);
 /// paper: the paper's bed and run (20,000 discs, W = 200 d, h0 = 37 d, dt = 1e-6 s, 10 s).
 /// intruder_x < 0: the middle.
-inline const std::map<std::string, preset>& presets() {
+/// A drag (`drag = true`): the same beds, dragged at 0.2 m/s for 1 s (demo) or 0.5 m/s for 1.5 s
+/// (paper, 74 d), through a 0.05 s ramp, the path centred in the container.
+inline const std::map<std::string, preset>& presets(bool drag) {
     static const double demo_x = 15.0 - 1.0 / (2.0 * std::numbers::pi * 2.5) / 0.01;  // W/2 - A/w, in d
-    static const std::map<std::string, preset> table{
-        {"demo", {560, 30.0, 11.0, demo_x, 1.0, 1.0, 2.5, 5e-7, 1e-3, 6}},
-        {"paper", {20000, 200.0, 37.0, -1.0, 10.0, 1.0, 2.5, 1e-6, 1e-3, 8}},
+    static const std::map<std::string, preset> oscillating{
+        {"demo", {560, 30.0, 11.0, demo_x, 1.0, 1.0, 2.5, 0.0, 0.0, 5e-7, 1e-3, 6}},
+        {"paper", {20000, 200.0, 37.0, -1.0, 10.0, 1.0, 2.5, 0.0, 0.0, 1e-6, 1e-3, 8}},
     };
-    return table;
+    // W/2 - v (T - ramp / 2) / 2, in d
+    static const std::map<std::string, preset> dragged{
+        {"demo", {560, 30.0, 11.0, 15.0 - 0.5 * 0.2 * 0.975 / 0.01, 1.0, 0.0, 0.0, 0.2, 0.05, 5e-7, 1e-3, 6}},
+        {"paper", {20000, 200.0, 37.0, 100.0 - 0.5 * 0.5 * 1.475 / 0.01, 1.5, 0.0, 0.0, 0.5, 0.05, 1e-6, 1e-3, 8}},
+    };
+    return drag ? dragged : oscillating;
 }
 
 struct settings {
+    bool drag = false;  ///< the motion: a one-way drag, not the paper's oscillation
     std::string preset = "demo";
     sc::physics physics;
     sc::bed_spec bed;
@@ -97,9 +115,14 @@ inline void print_config(std::ostream& o, const settings& s) {
       << "intruder_x_d=" << (s.bed.intruder_x < 0.0 ? n(0.5 * s.bed.width) : n(s.bed.intruder_x)) << "\n"
       << "seed=" << s.bed.seed << "\n"
       << "bed=" << (s.bed_file ? s.bed_file->string() : std::string()) << "\n"
-      << "amplitude=" << n(s.drive.amplitude) << "\n"
-      << "frequency=" << n(s.drive.frequency) << "\n"
-      << "duration=" << n(s.drive.duration) << "\n"
+      << "motion=" << (s.drag ? "drag" : "oscillating") << "\n";
+    if (s.drag)
+        o << "speed=" << n(s.drive.speed) << "\n"
+          << "ramp_time=" << n(s.drive.ramp_time) << "\n";
+    else
+        o << "amplitude=" << n(s.drive.amplitude) << "\n"
+          << "frequency=" << n(s.drive.frequency) << "\n";
+    o << "duration=" << n(s.drive.duration) << "\n"
       << "dt=" << n(s.drive.dt) << "\n"
       << "steps=" << std::llround(s.drive.duration / s.drive.dt) << "\n"
       << "sample_every=" << n(s.drive.sample_every) << "\n"
@@ -120,33 +143,47 @@ inline void print_config(std::ostream& o, const settings& s) {
 }
 
 /// Parses and validates the command line. Returns nullopt after --help and --print-config.
-inline std::optional<settings> parse(int argc, char** argv) {
+/// `drag`: the drive's flags are --speed and --ramp-time, not --amplitude and --frequency.
+inline std::optional<settings> parse(int argc, char** argv, bool drag = false) {
     settings s;
-    CLI::App app{"Oscillating intruder in a 2D granular bed (Huang, Ran, Blumenfeld): prepares or loads a settled "
-                 "bed, drives the intruder at v_x = A sin(2 pi f t), and writes trajectory.csv, summary.json and "
-                 "PNG pictures to --out.",
-                 "intruder"};
+    s.drag = drag;
+    CLI::App app{drag ? "Intruder dragged through a 2D granular bed: prepares or loads a settled bed (as the intruder "
+                        "program does), drags the intruder one way at v_x = v after a half-cosine ramp, and writes "
+                        "trajectory.csv, summary.json and PNG pictures to --out."
+                      : "Oscillating intruder in a 2D granular bed (Huang, Ran, Blumenfeld): prepares or loads a settled "
+                        "bed, drives the intruder at v_x = A sin(2 pi f t), and writes trajectory.csv, summary.json and "
+                        "PNG pictures to --out.",
+                 program_name()};
     std::string preset_name = "demo";
     long long particles = 0;
-    double width = 0, depth = 0, duration = 0, amplitude = 0, frequency = 0, dt = 0, sample_every = 0, intruder_x = 0;
+    double width = 0, depth = 0, duration = 0, amplitude = 0, frequency = 0, speed = 0, ramp_time = 0, dt = 0, sample_every = 0,
+           intruder_x = 0;
     std::string seed = "1";
     int threads = 1, snapshots = 0;
-    std::string bed_file, save_bed, out = "intruder-out";
+    std::string bed_file, save_bed, out = program_name() + "-out";
     bool no_plots = false, show_config = false;
 
-    auto* o_preset = app.add_option("--preset", preset_name, "demo (reduced bed, default) or paper (20,000 discs, 10 s)");
-    auto* o_amplitude = app.add_option("--amplitude", amplitude, "A: velocity amplitude [m/s] (preset: 1)");
-    auto* o_frequency = app.add_option("--frequency", frequency, "f: drive frequency [Hz] (preset: 2.5)");
+    auto* o_preset = app.add_option("--preset", preset_name,
+                                    drag ? "demo (reduced bed, default) or paper (20,000 discs, 1.5 s)"
+                                         : "demo (reduced bed, default) or paper (20,000 discs, 10 s)");
+    CLI::Option *o_amplitude = nullptr, *o_frequency = nullptr, *o_speed = nullptr, *o_ramp_time = nullptr;
+    if (drag) {
+        o_speed = app.add_option("--speed", speed, "v: drag velocity [m/s], negative towards the left wall (demo 0.2, paper 0.5)");
+        o_ramp_time = app.add_option("--ramp-time", ramp_time, "time to reach v through a half-cosine ramp [s] (preset: 0.05; 0: at once)");
+    } else {
+        o_amplitude = app.add_option("--amplitude", amplitude, "A: velocity amplitude [m/s] (preset: 1)");
+        o_frequency = app.add_option("--frequency", frequency, "f: drive frequency [Hz] (preset: 2.5)");
+    }
     auto* o_duration = app.add_option("--duration", duration, "simulated time [s]; 0 prepares (and with --save-bed saves) the bed only");
     auto* o_dt = app.add_option("--dt", dt, "time step [s] (demo 5e-7; paper 1e-6, the paper's)");
     auto* o_particles = app.add_option("--particles", particles, "bed discs (demo 560, paper 20000)");
     auto* o_width = app.add_option("--width", width, "container width in mean diameters d (demo 30, paper 200)");
     auto* o_depth = app.add_option("--depth", depth, "intruder centre below the free surface, in d (demo 11, paper 37)");
     auto* o_seed = app.add_option("--seed", seed, "random seed of the bed preparation (unsigned integer, default 1)");
-    auto* o_intruder_x = app.add_option("--intruder-x", intruder_x, "intruder centre from the left wall, in d (demo: 8.63, centring its stroke; otherwise the middle)");
+    auto* o_intruder_x = app.add_option("--intruder-x", intruder_x, drag ? "intruder centre from the left wall, in d (presets: demo 5.25, paper 63.1, centring the path; otherwise the middle)" : "intruder centre from the left wall, in d (demo: 8.63, centring its stroke; otherwise the middle)");
     auto* o_bed = app.add_option("--bed", bed_file, "start from a saved bed (LAMMPS data file)");
     auto* o_save_bed = app.add_option("--save-bed", save_bed, "also save the prepared bed to this file");
-    app.add_option("--out", out, "output directory (default intruder-out)");
+    app.add_option("--out", out, "output directory (default " + out + ")");
     app.add_option("--threads", threads, "worker threads (default 1; results do not depend on it)");
     auto* o_sample = app.add_option("--sample-every", sample_every, "simulated time between trajectory samples [s] (preset: 1e-3)");
     auto* o_snapshots = app.add_option("--snapshots", snapshots, "bed snapshots for the pictures, evenly spaced in time (demo 6, paper 8)");
@@ -164,11 +201,11 @@ inline std::optional<settings> parse(int argc, char** argv) {
         throw usage_error("", talus_programs::one_line(e.what()));
     }
 
-    const auto it = presets().find(preset_name);
-    if (it == presets().end()) throw usage_error("--preset", "unknown preset '" + preset_name + "' (demo or paper)");
+    const auto it = presets(drag).find(preset_name);
+    if (it == presets(drag).end()) throw usage_error("--preset", "unknown preset '" + preset_name + "' (demo or paper)");
     const preset& p = it->second;
     s.preset = preset_name;
-    auto given = [](const CLI::Option* o) { return o->count() > 0; };
+    auto given = [](const CLI::Option* o) { return o && o->count() > 0; };
     (void)o_preset;
 
     // Bed.
@@ -199,11 +236,18 @@ inline std::optional<settings> parse(int argc, char** argv) {
     // Drive.
     s.drive.amplitude = given(o_amplitude) ? amplitude : p.amplitude;
     s.drive.frequency = given(o_frequency) ? frequency : p.frequency;
+    s.drive.speed = given(o_speed) ? speed : p.speed;
+    s.drive.ramp_time = given(o_ramp_time) ? ramp_time : p.ramp_time;
     s.drive.duration = given(o_duration) ? duration : p.duration;
     s.drive.dt = given(o_dt) ? dt : p.dt;
     s.drive.sample_every = given(o_sample) ? sample_every : p.sample_every;
-    talus::require_finite("--amplitude", s.drive.amplitude);
-    talus::require_positive("--frequency", s.drive.frequency);
+    if (drag) {
+        talus::require_finite("--speed", s.drive.speed);
+        talus::require_non_negative("--ramp-time", s.drive.ramp_time);
+    } else {
+        talus::require_finite("--amplitude", s.drive.amplitude);
+        talus::require_positive("--frequency", s.drive.frequency);
+    }
     talus::require_non_negative("--duration", s.drive.duration);
     talus::require_positive("--dt", s.drive.dt);
     // No fixed upper bound: the time-step check against the bed's contact time decides (run()).
@@ -244,7 +288,7 @@ inline std::optional<settings> parse(int argc, char** argv) {
         if (fs::is_directory(*s.save_bed, ec)) throw usage_error("--save-bed", "'" + save_bed + "' is a directory");
     }
     if (s.drive.duration == 0.0 && !s.save_bed && !s.quiet)
-        std::cerr << "intruder: --duration 0 without --save-bed: the bed is prepared and kept in " << (s.out / "bed.data").string() << " only\n";
+        std::cerr << said("--duration 0 without --save-bed: the bed is prepared and kept in ") << (s.out / "bed.data").string() << " only\n";
     return s;
 }
 
@@ -300,7 +344,7 @@ public:
     void operator()(double t, std::uint64_t step, std::uint64_t steps) {
         rate_.update(step);
         char b[200];
-        std::snprintf(b, sizeof b, "intruder: run  t = %.4f / %.4g s  %5.1f %%  %.0f steps/s  ETA %s", t,
+        std::snprintf(b, sizeof b, "%s: run  t = %.4f / %.4g s  %5.1f %%  %.0f steps/s  ETA %s", program_name().c_str(), t,
                       static_cast<double>(steps) * dt_,
                       steps ? 100.0 * static_cast<double>(step) / static_cast<double>(steps) : 100.0,
                       rate_.per_second(), clock_text(rate_.eta_seconds(steps)).c_str());
@@ -358,7 +402,7 @@ inline bool make_plots(const fs::path& out, bool quiet) {
     const std::string python = python_env && *python_env ? python_env : "/usr/bin/python3";
     std::error_code ec;
     if (!fs::is_regular_file(script, ec)) {
-        std::cerr << "intruder: warning: plotting script " << script << " not found; no pictures\n";
+        std::cerr << said("warning: plotting script ") << script << " not found; no pictures\n";
         return false;
     }
     auto quote = [](const std::string& s) {
@@ -370,15 +414,21 @@ inline bool make_plots(const fs::path& out, bool quiet) {
                                 (quiet ? " > /dev/null" : "");
     const int status = std::system(command.c_str());
     if (status != 0) {
-        std::cerr << "intruder: warning: the plotting script failed (status " << status << "); no pictures\n";
+        std::cerr << said("warning: the plotting script failed (status ") << status << "); no pictures\n";
         return false;
     }
     return true;
 }
 
-/// The whole program for the simulation type `Simulation`; returns the exit status.
+/// The whole program for the simulation type `Simulation`; returns the exit status. Its intruder
+/// motion picks the drive's flags: a `drive::drag` gives --speed and --ramp-time. `program`: the name
+/// in messages and in summary.json.
 template <sc::intruder_system Simulation>
-int run(int argc, char** argv, const std::string& model_name) {
+int run(int argc, char** argv, const std::string& model_name, const std::string& program = "intruder") {
+    using profile = sc::motion_profile_t<Simulation>;
+    constexpr bool drag = std::is_same_v<profile, talus::drive::constant_velocity>;
+    static_assert(drag || std::is_same_v<profile, talus::drive::sinusoid>, "the intruder program knows the oscillation and the drag");
+    program_name() = program;
     // The copy of an input bed kept with the results; taken back when the input is refused (exit 2),
     // so that bad input leaves no files.
     std::optional<fs::path> bed_copy;
@@ -388,7 +438,7 @@ int run(int argc, char** argv, const std::string& model_name) {
         return 2;
     };
     try {
-        const auto parsed = parse(argc, argv);
+        const auto parsed = parse(argc, argv, drag);
         if (!parsed) return 0;
         const settings& s = *parsed;
         progress_line progress(!s.quiet);
@@ -421,7 +471,7 @@ int run(int argc, char** argv, const std::string& model_name) {
         } else if (first_line(cached).find("key=" + key + " ") != std::string::npos) {
             b = sc::load_bed(cached);
             origin = {"cached", cached, std::nullopt};
-            progress.note("intruder: reusing the bed in " + cached.string() + " (same parameters; delete it to prepare anew)");
+            progress.note(said("reusing the bed in ") + cached.string() + " (same parameters; delete it to prepare anew)");
         } else {
             // Refuse a bed or a stroke that cannot work before spending time on the bed.
             sc::check_bed_spec(s.physics, s.bed);
@@ -431,15 +481,15 @@ int run(int argc, char** argv, const std::string& model_name) {
                 const double x0 = (s.bed.intruder_x < 0.0 ? 0.5 * s.bed.width : s.bed.intruder_x) * s.physics.mean_diameter;
                 planned.intruder = planned.particles.add(Eigen::Vector2d(x0, 0.0), s.physics.intruder_radius(),
                                                          s.physics.intruder_density, sc::intruder_material, s.physics.body);
-                sc::check_stroke(planned, s.physics, s.drive);
+                sc::check_stroke<profile>(planned, s.physics, s.drive);
             }
-            progress.note("intruder: preparing a bed of " + std::to_string(s.bed.particles) + " discs, width " +
+            progress.note(said("preparing a bed of ") + std::to_string(s.bed.particles) + " discs, width " +
                           talus::io::format_number(s.bed.width) + " d, intruder at depth " +
                           talus::io::format_number(s.bed.depth) + " d (seed " + std::to_string(s.bed.seed) + ")");
             const auto start = std::chrono::steady_clock::now();
             auto observe = [&](const sc::settle_progress& p) {
                 const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-                progress.show(talus_programs::settle_text("intruder", p.stage, p.time, p.kinetic_energy_per_particle,
+                progress.show(talus_programs::settle_text(program_name(), p.stage, p.time, p.kinetic_energy_per_particle,
                                                           p.target, wall));
             };
             auto [prepared, report] = sc::prepare_bed<Simulation>(s.physics, s.bed, observe);
@@ -448,7 +498,7 @@ int run(int argc, char** argv, const std::string& model_name) {
             sc::save_bed(cached, b, bed_title(key, s.bed));
             origin = {"prepared", cached, report};
             char line[200];
-            std::snprintf(line, sizeof line, "intruder: bed ready in %s: height %.2f d, intruder depth %.2f d",
+            std::snprintf(line, sizeof line, "%s: bed ready in %s: height %.2f d, intruder depth %.2f d", program_name().c_str(),
                           clock_text(report.wall_seconds).c_str(), report.metrics.bed_height / s.physics.mean_diameter,
                           report.metrics.depth / s.physics.mean_diameter);
             progress.note(line);
@@ -456,13 +506,14 @@ int run(int argc, char** argv, const std::string& model_name) {
         if (s.save_bed) sc::save_bed(*s.save_bed, b, bed_title(key, s.bed));
         const auto metrics = sc::measure(b, s.bed.surface_column * s.physics.mean_diameter);
 
-        nlohmann::json summary{{"program", "intruder"},
+        const nlohmann::json motion = drag ? nlohmann::json{{"motion", "drag"}, {"speed", s.drive.speed}, {"ramp_time", s.drive.ramp_time}}
+                                           : nlohmann::json{{"motion", "oscillating"}, {"amplitude", s.drive.amplitude},
+                                                            {"frequency", s.drive.frequency}};
+        nlohmann::json summary{{"program", program_name()},
                                {"preset", s.preset},
                                {"model", model_name},
                                {"parameters",
-                                {{"amplitude", s.drive.amplitude},
-                                 {"frequency", s.drive.frequency},
-                                 {"duration", s.drive.duration},
+                                {{"duration", s.drive.duration},
                                  {"dt", s.drive.dt},
                                  {"sample_every", s.drive.sample_every},
                                  {"particles", metrics.bed_particles},
@@ -476,15 +527,16 @@ int run(int argc, char** argv, const std::string& model_name) {
                                {"bed_height", metrics.bed_height},
                                {"free_surface", metrics.free_surface},
                                {"depth", metrics.depth}};
+        summary["parameters"].update(motion);
         if (s.save_bed) summary["saved_bed"] = s.save_bed->string();
 
         if (s.drive.duration > 0.0) {
-            sc::check_stroke(b, s.physics, s.drive);
+            sc::check_stroke<profile>(b, s.physics, s.drive);
             sc::run_result result;
             if (s.bed_file) time_step_notes = intruder_robust::check_time_step<Simulation>(s.physics, b, s.drive, s.robust.force);
             for (const auto& line : time_step_notes) {
                 progress.done();
-                std::cerr << "intruder: " << line << "\n";  // also with --quiet
+                std::cerr << said(line) << "\n";  // also with --quiet
             }
             result = intruder_robust::run<Simulation>(s.physics, b, s.drive, s.robust, s.out, s.snapshots, s.bed.surface_column,
                                                       run_progress(progress, s.drive.dt));
@@ -517,7 +569,7 @@ int run(int argc, char** argv, const std::string& model_name) {
             talus::io::write_file_atomically(s.out / "summary.json", summary.dump(2) + "\n");
         }
         if (!s.quiet) {
-            std::cerr << "intruder: wrote " << s.out.string() << "/summary.json";
+            std::cerr << said("wrote ") << s.out.string() << "/summary.json";
             if (summary.contains("status") && summary["status"] != "bed_only")
                 std::cerr << " (status " << summary["status"].get<std::string>() << ", initial rise rate "
                           << talus::io::format_number(summary["initial_rise_rate"].get<double>()) << " m/s, final rise "
@@ -526,7 +578,7 @@ int run(int argc, char** argv, const std::string& model_name) {
         }
         return 0;
     } catch (const usage_error& e) {
-        std::cerr << "intruder: " << e.what() << "\n";
+        std::cerr << said(e.what()) << "\n";
         return refused();
     } catch (const talus::invalid_parameter& e) {
         // Name the flag when the library names one of its parameters.
@@ -534,17 +586,17 @@ int run(int argc, char** argv, const std::string& model_name) {
             {"depth", "--depth"},         {"width", "--width"},         {"intruder x", "--intruder-x"},
             {"particles", "--particles"}, {"amplitude", "--amplitude"}, {"frequency", "--frequency"},
             {"duration", "--duration"},   {"dt", "--dt"},               {"sample every", "--sample-every"},
-            {"threads", "--threads"}};
+            {"threads", "--threads"},     {"speed", "--speed"},         {"ramp time", "--ramp-time"}};
         const auto flag = flags.find(e.parameter());
         const std::string message = e.what();
-        std::cerr << "intruder: "
+        std::cerr << program_name() << ": "
                   << (flag == flags.end() ? message : flag->second + message.substr(e.parameter().size())) << "\n";
         return refused();
     } catch (const talus::simulation_failure& e) {
-        std::cerr << "intruder: simulation failed: " << e.what() << "\n";
+        std::cerr << said("simulation failed: ") << e.what() << "\n";
         return 1;
     } catch (const std::exception& e) {
-        std::cerr << "intruder: error: " << e.what() << "\n";
+        std::cerr << said("error: ") << e.what() << "\n";
         return 1;
     }
 }

@@ -33,6 +33,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace intruder_robust {
@@ -90,7 +91,8 @@ inline void validate(const options& o, double dt) {
 /// --force; warns about the integrator's damping stability limit. Returns the warning lines.
 template <class Simulation>
 std::vector<std::string> check_time_step(const sc::physics& ph, const sc::bed& b, const sc::drive_spec& spec, bool force) {
-    return talus_programs::check_time_step<Simulation>(ph, b, spec.dt, spec.amplitude, force);
+    return talus_programs::check_time_step<Simulation>(ph, b, spec.dt, sc::intruder_motion<sc::motion_profile_t<Simulation>>::peak_speed(spec),
+                                                       force);
 }
 
 /// FNV-1a of the bed's position and radius bytes: a resume against another bed is refused even
@@ -102,12 +104,12 @@ inline std::uint64_t bed_checksum(const sc::bed& b) {
     return talus::io::detail::archive_checksum(bytes);
 }
 
-/// What identifies a run's outputs: a checkpoint is resumed only by the same run.
-inline std::string fingerprint(const sc::drive_spec& spec, const sc::bed& b, const options& o, int snapshots) {
+/// What identifies a run's outputs: a checkpoint is resumed only by the same run (of the same motion).
+inline std::string fingerprint(const char* motion, const sc::drive_spec& spec, const sc::bed& b, const options& o, int snapshots) {
     char bed[24];
     std::snprintf(bed, sizeof bed, " bed=%016llx", static_cast<unsigned long long>(bed_checksum(b)));
-    std::string f = std::string("v2") + bed;
-    for (double v : {spec.amplitude, spec.frequency, spec.duration, spec.dt, spec.sample_every, b.width, o.vtk_every.value_or(0.0),
+    std::string f = std::string("v3 ") + motion + bed;
+    for (double v : {spec.amplitude, spec.frequency, spec.speed, spec.ramp_time, spec.duration, spec.dt, spec.sample_every, b.width, o.vtk_every.value_or(0.0),
                      o.dump_every.value_or(0.0), static_cast<double>(b.intruder), static_cast<double>(b.particles.size()),
                      static_cast<double>(snapshots)}) {
         f += ' ';
@@ -129,11 +131,12 @@ inline std::vector<std::uint64_t> snapshot_steps(const sc::drive_spec& drive, in
     return out;
 }
 
-/// Writes OUT/snapshots/snapshot_KK.csv: the discs around the stroke (as the plain run does).
-inline void write_snapshot(const fs::path& out, const sc::bed& b, const sc::physics& ph, const sc::drive_spec& drive,
+/// Writes OUT/snapshots/snapshot_KK.csv: the discs around the intruder's path `reach` (the range of
+/// x(t) - x(0)).
+inline void write_snapshot(const fs::path& out, const sc::bed& b, const sc::physics& ph, std::pair<double, double> reach,
                            const talus::particle_set<talus::space2>& p, std::size_t k) {
     const double d = ph.mean_diameter, R = b.particles.radius[b.intruder];
-    const auto [lo, hi] = drive.stroke();
+    const auto [lo, hi] = reach;
     const double x0 = b.particles.position[b.intruder].x(), y0 = b.particles.position[b.intruder].y();
     const std::array<double, 3> window{x0 + lo - R - 15.0 * d, x0 + hi + R + 15.0 * d, y0 - R - 15.0 * d};
     std::vector<std::vector<double>> rows;
@@ -154,12 +157,15 @@ inline void write_snapshot(const fs::path& out, const sc::bed& b, const sc::phys
 template <sc::intruder_system Simulation>
 sc::run_result run(const sc::physics& ph, const sc::bed& b, const sc::drive_spec& spec, const options& o, const fs::path& out,
                    int snapshots, double surface_column, const std::function<void(double, std::uint64_t, std::uint64_t)>& progress) {
+    using profile = sc::motion_profile_t<Simulation>;
+    using motion = sc::intruder_motion<profile>;
     ph.validate();
     spec.validate();
-    sc::check_stroke(b, ph, spec);
+    sc::check_stroke<profile>(b, ph, spec);
     const double column = surface_column * ph.mean_diameter;
     const std::size_t k = b.intruder;
-    auto sim = sc::make_simulation<Simulation>(ph, b.width, talus::drive::oscillating(k, 0, talus::drive::sinusoid{spec.amplitude, spec.frequency, 0.0}));
+    const auto reach = motion::reach(spec);
+    auto sim = sc::make_simulation<Simulation>(ph, b.width, typename Simulation::driver_type(k, 0, motion::profile(spec)));
     sim.particles() = b.particles;
     sim.set_threads(spec.threads);
     sim.set_health_check(100, spec.max_overlap_fraction);
@@ -173,7 +179,7 @@ sc::run_result run(const sc::physics& ph, const sc::bed& b, const sc::drive_spec
     };
     const std::uint64_t checkpoint_every = o.checkpoint ? steps_of(o.checkpoint_every) : 0;
     const std::uint64_t vtk_every = steps_of(o.vtk_every), dump_every = steps_of(o.dump_every);
-    const std::string print = fingerprint(spec, b, o, snapshots);
+    const std::string print = fingerprint(motion::name, spec, b, o, snapshots);
     const std::vector<std::uint64_t> snapshot_steps = intruder_robust::snapshot_steps(spec, snapshots);
     std::vector<std::vector<double>> snapshot_index;
 
@@ -260,7 +266,7 @@ sc::run_result run(const sc::physics& ph, const sc::bed& b, const sc::drive_spec
             trajectory->row(sc::sample_values(result.samples.back()));
         }
         while (next_snapshot < snapshot_steps.size() && done >= snapshot_steps[next_snapshot]) {
-            write_snapshot(out, b, ph, spec, p, next_snapshot);
+            write_snapshot(out, b, ph, reach, p, next_snapshot);
             snapshot_index.push_back({static_cast<double>(next_snapshot), sim.time(), static_cast<double>(done)});
             ++next_snapshot;
         }
@@ -308,10 +314,9 @@ sc::run_result run(const sc::physics& ph, const sc::bed& b, const sc::drive_spec
         result.steps_per_second = static_cast<double>(steps - resumed_at) / result.wall_seconds;
         result.particle_steps_per_second = result.steps_per_second * static_cast<double>(p.size());
     }
-    const auto [lo, hi] = spec.stroke();
-    result.stroke_lower = b.particles.position[k].x() + lo;
-    result.stroke_upper = b.particles.position[k].x() + hi;
-    result.analysis = sc::analyse_rise(result.samples, spec, b.particles.radius[k] + ph.mean_diameter, spec.settled_rate * ph.mean_diameter);
+    result.stroke_lower = b.particles.position[k].x() + reach.first;
+    result.stroke_upper = b.particles.position[k].x() + reach.second;
+    result.analysis = sc::analyse_rise<profile>(result.samples, spec, b.particles.radius[k] + ph.mean_diameter, spec.settled_rate * ph.mean_diameter);
     return result;
 }
 

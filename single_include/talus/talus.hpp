@@ -680,7 +680,8 @@ struct viscous_coulomb {
 /// - `cd.constraint(k)` -> `constraint`
 /// - `cd.kinematics(k, t)` -> `std::array<double, 6>`: value, and time derivatives 1..5 of the
 ///    prescribed coordinate at time t (integrators use as many as they need).
-/// Models: `none`, `fixed`, `prescribed_velocity<Profile>` (`oscillating` = sinusoidal velocity).
+/// Models: `none`, `fixed`, `prescribed_velocity<Profile>` (`oscillating`: sinusoidal velocity;
+/// `drag`: constant velocity after a smooth start).
 ///
 /// ## VelocityProfile (the `Profile` of `prescribed_velocity<Profile>`)
 /// The motion of one prescribed degree of freedom, relative to where it was when the driver was
@@ -690,7 +691,7 @@ struct viscous_coulomb {
 /// - `p.derivatives(t)` -> `std::array<double, 6>`: the displacement since the start (element 0,
 ///    [m] or [rad]) and its time derivatives 1..5 at t (element 1 is the velocity).
 /// Models: `sinusoid{amplitude, frequency, start_time}` (v = A sin(2 pi f (t - t0)), the paper's
-/// intruder), `constant_velocity{velocity, start_time}`.
+/// intruder), `constant_velocity{velocity, start_time, ramp_time}` (a half-cosine start, then v).
 
 // ---- begin talus/core/particles.hpp ----
 // Structure-of-arrays particle storage: the state every policy reads and writes.
@@ -964,11 +965,23 @@ struct sinusoid {
     }
 };
 
-/// Constant velocity v from t0.
+/// Velocity v from t0, reached through a half-cosine ramp over `ramp_time`:
+/// v = v_end (1 - cos(pi (t - t0) / ramp_time)) / 2 while ramping, so the acceleration starts and
+/// ends at zero (peak pi v_end / (2 ramp_time)); `ramp_time` 0 starts at v_end at once.
+/// With a ramp nothing moves before t0. Displacement after the ramp: v_end (t - t0 - ramp_time / 2).
 struct constant_velocity {
-    double velocity = 0.0;
-    double start_time = 0.0;
-    std::array<double, 6> derivatives(double t) const { return {velocity * (t - start_time), velocity, 0, 0, 0, 0}; }
+    double velocity = 0.0;    ///< v_end [m/s] (or [rad/s])
+    double start_time = 0.0;  ///< t0 [s]
+    double ramp_time = 0.0;   ///< [s]
+
+    std::array<double, 6> derivatives(double t) const {
+        const double s = t - start_time, v = velocity;
+        if (ramp_time <= 0.0) return {v * s, v, 0, 0, 0, 0};
+        if (s <= 0.0) return {0, 0, 0, 0, 0, 0};
+        if (s >= ramp_time) return {v * (s - 0.5 * ramp_time), v, 0, 0, 0, 0};
+        const double k = std::numbers::pi / ramp_time, sn = std::sin(k * s), cs = std::cos(k * s), h = 0.5 * v;
+        return {h * (s - sn / k), h * (1.0 - cs), h * k * sn, h * k * k * cs, -h * k * k * k * sn, -h * k * k * k * k * cs};
+    }
 };
 
 /// Profile concept: `p.derivatives(t)` -> std::array<double, 6> (displacement, then derivatives).
@@ -982,6 +995,8 @@ concept velocity_profile = requires(const P& p, double t) {
 template <velocity_profile Profile>
 class prescribed_velocity {
 public:
+    using profile_type = Profile;
+
     prescribed_velocity() = default;
     prescribed_velocity(std::size_t particle, int dof, Profile profile) : c_{particle, dof}, profile_(profile) {}
 
@@ -1015,6 +1030,9 @@ private:
 
 /// The paper's intruder drive: v_x = A sin(2 pi f t).
 using oscillating = prescribed_velocity<sinusoid>;
+
+/// A one-way drag: v_x rises smoothly to a constant velocity and stays there.
+using drag = prescribed_velocity<constant_velocity>;
 
 }  // namespace talus::drive
 // ---- end talus/drive/drivers.hpp ----
@@ -6539,13 +6557,18 @@ namespace talus::scenario {
 /// Coulomb friction.
 using paper_contact = contact::model<contact::hertz_viscoelastic, contact::viscous_coulomb>;
 
-/// The experiment's system with the contact law, integrator and neighbour search as parameters:
-/// the container (floor and two side walls) and the driven intruder are what make it the experiment.
-template <class Contact = paper_contact, class Integrator = integrate::gear<>, class Neighbor = neighbor::verlet_list>
-using intruder_simulation = simulation<space2, Contact, Integrator, boundary::box_walls, drive::oscillating, Neighbor>;
+/// The experiment's system with the contact law, integrator, neighbour search and the intruder's
+/// motion as parameters: the container (floor and two side walls) and the driven intruder are what
+/// make it the experiment.
+template <class Contact = paper_contact, class Integrator = integrate::gear<>, class Neighbor = neighbor::verlet_list,
+          class Motion = drive::oscillating>
+using intruder_simulation = simulation<space2, Contact, Integrator, boundary::box_walls, Motion, Neighbor>;
 
 /// The paper's model: Hertz + viscous-Coulomb, 6-value Gear, box walls, v_x = A sin(2 pi f t).
 using paper_simulation = intruder_simulation<>;
+
+/// The paper's model with the intruder dragged one way at a constant speed instead.
+using drag_simulation = intruder_simulation<paper_contact, integrate::gear<>, neighbor::verlet_list, drive::drag>;
 
 /// The same system with the drive switched off (used while the bed settles).
 template <class Simulation>
@@ -6556,13 +6579,6 @@ struct undriven<simulation<Space, Contact, Integrator, Boundary, Driver, Neighbo
 };
 template <class Simulation>
 using undriven_t = typename undriven<Simulation>::type;
-
-/// What the scenario runner needs of a simulation type: 2D, box walls, a sinusoidal prescribed
-/// velocity on the intruder.
-template <class S>
-concept intruder_system = std::is_same_v<typename S::space_type, space2> &&
-                          std::is_same_v<typename S::boundary_type, boundary::box_walls> &&
-                          std::is_same_v<typename S::driver_type, drive::oscillating>;
 
 /// Material slots of the experiment.
 enum material_slot : std::uint16_t { bed_material = 0, intruder_material = 1, wall_material = 2 };
@@ -7323,16 +7339,19 @@ inline bed load_bed(const std::filesystem::path& path) {
 // ---- end talus/scenario/bed_file.hpp ----
 
 // ---- begin talus/scenario/experiment.hpp ----
-// The experiment: a prepared bed, the intruder driven at v_x = A sin(2 pi f t) (y and rotation
-// free), sampled by an observer; and the analysis of its rise (initial rise rate, final rise,
-// status). Definitions: docs/scenario.md.
+// The experiment: a prepared bed, the intruder driven horizontally (the paper's v_x = A sin(2 pi f t),
+// or a one-way drag; y and rotation free), sampled by an observer; and the analysis of its rise
+// (initial rise rate, final rise, status). Definitions: docs/scenario.md.
 
 namespace talus::scenario {
 
-/// How the intruder is driven and observed.
+/// How the intruder is driven and observed. The motion's own fields: amplitude and frequency for
+/// the oscillation, speed and ramp_time for a drag (see intruder_motion).
 struct drive_spec {
-    double amplitude = 1.0;        ///< A [m/s]
-    double frequency = 2.5;        ///< f [Hz]
+    double amplitude = 1.0;        ///< A [m/s] (oscillation)
+    double frequency = 2.5;        ///< f [Hz] (oscillation)
+    double speed = 0.5;            ///< v [m/s] (drag; negative drags towards the left wall)
+    double ramp_time = 0.05;       ///< the drag reaches its speed through a half-cosine ramp this long [s]
     double duration = 10.0;        ///< simulated time [s]
     double dt = 1e-6;              ///< time step [s]
     double sample_every = 1e-3;    ///< simulated time between samples [s] (rounded to whole steps)
@@ -7345,9 +7364,8 @@ struct drive_spec {
     double max_overlap_fraction = 0.9;
     int threads = 1;
 
+    /// The fields every motion uses; intruder_motion<P>::validate checks the motion's own.
     void validate() const {
-        require_finite("amplitude", amplitude);
-        require_positive("frequency", frequency);
         require_non_negative("duration", duration);
         require_positive("dt", dt);
         require_positive("sample every", sample_every);
@@ -7361,16 +7379,81 @@ struct drive_spec {
         if (duration / dt > 1e13) throw invalid_parameter("duration", "more than 1e13 steps");
     }
     double angular_frequency() const { return 2.0 * std::numbers::pi * frequency; }
-    /// Horizontal range of the centre relative to its start: x(t) - x(0) = A/w (1 - cos w t).
-    std::pair<double, double> stroke() const {
-        const double reach = 2.0 * amplitude / angular_frequency();
-        return {std::min(0.0, reach), std::max(0.0, reach)};
-    }
     std::uint64_t steps() const { return static_cast<std::uint64_t>(std::llround(duration / dt)); }
     std::uint64_t sample_steps() const {
         return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(sample_every / dt)));
     }
 };
+
+/// How the runner drives the intruder with `drive::prescribed_velocity<Profile>` on its x, and what
+/// the checks and the analysis need to know of that motion. Specialise it for a new profile.
+/// Valid expressions (`M` = `intruder_motion<Profile>`, `s` a const drive_spec):
+/// - `M::name` -> const char*                   "oscillating", "drag"
+/// - `M::validate(s)`                           throws invalid_parameter naming the motion's field
+/// - `M::profile(s)` -> Profile                  x(t) - x(0), starting at t = 0
+/// - `M::reach(s)` -> std::pair<double, double>  the range of x(t) - x(0) over the run [m]
+/// - `M::reach_text` -> const char*              what that range is called in a refusal ("the stroke 2A/(2 pi f)")
+/// - `M::remedy` -> const char*                  what to change when the reach is too long
+/// - `M::speed_parameter` -> const char*         the field a too long reach is blamed on
+/// - `M::peak_speed(s)` -> double                the fastest the intruder is driven [m/s]
+/// - `M::averaging_period(s)` -> double          the final rise is the mean over the last this [s] (0: the last sample)
+/// Models: `intruder_motion<drive::sinusoid>` (the paper's), `intruder_motion<drive::constant_velocity>`.
+template <class Profile>
+struct intruder_motion;
+
+template <>
+struct intruder_motion<drive::sinusoid> {
+    static constexpr const char* name = "oscillating";
+    static constexpr const char* reach_text = "the stroke 2A/(2 pi f)";
+    static constexpr const char* remedy = "a smaller amplitude or a higher frequency";
+    static constexpr const char* speed_parameter = "amplitude";
+    static void validate(const drive_spec& s) {
+        require_finite("amplitude", s.amplitude);
+        require_positive("frequency", s.frequency);
+    }
+    static drive::sinusoid profile(const drive_spec& s) { return {s.amplitude, s.frequency, 0.0}; }
+    /// x(t) - x(0) = A/w (1 - cos w t) spans [0, 2A/w].
+    static std::pair<double, double> reach(const drive_spec& s) {
+        const double stroke = 2.0 * s.amplitude / s.angular_frequency();
+        return {std::min(0.0, stroke), std::max(0.0, stroke)};
+    }
+    static double peak_speed(const drive_spec& s) { return std::abs(s.amplitude); }
+    static double averaging_period(const drive_spec& s) { return 1.0 / s.frequency; }
+};
+
+template <>
+struct intruder_motion<drive::constant_velocity> {
+    static constexpr const char* name = "drag";
+    static constexpr const char* reach_text = "the drag v (T - ramp time / 2)";
+    static constexpr const char* remedy = "a lower speed or a shorter duration";
+    static constexpr const char* speed_parameter = "speed";
+    static void validate(const drive_spec& s) {
+        require_finite("speed", s.speed);
+        require_non_negative("ramp time", s.ramp_time);
+    }
+    static drive::constant_velocity profile(const drive_spec& s) { return {s.speed, 0.0, s.ramp_time}; }
+    static std::pair<double, double> reach(const drive_spec& s) {
+        const double end = profile(s).derivatives(s.duration)[0];
+        return {std::min(0.0, end), std::max(0.0, end)};
+    }
+    static double peak_speed(const drive_spec& s) { return std::abs(s.speed); }
+    static double averaging_period(const drive_spec&) { return 0.0; }
+};
+
+/// The profile that drives the intruder of simulation type `S`.
+template <class S>
+using motion_profile_t = typename S::driver_type::profile_type;
+
+/// What the scenario runner needs of a simulation type: 2D, box walls, the intruder's x prescribed
+/// by a `drive::prescribed_velocity<Profile>` whose intruder_motion<Profile> is defined.
+template <class S>
+concept intruder_system =
+    std::is_same_v<typename S::space_type, space2> && std::is_same_v<typename S::boundary_type, boundary::box_walls> &&
+    requires { typename S::driver_type::profile_type; } &&
+    std::is_same_v<typename S::driver_type, drive::prescribed_velocity<motion_profile_t<S>>> &&
+    requires(const drive_spec& s) {
+        { intruder_motion<motion_profile_t<S>>::profile(s) } -> std::same_as<motion_profile_t<S>>;
+    };
 
 /// One sample of the intruder. `rise` = y - y(0); `depth` = free surface (at t) - y.
 struct intruder_sample {
@@ -7451,9 +7534,10 @@ inline double slope(const std::vector<intruder_sample>& s, std::size_t first, st
 }
 }  // namespace detail
 
-/// Analyses samples (in time order, the first at t = 0). `surface_reach`: a sample with
-/// depth <= this counts as at the surface [m]; `settled_rate` [m/s].
-inline rise_analysis analyse_rise(const std::vector<intruder_sample>& s, const drive_spec& spec, double surface_reach,
+/// Analyses samples (in time order, the first at t = 0) of a run driven by `Profile`.
+/// `surface_reach`: a sample with depth <= this counts as at the surface [m]; `settled_rate` [m/s].
+template <class Profile = drive::sinusoid>
+rise_analysis analyse_rise(const std::vector<intruder_sample>& s, const drive_spec& spec, double surface_reach,
                                   double settled_rate) {
     rise_analysis a;
     if (s.empty()) return a;
@@ -7465,7 +7549,7 @@ inline rise_analysis analyse_rise(const std::vector<intruder_sample>& s, const d
     if (s[w].t > 0.0) a.initial_rise_rate = (s[w].y - s[0].y) / s[w].t;
     a.initial_rise_rate_fit = detail::slope(s, 0, w + 1);
 
-    const double period = 1.0 / spec.frequency;
+    const double period = intruder_motion<Profile>::averaging_period(spec);
     std::size_t first = s.size() - 1;
     if (t_end >= period)
         while (first > 0 && s[first - 1].t >= t_end - period * (1.0 + 1e-12)) --first;
@@ -7508,18 +7592,22 @@ struct null_observer {
     void progress(double /*t*/, std::uint64_t /*step*/, std::uint64_t /*steps*/) {}
 };
 
-/// Checks that the intruder's stroke stays `spec.wall_margin` d clear of the walls.
-inline void check_stroke(const bed& b, const physics& ph, const drive_spec& spec) {
+/// Checks the motion's fields and that the intruder's path stays `spec.wall_margin` d clear of the walls.
+template <class Profile = drive::sinusoid>
+void check_stroke(const bed& b, const physics& ph, const drive_spec& spec) {
+    using motion = intruder_motion<Profile>;
+    motion::validate(spec);
     const double x0 = b.particles.position[b.intruder].x();
     const double R = b.particles.radius[b.intruder];
-    const auto [lo, hi] = spec.stroke();
+    const auto [lo, hi] = motion::reach(spec);
     const double margin = spec.wall_margin * ph.mean_diameter;
     if (x0 + lo - R < margin || x0 + hi + R > b.width - margin)
-        throw invalid_parameter("amplitude", "the stroke 2A/(2 pi f) = " + format_rounded((hi - lo) / ph.mean_diameter) +
-                                                 " d from x0 = " + format_rounded(x0 / ph.mean_diameter) +
-                                                 " d brings the intruder within " + format_rounded(spec.wall_margin) +
-                                                 " d of a wall (width " + format_rounded(b.width / ph.mean_diameter) +
-                                                 " d); use a wider bed, another intruder x, a smaller amplitude or a higher frequency");
+        throw invalid_parameter(motion::speed_parameter,
+                                std::string(motion::reach_text) + " = " + format_rounded((hi - lo) / ph.mean_diameter) + " d from x0 = " +
+                                    format_rounded(x0 / ph.mean_diameter) + " d brings the intruder within " +
+                                    format_rounded(spec.wall_margin) + " d of a wall (width " +
+                                    format_rounded(b.width / ph.mean_diameter) + " d); use a wider bed, another intruder x, " +
+                                    motion::remedy);
 }
 
 /// Where a long run keeps its state, so that an interrupted run continues instead of starting
@@ -7536,21 +7624,22 @@ struct run_checkpoint {
 };
 
 /// Runs the experiment on bed `b` with the simulation type `Simulation` (any contact law and
-/// integrator; box walls and the oscillating drive). The bed is copied; `observe` sees each sample
+/// integrator, box walls, the intruder's motion: see intruder_system). The bed is copied; `observe` sees each sample
 /// (after a resume, only the samples taken after it). `checkpoint`: see run_checkpoint (needs an
 /// integrator with checkpoint support: gear<> or odeint_rk4).
 template <intruder_system Simulation, class Observer = null_observer>
 run_result run_experiment(const physics& ph, const bed& b, const drive_spec& spec, Observer&& observe = {},
                           double surface_column = 2.0, const run_checkpoint& checkpoint = {}) {
+    using profile = motion_profile_t<Simulation>;
     ph.validate();
     spec.validate();
     if (!b.has_intruder()) throw invalid_parameter("bed", "has no intruder");
-    check_stroke(b, ph, spec);
+    check_stroke<profile>(b, ph, spec);
     if (!checkpoint.file.empty()) require_positive("checkpoint every", checkpoint.every);
     const double column = surface_column * ph.mean_diameter;
 
     auto sim = make_simulation<Simulation>(
-        ph, b.width, drive::oscillating(b.intruder, 0, drive::sinusoid{spec.amplitude, spec.frequency, 0.0}));
+        ph, b.width, typename Simulation::driver_type(b.intruder, 0, intruder_motion<profile>::profile(spec)));
     sim.particles() = b.particles;
     sim.set_threads(spec.threads);
     sim.set_health_check(100, spec.max_overlap_fraction);
@@ -7560,7 +7649,7 @@ run_result run_experiment(const physics& ph, const bed& b, const drive_spec& spe
     const auto& p = sim.particles();
     const double y0 = b.particles.position[k].y();
     run_result result;
-    const auto [lo, hi] = spec.stroke();
+    const auto [lo, hi] = intruder_motion<profile>::reach(spec);
     result.stroke_lower = b.particles.position[k].x() + lo;
     result.stroke_upper = b.particles.position[k].x() + hi;
     auto take_sample = [&] {
@@ -7629,7 +7718,7 @@ run_result run_experiment(const physics& ph, const bed& b, const drive_spec& spe
         result.steps_per_second = static_cast<double>(steps - resumed_at) / this_part;
         result.particle_steps_per_second = result.steps_per_second * static_cast<double>(p.size());
     }
-    result.analysis = analyse_rise(result.samples, spec, b.particles.radius[k] + ph.mean_diameter,
+    result.analysis = analyse_rise<profile>(result.samples, spec, b.particles.radius[k] + ph.mean_diameter,
                                    spec.settled_rate * ph.mean_diameter);
     return result;
 }

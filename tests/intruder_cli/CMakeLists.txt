@@ -12,9 +12,16 @@ set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
 #               [ABSENT_PATH path] [ONE_ERROR_LINE])
 # ARGS: the program's arguments separated by '|'. STDERR_ABSENT: stderr must not match it;
 # ABSENT_PATH: removed before the run, must not exist after it.
+# TOOL: another program than intruder (drag), named in the test's name.
 function(intruder_case name arguments expect_rc)
-  cmake_parse_arguments(PARSE_ARGV 3 opt "ONE_ERROR_LINE" "STDOUT;STDERR;STDERR_ABSENT;ABSENT_PATH" "")
-  set(defines -DTOOL=${tool} "-DARGS=${arguments}" -DEXPECT_RC=${expect_rc})
+  cmake_parse_arguments(PARSE_ARGV 3 opt "ONE_ERROR_LINE" "STDOUT;STDERR;STDERR_ABSENT;ABSENT_PATH;TOOL" "")
+  set(program intruder)
+  set(executable ${tool})
+  if(DEFINED opt_TOOL)
+    set(program ${opt_TOOL})
+    set(executable $<TARGET_FILE:${opt_TOOL}>)
+  endif()
+  set(defines -DTOOL=${executable} "-DARGS=${arguments}" -DEXPECT_RC=${expect_rc})
   if(DEFINED opt_STDERR_ABSENT)
     list(APPEND defines "-DSTDERR_ABSENT_REGEX=${opt_STDERR_ABSENT}")
   endif()
@@ -30,7 +37,7 @@ function(intruder_case name arguments expect_rc)
   if(opt_ONE_ERROR_LINE)
     list(APPEND defines -DONE_ERROR_LINE=ON)
   endif()
-  add_test(NAME "intruder cli: ${name}" COMMAND ${CMAKE_COMMAND} ${defines} -P ${run_case})
+  add_test(NAME "${program} cli: ${name}" COMMAND ${CMAKE_COMMAND} ${defines} -P ${run_case})
 endfunction()
 
 set(out --out|${work}/refused)
@@ -129,3 +136,26 @@ set_tests_properties("intruder cli: LAMMPS reads the saved bed" PROPERTIES FIXTU
 
 # With CI=true a missing lmp fails the LAMMPS check above instead of skipping it
 # (checked by tests/intruder_robust/ci_no_skip.sh with the other cross-checks).
+
+# drag: the same program with the intruder dragged (examples/drag). Its drive flags are its own;
+# the oscillation's are unknown to it.
+intruder_case("--help names --speed and --ramp-time" "--help" 0 STDOUT "--speed.*--ramp-time" TOOL drag)
+intruder_case("--frequency is not a drag's flag" "--frequency|5|${out}" 2 STDERR "--frequency" ONE_ERROR_LINE TOOL drag)
+intruder_case("non-finite --speed" "--speed|inf|${out}" 2 STDERR "^drag: --speed: must be finite, got inf" ONE_ERROR_LINE TOOL drag)
+intruder_case("negative --ramp-time" "--ramp-time|-0.1|${out}" 2
+  STDERR "^drag: --ramp-time: must be finite and not negative, got -0[.]1" ONE_ERROR_LINE TOOL drag)
+intruder_case("a drag into the wall" "--speed|1|${out}" 2
+  STDERR "^drag: --speed: the drag v [(]T - ramp time / 2[)] = 97[.]5 d from x0 = 5[.]25 d brings the intruder within 1 d of a wall" ONE_ERROR_LINE TOOL drag)
+intruder_case("--print-config: the drag's presets" "--preset|paper|--print-config|--out|${work}/print-config" 0
+  STDOUT "preset=paper\nparticles=20000\nwidth_d=200\ndepth_d=37\nintruder_x_d=63[.]125\n.*motion=drag\nspeed=0[.]5\nramp_time=0[.]05\nduration=1[.]5\n"
+  ABSENT_PATH ${work}/print-config TOOL drag)
+# A short drag from the saved bed: x and v_x follow the ramp exactly; the outputs and pictures.
+add_test(NAME "drag cli: a tiny drag from the saved bed"
+  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:drag>
+          "-DARGS=--bed|${work}/tiny.data|--speed|-0.2|--ramp-time|0.005|--duration|0.02|--snapshots|2|--quiet|--out|${work}/drag"
+          -DEXPECT_RC=0 -P ${run_case})
+add_test(NAME "drag cli: the drag's outputs"
+  COMMAND ${INTRUDER_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.py ${work}/drag --rows 21 --snapshots 2 --pictures)
+set_tests_properties("drag cli: a tiny drag from the saved bed" PROPERTIES FIXTURES_REQUIRED intruder_tiny_bed
+  FIXTURES_SETUP drag_tiny_run)
+set_tests_properties("drag cli: the drag's outputs" PROPERTIES FIXTURES_REQUIRED drag_tiny_run)

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Checks an intruder output directory: the promised files, columns and keys, and their values.
+"""Checks an intruder (or drag) output directory: the promised files, columns and keys, and their values.
 
 Usage: check_outputs.py OUT [--rows N] [--snapshots K] [--pictures] [--bed-only]
                             [--saved-bed FILE] [--depth D]
@@ -55,7 +55,11 @@ def main():
         if k not in s:
             fail("summary.json lacks '%s'" % k)
     p, bed = s["parameters"], s["bed"]
-    for k in ["amplitude", "frequency", "duration", "dt", "particles", "width_d", "seed", "threads"]:
+    drag = p.get("motion") == "drag"
+    if p.get("motion") not in ("oscillating", "drag"):
+        fail("summary.json parameters: motion %r is not oscillating or drag" % p.get("motion"))
+    drive_keys = ["speed", "ramp_time"] if drag else ["amplitude", "frequency"]
+    for k in drive_keys + ["duration", "dt", "particles", "width_d", "seed", "threads"]:
         if k not in p:
             fail("summary.json parameters lack '%s'" % k)
     for k in ["particles", "bed_height", "free_surface", "depth", "depth_d", "kinetic_energy_per_particle", "source"]:
@@ -99,12 +103,31 @@ def main():
         fail("trajectory.csv has %d rows, expected %d" % (len(rows), a.rows))
     if col["t"][0] != 0 or col["rise"][0] != 0:
         fail("the first sample must be t = 0 with rise 0")
-    w = 2 * math.pi * p["frequency"]
-    for t, y, rise, vx in zip(col["t"], col["y"], col["rise"], col["vx"]):
+    def prescribed(t):
+        """v_x and x - x0 of the drive at t."""
+        if drag:
+            v, ramp = p["speed"], p["ramp_time"]
+            if t >= ramp:
+                return v, v * (t - 0.5 * ramp)
+            k = math.pi / ramp
+            return 0.5 * v * (1 - math.cos(k * t)), 0.5 * v * (t - math.sin(k * t) / k)
+        w = 2 * math.pi * p["frequency"]
+        return p["amplitude"] * math.sin(w * t), p["amplitude"] / w * (1 - math.cos(w * t))
+
+    for t, x, y, rise, vx in zip(col["t"], col["x"], col["y"], col["rise"], col["vx"]):
         if abs(rise - (y - col["y"][0])) > 1e-15:
             fail("rise != y - y(0) at t = %g" % t)
-        if abs(vx - p["amplitude"] * math.sin(w * t)) > 1e-9:
-            fail("vx = %g at t = %g, the drive prescribes %g" % (vx, t, p["amplitude"] * math.sin(w * t)))
+        v, dx = prescribed(t)
+        if abs(vx - v) > 1e-9:
+            fail("vx = %g at t = %g, the drive prescribes %g" % (vx, t, v))
+        if abs(x - col["x"][0] - dx) > 1e-12:
+            fail("x - x0 = %g at t = %g, the drive prescribes %g" % (x - col["x"][0], t, dx))
+    lo, hi = s["stroke"]
+    reach = prescribed(p["duration"])[1] if drag else 2 * p["amplitude"] / (2 * math.pi * p["frequency"])
+    if abs(lo - (col["x"][0] + min(0, reach))) > 1e-12 or abs(hi - (col["x"][0] + max(0, reach))) > 1e-12:
+        fail("stroke %s is not x0 + [0, %g]" % (s["stroke"], reach))
+    if drag and s["final_rise"] != col["rise"][-1]:
+        fail("a drag's final_rise %g is not the last sample's rise %g" % (s["final_rise"], col["rise"][-1]))
     window = s["initial_window"]
     k = max(i for i, t in enumerate(col["t"]) if t <= window * (1 + 1e-12))
     expected = (col["y"][k] - col["y"][0]) / col["t"][k]

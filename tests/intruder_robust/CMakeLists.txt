@@ -33,6 +33,13 @@ if(EXISTS /usr/bin/python3 OR "$ENV{CI}" STREQUAL "true")
   set_tests_properties("intruder robust: VTK frames read by vtkXMLPolyDataReader (python3-vtk9)"
                        PROPERTIES FIXTURES_REQUIRED intruder_robust_run SKIP_RETURN_CODE 77)
 endif()
+# The drag program (examples/drag) shares the run: its SIGKILL/--resume is bit-identical too, and
+# its checkpoint is not the oscillation's.
+add_test(NAME "drag robust: SIGKILL then --resume ends bit-identical, and intruder --resume refuses the drag's checkpoint"
+         COMMAND ${here}/drag_resume.sh $<TARGET_FILE:drag> ${tool} ${work})
+set_tests_properties("drag robust: SIGKILL then --resume ends bit-identical, and intruder --resume refuses the drag's checkpoint"
+                     PROPERTIES FIXTURES_REQUIRED intruder_robust_bed ENVIRONMENT "OMP_WAIT_POLICY=passive")
+
 add_test(NAME "intruder robust: particles.dump read by LAMMPS read_dump"
          COMMAND ${here}/read_dump.sh ${work})
 set_tests_properties("intruder robust: particles.dump read by LAMMPS read_dump"

@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# kill_resume.sh INTRUDER WORK: an uninterrupted run (WORK/full) against one killed with SIGKILL
-# after its first checkpoint and resumed on another thread count (WORK/killed). Every output
-# must be byte-identical, the final checkpoint (the final state) included.
+# kill_resume.sh INTRUDER WORK [DRIVE FLAGS...]: an uninterrupted run (WORK/full) against one killed
+# with SIGKILL after its first checkpoint and resumed on another thread count (WORK/killed). Every
+# output must be byte-identical, the final checkpoint (the final state) included. DRIVE FLAGS
+# (default --frequency 10) let the drag program run it too.
 set -euo pipefail
 tool=$1 work=$2
-args=(--bed "$work/bed.data" --frequency 10 --duration 0.08 --sample-every 1e-3 --snapshots 4
+if (( $# > 2 )); then drive=("${@:3}"); else drive=(--frequency 10); fi
+args=(--bed "$work/bed.data" "${drive[@]}" --duration 0.08 --sample-every 1e-3 --snapshots 4
       --checkpoint-every 0.01 --vtk-every 0.02 --dump-every 0.02 --quiet --no-plots)
 rm -rf "$work/full" "$work/killed" "$work"/*.checkpoint
 "$tool" "${args[@]}" --out "$work/full" --checkpoint "$work/full.checkpoint"

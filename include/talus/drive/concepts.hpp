@@ -13,7 +13,8 @@
 /// - `cd.constraint(k)` -> `constraint`
 /// - `cd.kinematics(k, t)` -> `std::array<double, 6>`: value, and time derivatives 1..5 of the
 ///    prescribed coordinate at time t (integrators use as many as they need).
-/// Models: `none`, `fixed`, `prescribed_velocity<Profile>` (`oscillating` = sinusoidal velocity).
+/// Models: `none`, `fixed`, `prescribed_velocity<Profile>` (`oscillating`: sinusoidal velocity;
+/// `drag`: constant velocity after a smooth start).
 ///
 /// ## VelocityProfile (the `Profile` of `prescribed_velocity<Profile>`)
 /// The motion of one prescribed degree of freedom, relative to where it was when the driver was
@@ -23,7 +24,7 @@
 /// - `p.derivatives(t)` -> `std::array<double, 6>`: the displacement since the start (element 0,
 ///    [m] or [rad]) and its time derivatives 1..5 at t (element 1 is the velocity).
 /// Models: `sinusoid{amplitude, frequency, start_time}` (v = A sin(2 pi f (t - t0)), the paper's
-/// intruder), `constant_velocity{velocity, start_time}`.
+/// intruder), `constant_velocity{velocity, start_time, ramp_time}` (a half-cosine start, then v).
 
 #include <talus/core/particles.hpp>
 

@@ -72,11 +72,23 @@ struct sinusoid {
     }
 };
 
-/// Constant velocity v from t0.
+/// Velocity v from t0, reached through a half-cosine ramp over `ramp_time`:
+/// v = v_end (1 - cos(pi (t - t0) / ramp_time)) / 2 while ramping, so the acceleration starts and
+/// ends at zero (peak pi v_end / (2 ramp_time)); `ramp_time` 0 starts at v_end at once.
+/// With a ramp nothing moves before t0. Displacement after the ramp: v_end (t - t0 - ramp_time / 2).
 struct constant_velocity {
-    double velocity = 0.0;
-    double start_time = 0.0;
-    std::array<double, 6> derivatives(double t) const { return {velocity * (t - start_time), velocity, 0, 0, 0, 0}; }
+    double velocity = 0.0;    ///< v_end [m/s] (or [rad/s])
+    double start_time = 0.0;  ///< t0 [s]
+    double ramp_time = 0.0;   ///< [s]
+
+    std::array<double, 6> derivatives(double t) const {
+        const double s = t - start_time, v = velocity;
+        if (ramp_time <= 0.0) return {v * s, v, 0, 0, 0, 0};
+        if (s <= 0.0) return {0, 0, 0, 0, 0, 0};
+        if (s >= ramp_time) return {v * (s - 0.5 * ramp_time), v, 0, 0, 0, 0};
+        const double k = std::numbers::pi / ramp_time, sn = std::sin(k * s), cs = std::cos(k * s), h = 0.5 * v;
+        return {h * (s - sn / k), h * (1.0 - cs), h * k * sn, h * k * k * cs, -h * k * k * k * sn, -h * k * k * k * k * cs};
+    }
 };
 
 /// Profile concept: `p.derivatives(t)` -> std::array<double, 6> (displacement, then derivatives).
@@ -90,6 +102,8 @@ concept velocity_profile = requires(const P& p, double t) {
 template <velocity_profile Profile>
 class prescribed_velocity {
 public:
+    using profile_type = Profile;
+
     prescribed_velocity() = default;
     prescribed_velocity(std::size_t particle, int dof, Profile profile) : c_{particle, dof}, profile_(profile) {}
 
@@ -123,5 +137,8 @@ private:
 
 /// The paper's intruder drive: v_x = A sin(2 pi f t).
 using oscillating = prescribed_velocity<sinusoid>;
+
+/// A one-way drag: v_x rises smoothly to a constant velocity and stays there.
+using drag = prescribed_velocity<constant_velocity>;
 
 }  // namespace talus::drive

@@ -1,9 +1,10 @@
 #pragma once
-// The experiment: a prepared bed, the intruder driven at v_x = A sin(2 pi f t) (y and rotation
-// free), sampled by an observer; and the analysis of its rise (initial rise rate, final rise,
-// status). Definitions: docs/scenario.md.
+// The experiment: a prepared bed, the intruder driven horizontally (the paper's v_x = A sin(2 pi f t),
+// or a one-way drag; y and rotation free), sampled by an observer; and the analysis of its rise
+// (initial rise rate, final rise, status). Definitions: docs/scenario.md.
 
 #include <talus/core/error.hpp>
+#include <talus/drive/drivers.hpp>
 #include <talus/io/checkpoint.hpp>
 #include <talus/scenario/bed.hpp>
 #include <talus/scenario/model.hpp>
@@ -11,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <concepts>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -18,15 +20,19 @@
 #include <numbers>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 namespace talus::scenario {
 
-/// How the intruder is driven and observed.
+/// How the intruder is driven and observed. The motion's own fields: amplitude and frequency for
+/// the oscillation, speed and ramp_time for a drag (see intruder_motion).
 struct drive_spec {
-    double amplitude = 1.0;        ///< A [m/s]
-    double frequency = 2.5;        ///< f [Hz]
+    double amplitude = 1.0;        ///< A [m/s] (oscillation)
+    double frequency = 2.5;        ///< f [Hz] (oscillation)
+    double speed = 0.5;            ///< v [m/s] (drag; negative drags towards the left wall)
+    double ramp_time = 0.05;       ///< the drag reaches its speed through a half-cosine ramp this long [s]
     double duration = 10.0;        ///< simulated time [s]
     double dt = 1e-6;              ///< time step [s]
     double sample_every = 1e-3;    ///< simulated time between samples [s] (rounded to whole steps)
@@ -39,9 +45,8 @@ struct drive_spec {
     double max_overlap_fraction = 0.9;
     int threads = 1;
 
+    /// The fields every motion uses; intruder_motion<P>::validate checks the motion's own.
     void validate() const {
-        require_finite("amplitude", amplitude);
-        require_positive("frequency", frequency);
         require_non_negative("duration", duration);
         require_positive("dt", dt);
         require_positive("sample every", sample_every);
@@ -55,16 +60,81 @@ struct drive_spec {
         if (duration / dt > 1e13) throw invalid_parameter("duration", "more than 1e13 steps");
     }
     double angular_frequency() const { return 2.0 * std::numbers::pi * frequency; }
-    /// Horizontal range of the centre relative to its start: x(t) - x(0) = A/w (1 - cos w t).
-    std::pair<double, double> stroke() const {
-        const double reach = 2.0 * amplitude / angular_frequency();
-        return {std::min(0.0, reach), std::max(0.0, reach)};
-    }
     std::uint64_t steps() const { return static_cast<std::uint64_t>(std::llround(duration / dt)); }
     std::uint64_t sample_steps() const {
         return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(sample_every / dt)));
     }
 };
+
+/// How the runner drives the intruder with `drive::prescribed_velocity<Profile>` on its x, and what
+/// the checks and the analysis need to know of that motion. Specialise it for a new profile.
+/// Valid expressions (`M` = `intruder_motion<Profile>`, `s` a const drive_spec):
+/// - `M::name` -> const char*                   "oscillating", "drag"
+/// - `M::validate(s)`                           throws invalid_parameter naming the motion's field
+/// - `M::profile(s)` -> Profile                  x(t) - x(0), starting at t = 0
+/// - `M::reach(s)` -> std::pair<double, double>  the range of x(t) - x(0) over the run [m]
+/// - `M::reach_text` -> const char*              what that range is called in a refusal ("the stroke 2A/(2 pi f)")
+/// - `M::remedy` -> const char*                  what to change when the reach is too long
+/// - `M::speed_parameter` -> const char*         the field a too long reach is blamed on
+/// - `M::peak_speed(s)` -> double                the fastest the intruder is driven [m/s]
+/// - `M::averaging_period(s)` -> double          the final rise is the mean over the last this [s] (0: the last sample)
+/// Models: `intruder_motion<drive::sinusoid>` (the paper's), `intruder_motion<drive::constant_velocity>`.
+template <class Profile>
+struct intruder_motion;
+
+template <>
+struct intruder_motion<drive::sinusoid> {
+    static constexpr const char* name = "oscillating";
+    static constexpr const char* reach_text = "the stroke 2A/(2 pi f)";
+    static constexpr const char* remedy = "a smaller amplitude or a higher frequency";
+    static constexpr const char* speed_parameter = "amplitude";
+    static void validate(const drive_spec& s) {
+        require_finite("amplitude", s.amplitude);
+        require_positive("frequency", s.frequency);
+    }
+    static drive::sinusoid profile(const drive_spec& s) { return {s.amplitude, s.frequency, 0.0}; }
+    /// x(t) - x(0) = A/w (1 - cos w t) spans [0, 2A/w].
+    static std::pair<double, double> reach(const drive_spec& s) {
+        const double stroke = 2.0 * s.amplitude / s.angular_frequency();
+        return {std::min(0.0, stroke), std::max(0.0, stroke)};
+    }
+    static double peak_speed(const drive_spec& s) { return std::abs(s.amplitude); }
+    static double averaging_period(const drive_spec& s) { return 1.0 / s.frequency; }
+};
+
+template <>
+struct intruder_motion<drive::constant_velocity> {
+    static constexpr const char* name = "drag";
+    static constexpr const char* reach_text = "the drag v (T - ramp time / 2)";
+    static constexpr const char* remedy = "a lower speed or a shorter duration";
+    static constexpr const char* speed_parameter = "speed";
+    static void validate(const drive_spec& s) {
+        require_finite("speed", s.speed);
+        require_non_negative("ramp time", s.ramp_time);
+    }
+    static drive::constant_velocity profile(const drive_spec& s) { return {s.speed, 0.0, s.ramp_time}; }
+    static std::pair<double, double> reach(const drive_spec& s) {
+        const double end = profile(s).derivatives(s.duration)[0];
+        return {std::min(0.0, end), std::max(0.0, end)};
+    }
+    static double peak_speed(const drive_spec& s) { return std::abs(s.speed); }
+    static double averaging_period(const drive_spec&) { return 0.0; }
+};
+
+/// The profile that drives the intruder of simulation type `S`.
+template <class S>
+using motion_profile_t = typename S::driver_type::profile_type;
+
+/// What the scenario runner needs of a simulation type: 2D, box walls, the intruder's x prescribed
+/// by a `drive::prescribed_velocity<Profile>` whose intruder_motion<Profile> is defined.
+template <class S>
+concept intruder_system =
+    std::is_same_v<typename S::space_type, space2> && std::is_same_v<typename S::boundary_type, boundary::box_walls> &&
+    requires { typename S::driver_type::profile_type; } &&
+    std::is_same_v<typename S::driver_type, drive::prescribed_velocity<motion_profile_t<S>>> &&
+    requires(const drive_spec& s) {
+        { intruder_motion<motion_profile_t<S>>::profile(s) } -> std::same_as<motion_profile_t<S>>;
+    };
 
 /// One sample of the intruder. `rise` = y - y(0); `depth` = free surface (at t) - y.
 struct intruder_sample {
@@ -145,9 +215,10 @@ inline double slope(const std::vector<intruder_sample>& s, std::size_t first, st
 }
 }  // namespace detail
 
-/// Analyses samples (in time order, the first at t = 0). `surface_reach`: a sample with
-/// depth <= this counts as at the surface [m]; `settled_rate` [m/s].
-inline rise_analysis analyse_rise(const std::vector<intruder_sample>& s, const drive_spec& spec, double surface_reach,
+/// Analyses samples (in time order, the first at t = 0) of a run driven by `Profile`.
+/// `surface_reach`: a sample with depth <= this counts as at the surface [m]; `settled_rate` [m/s].
+template <class Profile = drive::sinusoid>
+rise_analysis analyse_rise(const std::vector<intruder_sample>& s, const drive_spec& spec, double surface_reach,
                                   double settled_rate) {
     rise_analysis a;
     if (s.empty()) return a;
@@ -159,7 +230,7 @@ inline rise_analysis analyse_rise(const std::vector<intruder_sample>& s, const d
     if (s[w].t > 0.0) a.initial_rise_rate = (s[w].y - s[0].y) / s[w].t;
     a.initial_rise_rate_fit = detail::slope(s, 0, w + 1);
 
-    const double period = 1.0 / spec.frequency;
+    const double period = intruder_motion<Profile>::averaging_period(spec);
     std::size_t first = s.size() - 1;
     if (t_end >= period)
         while (first > 0 && s[first - 1].t >= t_end - period * (1.0 + 1e-12)) --first;
@@ -202,18 +273,22 @@ struct null_observer {
     void progress(double /*t*/, std::uint64_t /*step*/, std::uint64_t /*steps*/) {}
 };
 
-/// Checks that the intruder's stroke stays `spec.wall_margin` d clear of the walls.
-inline void check_stroke(const bed& b, const physics& ph, const drive_spec& spec) {
+/// Checks the motion's fields and that the intruder's path stays `spec.wall_margin` d clear of the walls.
+template <class Profile = drive::sinusoid>
+void check_stroke(const bed& b, const physics& ph, const drive_spec& spec) {
+    using motion = intruder_motion<Profile>;
+    motion::validate(spec);
     const double x0 = b.particles.position[b.intruder].x();
     const double R = b.particles.radius[b.intruder];
-    const auto [lo, hi] = spec.stroke();
+    const auto [lo, hi] = motion::reach(spec);
     const double margin = spec.wall_margin * ph.mean_diameter;
     if (x0 + lo - R < margin || x0 + hi + R > b.width - margin)
-        throw invalid_parameter("amplitude", "the stroke 2A/(2 pi f) = " + format_rounded((hi - lo) / ph.mean_diameter) +
-                                                 " d from x0 = " + format_rounded(x0 / ph.mean_diameter) +
-                                                 " d brings the intruder within " + format_rounded(spec.wall_margin) +
-                                                 " d of a wall (width " + format_rounded(b.width / ph.mean_diameter) +
-                                                 " d); use a wider bed, another intruder x, a smaller amplitude or a higher frequency");
+        throw invalid_parameter(motion::speed_parameter,
+                                std::string(motion::reach_text) + " = " + format_rounded((hi - lo) / ph.mean_diameter) + " d from x0 = " +
+                                    format_rounded(x0 / ph.mean_diameter) + " d brings the intruder within " +
+                                    format_rounded(spec.wall_margin) + " d of a wall (width " +
+                                    format_rounded(b.width / ph.mean_diameter) + " d); use a wider bed, another intruder x, " +
+                                    motion::remedy);
 }
 
 /// Where a long run keeps its state, so that an interrupted run continues instead of starting
@@ -230,21 +305,22 @@ struct run_checkpoint {
 };
 
 /// Runs the experiment on bed `b` with the simulation type `Simulation` (any contact law and
-/// integrator; box walls and the oscillating drive). The bed is copied; `observe` sees each sample
+/// integrator, box walls, the intruder's motion: see intruder_system). The bed is copied; `observe` sees each sample
 /// (after a resume, only the samples taken after it). `checkpoint`: see run_checkpoint (needs an
 /// integrator with checkpoint support: gear<> or odeint_rk4).
 template <intruder_system Simulation, class Observer = null_observer>
 run_result run_experiment(const physics& ph, const bed& b, const drive_spec& spec, Observer&& observe = {},
                           double surface_column = 2.0, const run_checkpoint& checkpoint = {}) {
+    using profile = motion_profile_t<Simulation>;
     ph.validate();
     spec.validate();
     if (!b.has_intruder()) throw invalid_parameter("bed", "has no intruder");
-    check_stroke(b, ph, spec);
+    check_stroke<profile>(b, ph, spec);
     if (!checkpoint.file.empty()) require_positive("checkpoint every", checkpoint.every);
     const double column = surface_column * ph.mean_diameter;
 
     auto sim = make_simulation<Simulation>(
-        ph, b.width, drive::oscillating(b.intruder, 0, drive::sinusoid{spec.amplitude, spec.frequency, 0.0}));
+        ph, b.width, typename Simulation::driver_type(b.intruder, 0, intruder_motion<profile>::profile(spec)));
     sim.particles() = b.particles;
     sim.set_threads(spec.threads);
     sim.set_health_check(100, spec.max_overlap_fraction);
@@ -254,7 +330,7 @@ run_result run_experiment(const physics& ph, const bed& b, const drive_spec& spe
     const auto& p = sim.particles();
     const double y0 = b.particles.position[k].y();
     run_result result;
-    const auto [lo, hi] = spec.stroke();
+    const auto [lo, hi] = intruder_motion<profile>::reach(spec);
     result.stroke_lower = b.particles.position[k].x() + lo;
     result.stroke_upper = b.particles.position[k].x() + hi;
     auto take_sample = [&] {
@@ -323,7 +399,7 @@ run_result run_experiment(const physics& ph, const bed& b, const drive_spec& spe
         result.steps_per_second = static_cast<double>(steps - resumed_at) / this_part;
         result.particle_steps_per_second = result.steps_per_second * static_cast<double>(p.size());
     }
-    result.analysis = analyse_rise(result.samples, spec, b.particles.radius[k] + ph.mean_diameter,
+    result.analysis = analyse_rise<profile>(result.samples, spec, b.particles.radius[k] + ph.mean_diameter,
                                    spec.settled_rate * ph.mean_diameter);
     return result;
 }

@@ -28,13 +28,18 @@ namespace talus::scenario {
 /// Coulomb friction.
 using paper_contact = contact::model<contact::hertz_viscoelastic, contact::viscous_coulomb>;
 
-/// The experiment's system with the contact law, integrator and neighbour search as parameters:
-/// the container (floor and two side walls) and the driven intruder are what make it the experiment.
-template <class Contact = paper_contact, class Integrator = integrate::gear<>, class Neighbor = neighbor::verlet_list>
-using intruder_simulation = simulation<space2, Contact, Integrator, boundary::box_walls, drive::oscillating, Neighbor>;
+/// The experiment's system with the contact law, integrator, neighbour search and the intruder's
+/// motion as parameters: the container (floor and two side walls) and the driven intruder are what
+/// make it the experiment.
+template <class Contact = paper_contact, class Integrator = integrate::gear<>, class Neighbor = neighbor::verlet_list,
+          class Motion = drive::oscillating>
+using intruder_simulation = simulation<space2, Contact, Integrator, boundary::box_walls, Motion, Neighbor>;
 
 /// The paper's model: Hertz + viscous-Coulomb, 6-value Gear, box walls, v_x = A sin(2 pi f t).
 using paper_simulation = intruder_simulation<>;
+
+/// The paper's model with the intruder dragged one way at a constant speed instead.
+using drag_simulation = intruder_simulation<paper_contact, integrate::gear<>, neighbor::verlet_list, drive::drag>;
 
 /// The same system with the drive switched off (used while the bed settles).
 template <class Simulation>
@@ -45,13 +50,6 @@ struct undriven<simulation<Space, Contact, Integrator, Boundary, Driver, Neighbo
 };
 template <class Simulation>
 using undriven_t = typename undriven<Simulation>::type;
-
-/// What the scenario runner needs of a simulation type: 2D, box walls, a sinusoidal prescribed
-/// velocity on the intruder.
-template <class S>
-concept intruder_system = std::is_same_v<typename S::space_type, space2> &&
-                          std::is_same_v<typename S::boundary_type, boundary::box_walls> &&
-                          std::is_same_v<typename S::driver_type, drive::oscillating>;
 
 /// Material slots of the experiment.
 enum material_slot : std::uint16_t { bed_material = 0, intruder_material = 1, wall_material = 2 };

@@ -1,0 +1,21 @@
+// drag: the paper's bed and contact physics with the intruder dragged one way, v_x rising through a
+// half-cosine ramp to a constant v (y and rotation free): the lift of a dragged intruder, which the
+// oscillation's long slow strokes also feel (docs/reproduction.md, "A constant-speed drag").
+//
+// The same program as `intruder` (examples/intruder/intruder_app.hpp; examples/intruder/CMakeLists.txt
+// builds this file too): only the motion differs, and with it the drive's flags (--speed,
+// --ramp-time). See docs/scenario.md.
+
+#include "../intruder/intruder_app.hpp"
+
+#include <talus/drive/drivers.hpp>
+#include <talus/scenario/model.hpp>
+
+// paper_simulation with drive::drag in place of drive::oscillating.
+using drag_model = talus::scenario::intruder_simulation<talus::scenario::paper_contact, talus::integrate::gear<>,
+                                                        talus::neighbor::verlet_list, talus::drive::drag>;
+static_assert(std::is_same_v<drag_model, talus::scenario::drag_simulation>);
+
+int main(int argc, char** argv) {
+    return intruder_app::run<drag_model>(argc, argv, "hertz_viscoelastic + viscous_coulomb, gear6, box_walls, drag", "drag");
+}
