@@ -159,3 +159,15 @@ add_test(NAME "drag cli: the drag's outputs"
 set_tests_properties("drag cli: a tiny drag from the saved bed" PROPERTIES FIXTURES_REQUIRED intruder_tiny_bed
   FIXTURES_SETUP drag_tiny_run)
 set_tests_properties("drag cli: the drag's outputs" PROPERTIES FIXTURES_REQUIRED drag_tiny_run)
+# tools/plot_drag_lift.py: known lifts from hand-made drags, bad input refused, and the tiny drag
+# plots; with Debian's Python (python3-matplotlib, which tools/install-deps installs), left out
+# with a note where matplotlib is not importable.
+execute_process(COMMAND /usr/bin/python3 -c "import matplotlib" RESULT_VARIABLE no_matplotlib OUTPUT_QUIET ERROR_QUIET)
+if(no_matplotlib EQUAL 0)
+  add_test(NAME "drag cli: plot_drag_lift.py gives the lift per distance against the speed"
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/drag_lift.sh /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools ${work}/drag-lift ${work}/drag)
+  set_tests_properties("drag cli: plot_drag_lift.py gives the lift per distance against the speed" PROPERTIES
+    FIXTURES_REQUIRED drag_tiny_run)
+else()
+  message(STATUS "talus: /usr/bin/python3 cannot import matplotlib: the plot_drag_lift.py test is left out")
+endif()
