@@ -241,13 +241,9 @@ inline std::optional<settings> parse(int argc, char** argv, bool drag = false) {
     s.drive.duration = given(o_duration) ? duration : p.duration;
     s.drive.dt = given(o_dt) ? dt : p.dt;
     s.drive.sample_every = given(o_sample) ? sample_every : p.sample_every;
-    if (drag) {
-        talus::require_finite("--speed", s.drive.speed);
-        talus::require_non_negative("--ramp-time", s.drive.ramp_time);
-    } else {
-        talus::require_finite("--amplitude", s.drive.amplitude);
-        talus::require_positive("--frequency", s.drive.frequency);
-    }
+    // The motion's own checks (run() names the flag of the field they name).
+    if (drag) sc::intruder_motion<talus::drive::constant_velocity>::validate(s.drive);
+    else sc::intruder_motion<talus::drive::sinusoid>::validate(s.drive);
     talus::require_non_negative("--duration", s.drive.duration);
     talus::require_positive("--dt", s.drive.dt);
     // No fixed upper bound: the time-step check against the bed's contact time decides (run()).

@@ -165,11 +165,7 @@ sc::run_result run(const sc::physics& ph, const sc::bed& b, const sc::drive_spec
     const double column = surface_column * ph.mean_diameter;
     const std::size_t k = b.intruder;
     const auto reach = motion::reach(spec);
-    auto sim = sc::make_simulation<Simulation>(ph, b.width, typename Simulation::driver_type(k, 0, motion::profile(spec)));
-    sim.particles() = b.particles;
-    sim.set_threads(spec.threads);
-    sim.set_health_check(100, spec.max_overlap_fraction);
-    sim.initialize(spec.dt, 0.0);
+    auto sim = sc::make_driven_simulation<Simulation>(ph, b, spec);
     const double y0 = b.particles.position[k].y();
 
     const std::uint64_t steps = spec.steps(), sample_every = spec.sample_steps();

@@ -304,6 +304,20 @@ struct run_checkpoint {
     bool enabled() const { return !file.empty() && every > 0.0; }
 };
 
+/// The simulation of a run on bed `b`, initialised at t = 0: the intruder driven by the spec's motion,
+/// the bed's particles, the spec's threads and overlap bound. run_experiment's, and that of a program
+/// that runs the steps itself (the intruder program's robust run).
+template <intruder_system Simulation>
+Simulation make_driven_simulation(const physics& ph, const bed& b, const drive_spec& spec) {
+    auto sim = make_simulation<Simulation>(
+        ph, b.width, typename Simulation::driver_type(b.intruder, 0, intruder_motion<motion_profile_t<Simulation>>::profile(spec)));
+    sim.particles() = b.particles;
+    sim.set_threads(spec.threads);
+    sim.set_health_check(100, spec.max_overlap_fraction);
+    sim.initialize(spec.dt, 0.0);
+    return sim;
+}
+
 /// Runs the experiment on bed `b` with the simulation type `Simulation` (any contact law and
 /// integrator, box walls, the intruder's motion: see intruder_system). The bed is copied; `observe` sees each sample
 /// (after a resume, only the samples taken after it). `checkpoint`: see run_checkpoint (needs an
@@ -319,12 +333,7 @@ run_result run_experiment(const physics& ph, const bed& b, const drive_spec& spe
     if (!checkpoint.file.empty()) require_positive("checkpoint every", checkpoint.every);
     const double column = surface_column * ph.mean_diameter;
 
-    auto sim = make_simulation<Simulation>(
-        ph, b.width, typename Simulation::driver_type(b.intruder, 0, intruder_motion<profile>::profile(spec)));
-    sim.particles() = b.particles;
-    sim.set_threads(spec.threads);
-    sim.set_health_check(100, spec.max_overlap_fraction);
-    sim.initialize(spec.dt, 0.0);
+    auto sim = make_driven_simulation<Simulation>(ph, b, spec);
 
     const std::size_t k = b.intruder;
     const auto& p = sim.particles();
