@@ -39,16 +39,13 @@ def read_run(directory, start):
         if p.get("motion") != "drag":
             refuse(f"{directory}: not a drag run (motion {p.get('motion')!r}); give the drag program's --out")
         d = p["physics"]["mean_diameter"]
-        path, rise, depth = [], [], []
-        travelled, last_x = 0.0, None
+        xs, rise, depth = [], [], []
         with open(os.path.join(directory, "trajectory.csv"), newline="") as f:
             for r in csv.DictReader(f):
-                x = float(r["x"])
-                travelled += 0.0 if last_x is None else abs(x - last_x) / d
-                last_x = x
-                path.append(travelled)
+                xs.append(float(r["x"]))
                 rise.append(float(r["rise"]) / d)
                 depth.append(float(r["depth"]) / d)
+        path = talus_figures.path_travelled(xs, d)
     except (OSError, KeyError, ValueError, json.JSONDecodeError) as e:
         refuse(f"{directory}: {'missing ' if isinstance(e, KeyError) else ''}{e}")
     if not path:

@@ -36,21 +36,16 @@ def main():
         if "=" not in spec:
             sys.exit(f"plot_rise_curves: '{spec}': expected LABEL=TRAJECTORY.csv")
         label, path = spec.rsplit("=", 1)
-        along, rise = [], []  # the horizontal axis: t or the path travelled
-        travelled, last_x = 0.0, None
+        along, rise = [], []  # the horizontal axis: t or x (the path travelled, below)
         try:
             with open(path, newline="") as f:
                 for r in csv.DictReader(f):
-                    if args.against == "path":
-                        x = float(r["x"])
-                        travelled += 0.0 if last_x is None else abs(x - last_x) / args.d
-                        last_x = x
-                        along.append(travelled)
-                    else:
-                        along.append(float(r["t"]))
+                    along.append(float(r["x"] if args.against == "path" else r["t"]))
                     rise.append(float(r["rise"]) / args.d)
         except (OSError, KeyError, ValueError) as e:
             sys.exit(f"plot_rise_curves: {path}: {'missing column ' if isinstance(e, KeyError) else ''}{e}")
+        if args.against == "path":
+            along = talus_figures.path_travelled(along, args.d)
         style = {"color": plt.cm.tab20(k % 20), "ls": ("-", "--", ":")[k // 20 % 3]} if many else {}
         ax.plot(along, rise, label=label, **style)
     ax.set_xlabel("t [s]" if args.against == "t" else f"horizontal path travelled [{args.d:g} m]")

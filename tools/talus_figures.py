@@ -40,3 +40,12 @@ def write_text_atomically(path, text):
     finally:
         if os.path.exists(tmp):
             os.remove(tmp)
+
+
+def path_travelled(xs, unit):
+    """The horizontal path travelled up to each sample, sum |x_k+1 - x_k|, in units of `unit`."""
+    path, travelled = [], 0.0
+    for k, x in enumerate(xs):
+        travelled += abs(x - xs[k - 1]) / unit if k else 0.0
+        path.append(travelled)
+    return path
