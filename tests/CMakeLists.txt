@@ -8,7 +8,7 @@ include(doctest)
 # includes each file inside its own namespace (talus_test_<file>), so the files' helpers cannot
 # collide; every #include of the group's files comes first, so the wrapped includes are no-ops.
 # CTest names a case "<group>: <case>"; `<group> --source-file='*test_io.cpp'` runs one file.
-set(talus_test_groups_physics test_cavity test_collision test_composition test_energy test_gear
+set(talus_test_groups_physics test_cavity test_collision test_composition test_energy test_gear test_implicit_friction
     test_tangential test_time_step test_validation test_wake)
 set(talus_test_groups_engine test_checkpoint test_determinism test_fast_paths test_health test_io
     test_kernel test_neighbor test_scenario test_smoke)

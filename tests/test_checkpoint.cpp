@@ -180,6 +180,13 @@ TEST_CASE("checkpoint: odeint_rk4, linear + Cundall-Strack, box walls: bit-ident
     check_resume_is_bit_identical<linear_strack, integrate::odeint_rk4, boundary::box_walls>(1, 2, "rk4_strack_walls_1_2");
 }
 
+TEST_CASE("checkpoint: verlet_implicit_friction, Hertz + viscous Coulomb, box walls: bit-identical, saved on 1 thread, resumed on 2") {
+    check_resume_is_bit_identical<hertz_coulomb, integrate::verlet_implicit_friction, boundary::box_walls>(1, 2, "vif_hertz_walls_1_2");
+}
+TEST_CASE("checkpoint: verlet_implicit_friction, Hertz + viscous Coulomb, periodic x: bit-identical, saved on 2 threads, resumed on 1") {
+    check_resume_is_bit_identical<hertz_coulomb, integrate::verlet_implicit_friction, boundary::periodic_x>(2, 1, "vif_hertz_periodic_2_1");
+}
+
 TEST_CASE("checkpoint: Gear's corrected block (before the first step) and its held prediction (after) both resume bit-identically") {
     using Sim = driven_sim<hertz_coulomb, integrate::gear<>, boundary::box_walls>;
     scratch_dir dir("gear_blocks");

@@ -7,7 +7,9 @@
 #include <exception>
 #include <iostream>
 #include <optional>
+#include <cmath>
 #include <string>
+#include <vector>
 
 namespace talus_programs {
 
@@ -50,6 +52,34 @@ inline const CLI::Validator positive_number(
 
 /// app.parse(argc, argv). Returns the exit code when the program should stop: 0 after --help
 /// (printed), 2 after a parse error (printed as "<program>: <message>"); std::nullopt to go on.
+/// The integrators a program offers with --integrator (it instantiates one simulation type per
+/// name), and the step each runs at without --dt.
+inline constexpr const char* integrator_help =
+    "gear (6-value Gear, the paper's; the default) or verlet-implicit (position Verlet with the tangential force "
+    "implicit, docs/model.md \"Implicit friction\"; without --dt it runs at 2e-5 s for drive speeds up to 1 m/s, "
+    "1.75e-5 s up to 2 m/s, 1e-5 s above)";
+inline const std::vector<std::string> integrator_names{"gear", "verlet-implicit"};
+/// The step verlet-implicit runs at without --dt, from the fastest drive speed (the largest
+/// expected impact speed): 2e-5 s up to 1 m/s, 1.75e-5 s up to 2 m/s, 1e-5 s above. Each resolves
+/// the shortest contact with at least the 50 steps the time-step check asks for, and at each the
+/// frictional collisions are within 1e-3 of Gear's converged ones (docs/model.md, "Implicit friction").
+inline double implicit_friction_dt(double fastest_drive_speed) {
+    const double v = std::abs(fastest_drive_speed);
+    return v <= 1.0 ? 2e-5 : v <= 2.0 ? 1.75e-5 : 1e-5;
+}
+
+/// The value of --integrator on the command line before the full parse (which also checks it):
+/// the program picks the simulation type with it. "gear" when absent or misspelt.
+inline std::string integrator_flag(int argc, char** argv) {
+    std::string name = "gear";
+    for (int k = 1; k < argc; ++k) {
+        const std::string arg = argv[k];
+        if (arg == "--integrator" && k + 1 < argc) name = argv[k + 1];
+        else if (arg.rfind("--integrator=", 0) == 0) name = arg.substr(13);
+    }
+    return name == "verlet-implicit" ? name : "gear";
+}
+
 inline std::optional<int> parse_or_exit_code(CLI::App& app, int argc, char** argv, const std::string& program) {
     try {
         app.parse(argc, argv);

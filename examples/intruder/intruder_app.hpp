@@ -92,6 +92,7 @@ inline const std::map<std::string, preset>& presets(bool drag) {
 
 struct settings {
     bool drag = false;  ///< the motion: a one-way drag, not the paper's oscillation
+    std::string integrator = "gear";  ///< --integrator (main picks the simulation type with it)
     std::string preset = "demo";
     sc::physics physics;
     sc::bed_spec bed;
@@ -139,7 +140,8 @@ inline void print_config(std::ostream& o, const settings& s) {
       << "friction_bed=" << n(s.physics.friction_bed) << "\n"
       << "friction_intruder=" << n(s.physics.friction_intruder) << "\n"
       << "gravity=" << n(s.physics.gravity) << "\n"
-      << "rest_energy=" << n(s.bed.rest_energy) << "\n";
+      << "rest_energy=" << n(s.bed.rest_energy) << "\n"
+      << "integrator=" << s.integrator << "\n";
 }
 
 /// Parses and validates the command line. Returns nullopt after --help and --print-config.
@@ -175,7 +177,10 @@ inline std::optional<settings> parse(int argc, char** argv, bool drag = false) {
         o_frequency = app.add_option("--frequency", frequency, "f: drive frequency [Hz] (preset: 2.5)");
     }
     auto* o_duration = app.add_option("--duration", duration, "simulated time [s]; 0 prepares (and with --save-bed saves) the bed only");
-    auto* o_dt = app.add_option("--dt", dt, "time step [s] (demo 5e-7; paper 1e-6, the paper's)");
+    auto* o_dt = app.add_option("--dt", dt, "time step [s] (demo 5e-7; paper 1e-6, the paper's; verlet-implicit: 2e-5 up to 1 m/s, 1.75e-5 up to 2 m/s, 1e-5 above)");
+    app.add_option("--integrator", s.integrator, talus_programs::integrator_help)
+        ->check(CLI::IsMember(talus_programs::integrator_names))
+        ->capture_default_str();
     auto* o_particles = app.add_option("--particles", particles, "bed discs (demo 560, paper 20000)");
     auto* o_width = app.add_option("--width", width, "container width in mean diameters d (demo 30, paper 200)");
     auto* o_depth = app.add_option("--depth", depth, "intruder centre below the free surface, in d (demo 11, paper 37)");
@@ -239,7 +244,9 @@ inline std::optional<settings> parse(int argc, char** argv, bool drag = false) {
     s.drive.speed = given(o_speed) ? speed : p.speed;
     s.drive.ramp_time = given(o_ramp_time) ? ramp_time : p.ramp_time;
     s.drive.duration = given(o_duration) ? duration : p.duration;
-    s.drive.dt = given(o_dt) ? dt : p.dt;
+    s.drive.dt = given(o_dt)                         ? dt
+                 : s.integrator == "verlet-implicit" ? talus_programs::implicit_friction_dt(drag ? s.drive.speed : s.drive.amplitude)
+                                                     : p.dt;
     s.drive.sample_every = given(o_sample) ? sample_every : p.sample_every;
     // The motion's own checks (run() names the flag of the field they name).
     if (drag) sc::intruder_motion<talus::drive::constant_velocity>::validate(s.drive);
@@ -511,6 +518,7 @@ int run(int argc, char** argv, const std::string& model_name, const std::string&
                                {"parameters",
                                 {{"duration", s.drive.duration},
                                  {"dt", s.drive.dt},
+                                 {"integrator", s.integrator},
                                  {"sample_every", s.drive.sample_every},
                                  {"particles", metrics.bed_particles},
                                  {"width_d", metrics.width / s.physics.mean_diameter},

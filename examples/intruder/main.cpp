@@ -15,6 +15,8 @@
 #include <talus/contact/viscous_coulomb.hpp>
 #include <talus/drive/drivers.hpp>
 #include <talus/integrate/gear.hpp>
+#include <talus/integrate/verlet_implicit_friction.hpp>
+#include <talus/scenario/model.hpp>
 #include <talus/simulation.hpp>
 
 // Viscoelastic Hertz + viscous tangential force capped by Coulomb friction, 6-value Gear, a floor
@@ -24,6 +26,12 @@ using paper_model =
                       talus::integrate::gear<>, talus::boundary::box_walls, talus::drive::oscillating>;
 static_assert(std::is_same_v<paper_model, talus::scenario::paper_simulation>);
 
+// The same model with the tangential force integrated implicitly (--integrator verlet-implicit).
+using implicit_model = talus::scenario::implicit_friction_simulation;
+
 int main(int argc, char** argv) {
+    if (talus_programs::integrator_flag(argc, argv) == "verlet-implicit")
+        return intruder_app::run<implicit_model>(argc, argv,
+                                                 "hertz_viscoelastic + viscous_coulomb, verlet-implicit-friction, box_walls, oscillating");
     return intruder_app::run<paper_model>(argc, argv, "hertz_viscoelastic + viscous_coulomb, gear6, box_walls, oscillating");
 }

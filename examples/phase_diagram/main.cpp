@@ -51,6 +51,8 @@ namespace fs = std::filesystem;
 namespace sc = talus::scenario;
 using talus::io::format_number;
 using simulation_type = sc::paper_simulation;
+using implicit_simulation_type = sc::implicit_friction_simulation;
+
 
 /// Bad input: one line naming the flag, exit code 2.
 struct usage_error : std::runtime_error {
@@ -102,6 +104,7 @@ struct settings {
     std::vector<double> amplitudes{0.1, 0.5, 1, 2, 3, 4};
     std::vector<double> frequencies{1, 2.5, 5, 8, 10, 12, 15, 20};
     int seeds = 1;
+    std::string integrator = "gear";  ///< gear or verlet-implicit
     std::string ensemble = "kick";  ///< kick: velocity kick on one bed; beds: one settled bed per seed
     double kick = 0.01;             ///< [m/s]
     sc::physics physics;
@@ -167,9 +170,13 @@ std::optional<settings> parse(int argc, char** argv) {
     app.add_option("--frequencies", frequencies, "f values [Hz], comma separated (default 1,2.5,5,8,10,12,15,20)");
     app.add_option("--duration", s.drive.duration, "simulated time of each run [s] (default 1.5: the initial-rise window)")
         ->default_val(1.5);
-    app.add_option("--dt", s.drive.dt,
-                   "time step [s] (default 5e-7: Gear at the paper's gamma_t is unstable at the paper's 1e-6 in a packing, docs/model.md)")
-        ->default_val(5e-7);
+    auto* o_dt = app.add_option("--dt", s.drive.dt,
+                                "time step [s] (default 5e-7 for gear: Gear at the paper's gamma_t is unstable at the paper's "
+                                "1e-6 in a packing, docs/model.md; verlet-implicit: 2e-5 up to A = 1 m/s, 1.75e-5 up to 2 m/s, 1e-5 above)")
+                     ->default_val(5e-7);
+    app.add_option("--integrator", s.integrator, talus_programs::integrator_help)
+        ->check(CLI::IsMember(talus_programs::integrator_names))
+        ->default_val("gear");
     app.add_option("--sample-every", s.drive.sample_every, "simulated time between trajectory samples [s]")->default_val(1e-3);
     app.add_option("--initial-window", s.drive.initial_window, "the initial rise rate is taken over t <= this [s]")->default_val(1.5);
     auto* o_bed = app.add_option("--bed", bed_file, "the settled bed for every run (LAMMPS data file, e.g. from intruder --save-bed)");
@@ -309,7 +316,12 @@ std::optional<settings> parse(int argc, char** argv) {
                 checked = talus_programs::planned_bed(s.physics, s.bed);
             }
             scale_intruder_mass(checked, s.mass_factor);  // as the runs do: a lighter intruder has shorter contacts
-            s.time_step_notes = talus_programs::check_time_step<simulation_type>(s.physics, checked, s.drive.dt, largest_amplitude, s.force);
+            if (s.integrator == "verlet-implicit" && o_dt->count() == 0)
+                s.drive.dt = talus_programs::implicit_friction_dt(largest_amplitude);
+            s.time_step_notes =
+                s.integrator == "verlet-implicit"
+                    ? talus_programs::check_time_step<implicit_simulation_type>(s.physics, checked, s.drive.dt, largest_amplitude, s.force)
+                    : talus_programs::check_time_step<simulation_type>(s.physics, checked, s.drive.dt, largest_amplitude, s.force);
         }
         s.drive.threads = s.threads_per_run;
         s.bed.threads = s.threads_per_run;
@@ -486,6 +498,7 @@ std::string file_text(const fs::path& path) {
 std::string run_key(const settings& s, const std::string& bed_fingerprint, int seed) {
     std::ostringstream o;
     o << "v1 bed=" << bed_fingerprint << " seed=" << seed << " ensemble=" << s.ensemble;
+    if (s.integrator != "gear") o << " integrator=" << s.integrator;  // gear's keys are those of earlier sweeps
     for (double v : {s.kick, s.mass_factor, s.drive.duration, s.drive.dt, s.drive.sample_every, s.drive.initial_window,
                      s.drive.settled_rate, s.drive.wall_margin, s.physics.young_modulus, s.physics.poisson_ratio,
                      s.physics.damping_time, s.physics.tangential_damping, s.physics.friction_bed, s.physics.friction_intruder,
@@ -555,7 +568,8 @@ nlohmann::json do_run(const settings& s, const run_point& pt, const sc::bed& bas
     spec.frequency = pt.frequency;
     const double a_omega = pt.amplitude * 2.0 * std::numbers::pi * pt.frequency;
     nlohmann::json j{{"key", key}, {"amplitude", pt.amplitude}, {"frequency", pt.frequency}, {"seed", pt.seed},
-                     {"A_omega", a_omega}, {"dt", spec.dt}, {"duration", spec.duration}, {"run", pt.id}};
+                     {"A_omega", a_omega}, {"dt", spec.dt}, {"duration", spec.duration}, {"run", pt.id},
+                     {"integrator", s.integrator}};
     sc::bed b = base;
     const auto metrics = sc::measure(b, column);
     j["initial_depth"] = metrics.depth;
@@ -575,7 +589,10 @@ nlohmann::json do_run(const settings& s, const run_point& pt, const sc::bed& bas
     try {
         sc::run_checkpoint checkpoint;
         if (s.checkpoint_every > 0.0) checkpoint = {dir / "run.checkpoint", s.checkpoint_every, key};
-        const auto r = sc::run_experiment<simulation_type>(s.physics, b, spec, run_progress{s, pt}, s.bed.surface_column, checkpoint);
+        const auto r =
+            s.integrator == "verlet-implicit"
+                ? sc::run_experiment<implicit_simulation_type>(s.physics, b, spec, run_progress{s, pt}, s.bed.surface_column, checkpoint)
+                : sc::run_experiment<simulation_type>(s.physics, b, spec, run_progress{s, pt}, s.bed.surface_column, checkpoint);
         std::vector<std::vector<double>> rows;
         rows.reserve(r.samples.size());
         for (const auto& x : r.samples) {
@@ -596,6 +613,11 @@ nlohmann::json do_run(const settings& s, const run_point& pt, const sc::bed& bas
         j["steps"] = r.steps;
         j["wall_time"] = r.wall_seconds;
         j["particle_steps_per_s"] = r.particle_steps_per_second;
+        if (s.integrator == "verlet-implicit") {
+            j["friction_sweeps_mean"] = r.friction_sweeps_mean;
+            j["friction_sweeps_most"] = r.friction_sweeps_most;
+            j["friction_unconverged_steps"] = r.friction_unconverged_steps;
+        }
     } catch (const talus::simulation_failure& e) {
         j["status"] = "failed";
         j["note"] = e.what();

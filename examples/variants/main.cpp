@@ -1,5 +1,6 @@
 // variants: the paper's experiment with the integrator and the tangential law swapped at compile
-// time (Gear vs odeint's RK4; viscous-Coulomb vs Cundall-Strack), one table of initial rise rates.
+// time (Gear vs odeint's RK4 vs verlet-implicit-friction; viscous-Coulomb vs Cundall-Strack), one
+// table of initial rise rates.
 // Each variant is one alias of talus::scenario::intruder_simulation; docs/reproduction.md.
 
 #include <talus/integrate/odeint.hpp>
@@ -27,18 +28,20 @@ using gear_viscous = sc::intruder_simulation<sc::paper_contact, ti::gear<>>;  //
 using rk4_viscous = sc::intruder_simulation<sc::paper_contact, ti::odeint_rk4>;
 using gear_cundall = sc::intruder_simulation<cundall_contact, ti::gear<>>;
 using rk4_cundall = sc::intruder_simulation<cundall_contact, ti::odeint_rk4>;
+using implicit_viscous = sc::implicit_friction_simulation;  // viscous-Coulomb only (a law it can solve)
 static_assert(std::is_same_v<gear_viscous, sc::paper_simulation>);
 
 struct row {
     std::string integrator, tangential;
+    double dt;
     sc::run_result result;
 };
 
 template <class Simulation>
 row run_variant(const char* integrator, const char* tangential, const sc::physics& ph, const sc::bed& b,
                 const sc::drive_spec& spec, bool quiet) {
-    if (!quiet) std::fprintf(stderr, "variants: running %s + %s ...\n", integrator, tangential);
-    return {integrator, tangential, sc::run_experiment<Simulation>(ph, b, spec)};
+    if (!quiet) std::fprintf(stderr, "variants: running %s + %s at dt = %g s ...\n", integrator, tangential, spec.dt);
+    return {integrator, tangential, spec.dt, sc::run_experiment<Simulation>(ph, b, spec)};
 }
 
 int main(int argc, char** argv) {
@@ -64,7 +67,11 @@ int main(int argc, char** argv) {
     app.add_option("--amplitude", spec.amplitude, "A [m/s] (default 2, the paper's test set (i))");
     app.add_option("--frequency", spec.frequency, "f [Hz] (default 5)");
     app.add_option("--duration", spec.duration, "simulated time [s] (default 0.3)");
-    app.add_option("--dt", spec.dt, "time step of every variant [s] (default 5e-7)");
+    app.add_option("--dt", spec.dt, "time step of the Gear and RK4 variants [s] (default 5e-7)");
+    double implicit_dt = 0.0;
+    auto* o_implicit_dt = app.add_option("--implicit-dt", implicit_dt,
+                                         "time step of the verlet-implicit variant [s] (default 2e-5 up to A = 1 m/s, 1.75e-5 up to 2 m/s, 1e-5 above)")
+                              ->check(talus_programs::positive_number);
     app.add_option("--initial-window", spec.initial_window, "initial rise rate over t <= this [s] (default 1.5)");
     app.add_option("--tangential-stiffness", ph.tangential_stiffness, "k_t of Cundall-Strack [N/m] (default 1e3)");
     app.add_option("--out", out, "also write the table to this CSV file");
@@ -90,21 +97,24 @@ int main(int argc, char** argv) {
         rows.push_back(run_variant<rk4_viscous>("odeint_rk4", "viscous_coulomb", ph, b, spec, quiet));
         rows.push_back(run_variant<gear_cundall>("gear6", "cundall_strack", ph, b, spec, quiet));
         rows.push_back(run_variant<rk4_cundall>("odeint_rk4", "cundall_strack", ph, b, spec, quiet));
+        sc::drive_spec implicit_spec = spec;
+        implicit_spec.dt = o_implicit_dt->count() ? implicit_dt : talus_programs::implicit_friction_dt(spec.amplitude);
+        implicit_spec.validate();
+        rows.push_back(run_variant<implicit_viscous>("verlet-implicit", "viscous_coulomb", ph, b, implicit_spec, quiet));
         const double d = ph.mean_diameter;
         std::ostringstream csv;
         csv << "integrator,tangential,amplitude,frequency,dt,duration,particles,initial_rise_rate,final_rise,status,wall_time\n";
-        std::printf("A = %s m/s, f = %s Hz, dt = %s s, %s s, %zu discs\n", format_number(spec.amplitude).c_str(),
-                    format_number(spec.frequency).c_str(), format_number(spec.dt).c_str(), format_number(spec.duration).c_str(),
-                    b.particles.size() - 1);
-        std::printf("%-11s %-16s %18s %14s %-16s %8s\n", "integrator", "tangential", "initial rate [d/s]", "final rise [d]",
-                    "status", "wall [s]");
+        std::printf("A = %s m/s, f = %s Hz, %s s, %zu discs\n", format_number(spec.amplitude).c_str(),
+                    format_number(spec.frequency).c_str(), format_number(spec.duration).c_str(), b.particles.size() - 1);
+        std::printf("%-15s %-16s %8s %18s %14s %-16s %8s\n", "integrator", "tangential", "dt [s]", "initial rate [d/s]",
+                    "final rise [d]", "status", "wall [s]");
         for (const auto& r : rows) {
             const auto& a = r.result.analysis;
-            std::printf("%-11s %-16s %18.4f %14.4f %-16s %8.1f\n", r.integrator.c_str(), r.tangential.c_str(),
+            std::printf("%-15s %-16s %8.2g %18.4f %14.4f %-16s %8.1f\n", r.integrator.c_str(), r.tangential.c_str(), r.dt,
                         a.initial_rise_rate / d, a.final_rise / d, std::string(sc::to_string(a.status)).c_str(),
                         r.result.wall_seconds);
             csv << r.integrator << ',' << r.tangential << ',' << format_number(spec.amplitude) << ','
-                << format_number(spec.frequency) << ',' << format_number(spec.dt) << ',' << format_number(spec.duration) << ','
+                << format_number(spec.frequency) << ',' << format_number(r.dt) << ',' << format_number(spec.duration) << ','
                 << b.particles.size() - 1 << ',' << format_number(a.initial_rise_rate) << ',' << format_number(a.final_rise)
                 << ',' << sc::to_string(a.status) << ',' << format_number(r.result.wall_seconds) << "\n";
         }

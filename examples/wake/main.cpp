@@ -78,7 +78,11 @@ int main(int argc, char** argv) {
     app.add_option("--frequency", spec.frequency, "f [Hz] (default 20)");
     app.add_option("--periods", periods, "drive periods to simulate (default 2)");
     app.add_option("--samples-per-period", samples_per_period, "wake measurements per period (default 100)");
-    app.add_option("--dt", spec.dt, "time step [s] (default 5e-7, docs/model.md)");
+    auto* o_dt = app.add_option("--dt", spec.dt, "time step [s] (default 5e-7 for gear; verlet-implicit: 2e-5 up to 1 m/s, 1.75e-5 up to 2 m/s, 1e-5 above; docs/model.md)");
+    std::string integrator = "gear";
+    app.add_option("--integrator", integrator, talus_programs::integrator_help)
+        ->check(CLI::IsMember(talus_programs::integrator_names))
+        ->capture_default_str();
     app.add_option("--damping-time", ph.damping_time, "a of the viscoelastic normal force [s] (default 1.5e-6, the paper's)");
     auto* o_length = app.add_option("--length", wake.length,
                                     "wake region: extent behind the intruder's trailing edge [m] (default: the stroke 2A/omega, at most D)");
@@ -89,6 +93,7 @@ int main(int argc, char** argv) {
     app.add_flag("--quiet", quiet, "no progress lines");
     if (const auto code = talus_programs::parse_or_exit_code(app, argc, argv, "wake")) return *code;
     try {
+        if (integrator == "verlet-implicit" && o_dt->count() == 0) spec.dt = talus_programs::implicit_friction_dt(spec.amplitude);
         talus::require_in_interval("periods", periods, 0.0, 1e4, talus::interval_ends::open_closed);
         if (!(samples_per_period >= 1.0) || !std::isfinite(samples_per_period))
             throw talus::invalid_parameter("samples-per-period", "must be at least 1");
@@ -119,7 +124,8 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "wake: A = %s m/s, f = %s Hz, %s periods on %zu discs (%s)\n", format_number(spec.amplitude).c_str(),
                          format_number(spec.frequency).c_str(), format_number(periods).c_str(), b.particles.size() - 1, bed_file.c_str());
         wake_observer observe{wake, b.intruder, quiet, {}};
-        const auto r = sc::run_experiment<sc::paper_simulation>(ph, b, spec, observe);
+        const auto r = integrator == "verlet-implicit" ? sc::run_experiment<sc::implicit_friction_simulation>(ph, b, spec, observe)
+                                                       : sc::run_experiment<sc::paper_simulation>(ph, b, spec, observe);
         talus::io::write_csv(fs::path(out) / "wake.csv",
                              {"t", "x", "y", "rise", "vx", "depth", "region_area", "void_area", "void_fraction", "base_speed", "base_discs"},
                              observe.rows);

@@ -40,6 +40,7 @@ namespace talus {
 
 template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
           boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor = neighbor::verlet_list>
+    requires integrate::integrator_for<Integrator, Contact>
 class simulation {
 public:
     using space_type = Space;
@@ -345,6 +346,83 @@ public:
         }
         history_time_ = t;
     }
+
+    // --- implicit tangential forces (integrate::verlet_implicit_friction) ------------------
+    /// A touching contact as evaluate_normal_forces() leaves it for an integrator that solves the
+    /// tangential force itself (2D). The slip speed of the contact point of i relative to j along
+    /// the unit tangent t = (-n_y, n_x) is (v_i - v_j) . t + w_i arm_i + w_j arm_j; an impulse J
+    /// along t changes v_i by J t / m_i, v_j by -J t / m_j and the spins by arm J / I.
+    struct contact_frame {
+        std::uint32_t i;
+        std::uint32_t j;          ///< wall_body for a wall (then arm_j = 0)
+        std::uint64_t key;        ///< (i, j) or (i, wall slot): the same contact in the next step
+        double tangent_x, tangent_y;
+        double arm_i, arm_j;
+        double normal_force;
+        typename Contact::tangential::pair_cache tangential;
+    };
+    static constexpr std::uint32_t wall_body = 0xffffffffu;
+
+    /// As evaluate_forces(t), but without the tangential force: gravity and the normal forces of
+    /// pairs and walls (no torque: normal forces are central), at the particles' state. The
+    /// touching contacts go to contact_frames(): pairs in (i, j) order, then walls in (i, slot)
+    /// order. One thread (the integrator's solve that follows is serial too).
+    void evaluate_normal_forces(double t) {
+        static_assert(Space::dim == 2 && std::is_same_v<angular, double>,
+                      "evaluate_normal_forces: implemented for 2D spaces");
+        if (wall_cache_.size() != particles_.size())
+            throw invalid_parameter("particles", "count changed since initialize(); call initialize() again");
+        if (!built_ || needs_rebuild()) rebuild_contacts();
+        (void)t;
+        auto& p = particles_;
+        const std::size_t n = p.size();
+        for (std::size_t i = 0; i < n; ++i) {
+            p.force[i] = p.mass[i] * gravity_;
+            p.torque[i] = 0.0;
+        }
+        // Room for every candidate (the buffer only grows: no per-step allocation or zeroing).
+        const std::size_t bound = contacts_.size() + wall_candidates_.size() * boundary_.wall_count();
+        if (frames_.size() < bound) frames_.resize(bound);
+        contact_frame* out = frames_.data();
+        std::size_t count = 0;
+        const double* x = p.position[0].data();
+        const double* v = p.velocity[0].data();
+        const double* rad = p.radius.data();
+        double* f = p.force[0].data();
+        const double period = axes_.length[0];
+        const bool periodic = axes_.any();
+        for (const contact_entry& c : contacts_) {
+            const std::size_t i = c.i, j = c.j;
+            double dx = x[2 * j] - x[2 * i];
+            const double dy = x[2 * j + 1] - x[2 * i + 1];
+            if (periodic) dx -= period * std::nearbyint(dx / period);
+            const double reach = rad[i] + rad[j], dist2 = dx * dx + dy * dy;
+            if (!(dist2 < reach * reach)) continue;
+            const double dist = std::sqrt(dist2), inv = 1.0 / dist;
+            const double nx = dx * inv, ny = dy * inv, overlap = reach - dist;
+            const double vn = (v[2 * i] - v[2 * j]) * nx + (v[2 * i + 1] - v[2 * j + 1]) * ny;
+            const double fn = Contact::normal::force(c.cache.normal, overlap, vn);
+            f[2 * i] -= fn * nx, f[2 * i + 1] -= fn * ny;
+            f[2 * j] += fn * nx, f[2 * j + 1] += fn * ny;
+            out[count++] = {c.i, c.j, (std::uint64_t{c.i} << 32) | c.j, -ny, nx, rad[i] - 0.5 * overlap,
+                            rad[j] - 0.5 * overlap, fn, c.cache.tangential};
+        }
+        pair_frames_ = count;
+        for (const std::uint32_t i : wall_candidates_) {
+            boundary_.for_each_wall_contact(p.position[i], p.radius[i], [&](std::size_t w, double overlap, const vector& nw) {
+                const double vn = p.velocity[i].dot(nw);
+                const double fn = Contact::normal::force(wall_cache_[i].normal, overlap, vn);
+                p.force[i] -= fn * nw;
+                out[count++] = {i, wall_body, (std::uint64_t{i} << 32) | w, -nw.y(), nw.x(), p.radius[i] - 0.5 * overlap,
+                                0.0, fn, wall_cache_[i].tangential};
+            });
+        }
+        frame_count_ = count;
+    }
+    /// The touching contacts of the last evaluate_normal_forces(); the first pair_frame_count()
+    /// are pairs, the rest walls.
+    std::span<const contact_frame> contact_frames() const noexcept { return {frames_.data(), frame_count_}; }
+    std::size_t pair_frame_count() const noexcept { return pair_frames_; }
 
     // --- diagnostics ---------------------------------------------------------------------
     double kinetic_energy() const {
@@ -1277,6 +1355,8 @@ TALUS_PARALLEL(threads_)
     integrate::predicted_kinematics<Space> predicted_;
     integrate::predicted_kinematics<Space> predicted_spare_;  ///< next_predicted() on several threads
     std::vector<contact_entry> contacts_;
+    std::vector<contact_frame> frames_;  ///< evaluate_normal_forces: the touching contacts
+    std::size_t pair_frames_ = 0, frame_count_ = 0;
     std::vector<history_type> history_, pending_;
     std::vector<history_type> wall_history_, wall_pending_;
     std::vector<pair_cache> wall_cache_;

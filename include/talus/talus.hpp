@@ -11,6 +11,7 @@
 #include <talus/drive/drivers.hpp>
 #include <talus/integrate/gear.hpp>
 #include <talus/integrate/odeint.hpp>
+#include <talus/integrate/verlet_implicit_friction.hpp>
 #include <talus/io/archive.hpp>
 #include <talus/io/atomic_file.hpp>
 #include <talus/io/checkpoint.hpp>

@@ -302,6 +302,20 @@ public:
 /// - `T::force(c, fn, vt, n, h, dt, h_out)` -> `Vector`: tangential force on the first body.
 /// Models: `viscous_coulomb`, `cundall_strack`.
 ///
+/// ## ImplicitTangentialLaw (a TangentialLaw an implicit integrator can solve per contact)
+/// Refines TangentialLaw for memoryless laws whose force depends only on the slip velocity and
+/// under which a sticking contact alone relaxes its slip exponentially.
+/// Associated types
+/// - `T::relaxation`   what the law precomputes per contact and step.
+/// Valid expressions (`c` a `pair_cache`, `fn` normal force, `k` the slip change per unit impulse,
+/// `h` the step, `r` a `relaxation`, `s0` the slip at the start of the step, `s` the slip at its
+/// end without the contact's own impulse; slips are speeds along the unit tangent)
+/// - `T::relaxation_rate(c, k)` -> `double`: lambda [1/s], the contact's slip alone decays as exp(-lambda t)
+/// - `T::relax(c, fn, k, h, exp(-lambda h), s0)` -> `T::relaxation`
+/// - `T::implicit_impulse(r, s)` -> `double`: the contact's impulse J along the tangent over the
+///    step, with |J| <= h times the law's sliding force.
+/// Models: `viscous_coulomb`. Used by `integrate::verlet_implicit_friction`.
+
 /// ## ContactModel (what `simulation` consumes)
 /// Associated types
 /// - `M::normal`, `M::tangential`   a NormalLaw and a TangentialLaw.
@@ -422,6 +436,16 @@ concept tangential_law =
              typename T::template history<Eigen::Vector2d>& h_out, double dt) {
         { T::make_cache(info, p) } -> std::same_as<typename T::pair_cache>;
         { T::force(c, fn, v, v, h, dt, h_out) } -> std::convertible_to<Eigen::Vector2d>;
+    };
+
+/// A tangential law an implicit integrator can solve contact by contact (ImplicitTangentialLaw).
+template <class T>
+concept implicit_tangential_law =
+    tangential_law<T> && !T::has_history &&
+    requires(const typename T::pair_cache& c, double x) {
+        { T::relaxation_rate(c, x) } -> std::convertible_to<double>;
+        { T::relax(c, x, x, x, x, x) } -> std::same_as<typename T::relaxation>;
+        { T::implicit_impulse(T::relax(c, x, x, x, x, x), x) } -> std::convertible_to<double>;
     };
 
 /// A composed contact model: what the simulation consumes (ContactModel above).
@@ -631,6 +655,51 @@ struct model {
 // ---- begin talus/contact/viscous_coulomb.hpp ----
 // Viscous tangential force capped by Coulomb friction (Haff and Werner 1986); no contact memory.
 
+// ---- begin talus/core/exponential.hpp ----
+// exp(-a) for a >= 0 in plain double arithmetic: the same bits on every machine and build (libm's
+// exp dispatches on the CPU), and a loop of it vectorises. Error below 2 ulp (tested against
+// std::exp in tests/test_implicit_friction.cpp).
+
+#include <bit>
+
+namespace talus {
+
+/// exp(-a), a >= 0 (a > 745 gives exp(-745), the smallest subnormal, where std::exp gives 0 beyond 745.13).
+[[gnu::always_inline]] inline double exp_of_negative(double a) {
+    constexpr double log2e = 1.4426950408889634074;
+    constexpr double ln2_hi = 6.93147180369123816490e-01;  // Cody-Waite split of ln 2
+    constexpr double ln2_lo = 1.90821492927058770002e-10;
+    constexpr double round_magic = 6755399441055744.0;       // 1.5 2^52: adding it rounds to an integer
+    const double x = a > 745.0 ? -745.0 : -a;
+    const double shifted = x * log2e + round_magic;
+    const double n = shifted - round_magic;                  // nearest integer to x / ln 2
+    const double r = (x - n * ln2_hi) - n * ln2_lo;          // |r| <= ln 2 / 2
+    // Taylor series of e^r to r^13 (the next term is below 2^-53 relative for |r| <= ln 2 / 2).
+    double p = 1.0 / 6227020800.0;
+    p = p * r + 1.0 / 479001600.0;
+    p = p * r + 1.0 / 39916800.0;
+    p = p * r + 1.0 / 3628800.0;
+    p = p * r + 1.0 / 362880.0;
+    p = p * r + 1.0 / 40320.0;
+    p = p * r + 1.0 / 5040.0;
+    p = p * r + 1.0 / 720.0;
+    p = p * r + 1.0 / 120.0;
+    p = p * r + 1.0 / 24.0;
+    p = p * r + 1.0 / 6.0;
+    p = p * r + 0.5;
+    p = p * r + 1.0;
+    p = p * r + 1.0;
+    // 2^n in two factors (n >= -1075 here; one factor alone would underflow below -1022).
+    const std::int64_t k = std::bit_cast<std::int64_t>(shifted) - std::bit_cast<std::int64_t>(round_magic);
+    const std::int64_t half = k / 2;
+    const double scale_a = std::bit_cast<double>((half + 1023) << 52);
+    const double scale_b = std::bit_cast<double>((k - half + 1023) << 52);
+    return (p * scale_a) * scale_b;
+}
+
+}  // namespace talus
+// ---- end talus/core/exponential.hpp ----
+
 namespace talus::contact {
 
 /// F_t = -(v_t / |v_t|) min(gamma_t |v_t|, mu F_n).
@@ -656,6 +725,36 @@ struct viscous_coulomb {
         const double vt2 = vt.squaredNorm();
         if (c.damping * c.damping * vt2 <= cap * cap) return -c.damping * vt;
         return (-cap / std::sqrt(vt2)) * vt;
+    }
+
+    /// What a step h of one contact needs (implicit_tangential_law). Alone, a sticking contact's
+    /// slip decays at the rate gamma k (`inverse_mass` k: slip change per unit impulse); over the
+    /// step by `decay` = exp(-a), a = h gamma k, and a constant slip forcing counts with the weight
+    /// w = (1 - exp(-a)) / a. The exact end slip from the start slip s0 and the end slip s_free
+    /// without the contact's impulse is s_end = decay s0 + w (s_free - s0), so the impulse
+    /// J = (s_end - s_free) / k = offset + slope s_free, capped at h mu F_n.
+    struct relaxation {
+        double offset;  ///< (decay - w) s0 / k
+        double slope;   ///< (w - 1) / k
+        double cap;     ///< h mu F_n
+    };
+    static double relaxation_rate(const pair_cache& c, double inverse_mass) { return c.damping * inverse_mass; }
+    static relaxation relax(const pair_cache& c, double normal_force, double inverse_mass, double h, double decay,
+                            double start_slip) {
+        const double a = h * c.damping * inverse_mass;
+        const double inverse_slip_mass = 1.0 / inverse_mass;
+        // (1 - e^-a) / a; its series below a = 1e-2 (no cancellation), error < 1e-17 there.
+        const double weight = a < 1e-2 ? 1.0 - a * (0.5 - a * (1.0 / 6.0 - a * (1.0 / 24.0 - a / 120.0)))
+                                       : (1.0 - decay) * inverse_slip_mass / (h * c.damping);
+        return {(decay - weight) * start_slip * inverse_slip_mass, (weight - 1.0) * inverse_slip_mass,
+                h * c.friction * normal_force};
+    }
+    /// The impulse J along the tangent over the step: the one that gives the contact the slip of
+    /// the exact solution of s' = -gamma k s + g (g constant: everything else's slip change),
+    /// capped at h mu F_n (then the force is exactly mu F_n). `free_slip`: the slip at the end of
+    /// the step without this contact's impulse. Derivation: docs/model.md, "Implicit friction".
+    [[gnu::always_inline]] static double implicit_impulse(const relaxation& r, double free_slip) {
+        return std::min(std::max(r.offset + r.slope * free_slip, -r.cap), r.cap);  // branch-free: sweeps visit every contact
     }
 };
 
@@ -1130,6 +1229,14 @@ inline int thread_count() noexcept {
 ///                                                    after the pass (a spare buffer, so a range's
 ///                                                    pass need not wait for the others' reads)
 ///
+/// For an integrator that solves the tangential force itself (verlet_implicit_friction; 2D):
+/// - `s.evaluate_normal_forces(t)`                  as evaluate_forces(t) without the tangential
+///                                                  force; the touching contacts go to
+/// - `s.contact_frames()` -> span of frames         (i, j or the wall, a key that names the contact
+///                                                  from step to step, unit tangent, arms, normal
+///                                                  force, the tangential law's pair cache)
+/// - `s.pair_frame_count()`                         the first that many are pairs, the rest walls
+///
 /// ## Integrator
 /// Associated types: none.
 /// Requirements on the type: `std::default_initializable` (`simulation`'s constructors take no
@@ -1140,8 +1247,13 @@ inline int thread_count() noexcept {
 /// - `i.step(s, t, dt)`        advances from t to t + dt, ending with `s.end_step(t + dt)` and
 ///                             the particles holding the state at t + dt
 /// - `I::name()` -> `std::string_view`
+/// Optional: `I::template accepts_contact<C>` (a `bool` constant): whether it can step systems with
+/// contact model C (an integrator that solves the tangential force itself needs a law it can
+/// solve); `simulation` requires `integrator_for<I, C>`, so a mismatch is reported at the alias.
 /// Models: `gear<>` (6-value Gear predictor-corrector), `odeint_first_order<Stepper>`
-/// (`odeint_rk4`), `odeint_second_order<Stepper>` (`odeint_velocity_verlet`).
+/// (`odeint_rk4`), `odeint_second_order<Stepper>` (`odeint_velocity_verlet`),
+/// `verlet_implicit_friction` (position Verlet, tangential force implicit; accepts models whose
+/// tangential law is a contact::implicit_tangential_law).
 
 #include <string_view>
 
@@ -1182,6 +1294,10 @@ concept integrator = std::default_initializable<I> && requires(I& i, system_arch
     i.step(s, t, t);
     { I::name() } -> std::convertible_to<std::string_view>;
 };
+
+/// An integrator that can step systems with contact model C (see `accepts_contact` above).
+template <class I, class C>
+concept integrator_for = integrator<I> && (!requires { I::template accepts_contact<C>; } || I::template accepts_contact<C>);
 
 }  // namespace talus::integrate
 // ---- end talus/integrate/concepts.hpp ----
@@ -1875,6 +1991,418 @@ using odeint_velocity_verlet = odeint_second_order<boost::numeric::odeint::veloc
 }  // namespace talus::integrate
 // ---- end talus/integrate/odeint.hpp ----
 
+// ---- begin talus/integrate/verlet_implicit_friction.hpp ----
+// Velocity Verlet for the smooth forces (gravity, normal contact forces) with the viscous-Coulomb
+// tangential force taken implicitly (backward Euler), solved contact by contact by projected
+// Gauss-Seidel. Stable at any tangential damping; why and how accurate: docs/model.md,
+// "Implicit friction".
+
+#include <any>
+
+namespace talus::integrate {
+
+/// What the solve did in the last step and over the run (for the programs' summaries).
+struct friction_solve_statistics {
+    std::uint64_t steps = 0;             ///< steps solved
+    std::uint64_t sweeps = 0;            ///< Gauss-Seidel sweeps, all steps
+    std::uint64_t unconverged_steps = 0; ///< steps that stopped at max_sweeps
+    std::uint64_t contacts = 0;          ///< contacts solved, all steps
+    std::uint64_t updates = 0;           ///< contact updates in the sweeps, all steps (skipped ones not counted)
+    unsigned last_sweeps = 0;
+    unsigned most_sweeps = 0;
+    double mean_sweeps() const noexcept { return steps ? static_cast<double>(sweeps) / static_cast<double>(steps) : 0.0; }
+    /// Updates per contact and step: the sweeps' work in units of full sweeps.
+    double mean_updates() const noexcept { return contacts ? static_cast<double>(updates) / static_cast<double>(contacts) : 0.0; }
+};
+
+/// Convergence of the per-step solve: it stops when no sweep changed any contact's slip by more
+/// than `slip_tolerance` [m/s], or after `max_sweeps`. The default is a tenth of the speed of a disc
+/// at the paper's rest criterion (1e-15 J: about 1e-6 m/s); its energy scale, 1e-17 J, is far
+/// below that criterion.
+struct friction_solve_settings {
+    double slip_tolerance = 1e-7;
+    unsigned max_sweeps = 200;
+    void validate() const {
+        if (!(slip_tolerance > 0.0) || !std::isfinite(slip_tolerance))
+            throw invalid_parameter("slip tolerance", "must be positive and finite");
+        if (max_sweeps < 1 || max_sweeps > 10000) throw invalid_parameter("max sweeps", "must lie in 1..10000");
+    }
+};
+
+/// The integrator: position Verlet (drift-kick-drift) whose kick takes the tangential force
+/// implicitly. A step from t to t + h (x, v, w the particles' state, a the last step's mean
+/// acceleration):
+///   x' = x + h/2 v;  angle += h/2 w                                        (drift)
+///   F_s at x' and the predicted v + h/2 a          (evaluate_normal_forces: gravity, normal forces)
+///   (v, w) <- (v + h F_s / m, w) + M^-1 B^T J,  J_c = h F_t,c(slip at the new velocities),
+///             |J_c| <= h mu F_n,c                                          (kick)
+///   x = x' + h/2 v;  angle += h/2 w                                        (drift)
+/// The kick's friction is backward Euler on the tangential force alone, at the mid-step geometry
+/// and normal force; Gauss-Seidel over the contacts solves it, warm-started from the last step's
+/// impulses. Prescribed degrees of freedom take their exact values and count as infinite mass in
+/// the solve. Requires a system with evaluate_normal_forces() and contact_frames() (`simulation`
+/// in 2D) and an ImplicitTangentialLaw (contact::viscous_coulomb). Observers see the forces of
+/// the mid-step (smooth plus J / h).
+class verlet_implicit_friction {
+public:
+    static constexpr std::string_view name() { return "verlet-implicit-friction"; }
+    /// Order of the smooth part (position Verlet); see docs/model.md for the friction's.
+    static constexpr int order_value = 2;
+    /// Stable for any damping rate lambda: the tangential part is L-stable.
+    static constexpr double damping_stability_limit = 1e300;
+    /// Contact models whose tangential law it solves (integrate::integrator_for).
+    template <class Contact>
+    static constexpr bool accepts_contact = contact::implicit_tangential_law<typename Contact::tangential>;
+
+    friction_solve_settings& settings() noexcept { return settings_; }
+    const friction_solve_settings& settings() const noexcept { return settings_; }
+    const friction_solve_statistics& statistics() const noexcept { return stats_; }
+
+    template <class System>
+    void initialize(System& s, double t, double dt) {
+        check_system<System>();
+        settings_.validate();
+        auto& p = s.particles();
+        dt_ = dt;
+        impose(s, t, true);
+        bind_inverse_masses(s);
+        // The first mid-step velocity is predicted from the explicit force at this state (which
+        // observers see until the first step).
+        s.evaluate_forces(t);
+        acceleration_.resize(p.size());
+        angular_acceleration_.resize(p.size());
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            acceleration_[i] = p.inverse_mass[i] * p.force[i];
+            angular_acceleration_[i] = p.inverse_inertia[i] * p.torque[i];
+        }
+        warm_key_.clear();
+        warm_impulse_.clear();
+        warm_change_.clear();
+        warm_pairs_ = 0;
+    }
+
+    template <class System>
+    void step(System& s, double t, double h) {
+        auto& p = s.particles();
+        const std::size_t n = p.size();
+        if (acceleration_.size() != n || inverse_mass_x_.size() != n) initialize(s, t, h);
+        if (h != dt_) {
+            // An impulse is h times a force: the warm start follows the step.
+            for (double& j : warm_impulse_) j *= h / dt_;
+            for (double& j : warm_change_) j *= h / dt_;
+            dt_ = h;
+        }
+        const auto axes = s.periodicity();
+        start_velocity_.resize(n);
+        start_spin_.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            start_velocity_[i] = p.velocity[i];
+            start_spin_[i] = p.angular_velocity[i];
+            p.position[i] += (0.5 * h) * p.velocity[i];
+            p.angle[i] += 0.5 * h * p.angular_velocity[i];
+            if (axes.any()) axes.wrap(p.position[i]);
+            // The mid-step velocity the velocity-dependent normal force sees.
+            p.velocity[i] += (0.5 * h) * acceleration_[i];
+            p.angular_velocity[i] += 0.5 * h * angular_acceleration_[i];
+        }
+        impose(s, t + 0.5 * h, true);
+        s.evaluate_normal_forces(t + 0.5 * h);
+        for (std::size_t i = 0; i < n; ++i) {
+            p.velocity[i] = start_velocity_[i] + (h * p.inverse_mass[i]) * p.force[i];
+            p.angular_velocity[i] = start_spin_[i] + h * p.inverse_inertia[i] * p.torque[i];
+        }
+        impose(s, t + h, false);
+        solve_friction(s, h);
+        impose(s, t + h, false);
+        const double inv_h = 1.0 / h;
+        for (std::size_t i = 0; i < n; ++i) {
+            acceleration_[i] = inv_h * (p.velocity[i] - start_velocity_[i]);
+            angular_acceleration_[i] = inv_h * (p.angular_velocity[i] - start_spin_[i]);
+            p.position[i] += (0.5 * h) * p.velocity[i];
+            p.angle[i] += 0.5 * h * p.angular_velocity[i];
+            if (axes.any()) axes.wrap(p.position[i]);
+        }
+        impose(s, t + h, true);
+        s.end_step(t + h);
+    }
+
+    /// Checkpoint state: the last step's mean accelerations (the next mid-step prediction) and
+    /// the impulses that warm-start the next solve (by contact key, so they survive any neighbour
+    /// rebuild). Names are prefixed "integrator.verlet_if.".
+    template <class Writer>
+    void save_checkpoint(Writer& w) const {
+        std::vector<double> accelerations;
+        accelerations.reserve(3 * acceleration_.size());
+        for (std::size_t i = 0; i < acceleration_.size(); ++i) {
+            accelerations.push_back(acceleration_[i][0]);
+            accelerations.push_back(acceleration_[i][1]);
+            accelerations.push_back(angular_acceleration_[i]);
+        }
+        w.put("integrator.verlet_if.acceleration", accelerations);
+        w.put("integrator.verlet_if.warm_key", warm_key_);
+        w.put("integrator.verlet_if.warm_impulse", warm_impulse_);
+        w.put("integrator.verlet_if.warm_change", warm_change_);
+        w.put("integrator.verlet_if.warm_pairs", static_cast<std::uint64_t>(warm_pairs_));
+        w.put("integrator.verlet_if.dt", dt_);
+    }
+    /// `dof_count`: particles x 3 (2D).
+    template <class Reader>
+    void load_checkpoint(const Reader& r, std::size_t dof_count) {
+        const std::size_t particle_count = dof_count / 3;
+        const auto accelerations = r.template get_vector<double>("integrator.verlet_if.acceleration", 3 * particle_count);
+        acceleration_.resize(particle_count);
+        angular_acceleration_.resize(particle_count);
+        for (std::size_t i = 0; i < particle_count; ++i) {
+            acceleration_[i] = {accelerations[3 * i], accelerations[3 * i + 1]};
+            angular_acceleration_[i] = accelerations[3 * i + 2];
+        }
+        warm_key_ = r.template get_vector<std::uint64_t>("integrator.verlet_if.warm_key");
+        warm_impulse_ = r.template get_vector<double>("integrator.verlet_if.warm_impulse", warm_key_.size());
+        warm_change_ = r.template get_vector<double>("integrator.verlet_if.warm_change", warm_key_.size());
+        warm_pairs_ = static_cast<std::size_t>(r.template get<std::uint64_t>("integrator.verlet_if.warm_pairs"));
+        if (warm_pairs_ > warm_key_.size()) throw invalid_parameter("checkpoint", "inconsistent warm-start impulses");
+        dt_ = r.template get<double>("integrator.verlet_if.dt");
+    }
+
+private:
+    template <class System>
+    static constexpr void check_system() {
+        using law = typename System::contact_type::tangential;
+        static_assert(contact::implicit_tangential_law<law>,
+                      "verlet_implicit_friction: the tangential law must model contact::implicit_tangential_law "
+                      "(a memoryless law with implicit_impulse, e.g. viscous_coulomb); use gear<> or odeint_rk4 "
+                      "for laws with a tangential spring");
+        static_assert(System::space_type::dim == 2, "verlet_implicit_friction: implemented for 2D spaces");
+    }
+
+    /// Inverse masses per degree of freedom, zero where the driver prescribes it.
+    template <class System>
+    void bind_inverse_masses(System& s) {
+        const auto& p = s.particles();
+        inverse_mass_x_.assign(p.inverse_mass.begin(), p.inverse_mass.end());
+        inverse_mass_y_ = inverse_mass_x_;
+        inverse_inertia_.assign(p.inverse_inertia.begin(), p.inverse_inertia.end());
+        const auto& drv = s.driver();
+        for (std::size_t k = 0; k < drv.constraint_count(); ++k) {
+            const auto c = drv.constraint(k);
+            if (c.dof == 0) inverse_mass_x_[c.particle] = 0.0;
+            else if (c.dof == 1) inverse_mass_y_[c.particle] = 0.0;
+            else inverse_inertia_[c.particle] = 0.0;
+        }
+    }
+
+    /// The prescribed degrees of freedom at time t: velocities, and positions when `positions`.
+    template <class System>
+    static void impose(System& s, double t, bool positions) {
+        const auto& drv = s.driver();
+        auto& p = s.particles();
+        for (std::size_t k = 0; k < drv.constraint_count(); ++k) {
+            const auto c = drv.constraint(k);
+            const auto x = drv.kinematics(k, t);
+            if (positions) coordinate(p, c.particle, c.dof) = x[0];
+            rate(p, c.particle, c.dof) = x[1];
+        }
+    }
+
+    /// One particle as the solve sees it (one cache line): velocity and spin, and the inverse
+    /// masses of its three degrees of freedom (zero where prescribed). A wall is a body at rest
+    /// with zero inverse masses.
+    struct alignas(64) solve_body {
+        double vx, vy, w;
+        double inverse_mass_x, inverse_mass_y, inverse_inertia;
+    };
+    /// One contact of the step, as the sweeps read it.
+    template <class Relaxation>
+    struct solve_contact {
+        std::uint32_t i, j;  ///< j = the wall body for a wall
+        double tx, ty, arm_i, arm_j;
+        double slip_mass;    ///< k: slip change per unit impulse
+        double impulse;
+        Relaxation relaxation;
+    };
+    /// What the sweeps' skip test reads (compact: a sweep that skips most contacts stays in cache).
+    struct contact_bodies {
+        std::uint32_t i, j;
+    };
+
+    template <class System>
+    void solve_friction(System& s, double h) {
+        using law = typename System::contact_type::tangential;
+        using record = solve_contact<typename law::relaxation>;
+        auto& p = s.particles();
+        const auto frames = s.contact_frames();
+        const std::size_t n = p.size(), m = frames.size(), pairs = s.pair_frame_count();
+        keys_.resize(m);
+        impulse_.resize(m);
+        change_.resize(m);
+        bodies_.resize(n + 1);
+        solve_body* b = bodies_.data();
+        for (std::size_t i = 0; i < n; ++i)
+            b[i] = {p.velocity[i][0], p.velocity[i][1], p.angular_velocity[i], inverse_mass_x_[i], inverse_mass_y_[i],
+                    inverse_inertia_[i]};
+        b[n] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+        const auto wall = static_cast<std::uint32_t>(n);
+        auto& records = buffer<record>();
+        records.resize(m);
+        record* r = records.data();
+        const double* v0 = start_velocity_.empty() ? nullptr : start_velocity_[0].data();
+        const double* w0 = start_spin_.data();
+        exponent_.resize(m);
+        double* exponent = exponent_.data();
+        start_slip_.resize(m);
+        bodies_of_.resize(m);
+        contact_bodies* pair_of = bodies_of_.data();
+        // Per contact: its geometry, slip change per unit impulse and slip at the step's start; the
+        // warm impulse, the last step's extrapolated by its last change (matched by key: both lists
+        // are sorted by key within pairs and within walls), applied at once.
+        std::size_t warm = 0, warm_end = warm_pairs_;
+        for (std::size_t c = 0; c < m; ++c) {
+            const auto& f = frames[c];
+            if (c == pairs) warm = warm_pairs_, warm_end = warm_key_.size();
+            const std::uint64_t key = f.key;
+            keys_[c] = key;
+            while (warm < warm_end && warm_key_[warm] < key) ++warm;
+            const bool known = warm < warm_end && warm_key_[warm] == key;
+            const double last = known ? warm_impulse_[warm] : 0.0;
+            const double J = known ? last + warm_change_[warm] : 0.0;
+            change_[c] = last;  // for now: the last impulse, made the change at the end
+            const std::uint32_t i = f.i, j = c < pairs ? f.j : wall;
+            solve_body &bi = b[i], &bj = b[j];
+            const double tx = f.tangent_x, ty = f.tangent_y, ai = f.arm_i, aj = f.arm_j;
+            const double k = tx * tx * (bi.inverse_mass_x + bj.inverse_mass_x) + ty * ty * (bi.inverse_mass_y + bj.inverse_mass_y) +
+                             ai * ai * bi.inverse_inertia + aj * aj * bj.inverse_inertia;
+            double s0 = v0[2 * i] * tx + v0[2 * i + 1] * ty + w0[i] * ai;
+            if (j != wall) s0 += -(v0[2 * j] * tx + v0[2 * j + 1] * ty) + w0[j] * aj;
+            r[c] = {i, j, tx, ty, ai, aj, k, J, {}};
+            start_slip_[c] = s0;
+            pair_of[c] = {i, j};
+            exponent[c] = h * law::relaxation_rate(f.tangential, k);
+            if (J != 0.0) apply(b, r[c], J);
+        }
+        for (std::size_t c = 0; c < m; ++c) exponent[c] = exp_of_negative(exponent[c]);  // a loop that vectorises
+        for (std::size_t c = 0; c < m; ++c)
+            r[c].relaxation = law::relax(frames[c].tangential, frames[c].normal_force, r[c].slip_mass, h, exponent[c],
+                                         start_slip_[c]);
+        // Gauss-Seidel sweeps in contact order. The first visits every contact; later ones skip a
+        // contact whose two bodies no update has changed by more than the tolerance since its own
+        // last update (it still satisfies its equation to within it).
+        moved_at_.assign(n + 1, 0);
+        updated_at_.assign(m, 0);
+        std::uint32_t* moved_at = moved_at_.data();
+        std::uint32_t* updated_at = updated_at_.data();
+        const double tolerance = settings_.slip_tolerance;
+        std::uint32_t clock = 0;  // one tick an update: the sweeps allowed keep it below 2^32
+        const auto sweeps_allowed = static_cast<unsigned>(
+            std::min<std::uint64_t>(settings_.max_sweeps, 0xffffffffu / std::max<std::uint64_t>(m, 1)));
+        unsigned sweep = 0;
+        bool converged = m == 0;
+        while (!converged && sweep < sweeps_allowed) {
+            ++sweep;
+            double largest = 0.0;
+            for (std::size_t position = 0; position < m; ++position) {
+                const std::size_t c = sweep_order(position, m);
+                if (sweep > 1 && moved_at[pair_of[c].i] <= updated_at[c] && moved_at[pair_of[c].j] <= updated_at[c]) continue;
+                updated_at[c] = ++clock;
+                record& q = r[c];
+                const solve_body &bi = b[q.i], &bj = b[q.j];
+                const double slip = (bi.vx - bj.vx) * q.tx + (bi.vy - bj.vy) * q.ty + bi.w * q.arm_i + bj.w * q.arm_j;
+                const double fresh = law::implicit_impulse(q.relaxation, slip - q.slip_mass * q.impulse);
+                const double d = fresh - q.impulse;
+                q.impulse = fresh;
+                apply(b, q, d);  // also when d = 0: a branch here costs more than the six adds
+                const double moved = std::abs(d) * q.slip_mass;
+                largest = std::max(largest, moved);
+                if (moved > tolerance) {
+                    moved_at[q.i] = clock;
+                    if (q.j != wall) moved_at[q.j] = clock;  // a wall never moves
+                }
+            }
+            converged = largest <= tolerance;
+        }
+        const std::uint64_t updates = clock;
+        ++stats_.steps;
+        stats_.sweeps += sweep;
+        stats_.contacts += m;
+        stats_.updates += updates;
+        stats_.last_sweeps = sweep;
+        stats_.most_sweeps = std::max(stats_.most_sweeps, sweep);
+        if (!converged) ++stats_.unconverged_steps;
+
+        for (std::size_t i = 0; i < n; ++i) {
+            p.velocity[i] = {b[i].vx, b[i].vy};
+            p.angular_velocity[i] = b[i].w;
+        }
+        // The tangential forces J / h join the smooth ones for observers.
+        double* force = p.force[0].data();
+        double* torque = p.torque.data();
+        const double inv_h = 1.0 / h;
+        for (std::size_t c = 0; c < m; ++c) {
+            const record& q = r[c];
+            const double F = q.impulse * inv_h;
+            impulse_[c] = q.impulse;
+            change_[c] = q.impulse - change_[c];
+            force[2 * q.i] += F * q.tx;
+            force[2 * q.i + 1] += F * q.ty;
+            torque[q.i] += F * q.arm_i;
+            if (q.j != wall) {
+                force[2 * q.j] -= F * q.tx;
+                force[2 * q.j + 1] -= F * q.ty;
+                torque[q.j] += F * q.arm_j;
+            }
+        }
+        warm_key_.swap(keys_);
+        warm_impulse_.swap(impulse_);
+        warm_change_.swap(change_);
+        warm_pairs_ = pairs;
+    }
+
+    /// The contact a sweep visits at `position`: four interleaved runs of the contact list
+    /// (0, q, 2q, 3q, 1, q + 1, ...; q = m / 4, the rest at the end). Neighbouring contacts share a
+    /// body (the list is sorted by the first body), so in list order each update waits for the last
+    /// one's; four runs far apart rarely share one, and the core overlaps their updates.
+    static std::size_t sweep_order(std::size_t position, std::size_t m) noexcept {
+        const std::size_t quarter = m / 4;
+        if (position >= 4 * quarter) return position;
+        return (position & 3) * quarter + (position >> 2);
+    }
+
+    /// An impulse d along contact q's tangent: +d on i, -d on j.
+    template <class Record>
+    [[gnu::always_inline]] static void apply(solve_body* b, const Record& q, double d) {
+        solve_body &bi = b[q.i], &bj = b[q.j];
+        bi.vx += d * q.tx * bi.inverse_mass_x;
+        bi.vy += d * q.ty * bi.inverse_mass_y;
+        bi.w += d * q.arm_i * bi.inverse_inertia;
+        bj.vx -= d * q.tx * bj.inverse_mass_x;
+        bj.vy -= d * q.ty * bj.inverse_mass_y;
+        bj.w += d * q.arm_j * bj.inverse_inertia;
+    }
+
+    friction_solve_settings settings_{};
+    friction_solve_statistics stats_{};
+    double dt_ = 0.0;
+    std::vector<Eigen::Vector2d> acceleration_, start_velocity_;
+    std::vector<double> angular_acceleration_, start_spin_;
+    std::vector<double> inverse_mass_x_, inverse_mass_y_, inverse_inertia_;
+    std::vector<std::uint64_t> keys_, warm_key_;
+    std::vector<double> impulse_, warm_impulse_, change_, warm_change_, exponent_, start_slip_;
+    std::vector<contact_bodies> bodies_of_;
+    std::vector<std::uint32_t> moved_at_, updated_at_;  ///< the sweeps' clock: last change of a body, last update of a contact
+    std::vector<solve_body> bodies_;
+    std::any law_buffer_;  ///< std::vector<solve_contact<Law::relaxation>>, per contact of the step
+
+    /// The per-contact buffer of the law's type (kept between steps: no allocation per step).
+    template <class T>
+    std::vector<T>& buffer() {
+        if (auto* held = std::any_cast<std::vector<T>>(&law_buffer_)) return *held;
+        return law_buffer_.emplace<std::vector<T>>();
+    }
+    std::size_t warm_pairs_ = 0;
+};
+
+}  // namespace talus::integrate
+// ---- end talus/integrate/verlet_implicit_friction.hpp ----
+
 // ---- begin talus/io/archive.hpp ----
 // A small binary container for checkpoints: named records of raw numbers, a kind and a version
 // chosen by the application, and a checksum. Values are stored as their exact bytes, so a state
@@ -2229,7 +2757,6 @@ inline void write_file_atomically(const std::filesystem::path& path, const std::
 }  // namespace talus::io
 // ---- end talus/io/atomic_file.hpp ----
 
-#include <bit>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -2723,9 +3250,17 @@ constexpr std::size_t double_count() {
 /// (called after simulation::initialize, which primes the integrator; `load` then overwrites its state).
 template <class Integrator>
 struct checkpoint_integrator {
-    static constexpr bool supported = false;
+    /// An integrator may carry its own: `i.save_checkpoint(writer)`, `i.load_checkpoint(reader, dof_count)`.
+    static constexpr bool supported = requires(const Integrator& ci, Integrator& i, archive_writer& w,
+                                               const archive_reader& r, std::size_t n) {
+        ci.save_checkpoint(w);
+        i.load_checkpoint(r, n);
+    };
     static constexpr std::string_view reason =
-        "has no checkpoint support (specialize talus::io::checkpoint_integrator); gear<> and odeint_rk4 have";
+        "has no checkpoint support (give it save_checkpoint/load_checkpoint, or specialize "
+        "talus::io::checkpoint_integrator); gear<>, odeint_rk4 and verlet_implicit_friction have";
+    static void save(archive_writer& w, const Integrator& i) { i.save_checkpoint(w); }
+    static void load(const archive_reader& r, Integrator& i, std::size_t dof_count) { i.load_checkpoint(r, dof_count); }
 };
 
 /// Gear: the block of scaled derivatives r_0 .. r_5 of every particle it holds, the corrected
@@ -4558,6 +5093,7 @@ namespace talus {
 
 template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
           boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor = neighbor::verlet_list>
+    requires integrate::integrator_for<Integrator, Contact>
 class simulation {
 public:
     using space_type = Space;
@@ -4863,6 +5399,83 @@ public:
         }
         history_time_ = t;
     }
+
+    // --- implicit tangential forces (integrate::verlet_implicit_friction) ------------------
+    /// A touching contact as evaluate_normal_forces() leaves it for an integrator that solves the
+    /// tangential force itself (2D). The slip speed of the contact point of i relative to j along
+    /// the unit tangent t = (-n_y, n_x) is (v_i - v_j) . t + w_i arm_i + w_j arm_j; an impulse J
+    /// along t changes v_i by J t / m_i, v_j by -J t / m_j and the spins by arm J / I.
+    struct contact_frame {
+        std::uint32_t i;
+        std::uint32_t j;          ///< wall_body for a wall (then arm_j = 0)
+        std::uint64_t key;        ///< (i, j) or (i, wall slot): the same contact in the next step
+        double tangent_x, tangent_y;
+        double arm_i, arm_j;
+        double normal_force;
+        typename Contact::tangential::pair_cache tangential;
+    };
+    static constexpr std::uint32_t wall_body = 0xffffffffu;
+
+    /// As evaluate_forces(t), but without the tangential force: gravity and the normal forces of
+    /// pairs and walls (no torque: normal forces are central), at the particles' state. The
+    /// touching contacts go to contact_frames(): pairs in (i, j) order, then walls in (i, slot)
+    /// order. One thread (the integrator's solve that follows is serial too).
+    void evaluate_normal_forces(double t) {
+        static_assert(Space::dim == 2 && std::is_same_v<angular, double>,
+                      "evaluate_normal_forces: implemented for 2D spaces");
+        if (wall_cache_.size() != particles_.size())
+            throw invalid_parameter("particles", "count changed since initialize(); call initialize() again");
+        if (!built_ || needs_rebuild()) rebuild_contacts();
+        (void)t;
+        auto& p = particles_;
+        const std::size_t n = p.size();
+        for (std::size_t i = 0; i < n; ++i) {
+            p.force[i] = p.mass[i] * gravity_;
+            p.torque[i] = 0.0;
+        }
+        // Room for every candidate (the buffer only grows: no per-step allocation or zeroing).
+        const std::size_t bound = contacts_.size() + wall_candidates_.size() * boundary_.wall_count();
+        if (frames_.size() < bound) frames_.resize(bound);
+        contact_frame* out = frames_.data();
+        std::size_t count = 0;
+        const double* x = p.position[0].data();
+        const double* v = p.velocity[0].data();
+        const double* rad = p.radius.data();
+        double* f = p.force[0].data();
+        const double period = axes_.length[0];
+        const bool periodic = axes_.any();
+        for (const contact_entry& c : contacts_) {
+            const std::size_t i = c.i, j = c.j;
+            double dx = x[2 * j] - x[2 * i];
+            const double dy = x[2 * j + 1] - x[2 * i + 1];
+            if (periodic) dx -= period * std::nearbyint(dx / period);
+            const double reach = rad[i] + rad[j], dist2 = dx * dx + dy * dy;
+            if (!(dist2 < reach * reach)) continue;
+            const double dist = std::sqrt(dist2), inv = 1.0 / dist;
+            const double nx = dx * inv, ny = dy * inv, overlap = reach - dist;
+            const double vn = (v[2 * i] - v[2 * j]) * nx + (v[2 * i + 1] - v[2 * j + 1]) * ny;
+            const double fn = Contact::normal::force(c.cache.normal, overlap, vn);
+            f[2 * i] -= fn * nx, f[2 * i + 1] -= fn * ny;
+            f[2 * j] += fn * nx, f[2 * j + 1] += fn * ny;
+            out[count++] = {c.i, c.j, (std::uint64_t{c.i} << 32) | c.j, -ny, nx, rad[i] - 0.5 * overlap,
+                            rad[j] - 0.5 * overlap, fn, c.cache.tangential};
+        }
+        pair_frames_ = count;
+        for (const std::uint32_t i : wall_candidates_) {
+            boundary_.for_each_wall_contact(p.position[i], p.radius[i], [&](std::size_t w, double overlap, const vector& nw) {
+                const double vn = p.velocity[i].dot(nw);
+                const double fn = Contact::normal::force(wall_cache_[i].normal, overlap, vn);
+                p.force[i] -= fn * nw;
+                out[count++] = {i, wall_body, (std::uint64_t{i} << 32) | w, -nw.y(), nw.x(), p.radius[i] - 0.5 * overlap,
+                                0.0, fn, wall_cache_[i].tangential};
+            });
+        }
+        frame_count_ = count;
+    }
+    /// The touching contacts of the last evaluate_normal_forces(); the first pair_frame_count()
+    /// are pairs, the rest walls.
+    std::span<const contact_frame> contact_frames() const noexcept { return {frames_.data(), frame_count_}; }
+    std::size_t pair_frame_count() const noexcept { return pair_frames_; }
 
     // --- diagnostics ---------------------------------------------------------------------
     double kinetic_energy() const {
@@ -5795,6 +6408,8 @@ TALUS_PARALLEL(threads_)
     integrate::predicted_kinematics<Space> predicted_;
     integrate::predicted_kinematics<Space> predicted_spare_;  ///< next_predicted() on several threads
     std::vector<contact_entry> contacts_;
+    std::vector<contact_frame> frames_;  ///< evaluate_normal_forces: the touching contacts
+    std::size_t pair_frames_ = 0, frame_count_ = 0;
     std::vector<history_type> history_, pending_;
     std::vector<history_type> wall_history_, wall_pending_;
     std::vector<pair_cache> wall_cache_;
@@ -6406,10 +7021,12 @@ inline time_step_advice advise_time_step(double effective_mass, const contact::l
 
 namespace talus::theory {
 
-/// The largest stable lambda dt of `Integrator` for x'' = -lambda x'; 0 when not known.
+/// The largest stable lambda dt of `Integrator` for x'' = -lambda x'; 0 when not known. An
+/// integrator may state its own (`Integrator::damping_stability_limit`).
 template <class Integrator>
 constexpr double damping_stability_limit() {
-    if constexpr (std::is_same_v<Integrator, integrate::odeint_rk4>) return 2.785;
+    if constexpr (requires { Integrator::damping_stability_limit; }) return Integrator::damping_stability_limit;
+    else if constexpr (std::is_same_v<Integrator, integrate::odeint_rk4>) return 2.785;
     else if constexpr (std::is_same_v<Integrator, integrate::odeint_velocity_verlet>) return 2.0;
     else if constexpr (requires { Integrator::coefficients(); }) return 0.164;  // Gear, both coefficient sets
     else return 0.0;
@@ -6566,6 +7183,10 @@ using intruder_simulation = simulation<space2, Contact, Integrator, boundary::bo
 
 /// The paper's model: Hertz + viscous-Coulomb, 6-value Gear, box walls, v_x = A sin(2 pi f t).
 using paper_simulation = intruder_simulation<>;
+
+/// The paper's law integrated by position Verlet with the tangential force implicit: stable and
+/// accurate at 20-40 times Gear's step (docs/model.md, "Implicit friction").
+using implicit_friction_simulation = intruder_simulation<paper_contact, integrate::verlet_implicit_friction>;
 
 /// The paper's model with the intruder dragged one way at a constant speed instead.
 using drag_simulation = intruder_simulation<paper_contact, integrate::gear<>, neighbor::verlet_list, drive::drag>;
@@ -7583,6 +8204,11 @@ struct run_result {
     double steps_per_second = 0.0;
     double particle_steps_per_second = 0.0;
     double stroke_lower = 0.0, stroke_upper = 0.0;  ///< range of the intruder centre's x [m]
+    /// An implicit-friction integrator's solve (this part of the run): mean and most sweeps per
+    /// step, steps that stopped unconverged. Zero for the other integrators.
+    double friction_sweeps_mean = 0.0;
+    unsigned friction_sweeps_most = 0;
+    std::uint64_t friction_unconverged_steps = 0;
 };
 
 /// Observer of a run: gets every sample and regular progress reports. The defaults do nothing.
@@ -7726,6 +8352,12 @@ run_result run_experiment(const physics& ph, const bed& b, const drive_spec& spe
     if (this_part > 0.0) {
         result.steps_per_second = static_cast<double>(steps - resumed_at) / this_part;
         result.particle_steps_per_second = result.steps_per_second * static_cast<double>(p.size());
+    }
+    if constexpr (requires { sim.integrator().statistics(); }) {
+        const auto& st = sim.integrator().statistics();
+        result.friction_sweeps_mean = st.mean_sweeps();
+        result.friction_sweeps_most = st.most_sweeps;
+        result.friction_unconverged_steps = st.unconverged_steps;
     }
     result.analysis = analyse_rise<profile>(result.samples, spec, b.particles.radius[k] + ph.mean_diameter,
                                    spec.settled_rate * ph.mean_diameter);

@@ -111,6 +111,26 @@ set_tests_properties("intruder cli: a tiny run from the saved bed" PROPERTIES FI
   FIXTURES_SETUP intruder_tiny_run)
 set_tests_properties("intruder cli: the run's outputs" PROPERTIES FIXTURES_REQUIRED intruder_tiny_run)
 
+# --integrator verlet-implicit: the same run with the tangential force implicit, at its own step
+# without --dt (2e-5 s up to 2 m/s), every promised file; an unknown integrator is refused.
+add_test(NAME "intruder cli: a tiny run with --integrator verlet-implicit"
+  COMMAND ${CMAKE_COMMAND} -DTOOL=${tool}
+          "-DARGS=--bed|${work}/tiny.data|--integrator|verlet-implicit|--amplitude|0.2|--frequency|5|--duration|0.02|--snapshots|3|--quiet|--out|${work}/run-vif"
+          -DEXPECT_RC=0 -P ${run_case})
+add_test(NAME "intruder cli: the verlet-implicit run's outputs"
+  COMMAND ${INTRUDER_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.py ${work}/run-vif --rows 21 --snapshots 3
+          --pictures)
+set_tests_properties("intruder cli: a tiny run with --integrator verlet-implicit" PROPERTIES FIXTURES_REQUIRED intruder_tiny_bed
+  FIXTURES_SETUP intruder_tiny_vif_run)
+set_tests_properties("intruder cli: the verlet-implicit run's outputs" PROPERTIES FIXTURES_REQUIRED intruder_tiny_vif_run)
+intruder_case("--integrator verlet-implicit --print-config: its step without --dt"
+  "--preset|paper|--integrator|verlet-implicit|--print-config|--out|${work}/print-config" 0
+  STDOUT "duration=10\ndt=2e-05\nsteps=500000\n.*integrator=verlet-implicit\n" ABSENT_PATH ${work}/print-config)
+intruder_case("--integrator verlet-implicit above 2 m/s: 1e-5 s"
+  "--preset|paper|--integrator|verlet-implicit|--amplitude|4|--frequency|8|--print-config|--out|${work}/print-config" 0
+  STDOUT "dt=1e-05\n" ABSENT_PATH ${work}/print-config)
+intruder_case("unknown --integrator" "--integrator|rk45|${out}" 2 STDERR "--integrator" ONE_ERROR_LINE)
+
 # The progress line on stderr (simulated time, %, steps/s, ETA; the last one is always printed) and
 # --quiet turning it off: 2000 steps from the saved bed.
 set(progress_line "intruder: run +t = 0[.]0010 / 0[.]001 s +100[.]0 % +[0-9]+ steps/s +ETA [0-9]+s")

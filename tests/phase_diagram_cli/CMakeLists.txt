@@ -46,6 +46,11 @@ pd_case("--dt at the contact time refused even with --force" "--dt|1e-3|--force"
 set_tests_properties("phase_diagram cli: --dt at the contact time refused even with --force" PROPERTIES TIMEOUT 30)
 pd_case("--force runs a refused --dt, warned" "--bed|${bed}|--dt|5e-5|--force|--amplitudes|0.1|--frequencies|5|--duration|0.002|--sample-every|5e-4|--out|${work}/forced|--quiet" 0
   STDERR "^phase_diagram: warning: --force: 5e-05 s resolves the shortest contact .*recommended dt <= 2\\.04e-05 s\n")
+# --integrator: an unknown one refused; verlet-implicit runs a tiny sweep at its own step (2e-5 s
+# up to 2 m/s) and says so in the run's summary.
+pd_case("unknown --integrator" "--integrator|rk45" 2 STDERR "^phase_diagram: --integrator")
+add_test(NAME "phase_diagram cli: --integrator verlet-implicit runs at its own step and names it"
+  COMMAND bash -c "rm -rf '${work}/vif' && '${tool}' --bed '${bed}' --integrator verlet-implicit --amplitudes 0.5 --frequencies 5 --duration 0.004 --sample-every 5e-4 --out '${work}/vif' --quiet && grep -q '\"integrator\": \"verlet-implicit\"' '${work}/vif/runs/A0.5_f5_s0/summary.json' && grep -q '\"dt\": 2e-05' '${work}/vif/runs/A0.5_f5_s0/summary.json' && grep -q '\"friction_unconverged_steps\": 0' '${work}/vif/runs/A0.5_f5_s0/summary.json'")
 pd_case("--young-modulus named as its flag" "--young-modulus|-1" 2 STDERR "^phase_diagram: --young-modulus: must be positive and finite, got -1\n$")
 pd_case("--theory-D named as its flag" "--theory|--theory-D|0" 2 STDERR "^phase_diagram: --theory-D: must be positive and finite, got 0\n$")
 pd_case("unreadable --bed" "--bed|/nonexistent/bed.data" 2 STDERR "^phase_diagram: --bed: cannot read")
@@ -125,6 +130,8 @@ add_test(NAME "phase_diagram cli: SIGKILL mid-run, the rerun continues from the 
 set(debian_python /usr/bin/python3)
 execute_process(COMMAND ${debian_python} -c "import matplotlib" RESULT_VARIABLE no_matplotlib OUTPUT_QUIET ERROR_QUIET)
 if(no_matplotlib EQUAL 0)
+  add_test(NAME "phase_diagram cli: compare_ensembles.py gives the means, errors and z of known ensembles"
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compare_ensembles.sh ${debian_python} ${PROJECT_SOURCE_DIR}/tools ${work}/compare)
   add_test(NAME "phase_diagram cli: the plot scripts write every figure of a sweep and refuse bad input"
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plots.sh ${tool} ${bed} ${work}/plots ${debian_python} ${PROJECT_SOURCE_DIR}/tools)
 else()

@@ -31,6 +31,20 @@
 /// - `T::force(c, fn, vt, n, h, dt, h_out)` -> `Vector`: tangential force on the first body.
 /// Models: `viscous_coulomb`, `cundall_strack`.
 ///
+/// ## ImplicitTangentialLaw (a TangentialLaw an implicit integrator can solve per contact)
+/// Refines TangentialLaw for memoryless laws whose force depends only on the slip velocity and
+/// under which a sticking contact alone relaxes its slip exponentially.
+/// Associated types
+/// - `T::relaxation`   what the law precomputes per contact and step.
+/// Valid expressions (`c` a `pair_cache`, `fn` normal force, `k` the slip change per unit impulse,
+/// `h` the step, `r` a `relaxation`, `s0` the slip at the start of the step, `s` the slip at its
+/// end without the contact's own impulse; slips are speeds along the unit tangent)
+/// - `T::relaxation_rate(c, k)` -> `double`: lambda [1/s], the contact's slip alone decays as exp(-lambda t)
+/// - `T::relax(c, fn, k, h, exp(-lambda h), s0)` -> `T::relaxation`
+/// - `T::implicit_impulse(r, s)` -> `double`: the contact's impulse J along the tangent over the
+///    step, with |J| <= h times the law's sliding force.
+/// Models: `viscous_coulomb`. Used by `integrate::verlet_implicit_friction`.
+
 /// ## ContactModel (what `simulation` consumes)
 /// Associated types
 /// - `M::normal`, `M::tangential`   a NormalLaw and a TangentialLaw.
@@ -89,6 +103,16 @@ concept tangential_law =
              typename T::template history<Eigen::Vector2d>& h_out, double dt) {
         { T::make_cache(info, p) } -> std::same_as<typename T::pair_cache>;
         { T::force(c, fn, v, v, h, dt, h_out) } -> std::convertible_to<Eigen::Vector2d>;
+    };
+
+/// A tangential law an implicit integrator can solve contact by contact (ImplicitTangentialLaw).
+template <class T>
+concept implicit_tangential_law =
+    tangential_law<T> && !T::has_history &&
+    requires(const typename T::pair_cache& c, double x) {
+        { T::relaxation_rate(c, x) } -> std::convertible_to<double>;
+        { T::relax(c, x, x, x, x, x) } -> std::same_as<typename T::relaxation>;
+        { T::implicit_impulse(T::relax(c, x, x, x, x, x), x) } -> std::convertible_to<double>;
     };
 
 /// A composed contact model: what the simulation consumes (ContactModel above).

@@ -20,6 +20,14 @@
 ///                                                    after the pass (a spare buffer, so a range's
 ///                                                    pass need not wait for the others' reads)
 ///
+/// For an integrator that solves the tangential force itself (verlet_implicit_friction; 2D):
+/// - `s.evaluate_normal_forces(t)`                  as evaluate_forces(t) without the tangential
+///                                                  force; the touching contacts go to
+/// - `s.contact_frames()` -> span of frames         (i, j or the wall, a key that names the contact
+///                                                  from step to step, unit tangent, arms, normal
+///                                                  force, the tangential law's pair cache)
+/// - `s.pair_frame_count()`                         the first that many are pairs, the rest walls
+///
 /// ## Integrator
 /// Associated types: none.
 /// Requirements on the type: `std::default_initializable` (`simulation`'s constructors take no
@@ -30,8 +38,13 @@
 /// - `i.step(s, t, dt)`        advances from t to t + dt, ending with `s.end_step(t + dt)` and
 ///                             the particles holding the state at t + dt
 /// - `I::name()` -> `std::string_view`
+/// Optional: `I::template accepts_contact<C>` (a `bool` constant): whether it can step systems with
+/// contact model C (an integrator that solves the tangential force itself needs a law it can
+/// solve); `simulation` requires `integrator_for<I, C>`, so a mismatch is reported at the alias.
 /// Models: `gear<>` (6-value Gear predictor-corrector), `odeint_first_order<Stepper>`
-/// (`odeint_rk4`), `odeint_second_order<Stepper>` (`odeint_velocity_verlet`).
+/// (`odeint_rk4`), `odeint_second_order<Stepper>` (`odeint_velocity_verlet`),
+/// `verlet_implicit_friction` (position Verlet, tangential force implicit; accepts models whose
+/// tangential law is a contact::implicit_tangential_law).
 
 #include <talus/core/particles.hpp>
 #include <talus/core/periodic.hpp>
@@ -78,5 +91,9 @@ concept integrator = std::default_initializable<I> && requires(I& i, system_arch
     i.step(s, t, t);
     { I::name() } -> std::convertible_to<std::string_view>;
 };
+
+/// An integrator that can step systems with contact model C (see `accepts_contact` above).
+template <class I, class C>
+concept integrator_for = integrator<I> && (!requires { I::template accepts_contact<C>; } || I::template accepts_contact<C>);
 
 }  // namespace talus::integrate

@@ -188,9 +188,17 @@ constexpr std::size_t double_count() {
 /// (called after simulation::initialize, which primes the integrator; `load` then overwrites its state).
 template <class Integrator>
 struct checkpoint_integrator {
-    static constexpr bool supported = false;
+    /// An integrator may carry its own: `i.save_checkpoint(writer)`, `i.load_checkpoint(reader, dof_count)`.
+    static constexpr bool supported = requires(const Integrator& ci, Integrator& i, archive_writer& w,
+                                               const archive_reader& r, std::size_t n) {
+        ci.save_checkpoint(w);
+        i.load_checkpoint(r, n);
+    };
     static constexpr std::string_view reason =
-        "has no checkpoint support (specialize talus::io::checkpoint_integrator); gear<> and odeint_rk4 have";
+        "has no checkpoint support (give it save_checkpoint/load_checkpoint, or specialize "
+        "talus::io::checkpoint_integrator); gear<>, odeint_rk4 and verlet_implicit_friction have";
+    static void save(archive_writer& w, const Integrator& i) { i.save_checkpoint(w); }
+    static void load(const archive_reader& r, Integrator& i, std::size_t dof_count) { i.load_checkpoint(r, dof_count); }
 };
 
 /// Gear: the block of scaled derivatives r_0 .. r_5 of every particle it holds, the corrected

@@ -264,6 +264,11 @@ struct run_result {
     double steps_per_second = 0.0;
     double particle_steps_per_second = 0.0;
     double stroke_lower = 0.0, stroke_upper = 0.0;  ///< range of the intruder centre's x [m]
+    /// An implicit-friction integrator's solve (this part of the run): mean and most sweeps per
+    /// step, steps that stopped unconverged. Zero for the other integrators.
+    double friction_sweeps_mean = 0.0;
+    unsigned friction_sweeps_most = 0;
+    std::uint64_t friction_unconverged_steps = 0;
 };
 
 /// Observer of a run: gets every sample and regular progress reports. The defaults do nothing.
@@ -407,6 +412,12 @@ run_result run_experiment(const physics& ph, const bed& b, const drive_spec& spe
     if (this_part > 0.0) {
         result.steps_per_second = static_cast<double>(steps - resumed_at) / this_part;
         result.particle_steps_per_second = result.steps_per_second * static_cast<double>(p.size());
+    }
+    if constexpr (requires { sim.integrator().statistics(); }) {
+        const auto& st = sim.integrator().statistics();
+        result.friction_sweeps_mean = st.mean_sweeps();
+        result.friction_sweeps_most = st.most_sweeps;
+        result.friction_unconverged_steps = st.unconverged_steps;
     }
     result.analysis = analyse_rise<profile>(result.samples, spec, b.particles.radius[k] + ph.mean_diameter,
                                    spec.settled_rate * ph.mean_diameter);

@@ -13,6 +13,7 @@
 #include <talus/core/particles.hpp>
 #include <talus/drive/drivers.hpp>
 #include <talus/integrate/gear.hpp>
+#include <talus/integrate/verlet_implicit_friction.hpp>
 #include <talus/neighbor/verlet_list.hpp>
 #include <talus/simulation.hpp>
 
@@ -37,6 +38,10 @@ using intruder_simulation = simulation<space2, Contact, Integrator, boundary::bo
 
 /// The paper's model: Hertz + viscous-Coulomb, 6-value Gear, box walls, v_x = A sin(2 pi f t).
 using paper_simulation = intruder_simulation<>;
+
+/// The paper's law integrated by position Verlet with the tangential force implicit: stable and
+/// accurate at 20-40 times Gear's step (docs/model.md, "Implicit friction").
+using implicit_friction_simulation = intruder_simulation<paper_contact, integrate::verlet_implicit_friction>;
 
 /// The paper's model with the intruder dragged one way at a constant speed instead.
 using drag_simulation = intruder_simulation<paper_contact, integrate::gear<>, neighbor::verlet_list, drive::drag>;

@@ -28,10 +28,12 @@
 
 namespace talus::theory {
 
-/// The largest stable lambda dt of `Integrator` for x'' = -lambda x'; 0 when not known.
+/// The largest stable lambda dt of `Integrator` for x'' = -lambda x'; 0 when not known. An
+/// integrator may state its own (`Integrator::damping_stability_limit`).
 template <class Integrator>
 constexpr double damping_stability_limit() {
-    if constexpr (std::is_same_v<Integrator, integrate::odeint_rk4>) return 2.785;
+    if constexpr (requires { Integrator::damping_stability_limit; }) return Integrator::damping_stability_limit;
+    else if constexpr (std::is_same_v<Integrator, integrate::odeint_rk4>) return 2.785;
     else if constexpr (std::is_same_v<Integrator, integrate::odeint_velocity_verlet>) return 2.0;
     else if constexpr (requires { Integrator::coefficients(); }) return 0.164;  // Gear, both coefficient sets
     else return 0.0;
