@@ -6,7 +6,7 @@ usage: /usr/bin/python3 tools/compare_ensembles.py --out FIG.png [--table TABLE.
            LABEL_A=DIR_A LABEL_B=DIR_B
 
 For every (A, f) that both directories hold (runs/<run>/summary.json with status other than
-failed, and trajectory.csv), per ensemble: the number of seeds n, the mean initial rise rate and its
+failed, and trajectory.csv or trajectory.csv.gz), per ensemble: the number of seeds n, the mean initial rise rate and its
 standard error s / sqrt(n) (in d/s), then the difference B - A, the combined standard error
 sqrt(se_A^2 + se_B^2) and z = difference / combined error (|z| < 2: the means agree within two
 combined standard errors). The rise curves (in d) are averaged seed by seed on A's sample times;
@@ -17,6 +17,7 @@ curves with their bands (mean +- one standard error); figure and table are writt
 import argparse
 import csv
 import glob
+import gzip
 import io
 import json
 import math
@@ -46,7 +47,11 @@ def load(directory, d):
         if j.get("status") in (None, "failed", "stroke_too_wide") or j.get("initial_rise_rate") is None:
             continue
         times, rise = [], []
-        with open(os.path.join(os.path.dirname(summary), "trajectory.csv")) as f:
+        trajectory = os.path.join(os.path.dirname(summary), "trajectory.csv")
+        opener = open
+        if not os.path.exists(trajectory) and os.path.exists(trajectory + ".gz"):
+            trajectory, opener = trajectory + ".gz", gzip.open  # as committed under docs/
+        with opener(trajectory, "rt") as f:
             for row in csv.DictReader(f):
                 times.append(float(row["t"]))
                 rise.append(float(row["rise"]) / d)

@@ -50,7 +50,7 @@ pd_case("--force runs a refused --dt, warned" "--bed|${bed}|--dt|5e-5|--force|--
 # up to 2 m/s) and says so in the run's summary.
 pd_case("unknown --integrator" "--integrator|rk45" 2 STDERR "^phase_diagram: --integrator")
 add_test(NAME "phase_diagram cli: --integrator verlet-implicit runs at its own step and names it"
-  COMMAND bash -c "rm -rf '${work}/vif' && '${tool}' --bed '${bed}' --integrator verlet-implicit --amplitudes 0.5 --frequencies 5 --duration 0.004 --sample-every 5e-4 --out '${work}/vif' --quiet && grep -q '\"integrator\": \"verlet-implicit\"' '${work}/vif/runs/A0.5_f5_s0/summary.json' && grep -q '\"dt\": 2e-05' '${work}/vif/runs/A0.5_f5_s0/summary.json' && grep -q '\"friction_unconverged_steps\": 0' '${work}/vif/runs/A0.5_f5_s0/summary.json'")
+  COMMAND bash -c "rm -rf '${work}/vif' && '${tool}' --bed '${bed}' --integrator verlet-implicit --amplitudes 0.2 --frequencies 10 --duration 0.004 --sample-every 5e-4 --out '${work}/vif' --quiet && grep -q '\"integrator\": \"verlet-implicit\"' '${work}/vif/runs/A0.2_f10_s0/summary.json' && grep -q '\"dt\": 2e-05' '${work}/vif/runs/A0.2_f10_s0/summary.json' && grep -q '\"friction_unconverged_steps\": 0' '${work}/vif/runs/A0.2_f10_s0/summary.json'")
 pd_case("--young-modulus named as its flag" "--young-modulus|-1" 2 STDERR "^phase_diagram: --young-modulus: must be positive and finite, got -1\n$")
 pd_case("--theory-D named as its flag" "--theory|--theory-D|0" 2 STDERR "^phase_diagram: --theory-D: must be positive and finite, got 0\n$")
 pd_case("unreadable --bed" "--bed|/nonexistent/bed.data" 2 STDERR "^phase_diagram: --bed: cannot read")
