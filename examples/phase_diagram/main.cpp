@@ -323,6 +323,18 @@ std::optional<settings> parse(int argc, char** argv) {
                     ? talus_programs::check_time_step<implicit_simulation_type>(s.physics, checked, s.drive.dt, largest_amplitude, s.force)
                     : talus_programs::check_time_step<simulation_type>(s.physics, checked, s.drive.dt, largest_amplitude, s.force);
         }
+        for (const double f : s.frequencies) {  // every drive the sweep runs must be one the step resolves
+            sc::drive_spec probe = s.drive;
+            probe.frequency = f;
+            try {
+                sc::intruder_motion<talus::drive::sinusoid>::validate(probe);
+            } catch (const talus::invalid_parameter& e) {
+                throw usage_error("--frequencies" + std::string(e.what()).substr(e.parameter().size()));
+            }
+        }
+        if (s.checkpoint_every > 0.0 && s.checkpoint_every < s.drive.dt)
+            throw usage_error("--checkpoint-every: " + format_number(s.checkpoint_every) + " s is shorter than --dt (" +
+                              format_number(s.drive.dt) + " s): give at least --dt, or 0 for no checkpoints");
         s.drive.threads = s.threads_per_run;
         s.bed.threads = s.threads_per_run;
         s.out = fs::path(out);

@@ -9,6 +9,7 @@
 #include <talus/scenario/scenario.hpp>
 
 #include "../common/command_line.hpp"  // one-line refusals
+#include "../common/time_step_check.hpp"
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -61,7 +62,7 @@ int main(int argc, char** argv) {
     spec.dt = 5e-7;
     std::string bed_file, out;
     long long particles = 400;
-    bool quiet = false;
+    bool quiet = false, force = false;
     app.add_option("--bed", bed_file, "a settled bed (LAMMPS data file); default: prepare a small one");
     app.add_option("--particles", particles, "discs of the bed prepared without --bed (default 400)");
     app.add_option("--amplitude", spec.amplitude, "A [m/s] (default 2, the paper's test set (i))");
@@ -76,6 +77,7 @@ int main(int argc, char** argv) {
     app.add_option("--tangential-stiffness", ph.tangential_stiffness, "k_t of Cundall-Strack [N/m] (default 1e3)");
     app.add_option("--out", out, "also write the table to this CSV file");
     app.add_flag("--quiet", quiet, "no progress lines");
+    app.add_flag("--force", force, "run a --dt the time-step check refuses (warned)");
     if (const auto code = talus_programs::parse_or_exit_code(app, argc, argv, "variants")) return *code;
     try {
         talus::require_integer_in_range("particles", particles, 1, 1'000'000);
@@ -92,14 +94,24 @@ int main(int argc, char** argv) {
             b = sc::prepare_bed<sc::paper_simulation>(ph, bed_spec).first;
         }
         sc::check_stroke(b, ph, spec);
+        sc::drive_spec implicit_spec = spec;
+        implicit_spec.dt = o_implicit_dt->count() ? implicit_dt : talus_programs::implicit_friction_dt(spec.amplitude);
+        implicit_spec.validate();
+        // Every variant's step is checked on the bed (Gear and RK4 share --dt; the Cundall-Strack
+        // contacts last as long as the paper's), before any runs.
+        auto notes = talus_programs::check_time_step<gear_viscous>(ph, b, spec.dt, spec.amplitude, force);
+        try {
+            for (auto& note : talus_programs::check_time_step<implicit_viscous>(ph, b, implicit_spec.dt, spec.amplitude, force))
+                notes.push_back("--implicit-dt: " + note);
+        } catch (const talus::invalid_parameter& e) {  // the check names --dt; here it is --implicit-dt
+            throw talus::invalid_parameter("--implicit-dt", std::string(e.what()).substr(e.parameter().size() + 2));
+        }
+        for (const auto& note : notes) std::fprintf(stderr, "variants: %s\n", note.c_str());
         std::vector<row> rows;
         rows.push_back(run_variant<gear_viscous>("gear6", "viscous_coulomb", ph, b, spec, quiet));
         rows.push_back(run_variant<rk4_viscous>("odeint_rk4", "viscous_coulomb", ph, b, spec, quiet));
         rows.push_back(run_variant<gear_cundall>("gear6", "cundall_strack", ph, b, spec, quiet));
         rows.push_back(run_variant<rk4_cundall>("odeint_rk4", "cundall_strack", ph, b, spec, quiet));
-        sc::drive_spec implicit_spec = spec;
-        implicit_spec.dt = o_implicit_dt->count() ? implicit_dt : talus_programs::implicit_friction_dt(spec.amplitude);
-        implicit_spec.validate();
         rows.push_back(run_variant<implicit_viscous>("verlet-implicit", "viscous_coulomb", ph, b, implicit_spec, quiet));
         const double d = ph.mean_diameter;
         std::ostringstream csv;

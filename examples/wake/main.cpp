@@ -12,6 +12,7 @@
 #include "../common/command_line.hpp"  // one-line refusals
 #include "../common/openmp_waits.hpp"
 #include "../common/progress.hpp"
+#include "../common/time_step_check.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -72,7 +73,7 @@ int main(int argc, char** argv) {
     sc::wake_spec wake;
     std::string bed_file, out = "wake-out";
     double periods = 2.0, samples_per_period = 100.0;
-    bool quiet = false;
+    bool quiet = false, force = false;
     app.add_option("--bed", bed_file, "the settled bed (LAMMPS data file, e.g. from intruder --save-bed)")->required();
     app.add_option("--amplitude", spec.amplitude, "A [m/s] (default 4)");
     app.add_option("--frequency", spec.frequency, "f [Hz] (default 20)");
@@ -91,6 +92,7 @@ int main(int argc, char** argv) {
     app.add_option("--threads", spec.threads, "worker threads (default 1; results do not depend on it)");
     app.add_option("--out", out, "output directory (default wake-out)");
     app.add_flag("--quiet", quiet, "no progress lines");
+    app.add_flag("--force", force, "run a --dt the time-step check refuses (warned)");
     if (const auto code = talus_programs::parse_or_exit_code(app, argc, argv, "wake")) return *code;
     try {
         if (integrator == "verlet-implicit" && o_dt->count() == 0) spec.dt = talus_programs::implicit_friction_dt(spec.amplitude);
@@ -115,6 +117,10 @@ int main(int argc, char** argv) {
             throw talus::invalid_parameter("bed", e.what());
         }
         sc::check_stroke(b, ph, spec);
+        const auto notes = integrator == "verlet-implicit"
+                               ? talus_programs::check_time_step<sc::implicit_friction_simulation>(ph, b, spec.dt, spec.amplitude, force)
+                               : talus_programs::check_time_step<sc::paper_simulation>(ph, b, spec.dt, spec.amplitude, force);
+        for (const auto& note : notes) std::fprintf(stderr, "wake: %s\n", note.c_str());
         if (o_length->count() == 0)
             wake.length = std::min(2.0 * b.particles.radius[b.intruder], 2.0 * std::abs(spec.amplitude) / spec.angular_frequency());
         wake.left = 0.0;

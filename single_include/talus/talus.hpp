@@ -1992,10 +1992,10 @@ using odeint_velocity_verlet = odeint_second_order<boost::numeric::odeint::veloc
 // ---- end talus/integrate/odeint.hpp ----
 
 // ---- begin talus/integrate/verlet_implicit_friction.hpp ----
-// Velocity Verlet for the smooth forces (gravity, normal contact forces) with the viscous-Coulomb
-// tangential force taken implicitly (backward Euler), solved contact by contact by projected
-// Gauss-Seidel. Stable at any tangential damping; why and how accurate: docs/model.md,
-// "Implicit friction".
+// Position Verlet for the smooth forces (gravity, normal contact forces) with the viscous-Coulomb
+// tangential force taken implicitly: per contact the exact exponential relaxation of its slip,
+// the contacts coupled by projected Gauss-Seidel. Stable at any tangential damping; why and how
+// accurate: docs/model.md, "Implicit friction".
 
 #include <any>
 
@@ -2034,13 +2034,13 @@ struct friction_solve_settings {
 /// acceleration):
 ///   x' = x + h/2 v;  angle += h/2 w                                        (drift)
 ///   F_s at x' and the predicted v + h/2 a          (evaluate_normal_forces: gravity, normal forces)
-///   (v, w) <- (v + h F_s / m, w) + M^-1 B^T J,  J_c = h F_t,c(slip at the new velocities),
-///             |J_c| <= h mu F_n,c                                          (kick)
+///   (v, w) <- (v + h F_s / m, w) + M^-1 B^T J                               (kick)
 ///   x = x' + h/2 v;  angle += h/2 w                                        (drift)
-/// The kick's friction is backward Euler on the tangential force alone, at the mid-step geometry
-/// and normal force; Gauss-Seidel over the contacts solves it, warm-started from the last step's
-/// impulses. Prescribed degrees of freedom take their exact values and count as infinite mass in
-/// the solve. Requires a system with evaluate_normal_forces() and contact_frames() (`simulation`
+/// J_c, the tangential impulse of contact c, gives its slip the exact solution of its own viscous
+/// relaxation over the step (the rest of the system's slip change held constant), capped at
+/// h mu F_n,c; the geometry and the normal force are the mid-step's. Gauss-Seidel over the contacts
+/// solves them together, from the last step's impulses extrapolated by their last change.
+/// Prescribed degrees of freedom take their exact values and count as infinite mass in the solve. Requires a system with evaluate_normal_forces() and contact_frames() (`simulation`
 /// in 2D) and an ImplicitTangentialLaw (contact::viscous_coulomb). Observers see the forces of
 /// the mid-step (smooth plus J / h).
 class verlet_implicit_friction {
@@ -8031,6 +8031,11 @@ struct intruder_motion<drive::sinusoid> {
     static void validate(const drive_spec& s) {
         require_finite("amplitude", s.amplitude);
         require_positive("frequency", s.frequency);
+        // A period of fewer than 20 steps is not a drive the step resolves (the stroke's turns).
+        if (s.dt > 0.0 && s.frequency * s.dt > 0.05)
+            throw invalid_parameter("frequency", "f = " + format_number(s.frequency) + " Hz: its period 1/f spans " +
+                                                     format_number(1.0 / (s.frequency * s.dt)) + " steps of dt = " +
+                                                     format_number(s.dt) + " s, fewer than 20; lower f or dt");
     }
     static drive::sinusoid profile(const drive_spec& s) { return {s.amplitude, s.frequency, 0.0}; }
     /// x(t) - x(0) = A/w (1 - cos w t) spans [0, 2A/w].

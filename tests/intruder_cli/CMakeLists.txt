@@ -130,6 +130,8 @@ intruder_case("--integrator verlet-implicit above 2 m/s: 1e-5 s"
   "--preset|paper|--integrator|verlet-implicit|--amplitude|4|--frequency|8|--print-config|--out|${work}/print-config" 0
   STDOUT "dt=1e-05\n" ABSENT_PATH ${work}/print-config)
 intruder_case("unknown --integrator" "--integrator|rk45|${out}" 2 STDERR "--integrator" ONE_ERROR_LINE)
+intruder_case("a frequency the step cannot resolve" "--frequency|1e9|${out}" 2
+  STDERR "^intruder: --frequency: f = 1e[+]09 Hz: its period 1/f spans 0[.]002 steps" ONE_ERROR_LINE)
 
 # The progress line on stderr (simulated time, %, steps/s, ETA; the last one is always printed) and
 # --quiet turning it off: 2000 steps from the saved bed.

@@ -86,7 +86,10 @@ case_ dt_absurd_forced '^intruder: --dt: 0.002 s is not shorter than the shortes
 # Without --bed the check runs on the planned bed (smallest disc d (1 - spread)), before preparing it.
 bed_file=""
 case_ dt_refused_before_preparing '^intruder: --dt: .*recommended dt <= 2.04e-05 s \(--force runs it anyway\)$' --preset paper --dt 9e-5
-case_ dt_absurd_before_preparing '^intruder: --dt: 0.01 s is not shorter than the shortest contact itself .*recommended dt <= 2.04e-05 s$' \
+case_ dt_absurd_before_preparing '^intruder: --dt: 0.002 s is not shorter than the shortest contact itself .*recommended dt <= 2.04e-05 s$' \
+  --preset paper --dt 2e-3 --sample-every 2e-3 --force
+# A drive whose period spans fewer than 20 steps is refused (f = 10 Hz at dt = 1e-2 s: 10 steps).
+case_ drive_unresolved '^intruder: --frequency: f = 10 Hz: its period 1/f spans 10 steps of dt = 0.01 s, fewer than 20; lower f or dt$' \
   --preset paper --dt 1e-2 --sample-every 1e-2 --force
 bed_file="$work/bed.data"
 case_ dt_refused '^intruder: --dt: .*recommended dt <= .* \(--force runs it anyway\)' --duration 0.01 --dt 9e-5

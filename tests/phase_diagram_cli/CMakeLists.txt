@@ -51,6 +51,10 @@ pd_case("--force runs a refused --dt, warned" "--bed|${bed}|--dt|5e-5|--force|--
 pd_case("unknown --integrator" "--integrator|rk45" 2 STDERR "^phase_diagram: --integrator")
 add_test(NAME "phase_diagram cli: --integrator verlet-implicit runs at its own step and names it"
   COMMAND bash -c "rm -rf '${work}/vif' && '${tool}' --bed '${bed}' --integrator verlet-implicit --amplitudes 0.2 --frequencies 10 --duration 0.004 --sample-every 5e-4 --out '${work}/vif' --quiet && grep -q '\"integrator\": \"verlet-implicit\"' '${work}/vif/runs/A0.2_f10_s0/summary.json' && grep -q '\"dt\": 2e-05' '${work}/vif/runs/A0.2_f10_s0/summary.json' && grep -q '\"friction_unconverged_steps\": 0' '${work}/vif/runs/A0.2_f10_s0/summary.json'")
+pd_case("--checkpoint-every below --dt" "--bed|${bed}|--amplitudes|0.2|--frequencies|10|--checkpoint-every|1e-8" 2
+  STDERR "^phase_diagram: --checkpoint-every: 1e-08 s is shorter than --dt \\(5e-07 s\\): give at least --dt, or 0 for no checkpoints\n$")
+pd_case("a frequency the step cannot resolve" "--bed|${bed}|--amplitudes|0.2|--frequencies|10,1e9" 2
+  STDERR "^phase_diagram: --frequencies: f = 1e\\+09 Hz: its period 1/f spans 0.002 steps of dt = 5e-07 s, fewer than 20; lower f or dt\n$")
 pd_case("--young-modulus named as its flag" "--young-modulus|-1" 2 STDERR "^phase_diagram: --young-modulus: must be positive and finite, got -1\n$")
 pd_case("--theory-D named as its flag" "--theory|--theory-D|0" 2 STDERR "^phase_diagram: --theory-D: must be positive and finite, got 0\n$")
 pd_case("unreadable --bed" "--bed|/nonexistent/bed.data" 2 STDERR "^phase_diagram: --bed: cannot read")
@@ -108,6 +112,15 @@ foreach(case IN ITEMS "--dt|-1;--dt" "--bed|/nonexistent/bed.data;--bed" "--part
   add_test(NAME "variants cli: bad ${flag}" COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:variants> "-DARGS=${arguments}"
            -DEXPECT_RC=2 "-DSTDERR_REGEX=^variants: ${flag}[^\n]*\n$" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake)
 endforeach()
+
+add_test(NAME "variants cli: --dt too long for the contacts is refused before running"
+  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:variants> "-DARGS=--bed|${bed}|--amplitude|0.2|--frequency|10|--dt|3e-4"
+          -DEXPECT_RC=2 "-DSTDERR_REGEX=^variants: --dt: 0.0003 s resolves the shortest contact [^\n]*--force runs it anyway.\n$"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake)
+add_test(NAME "variants cli: --implicit-dt too long is refused as --implicit-dt"
+  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:variants> "-DARGS=--bed|${bed}|--amplitude|0.2|--frequency|10|--implicit-dt|1e-4"
+          -DEXPECT_RC=2 "-DSTDERR_REGEX=^variants: --implicit-dt: 0.0001 s resolves the shortest contact[^\n]*\n$"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake)
 
 # --collect: results.csv of a sweep in progress (finished rows kept, the rest pending, nothing run).
 add_test(NAME "phase_diagram cli: --collect writes the finished runs and marks the rest pending, running nothing"

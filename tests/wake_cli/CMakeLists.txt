@@ -16,6 +16,13 @@ endforeach()
 add_test(NAME "wake cli: --periods above 1e4 names the range and the value" COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wake>
          "-DARGS=--bed|${bed}|--periods|20000" -DEXPECT_RC=2 "-DSTDERR_REGEX=^wake: --periods: must lie in \\(0, 10000., got 20000\n$"
          -P ${run_case})
+# The time-step check of intruder and phase_diagram (a dt too long for the shortest contact was run,
+# giving a wrong rise rate with exit 0): refused before any work, --force runs it warned.
+add_test(NAME "wake cli: --dt too long for the contacts is refused before running"
+  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wake>
+          "-DARGS=--bed|${bed}|--amplitude|0.1|--frequency|20|--periods|1|--dt|5e-5|--out|${CMAKE_CURRENT_BINARY_DIR}/refused-dt"
+          -DEXPECT_RC=2 "-DSTDERR_REGEX=^wake: --dt: 5e-05 s resolves the shortest contact [^\n]*recommended dt <= [^\n]*--force runs it anyway.\n$"
+          -P ${run_case})
 add_test(NAME "wake cli: unreadable --bed" COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wake> "-DARGS=--bed|/nonexistent.data"
          -DEXPECT_RC=2 "-DSTDERR_REGEX=^wake: --bed: cannot read[^\n]*\n$" -P ${run_case})
 add_test(NAME "wake cli: a short run writes wake.csv and summary.json"

@@ -1,8 +1,8 @@
 #pragma once
-// Velocity Verlet for the smooth forces (gravity, normal contact forces) with the viscous-Coulomb
-// tangential force taken implicitly (backward Euler), solved contact by contact by projected
-// Gauss-Seidel. Stable at any tangential damping; why and how accurate: docs/model.md,
-// "Implicit friction".
+// Position Verlet for the smooth forces (gravity, normal contact forces) with the viscous-Coulomb
+// tangential force taken implicitly: per contact the exact exponential relaxation of its slip,
+// the contacts coupled by projected Gauss-Seidel. Stable at any tangential damping; why and how
+// accurate: docs/model.md, "Implicit friction".
 
 #include <talus/contact/concepts.hpp>
 #include <talus/core/dof.hpp>
@@ -54,13 +54,13 @@ struct friction_solve_settings {
 /// acceleration):
 ///   x' = x + h/2 v;  angle += h/2 w                                        (drift)
 ///   F_s at x' and the predicted v + h/2 a          (evaluate_normal_forces: gravity, normal forces)
-///   (v, w) <- (v + h F_s / m, w) + M^-1 B^T J,  J_c = h F_t,c(slip at the new velocities),
-///             |J_c| <= h mu F_n,c                                          (kick)
+///   (v, w) <- (v + h F_s / m, w) + M^-1 B^T J                               (kick)
 ///   x = x' + h/2 v;  angle += h/2 w                                        (drift)
-/// The kick's friction is backward Euler on the tangential force alone, at the mid-step geometry
-/// and normal force; Gauss-Seidel over the contacts solves it, warm-started from the last step's
-/// impulses. Prescribed degrees of freedom take their exact values and count as infinite mass in
-/// the solve. Requires a system with evaluate_normal_forces() and contact_frames() (`simulation`
+/// J_c, the tangential impulse of contact c, gives its slip the exact solution of its own viscous
+/// relaxation over the step (the rest of the system's slip change held constant), capped at
+/// h mu F_n,c; the geometry and the normal force are the mid-step's. Gauss-Seidel over the contacts
+/// solves them together, from the last step's impulses extrapolated by their last change.
+/// Prescribed degrees of freedom take their exact values and count as infinite mass in the solve. Requires a system with evaluate_normal_forces() and contact_frames() (`simulation`
 /// in 2D) and an ImplicitTangentialLaw (contact::viscous_coulomb). Observers see the forces of
 /// the mid-step (smooth plus J / h).
 class verlet_implicit_friction {

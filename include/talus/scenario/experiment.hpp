@@ -4,6 +4,7 @@
 // (initial rise rate, final rise, status). Definitions: docs/scenario.md.
 
 #include <talus/core/error.hpp>
+#include <talus/core/format_number.hpp>
 #include <talus/drive/drivers.hpp>
 #include <talus/io/checkpoint.hpp>
 #include <talus/scenario/bed.hpp>
@@ -91,6 +92,11 @@ struct intruder_motion<drive::sinusoid> {
     static void validate(const drive_spec& s) {
         require_finite("amplitude", s.amplitude);
         require_positive("frequency", s.frequency);
+        // A period of fewer than 20 steps is not a drive the step resolves (the stroke's turns).
+        if (s.dt > 0.0 && s.frequency * s.dt > 0.05)
+            throw invalid_parameter("frequency", "f = " + format_number(s.frequency) + " Hz: its period 1/f spans " +
+                                                     format_number(1.0 / (s.frequency * s.dt)) + " steps of dt = " +
+                                                     format_number(s.dt) + " s, fewer than 20; lower f or dt");
     }
     static drive::sinusoid profile(const drive_spec& s) { return {s.amplitude, s.frequency, 0.0}; }
     /// x(t) - x(0) = A/w (1 - cos w t) spans [0, 2A/w].
