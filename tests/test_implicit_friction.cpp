@@ -268,7 +268,7 @@ TEST_CASE("verlet_implicit_friction: the driven small bed gives the same bits on
     CHECK(std::memcmp(states[0].data(), states[2].data(), states[0].size() * sizeof(double)) == 0);
 }
 
-TEST_CASE("exp_of_negative: within 2 ulp of std::exp on [0, 745]") {
+TEST_CASE("exp_of_negative: within 2 ulp of std::exp from 0 to 745") {
     double worst = 0.0;
     for (double a = 0.0; a < 745.0; a = a * 1.01 + 1e-6) {
         const double exact = std::exp(-a), ours = exp_of_negative(a);
