@@ -8,6 +8,7 @@
 #include <talus/core/spatial_sort.hpp>
 #include <talus/drive/drivers.hpp>
 #include <talus/integrate/gear.hpp>
+#include <talus/integrate/odeint.hpp>
 #include <talus/integrate/verlet_implicit_friction.hpp>
 #include <talus/io/lammps_data.hpp>
 #include <talus/simulation.hpp>
@@ -164,8 +165,9 @@ int main(int argc, char** argv) {
     app.add_option("--steps", b.steps, "time steps to time")->check(talus_programs::positive_number)->capture_default_str();
     auto* o_dt = app.add_option("--dt", b.dt, "time step [s] (default 1e-6 for gear; verlet-implicit: 2e-5 up to --amplitude 1 m/s, 1.75e-5 up to 2 m/s, 1e-5 above)")
                      ->check(talus_programs::positive_number);
-    app.add_option("--integrator", integrator, talus_programs::integrator_help)
-        ->check(CLI::IsMember(talus_programs::integrator_names))
+    app.add_option("--integrator", integrator,
+                   std::string(talus_programs::integrator_help) + "; or rk4 (Boost.Odeint's, stable up to 2.785 / lambda: 9e-6 s here)")
+        ->check(CLI::IsMember({"gear", "verlet-implicit", "rk4"}))
         ->capture_default_str();
     app.add_option("--threads", b.threads, "worker threads")->check(CLI::Range(1, 1024))->capture_default_str();
     app.add_flag("!--no-sort", b.sort, "keep the file's particle order (no spatial sort)");
@@ -183,6 +185,7 @@ int main(int argc, char** argv) {
         namespace td = talus::drive;
         if (integrator == "verlet-implicit")
             return b.amplitude != 0.0 ? run<ti::verlet_implicit_friction, td::oscillating>(b) : run<ti::verlet_implicit_friction, td::none>(b);
+        if (integrator == "rk4") return b.amplitude != 0.0 ? run<ti::odeint_rk4, td::oscillating>(b) : run<ti::odeint_rk4, td::none>(b);
         return b.amplitude != 0.0 ? run<ti::gear<>, td::oscillating>(b) : run<ti::gear<>, td::none>(b);
     } catch (const std::exception& e) {
         std::cerr << "bench: " << e.what() << "\n";
