@@ -23,6 +23,7 @@ import json
 import math
 import os
 import sys
+import textwrap
 
 import matplotlib
 
@@ -139,8 +140,8 @@ def main():
         ax.set_ylabel("rise [d]  (mean ± 1 s.e.)")
         ax.axhline(0, color="grey", lw=0.5)
         ax.legend(fontsize=8)
-    if args.title:
-        fig.suptitle(args.title, fontsize=10)
+    if args.title:  # wrapped to the figure's width (one panel is narrow)
+        fig.suptitle(textwrap.fill(args.title, width=55 * len(common)), fontsize=9)
     fig.tight_layout()
     talus_figures.save_atomically(fig, args.out, 130)
 

@@ -62,7 +62,7 @@ inline const std::vector<std::string> integrator_names{"gear", "verlet-implicit"
 /// The step verlet-implicit runs at without --dt, from the fastest drive speed (the largest
 /// expected impact speed): 2e-5 s up to 1 m/s, 1.75e-5 s up to 2 m/s, 1e-5 s above. Each resolves
 /// the shortest contact with at least the 50 steps the time-step check asks for, and at each the
-/// frictional collisions are within 1e-3 of Gear's converged ones (docs/model.md, "Implicit friction").
+/// frictional collisions match Gear's converged ones (docs/model.md, "Implicit friction").
 inline double implicit_friction_dt(double fastest_drive_speed) {
     const double v = std::abs(fastest_drive_speed);
     return v <= 1.0 ? 2e-5 : v <= 2.0 ? 1.75e-5 : 1e-5;
