@@ -1,5 +1,10 @@
 cmake_minimum_required(VERSION 3.25)
-project(talus VERSION 0.1.0 DESCRIPTION "Header-only C++20 DEM framework for granular media" LANGUAGES CXX)
+# The version is the library's own (include/talus/version.hpp), so the header and the package agree.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/talus/version.hpp talus_version_lines REGEX "^#define TALUS_VERSION_(MAJOR|MINOR|PATCH) ")
+foreach(part IN ITEMS MAJOR MINOR PATCH)
+  string(REGEX REPLACE ".*#define TALUS_VERSION_${part} ([0-9]+).*" "\\1" talus_version_${part} "${talus_version_lines}")
+endforeach()
+project(talus VERSION ${talus_version_MAJOR}.${talus_version_MINOR}.${talus_version_PATCH} DESCRIPTION "Header-only C++20 DEM framework for granular media" LANGUAGES CXX)
 
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

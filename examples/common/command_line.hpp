@@ -1,6 +1,7 @@
 #pragma once
 // The programs' command-line parsing: every refusal is one line, "<program>: <message>", exit 2.
 #include <talus/core/error.hpp>
+#include <talus/version.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -12,6 +13,12 @@
 #include <vector>
 
 namespace talus_programs {
+
+/// --version: "<program> (talus MAJOR.MINOR.PATCH)" on stdout, exit 0.
+inline void add_version_flag(CLI::App& app, const std::string& program) {
+    app.set_version_flag("--version", program + " (talus " + std::string(talus::version_string) + ")",
+                         "print the program's and the library's version and exit");
+}
 
 /// CLI11's message with its line breaks turned into spaces (some of its messages span lines).
 inline std::string one_line(std::string message) {

@@ -26,4 +26,5 @@
 #include <talus/theory/cavity.hpp>
 #include <talus/theory/hertz.hpp>
 #include <talus/theory/time_step.hpp>
+#include <talus/version.hpp>
 #include <talus/scenario/scenario.hpp>
