@@ -158,7 +158,7 @@ int run(const bench_settings& b) {
 }
 
 int main(int argc, char** argv) {
-    CLI::App app{"bench: particle-steps per second of the paper's model on a saved bed"};
+    CLI::App app{"bench: particle-steps per second of the paper's model on a saved bed", "bench"};
     bench_settings b;
     std::string integrator = "gear";
     app.add_option("--bed", b.bed, "LAMMPS data file (as written by intruder --save-bed)")->required()->check(CLI::ExistingFile);
@@ -172,12 +172,14 @@ int main(int argc, char** argv) {
     app.add_option("--threads", b.threads, "worker threads")->check(CLI::Range(1, 1024))->capture_default_str();
     app.add_flag("!--no-sort", b.sort, "keep the file's particle order (no spatial sort)");
     app.add_option("--skin", b.skin, "Verlet-list skin [m]")->check(talus_programs::positive_number)->capture_default_str();
-    app.add_option("--replicate", b.replicate, "tile the bed K times side by side (scaling runs)")->check(CLI::Range(1, 64));
+    app.add_option("--replicate", b.replicate, "tile the bed K times side by side (scaling runs)")->check(CLI::Range(1, 64))->capture_default_str();
     app.add_option("--amplitude", b.amplitude, "drive the intruder at v_x = A sin(2 pi f t) [m/s] (default 0: the bed at rest)")
         ->capture_default_str();
     app.add_option("--frequency", b.frequency, "f of the drive [Hz]")->check(talus_programs::positive_number)->capture_default_str();
     app.add_option("--fraction", b.fraction, "keep the left fraction F of the bed, wall moved in (scaling runs)")
-        ->check(CLI::Range(1e-3, 1.0));
+        ->check(CLI::Range(1e-3, 1.0))
+        ->capture_default_str();
+    talus_programs::add_version_flag(app, "bench");
     if (const auto code = talus_programs::parse_or_exit_code(app, argc, argv, "bench")) return *code;
     if (integrator == "verlet-implicit" && o_dt->count() == 0) b.dt = talus_programs::implicit_friction_dt(b.amplitude);
     try {

@@ -10,6 +10,7 @@
 
 #include "../common/command_line.hpp"  // one-line refusals
 #include "../common/openmp_waits.hpp"   // bounded OpenMP spinning for --threads-per-run
+#include "../common/output_paths.hpp"   // --out checked before any work
 #include "../common/progress.hpp"         // step rate and ETA of a run in flight
 #include "../common/time_step_check.hpp"  // the time-step check, shared with intruder
 
@@ -232,12 +233,17 @@ std::optional<settings> parse(int argc, char** argv) {
                    "each amplitude, and the frequency above which each amplitude stops rising");
     app.add_option("--sink-tolerance", s.sink_tolerance, "a run sinks when its initial rise rate < -this [m/s] (default 0)")->default_val(0.0);
     app.add_option("--rise-tolerance", s.rise_tolerance, "a run rises when its initial rise rate > this [m/s] (default 0)")->default_val(0.0);
+    talus_programs::add_version_flag(app, "phase_diagram");
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
         app.exit(e);
         return std::nullopt;
     } catch (const CLI::ParseError& e) {
+        if (e.get_exit_code() == 0) {  // --version
+            app.exit(e);
+            return std::nullopt;
+        }
         throw usage_error(talus_programs::one_line(e.what()));
     }
     (void)o_theory;
@@ -253,7 +259,10 @@ std::optional<settings> parse(int argc, char** argv) {
             } catch (const talus::invalid_parameter& e) {
                 throw flag_error(e, true);
             }
-            if (o_out->count() > 0) s.theory_out = fs::path(out);
+            if (o_out->count() > 0) {
+                s.theory_out = fs::path(out);
+                talus_programs::prepare_output_directory("out", *s.theory_out);  // before the numbers are printed
+            }
             return s;
         }
         s.amplitudes = parse_list("--amplitudes", amplitudes, false);
@@ -862,9 +871,12 @@ nlohmann::json write_theory(const settings& s, const sc::bed& bed) {
 
 int sweep(const settings& s, const ranks& world) {
     if (world.rank == 0) {
-        std::error_code ec;
-        fs::create_directories(s.out / "runs", ec);
-        if (ec) throw usage_error("--out: cannot create directory '" + s.out.string() + "'");
+        try {
+            talus_programs::prepare_output_directory("--out", s.out);
+            talus_programs::prepare_output_directory("--out", s.out / "runs");
+        } catch (const talus::invalid_parameter& e) {
+            throw usage_error(e.what());
+        }
     }
     world.barrier();
     int code = 0;

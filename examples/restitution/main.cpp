@@ -2,7 +2,7 @@
 // integrator and prints the restitution coefficient, the contact time and the maximum overlap.
 // With --target-e E it finds the damping time a that gives restitution E at the given speed.
 //
-//   restitution [--young 5e6] [--poisson 0.45] [--damping 1.5e-6] [--diameter 0.01]
+//   restitution [--young-modulus 5e6] [--poisson 0.45] [--damping-time 1.5e-6] [--diameter 0.01]
 //               [--density 2500] [--diameter2 0.01] [--density2 2500] [--velocity 1.0]
 //               [--wall] [--target-e E]
 //
@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 namespace {
@@ -30,9 +31,9 @@ namespace {
 using model = talus::contact::model<talus::contact::hertz_viscoelastic, talus::contact::viscous_coulomb>;
 
 struct setup {
-    double young = 5e6;
+    double young_modulus = 5e6;
     double poisson = 0.45;
-    double damping = 1.5e-6;
+    double damping_time = 1.5e-6;
     double diameter = 0.01;
     double density = 2500.0;
     double diameter2 = 0.01;
@@ -44,7 +45,7 @@ struct setup {
 /// dt = (elastic Hertz contact time) / steps_per_contact: 2000 puts Gear's error in e near 1e-7.
 constexpr double steps_per_contact = 2000.0;
 
-talus::material material_of(const setup& s) { return {"particle", s.young, s.poisson, s.density}; }
+talus::material material_of(const setup& s) { return {"particle", s.young_modulus, s.poisson, s.density}; }
 
 /// The head-on contact the simulation will see (sphere masses, the paper's choice).
 talus::theory::head_on_contact contact_of(const setup& s) {
@@ -156,6 +157,49 @@ double calibrate(const setup& s, double target) {
     return a1;
 }
 
+/// The elastic overlap relative to the smaller radius (Hertz theory needs it well below 1).
+double overlap_ratio(const setup& s) {
+    const double smallest_radius = 0.5 * (s.wall ? s.diameter : std::min(s.diameter, s.diameter2));
+    return talus::theory::elastic_max_overlap(contact_of(s), s.velocity) / smallest_radius;
+}
+
+/// The refusal when the elastic overlap would exceed the radius, naming the flag that made it
+/// large: of the flags given, the one whose default value lowers the ratio most (--velocity
+/// when none does).
+std::optional<std::string> overlap_refusal(const setup& s, const CLI::App& app) {
+    const double ratio = overlap_ratio(s);
+    if (ratio < 1.0) return std::nullopt;
+    const setup defaults;
+    struct candidate {
+        const char* flag;
+        double setup::*field;
+        const char* unit;
+        const char* problem;
+    };
+    const candidate candidates[] = {
+        {"--velocity", &setup::velocity, "m/s", "too fast for this material"},
+        {"--young-modulus", &setup::young_modulus, "Pa", "too soft for this impact"},
+        {"--density", &setup::density, "kg/m^3", "too heavy for this impact"},
+        {"--density2", &setup::density2, "kg/m^3", "too heavy for this impact"},
+        {"--diameter", &setup::diameter, "m", "out of proportion to the other diameter"},
+        {"--diameter2", &setup::diameter2, "m", "out of proportion to the other diameter"},
+    };
+    const candidate* blamed = &candidates[0];
+    double best = ratio;
+    for (const auto& c : candidates) {
+        if (app.count(c.flag) == 0 || (s.wall && (c.field == &setup::density2 || c.field == &setup::diameter2))) continue;
+        setup reset = s;
+        reset.*(c.field) = defaults.*(c.field);
+        const double r = overlap_ratio(reset);
+        if (r < best) best = r, blamed = &c;
+    }
+    const double smallest_radius = 0.5 * (s.wall ? s.diameter : std::min(s.diameter, s.diameter2));
+    char line[256];
+    std::snprintf(line, sizeof line, "%s: %g %s is %s: the elastic overlap %g m would exceed the radius %g m", blamed->flag,
+                  s.*(blamed->field), blamed->unit, blamed->problem, ratio * smallest_radius, smallest_radius);
+    return std::string(line);
+}
+
 int fail(const std::string& message) {
     std::fprintf(stderr, "restitution: %s\n", message.c_str());
     return 2;
@@ -171,23 +215,24 @@ int main(int argc, char** argv) {
                  "Particles are spheres (m = pi d^3 rho / 6). dt = elastic Hertz contact time / 2000.\n"
                  "With --target-e, the collision is run with the damping that gives that e, printed as damping=.",
                  "restitution"};
-    app.add_option("--young", s.young, "Young's modulus E [Pa]")->capture_default_str();
+    app.add_option("--young-modulus", s.young_modulus, "Young's modulus E [Pa]")->capture_default_str();
     app.add_option("--poisson", s.poisson, "Poisson's ratio nu, in (-1, 0.5)")->capture_default_str();
-    app.add_option("--damping", s.damping, "damping time a [s] of F = k d^1.5 + a k d^0.5 d_dot")->capture_default_str();
+    app.add_option("--damping-time", s.damping_time, "damping time a [s] of F = k d^1.5 + a k d^0.5 d_dot")->capture_default_str();
     app.add_option("--diameter", s.diameter, "diameter of particle 1 [m]")->capture_default_str();
     app.add_option("--density", s.density, "density of particle 1 [kg/m^3]")->capture_default_str();
     app.add_option("--diameter2", s.diameter2, "diameter of particle 2 [m] (ignored with --wall)")->capture_default_str();
     app.add_option("--density2", s.density2, "density of particle 2 [kg/m^3] (ignored with --wall)")->capture_default_str();
     app.add_option("--velocity", s.velocity, "impact speed, the relative normal velocity [m/s]")->capture_default_str();
     app.add_flag("--wall", s.wall, "collide with a flat wall of the same material (infinite radius and mass)");
-    app.add_option("--target-e", target_e, "restitution to calibrate the damping for, in [0.05, 1)");
+    app.add_option("--target-e", target_e, "restitution to calibrate the damping for, in [0.05, 1) (default: none, run at --damping-time)");
+    talus_programs::add_version_flag(app, "restitution");
     if (const auto code = talus_programs::parse_or_exit_code(app, argc, argv, "restitution")) return *code;
 
     const bool calibrating = app.count("--target-e") > 0;
     try {  // the library's checks, the parameter spelled as its flag
-        talus::require_positive("--young", s.young);
+        talus::require_positive("--young-modulus", s.young_modulus);
         talus::require_poisson_ratio("--poisson", s.poisson);
-        talus::require_non_negative("--damping", s.damping);
+        talus::require_non_negative("--damping-time", s.damping_time);
         talus::require_positive("--diameter", s.diameter);
         talus::require_positive("--density", s.density);
         talus::require_positive("--diameter2", s.diameter2);
@@ -199,17 +244,10 @@ int main(int argc, char** argv) {
     }
 
     // Hertz theory needs overlaps well below the radius; beyond it the geometry is meaningless.
-    const double overlap = talus::theory::elastic_max_overlap(contact_of(s), s.velocity);
-    const double smallest_radius = 0.5 * (s.wall ? s.diameter : std::min(s.diameter, s.diameter2));
-    if (!(overlap < smallest_radius)) {
-        char line[160];
-        std::snprintf(line, sizeof line, "--velocity: the elastic overlap %g m would exceed the radius %g m", overlap,
-                      smallest_radius);
-        return fail(line);
-    }
+    if (const auto refusal = overlap_refusal(s, app)) return fail(*refusal);
 
     try {
-        const double damping = calibrating ? calibrate(s, target_e) : s.damping;
+        const double damping = calibrating ? calibrate(s, target_e) : s.damping_time;
         const auto r = run_collision(s, damping);
         std::printf("e=%.10g\ncontact_time=%.10g\nmax_overlap=%.10g\n", r.restitution, r.contact_time, r.max_overlap);
         if (calibrating) std::printf("damping=%.10g\n", damping);

@@ -9,6 +9,8 @@
 #include <talus/scenario/scenario.hpp>
 
 #include "../common/command_line.hpp"  // one-line refusals
+#include "../common/openmp_waits.hpp"
+#include "../common/output_paths.hpp"  // --bed and --out checked before any run
 #include "../common/time_step_check.hpp"
 #include <CLI/CLI.hpp>
 
@@ -61,7 +63,7 @@ int main(int argc, char** argv) {
     spec.duration = 0.3;
     spec.dt = 5e-7;
     std::string bed_file, out;
-    long long particles = 400;
+    long long particles = 400, threads = 1;
     bool quiet = false, force = false;
     app.add_option("--bed", bed_file, "a settled bed (LAMMPS data file); default: prepare a small one");
     app.add_option("--particles", particles, "discs of the bed prepared without --bed (default 400)");
@@ -75,19 +77,25 @@ int main(int argc, char** argv) {
                               ->check(talus_programs::positive_number);
     app.add_option("--initial-window", spec.initial_window, "initial rise rate over t <= this [s] (default 1.5)");
     app.add_option("--tangential-stiffness", ph.tangential_stiffness, "k_t of Cundall-Strack [N/m] (default 1e3)");
-    app.add_option("--out", out, "also write the table to this CSV file");
+    app.add_option("--threads", threads, "worker threads of each run and of the bed preparation (default 1; results do not depend on it)");
+    app.add_option("--out", out, "also write the table to this CSV file (default: none)");
     app.add_flag("--quiet", quiet, "no progress lines");
     app.add_flag("--force", force, "run a --dt the time-step check refuses (warned)");
+    talus_programs::add_version_flag(app, "variants");
     if (const auto code = talus_programs::parse_or_exit_code(app, argc, argv, "variants")) return *code;
     try {
         talus::require_integer_in_range("particles", particles, 1, 1'000'000);
+        talus::require_integer_in_range("threads", threads, 1, 1024);
         bed_spec.particles = static_cast<std::size_t>(particles);
+        spec.threads = bed_spec.threads = static_cast<int>(threads);
         bed_spec.check_dt = std::min(bed_spec.check_dt, spec.dt);
         spec.validate();
         ph.validate();
         sc::bed b;
+        if (!bed_file.empty()) talus_programs::check_input_file("bed", bed_file);
+        if (!out.empty()) talus_programs::check_output_file("out", out);
+        talus_programs::prefer_bounded_spinning(spec.threads, argv);  // before any work
         if (!bed_file.empty()) {
-            if (!std::ifstream(bed_file)) throw talus::invalid_parameter("bed", "cannot read '" + bed_file + "'");
             b = sc::load_bed(bed_file);
         } else {
             if (!quiet) std::fprintf(stderr, "variants: preparing a bed of %zu discs ...\n", bed_spec.particles);

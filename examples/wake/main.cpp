@@ -11,7 +11,9 @@
 
 #include "../common/command_line.hpp"  // one-line refusals
 #include "../common/openmp_waits.hpp"
+#include "../common/output_paths.hpp"  // --bed and --out checked before any work
 #include "../common/progress.hpp"
+#include "../common/run_lock.hpp"  // one wake per --out
 #include "../common/time_step_check.hpp"
 
 #include <CLI/CLI.hpp>
@@ -72,12 +74,12 @@ int main(int argc, char** argv) {
     spec.dt = 5e-7;
     sc::wake_spec wake;
     std::string bed_file, out = "wake-out";
-    double periods = 2.0, samples_per_period = 100.0;
+    double samples_per_period = 100.0;
     bool quiet = false, force = false;
     app.add_option("--bed", bed_file, "the settled bed (LAMMPS data file, e.g. from intruder --save-bed)")->required();
     app.add_option("--amplitude", spec.amplitude, "A [m/s] (default 4)");
     app.add_option("--frequency", spec.frequency, "f [Hz] (default 20)");
-    app.add_option("--periods", periods, "drive periods to simulate (default 2)");
+    auto* o_duration = app.add_option("--duration", spec.duration, "simulated time [s] (default 2/f: two drive periods)");
     app.add_option("--samples-per-period", samples_per_period, "wake measurements per period (default 100)");
     auto* o_dt = app.add_option("--dt", spec.dt, "time step [s] (default 5e-7 for gear; verlet-implicit: 2e-5 up to 1 m/s, 1.75e-5 up to 2 m/s, 1e-5 above; docs/model.md)");
     std::string integrator = "gear";
@@ -90,26 +92,31 @@ int main(int argc, char** argv) {
     app.add_option("--resolution", wake.resolution, "grid spacing of the empty-area count [m] (default 1e-3 = d/10)");
     app.add_option("--base-depth", wake.base_depth, "cavity base: disc centres up to this far below the intruder [m] (default 0.02)");
     app.add_option("--threads", spec.threads, "worker threads (default 1; results do not depend on it)");
-    app.add_option("--out", out, "output directory (default wake-out)");
+    app.add_option("--out", out, "output directory (default wake-out; one wake at a time: a second one on it is refused)");
     app.add_flag("--quiet", quiet, "no progress lines");
     app.add_flag("--force", force, "run a --dt the time-step check refuses (warned)");
+    talus_programs::add_version_flag(app, "wake");
     if (const auto code = talus_programs::parse_or_exit_code(app, argc, argv, "wake")) return *code;
     try {
         if (integrator == "verlet-implicit" && o_dt->count() == 0) spec.dt = talus_programs::implicit_friction_dt(spec.amplitude);
-        talus::require_in_interval("periods", periods, 0.0, 1e4, talus::interval_ends::open_closed);
         if (!(samples_per_period >= 1.0) || !std::isfinite(samples_per_period))
             throw talus::invalid_parameter("samples-per-period", "must be at least 1");
         talus::require_positive("length", wake.length);
         talus::require_positive("resolution", wake.resolution);
         talus::require_positive("base-depth", wake.base_depth);
         talus::require_positive("frequency", spec.frequency);
-        spec.duration = periods / spec.frequency;
+        if (o_duration->count() == 0) spec.duration = 2.0 / spec.frequency;
+        talus::require_positive("duration", spec.duration);
+        const double periods = spec.duration * spec.frequency;
+        if (periods > 1e4)  // every sample is kept in memory
+            throw talus::invalid_parameter("duration", format_number(spec.duration) + " s is " + format_number(periods) +
+                                                           " drive periods, more than 10000");
         spec.sample_every = std::max(spec.dt, 1.0 / (spec.frequency * samples_per_period));
         spec.initial_window = spec.duration;
         spec.validate();
         ph.validate();
         talus_programs::prefer_bounded_spinning(spec.threads, argv);  // before anything is written
-        if (!std::ifstream(bed_file)) throw talus::invalid_parameter("bed", "cannot read '" + bed_file + "'");
+        talus_programs::check_input_file("bed", bed_file);
         sc::bed b;
         try {
             b = sc::load_bed(bed_file);
@@ -125,7 +132,18 @@ int main(int argc, char** argv) {
             wake.length = std::min(2.0 * b.particles.radius[b.intruder], 2.0 * std::abs(spec.amplitude) / spec.angular_frequency());
         wake.left = 0.0;
         wake.right = b.width;
-        fs::create_directories(out);
+        {  // measure_wake's grid (the region is at most R + length by 2R), checked before the run
+            const double radius = b.particles.radius[b.intruder];
+            const double cells = std::ceil((radius + wake.length) / wake.resolution) * std::ceil(2.0 * radius / wake.resolution);
+            if (!(cells <= 5e7))
+                throw talus::invalid_parameter("resolution", format_number(wake.resolution) + " m is too fine: the wake region (" +
+                                                                 format_number(radius + wake.length) + " m by " +
+                                                                 format_number(2.0 * radius) + " m) would have more than 5e+07 cells");
+        }
+        talus_programs::prepare_output_directory("out", out);
+        std::string holder;
+        const auto lock = talus_programs::directory_lock::try_acquire(out, holder);
+        if (!lock) throw talus::invalid_parameter("out", talus_programs::locked_message(out, holder));
         if (!quiet)
             std::fprintf(stderr, "wake: A = %s m/s, f = %s Hz, %s periods on %zu discs (%s)\n", format_number(spec.amplitude).c_str(),
                          format_number(spec.frequency).c_str(), format_number(periods).c_str(), b.particles.size() - 1, bed_file.c_str());
@@ -146,6 +164,7 @@ int main(int argc, char** argv) {
                          {"amplitude", spec.amplitude},
                          {"frequency", spec.frequency},
                          {"A_omega", spec.amplitude * spec.angular_frequency()},
+                         {"duration", spec.duration},
                          {"periods", periods},
                          {"dt", spec.dt},
                          {"damping_time", ph.damping_time},

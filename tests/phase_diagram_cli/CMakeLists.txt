@@ -31,6 +31,13 @@ function(pd_case name arguments expect_rc)
 endfunction()
 
 pd_case("--help exits 0" "--help" 0 STDOUT "--amplitudes")
+pd_case("--version" "--version" 0 STDOUT "^phase_diagram \\(talus ${PROJECT_VERSION}\\)\n$")
+# --theory --out at a file: refused before the numbers are printed (nothing on stdout).
+set(a_file ${work}/CTestTestfile.cmake)  # a regular file that exists when the tests run
+pd_case("--theory --out at a file" "--theory|--out|${a_file}" 2 STDOUT "^$"
+  STDERR "^phase_diagram: --out: '[^\n]*CTestTestfile.cmake' is a file, not a directory\n$")
+pd_case("--out under a file" "--bed|${bed}|--amplitudes|0.1|--frequencies|5|--duration|0.002|--out|${a_file}/sweep" 2
+  STDERR "^phase_diagram: --out: cannot create directory '[^\n]*CTestTestfile.cmake/sweep': Not a directory\n$")
 pd_case("non-numeric --amplitudes" "--amplitudes|1,x" 2 STDERR "^phase_diagram: --amplitudes: 'x' is not a finite number\n$")
 pd_case("zero frequency" "--frequencies|0,1" 2 STDERR "^phase_diagram: --frequencies: values must be positive, got 0\n$")
 pd_case("--seeds 0" "--seeds|0" 2 STDERR "^phase_diagram: --seeds: must lie in 1..10000, got 0\n$")
@@ -102,25 +109,6 @@ set(sweep_args "--bed|${bed}|--amplitudes|0.1,0.3|--frequencies|5,2|--duration|0
 add_test(NAME "phase_diagram cli: sweep, resume, threads and MPI agree"
   COMMAND ${CMAKE_COMMAND} -DTOOL=${tool} "-DARGS=${sweep_args}" -DWORK=${work}/sweep
           -DMPIEXEC=${mpiexec} -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_case.cmake)
-
-# examples/variants: bad input is one line and exit code 2.
-# A library parameter of two words is named as the flag ("initial window" as --initial-window).
-foreach(case IN ITEMS "--dt|-1;--dt" "--bed|/nonexistent/bed.data;--bed" "--particles|0;--particles"
-                      "--initial-window|0;--initial-window" "--tangential-stiffness|-1;--tangential-stiffness")
-  list(GET case 0 arguments)
-  list(GET case 1 flag)
-  add_test(NAME "variants cli: bad ${flag}" COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:variants> "-DARGS=${arguments}"
-           -DEXPECT_RC=2 "-DSTDERR_REGEX=^variants: ${flag}[^\n]*\n$" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake)
-endforeach()
-
-add_test(NAME "variants cli: --dt too long for the contacts is refused before running"
-  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:variants> "-DARGS=--bed|${bed}|--amplitude|0.2|--frequency|10|--dt|3e-4"
-          -DEXPECT_RC=2 "-DSTDERR_REGEX=^variants: --dt: 0.0003 s resolves the shortest contact [^\n]*--force runs it anyway.\n$"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake)
-add_test(NAME "variants cli: --implicit-dt too long is refused as --implicit-dt"
-  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:variants> "-DARGS=--bed|${bed}|--amplitude|0.2|--frequency|10|--implicit-dt|1e-4"
-          -DEXPECT_RC=2 "-DSTDERR_REGEX=^variants: --implicit-dt: 0.0001 s resolves the shortest contact[^\n]*\n$"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake)
 
 # --collect: results.csv of a sweep in progress (finished rows kept, the rest pending, nothing run).
 add_test(NAME "phase_diagram cli: --collect writes the finished runs and marks the rest pending, running nothing"

@@ -24,14 +24,26 @@ function(restitution_case name arguments expect_rc)
 endfunction()
 
 restitution_case("--help exits 0" "--help" 0 STDOUT "--target-e")
+restitution_case("--version" "--version" 0 STDOUT "^restitution \\(talus ${PROJECT_VERSION}\\)\n$")
+# The names every program gives these quantities, with their defaults in the help.
+restitution_case("--help names --young-modulus and --damping-time with their defaults" "--help" 0
+  STDOUT "--young-modulus FLOAT=5e\\+06 .*--damping-time FLOAT=1\\.5e-06[ \n]")
+restitution_case("--young is not a flag" "--young|5e6" 2 STDERR "^restitution: The following arguments were not expected: 5e6 --young\n$" ONE_ERROR_LINE)
 restitution_case("unknown flag" "--no-such-flag" 2 STDERR "--no-such-flag" ONE_ERROR_LINE)
-restitution_case("negative --young" "--young|-1" 2 STDERR "^restitution: --young: must be positive and finite, got -1" ONE_ERROR_LINE)
+restitution_case("negative --young-modulus" "--young-modulus|-1" 2 STDERR "^restitution: --young-modulus: must be positive and finite, got -1" ONE_ERROR_LINE)
 restitution_case("--poisson above 0.5" "--poisson|0.7" 2 STDERR "^restitution: --poisson: must lie in \\(-1, 0\\.5\\), got 0\\.7" ONE_ERROR_LINE)
 restitution_case("non-numeric --velocity" "--velocity|abc" 2 STDERR "--velocity" ONE_ERROR_LINE)
 restitution_case("--velocity without value" "--velocity" 2 STDERR "--velocity" ONE_ERROR_LINE)
 # "." stands for the "[" of "[0.05, 1)": an unmatched bracket would stop CMake splitting the arguments.
 restitution_case("--target-e out of range" "--target-e|1.2" 2 STDERR "^restitution: --target-e: must lie in .0\\.05, 1\\), got 1\\.2" ONE_ERROR_LINE)
-restitution_case("negative --damping" "--damping|-1e-6" 2 STDERR "^restitution: --damping: must be finite and not negative, got -1e-06" ONE_ERROR_LINE)
+restitution_case("negative --damping-time" "--damping-time|-1e-6" 2 STDERR "^restitution: --damping-time: must be finite and not negative, got -1e-06" ONE_ERROR_LINE)
+# An overlap beyond the radius is blamed on the flag that made it large, not always on --velocity.
+restitution_case("--young-modulus too soft for the impact" "--young-modulus|1e-300" 2
+  STDERR "^restitution: --young-modulus: 1e-300 Pa is too soft for this impact: the elastic overlap [^\n]* m would exceed the radius 0\\.005 m\n$" ONE_ERROR_LINE)
+restitution_case("--velocity too fast for the material" "--velocity|1e6" 2
+  STDERR "^restitution: --velocity: 1e\\+06 m/s is too fast for this material: the elastic overlap [^\n]* m would exceed the radius 0\\.005 m\n$" ONE_ERROR_LINE)
+restitution_case("--density too heavy for the impact on a wall" "--wall|--density|1e12" 2
+  STDERR "^restitution: --density: 1e\\+12 kg/m\\^3 is too heavy for this impact: the elastic overlap [^\n]* m would exceed the radius 0\\.005 m\n$" ONE_ERROR_LINE)
 restitution_case("--diameter2 zero" "--diameter2|0" 2 STDERR "^restitution: --diameter2: must be positive and finite, got 0" ONE_ERROR_LINE)
 
 # The paper's bed discs at 1 m/s. Reference integration (theory::viscoelastic_collision):
@@ -41,7 +53,7 @@ restitution_case("default pair collision" "" 0
 restitution_case("wall collision" "--wall" 0
   STDOUT "^e=0\\.99621[01][0-9]*\ncontact_time=0\\.0014650[0-9]*\nmax_overlap=0\\.00049730[0-9]*\n$")
 # Elastic limit: e = 1 to Gear's error (4e-9 at dt = t_c / 2000).
-restitution_case("elastic collision" "--damping|0" 0 STDOUT "^e=(1|1\\.00000000[0-9]*|0\\.99999999[0-9]*)\n")
+restitution_case("elastic collision" "--damping-time|0" 0 STDOUT "^e=(1|1\\.00000000[0-9]*|0\\.99999999[0-9]*)\n")
 
 foreach(extra IN ITEMS "" "--wall" "--velocity|4|--diameter2|0.012|--density2|1000")
   string(REPLACE "|" " " label "${extra}")

@@ -1,4 +1,4 @@
-# --target-e E prints damping=a; running again with --damping a must give e = E within 1e-3.
+# --target-e E prints damping=a; running again with --damping-time a must give e = E within 1e-3.
 #   cmake -DTOOL=<path> -DTARGET=0.8 [-DEXTRA="--wall"] -P round_trip.cmake
 string(REPLACE "|" ";" extra "${EXTRA}")
 execute_process(COMMAND ${TOOL} --target-e ${TARGET} ${extra} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -6,9 +6,9 @@ if(NOT rc EQUAL 0 OR NOT out MATCHES "damping=([0-9.eE+-]+)")
   message(FATAL_ERROR "calibration failed (exit ${rc}):\n${out}${err}")
 endif()
 set(damping ${CMAKE_MATCH_1})
-execute_process(COMMAND ${TOOL} --damping ${damping} ${extra} RESULT_VARIABLE rc OUTPUT_VARIABLE again ERROR_VARIABLE err)
+execute_process(COMMAND ${TOOL} --damping-time ${damping} ${extra} RESULT_VARIABLE rc OUTPUT_VARIABLE again ERROR_VARIABLE err)
 if(NOT rc EQUAL 0 OR NOT again MATCHES "(^|\n)e=([0-9.eE+-]+)\n")
-  message(FATAL_ERROR "rerun with --damping ${damping} failed (exit ${rc}):\n${again}${err}")
+  message(FATAL_ERROR "rerun with --damping-time ${damping} failed (exit ${rc}):\n${again}${err}")
 endif()
 set(e ${CMAKE_MATCH_2})
 # CMake has no floating point: compare the first six decimals of e and TARGET as integers.

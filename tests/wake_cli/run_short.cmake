@@ -1,7 +1,7 @@
-# One period at 20 Hz on the fixture bed: wake.csv has the header and 1 + 20 rows, the void
+# One period (0.05 s) at 20 Hz on the fixture bed: wake.csv has the header and 1 + 20 rows, the void
 # fraction lies in [0, 1], and summary.json names the first-period peak.
 file(REMOVE_RECURSE ${WORK})
-execute_process(COMMAND ${TOOL} --bed ${BED} --amplitude 0.1 --frequency 20 --periods 1 --samples-per-period 20
+execute_process(COMMAND ${TOOL} --bed ${BED} --amplitude 0.1 --frequency 20 --duration 0.05 --samples-per-period 20
                 --out ${WORK} --quiet RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "exit code ${rc}: ${err}")

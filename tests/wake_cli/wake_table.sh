@@ -26,7 +26,7 @@ printf '%s\n' amplitude,frequency,seed,initial_rise_rate,final_rise,status 2,10,
 row=$("$python" "$tools/wake_table.py" --rates "$work/other.csv" "fx=$fixture" | tail -n 1)
 [[ $row == *"| +0.20 | - |" ]] || fail "--rates row without the point: $row"
 
-"$wake" --bed "$bed" --amplitude 0.1 --frequency 20 --periods 1 --samples-per-period 20 --out "$work/short" --quiet
+"$wake" --bed "$bed" --amplitude 0.1 --frequency 20 --duration 0.05 --samples-per-period 20 --out "$work/short" --quiet
 row=$("$python" "$tools/wake_table.py" "short=$work/short" | tail -n 1)
 [[ $row == "| short | 0.1, 20 | 13 | "* ]] || fail "short run row: $row"
 

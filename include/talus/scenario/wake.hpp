@@ -52,9 +52,11 @@ inline wake_measure measure_wake(const particle_set<space2>& p, std::size_t intr
     if (!(x_hi > x_lo)) throw invalid_parameter("wake region", "lies outside the walls");
     const double y_lo = yi - R, y_hi = yi + R;
     const double h = spec.resolution;
-    const auto nx = static_cast<std::size_t>(std::ceil((x_hi - x_lo) / h));
-    const auto ny = static_cast<std::size_t>(std::ceil((y_hi - y_lo) / h));
-    if (nx * ny > 50'000'000) throw invalid_parameter("wake resolution", "too fine for the region (over 5e7 cells)");
+    // Bounded in double: a cell count beyond size_t would make the casts undefined.
+    const double nx_real = std::ceil((x_hi - x_lo) / h), ny_real = std::ceil((y_hi - y_lo) / h);
+    if (!(nx_real * ny_real <= 5e7)) throw invalid_parameter("wake resolution", "too fine for the region (over 5e7 cells)");
+    const auto nx = static_cast<std::size_t>(nx_real);
+    const auto ny = static_cast<std::size_t>(ny_real);
     // covered: 0 outside the region (inside the intruder), 1 empty, 2 covered by a disc.
     std::vector<unsigned char> cell(nx * ny, 1);
     const auto cx = [&](std::size_t a) { return x_lo + (static_cast<double>(a) + 0.5) * h; };
