@@ -4,3 +4,11 @@ foreach(example IN LISTS talus_examples)
   get_filename_component(dir ${example} DIRECTORY)
   add_subdirectory(${dir})
 endforeach()
+
+# `cmake --install` puts the programs in bin/ (intruder and drag install their plotting scripts
+# in share/talus/ beside them: examples/intruder/CMakeLists.txt).
+foreach(program IN ITEMS phase_diagram wake variants restitution bench)
+  if(TARGET ${program})
+    install(TARGETS ${program} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+endforeach()

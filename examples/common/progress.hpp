@@ -71,14 +71,17 @@ public:
         const double since = std::chrono::duration<double>(now - last_).count();
         if (!force && since < (tty_ ? 0.5 : 10.0)) return;
         last_ = now;
-        if (tty_) std::fprintf(stderr, "\r%-100s", text.c_str());
+        // On a terminal, blank only what the previous line had beyond this one.
+        if (tty_) std::fprintf(stderr, "\r%s%*s", text.c_str(), static_cast<int>(shown_ > text.size() ? shown_ - text.size() : 0), "");
         else std::fprintf(stderr, "%s\n", text.c_str());
+        shown_ = text.size();
         std::fflush(stderr);
         open_ = tty_;
     }
     void done() {
         if (enabled_ && open_) std::fprintf(stderr, "\n");
         open_ = false;
+        shown_ = 0;
     }
     void note(const std::string& text) {
         if (!enabled_) return;
@@ -89,6 +92,7 @@ public:
 private:
     bool enabled_, tty_;
     bool open_ = false;
+    std::size_t shown_ = 0;  ///< length of the line on the terminal
     std::chrono::steady_clock::time_point last_{};
 };
 

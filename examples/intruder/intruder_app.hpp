@@ -11,7 +11,9 @@
 
 #include "../common/command_line.hpp"  // one-line refusals
 #include "../common/openmp_waits.hpp"  // bounded OpenMP spinning for several threads
+#include "../common/interrupt.hpp"     // SIGINT, SIGTERM, SIGHUP: checkpoint and stop
 #include "../common/progress.hpp"      // progress lines, ETA
+#include "../common/run_lock.hpp"      // one run per --out
 #include "robust_run.hpp"  // checkpoints, resume, VTK/dump, time-step check, blow-up handling
 
 #include <CLI/CLI.hpp>
@@ -19,6 +21,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -28,16 +31,21 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <set>
+#include <sys/wait.h>
 #include <type_traits>
 #include <vector>
 
-#ifndef INTRUDER_PLOT_SCRIPT
-#define INTRUDER_PLOT_SCRIPT "tools/plot_intruder.py"
+// The plotting scripts' folder relative to the program's own (build tree: bin/ and share/talus/
+// side by side, as installed).
+#ifndef INTRUDER_SCRIPT_DIR
+#define INTRUDER_SCRIPT_DIR "../share/talus"
 #endif
 
 namespace intruder_app {
@@ -102,7 +110,10 @@ struct settings {
     int snapshots = 6;
     bool quiet = false;
     bool plots = true;
+    bool show_config = false;  ///< --print-config
     intruder_robust::options robust;
+    std::map<std::string, std::vector<std::string>> given;  ///< the flags on the command line, with their values
+    std::shared_ptr<talus_programs::directory_lock> lock;   ///< held on --out while the program runs
 };
 
 /// The resolved parameters as key=value lines (--print-config): what a run would use, before any work.
@@ -132,6 +143,12 @@ inline void print_config(std::ostream& o, const settings& s) {
       << "omp_waits=" << talus_programs::omp_waits() << "\n"
       << "out=" << s.out.string() << "\n"
       << "mean_diameter=" << n(d) << "\n"
+      << "diameter_min=" << n(d * (1.0 - s.physics.diameter_spread)) << "\n"
+      << "diameter_max=" << n(d * (1.0 + s.physics.diameter_spread)) << "\n"
+      << "bed_density=" << n(s.physics.bed_density) << "\n"
+      << "bed_disc_mass_mean_diameter=" << n(s.physics.body.mass(0.5 * d, s.physics.bed_density)) << "\n"
+      << "intruder_density=" << n(s.physics.intruder_density) << "\n"
+      << "intruder_mass=" << n(s.physics.intruder_mass()) << "\n"
       << "intruder_diameter_d=" << n(s.physics.intruder_diameter / d) << "\n"
       << "young_modulus=" << n(s.physics.young_modulus) << "\n"
       << "poisson_ratio=" << n(s.physics.poisson_ratio) << "\n"
@@ -139,14 +156,18 @@ inline void print_config(std::ostream& o, const settings& s) {
       << "tangential_damping=" << n(s.physics.tangential_damping) << "\n"
       << "friction_bed=" << n(s.physics.friction_bed) << "\n"
       << "friction_intruder=" << n(s.physics.friction_intruder) << "\n"
+      << "friction_wall=" << n(s.physics.friction_wall) << "\n"
       << "gravity=" << n(s.physics.gravity) << "\n"
       << "rest_energy=" << n(s.bed.rest_energy) << "\n"
-      << "integrator=" << s.integrator << "\n";
+      << "integrator=" << s.integrator << "\n"
+      << "checkpoint=" << (s.robust.checkpoint ? s.robust.checkpoint->string() : (s.out / "run.checkpoint").string()) << "\n"
+      << "resume=" << (s.robust.resume ? s.robust.resume->string() : std::string()) << "\n";
 }
 
-/// Parses and validates the command line. Returns nullopt after --help and --print-config.
-/// `drag`: the drive's flags are --speed and --ramp-time, not --amplitude and --frequency.
-inline std::optional<settings> parse(int argc, char** argv, bool drag = false) {
+/// Parses and validates `args` (the command line without the program's name); touches no file.
+/// Returns nullopt after --help and --version. `drag`: the drive's flags are --speed and
+/// --ramp-time, not --amplitude and --frequency.
+inline std::optional<settings> parse_arguments(std::vector<std::string> args, bool drag) {
     settings s;
     s.drag = drag;
     CLI::App app{drag ? "Intruder dragged through a 2D granular bed: prepares or loads a settled bed (as the intruder "
@@ -184,7 +205,7 @@ inline std::optional<settings> parse(int argc, char** argv, bool drag = false) {
     auto* o_particles = app.add_option("--particles", particles, "bed discs (demo 560, paper 20000)");
     auto* o_width = app.add_option("--width", width, "container width in mean diameters d (demo 30, paper 200)");
     auto* o_depth = app.add_option("--depth", depth, "intruder centre below the free surface, in d (demo 11, paper 37)");
-    auto* o_seed = app.add_option("--seed", seed, "random seed of the bed preparation (unsigned integer, default 1)");
+    auto* o_seed = app.add_option("--bed-seed", seed, "random seed of the bed preparation (unsigned integer, default 1)");
     auto* o_intruder_x = app.add_option("--intruder-x", intruder_x, drag ? "intruder centre from the left wall, in d (presets: demo 5.25, paper 63.1, centring the path; otherwise the middle)" : "intruder centre from the left wall, in d (demo: 8.63, centring its stroke; otherwise the middle)");
     auto* o_bed = app.add_option("--bed", bed_file, "start from a saved bed (LAMMPS data file)");
     auto* o_save_bed = app.add_option("--save-bed", save_bed, "also save the prepared bed to this file");
@@ -197,14 +218,21 @@ inline std::optional<settings> parse(int argc, char** argv, bool drag = false) {
     app.add_flag("--print-config", show_config, "print the resolved parameters as key=value lines and exit 0 (runs nothing, writes nothing)");
 
     intruder_robust::add_options(app, s.robust);
+    talus_programs::add_version_flag(app, program_name());
     try {
-        app.parse(argc, argv);
+        std::reverse(args.begin(), args.end());  // CLI11 takes the vector last argument first
+        app.parse(args);
     } catch (const CLI::CallForHelp& e) {
+        app.exit(e);
+        return std::nullopt;
+    } catch (const CLI::CallForVersion& e) {
         app.exit(e);
         return std::nullopt;
     } catch (const CLI::ParseError& e) {
         throw usage_error("", talus_programs::one_line(e.what()));
     }
+    for (const CLI::Option* o : app.get_options())  // a flag has no values
+        if (o->count() > 0) s.given[o->get_name()] = o->get_expected_max() == 0 ? std::vector<std::string>{} : o->results();
 
     const auto it = presets(drag).find(preset_name);
     if (it == presets(drag).end()) throw usage_error("--preset", "unknown preset '" + preset_name + "' (demo or paper)");
@@ -227,7 +255,7 @@ inline std::optional<settings> parse(int argc, char** argv, bool drag = false) {
     s.bed.width = given(o_width) ? width : p.width;
     s.bed.depth = given(o_depth) ? depth : p.depth;
     if (!talus::io::parse_integer(seed, s.bed.seed))
-        throw usage_error("--seed", "must be an integer in 0.." + std::to_string(UINT64_MAX) + ", got '" + seed + "'");
+        throw usage_error("--bed-seed", "must be an integer in 0.." + std::to_string(UINT64_MAX) + ", got '" + seed + "'");
     // A preset's intruder position belongs to its own bed size.
     s.bed.intruder_x = given(o_intruder_x) ? intruder_x : given(o_width) ? -1.0 : p.intruder_x;
     talus::require_positive("--width", s.bed.width);
@@ -266,30 +294,185 @@ inline std::optional<settings> parse(int argc, char** argv, bool drag = false) {
     talus::require_integer_in_range("--snapshots", s.snapshots, 0, 100);
     s.plots = !no_plots;
     intruder_robust::validate(s.robust, s.drive.dt);
-    talus_programs::prefer_bounded_spinning(threads, argv);  // before anything is written
-    if (show_config) {
-        s.out = fs::path(out);
+    s.show_config = show_config;
+    s.out = fs::path(out);
+    if (given(o_save_bed)) s.save_bed = fs::path(save_bed);
+    if (s.robust.resume && s.drive.duration == 0.0) throw usage_error("--resume", "--duration 0 leaves nothing to continue");
+    return s;
+}
+
+/// Flags that may differ between a run and its --resume: they change neither the physics nor the outputs.
+inline bool may_change_on_resume(const std::string& flag) {
+    static const std::set<std::string> flags{"--resume", "--threads", "--quiet", "--no-plots", "--print-config", "--force"};
+    return flags.count(flag) != 0;
+}
+inline bool is_path_flag(const std::string& flag) {
+    return flag == "--bed" || flag == "--out" || flag == "--checkpoint" || flag == "--save-bed";
+}
+inline std::string absolute_text(const std::string& path) { return fs::absolute(fs::path(path)).lexically_normal().string(); }
+
+/// The run's flags as a checkpoint keeps them (one token per line): everything but the flags that
+/// may change, paths absolute, and --out always, so that `--resume FILE` alone, from any folder,
+/// continues the same run.
+inline std::string saved_arguments(const settings& s) {
+    std::string text;
+    const auto token = [&](const std::string& t) { text += t + "\n"; };
+    for (const auto& [flag, values] : s.given) {
+        if (may_change_on_resume(flag) || flag == "--out") continue;
+        token(flag);
+        for (const auto& v : values) token(is_path_flag(flag) ? absolute_text(v) : v);
+    }
+    token("--out");
+    token(absolute_text(s.out.string()));
+    return text;
+}
+
+inline std::vector<std::string> split_lines(const std::string& text) {
+    std::vector<std::string> out;
+    std::size_t begin = 0;
+    for (std::size_t end; (end = text.find('\n', begin)) != std::string::npos; begin = end + 1) out.push_back(text.substr(begin, end - begin));
+    return out;
+}
+
+/// With --resume FILE of a checkpoint that carries its run's flags: the run's settings, with the
+/// flags that may change taken from this command line; any other flag given here must repeat the
+/// run's value (a different one is refused, naming it). Without such a record (an older file): as given.
+inline settings merge_with_checkpoint(settings now, bool drag) {
+    talus::io::checkpoint_extra extra;
+    try {
+        extra = talus::io::read_checkpoint_extra(*now.robust.resume);
+    } catch (const talus::invalid_parameter& e) {
+        const std::string file = now.robust.resume->string(), message = e.what();
+        throw usage_error("--resume", message.rfind(file + ": ", 0) == 0 ? message : file + ": " + message);
+    }
+    if (!extra.contains("intruder.arguments")) return now;
+    const std::string file = now.robust.resume->string();
+    const std::string program = extra.contains("intruder.program") ? extra.get_string("intruder.program") : program_name();
+    if (program != program_name())
+        throw usage_error("--resume", file + ": a checkpoint of a '" + program + "' run: continue it with " + program + " --resume " + file);
+    std::vector<std::string> args = split_lines(extra.get_string("intruder.arguments"));
+    auto original = parse_arguments(args, drag);
+    if (!original) throw usage_error("--resume", file + ": the stored flags ask for help");
+    const auto same = [&](const std::string& flag, const std::vector<std::string>& a, const std::vector<std::string>& b) {
+        if (!is_path_flag(flag)) return a == b;
+        if (a.size() != b.size()) return false;
+        for (std::size_t k = 0; k < a.size(); ++k)
+            if (absolute_text(a[k]) != absolute_text(b[k])) return false;
+        return true;
+    };
+    for (const auto& [flag, values] : now.given) {
+        if (may_change_on_resume(flag)) continue;
+        const auto it = original->given.find(flag);
+        if (it != original->given.end() && same(flag, values, it->second)) continue;
+        std::string was;
+        if (it != original->given.end())
+            for (const auto& v : it->second) was += " " + v;
+        throw usage_error(flag, it == original->given.end()
+                                    ? "the interrupted run was started without it; --resume FILE continues the run as it was started "
+                                      "(only --threads, --quiet, --no-plots, --force may be given)"
+                                    : "the interrupted run was started with " + flag + was +
+                                          "; --resume FILE continues the run as it was started (drop " + flag + ")");
+    }
+    for (const auto& [flag, values] : now.given) {
+        if (!may_change_on_resume(flag)) continue;
+        args.push_back(flag);
+        args.insert(args.end(), values.begin(), values.end());
+    }
+    auto merged = parse_arguments(args, drag);
+    if (!merged) throw usage_error("--resume", file + ": the stored flags ask for help");
+    return std::move(*merged);
+}
+
+/// Whether a file can be created in `dir` (tried: permission bits say nothing for root, or on a
+/// read-only or virtual file system).
+inline bool can_create_in(const fs::path& dir) {
+    const fs::path probe = dir / (".intruder-write-test-" + std::to_string(::getpid()));
+    std::error_code ec;
+    bool ok = false;
+    {
+        std::ofstream test(probe);
+        ok = test && (test << "x") && test.flush();
+    }
+    fs::remove(probe, ec);
+    return ok;
+}
+
+/// The output directory this process made or locked: a refused run (exit 2) takes them back.
+struct output_claim {
+    fs::path dir;
+    bool created = false, locked = false;
+};
+inline output_claim& claimed_output() {
+    static output_claim claim;
+    return claim;
+}
+inline void release_claimed_output() {
+    auto& c = claimed_output();
+    std::error_code ec;
+    if (c.locked) fs::remove(c.dir / ".run.lock", ec);
+    if (c.created && fs::is_empty(c.dir, ec)) fs::remove(c.dir, ec);
+    c = {};
+}
+
+/// Makes --out (and takes its run lock), checks every output path, and clears what an earlier
+/// run left there; before any work.
+inline void prepare_outputs(settings& s) {
+    const std::string out = s.out.string();
+    std::error_code ec;
+    claimed_output() = {s.out, !fs::exists(s.out, ec), false};
+    fs::create_directories(s.out, ec);
+    if (ec || !fs::is_directory(s.out)) throw usage_error("--out", "cannot create directory '" + out + "'");
+    if (!can_create_in(s.out)) throw usage_error("--out", "directory '" + out + "' is not writable");
+    std::string holder;
+    auto lock = talus_programs::directory_lock::try_acquire(s.out, holder);
+    if (!lock) throw usage_error("--out", talus_programs::locked_message(s.out, holder));
+    s.lock = std::make_shared<talus_programs::directory_lock>(std::move(*lock));
+    claimed_output().locked = true;
+    if (s.save_bed) {
+        const fs::path parent = s.save_bed->has_parent_path() ? s.save_bed->parent_path() : fs::path(".");
+        if (!fs::is_directory(parent, ec)) throw usage_error("--save-bed", "directory '" + parent.string() + "' does not exist");
+        if (fs::is_directory(*s.save_bed, ec)) throw usage_error("--save-bed", "'" + s.save_bed->string() + "' is a directory");
+        if (!can_create_in(parent)) throw usage_error("--save-bed", "directory '" + parent.string() + "' is not writable");
+    }
+    if (!s.robust.checkpoint) {
+        s.robust.checkpoint = s.out / "run.checkpoint";
+        s.robust.checkpoint_by_default = true;
+    }
+    intruder_robust::validate_paths(s.robust);
+    // Writers killed earlier left hidden temporaries; the lock says no other process owns them.
+    for (const fs::path& dir : {s.out, s.out / "vtk", s.out / "snapshots"}) talus::io::remove_stale_temporaries_in(dir);
+    if (s.robust.resume || s.drive.duration == 0.0) return;
+    if (s.robust.checkpoint_by_default && fs::exists(*s.robust.checkpoint, ec))
+        throw usage_error("--out", "'" + out + "' holds an interrupted run: continue it with " + program_name() + " --resume " +
+                                       s.robust.checkpoint->string() + ", or delete that file to start over");
+    // A new run owns these names in --out (bed.data stays: it is the bed cache, checked by key).
+    std::string cleared;
+    for (const char* name : {"trajectory.csv", "trajectory.csv.partial", "summary.json", "particles.dump", "particles.dump.partial",
+                             "particles.pvd", "vtk", "snapshots", "rise.png", "snapshots.png", "last_good.checkpoint", "last_good.vtp"}) {
+        const fs::path path = s.out / name;
+        if (!fs::exists(fs::symlink_status(path, ec))) continue;
+        fs::remove_all(path, ec);
+        if (ec) throw usage_error("--out", "cannot remove the earlier run's '" + path.string() + "': " + ec.message());
+        cleared += std::string(cleared.empty() ? "" : ", ") + name + (fs::path(name).has_extension() ? "" : "/");
+    }
+    if (!cleared.empty() && !s.quiet) std::cerr << said("cleared the earlier run's outputs in ") << out << ": " << cleared << "\n";
+}
+
+/// Parses and validates the command line, merges a --resume checkpoint's flags and prepares the
+/// output directory. Returns nullopt after --help, --version and --print-config.
+inline std::optional<settings> parse(int argc, char** argv, bool drag = false) {
+    auto parsed = parse_arguments(std::vector<std::string>(argv + 1, argv + argc), drag);
+    if (!parsed) return std::nullopt;
+    settings s = std::move(*parsed);
+    if (s.robust.resume) s = merge_with_checkpoint(std::move(s), drag);
+    talus_programs::prefer_bounded_spinning(s.drive.threads, argv);  // before anything is written
+    if (s.show_config) {
         print_config(std::cout, s);
         return std::nullopt;
     }
-
-    // Files.
-    s.out = fs::path(out);
-    {
-        std::error_code ec;
-        fs::create_directories(s.out, ec);
-        if (ec || !fs::is_directory(s.out)) throw usage_error("--out", "cannot create directory '" + out + "'");
-        const fs::path probe = s.out / (".intruder-write-test-" + std::to_string(::getpid()));
-        { std::ofstream test(probe); if (!test || !(test << "x") || !test.flush()) { fs::remove(probe, ec); throw usage_error("--out", "directory '" + out + "' is not writable"); } }
-        fs::remove(probe, ec);
-    }
-    if (given(o_save_bed)) {
-        s.save_bed = fs::path(save_bed);
-        const fs::path parent = s.save_bed->has_parent_path() ? s.save_bed->parent_path() : fs::path(".");
-        std::error_code ec;
-        if (!fs::is_directory(parent, ec)) throw usage_error("--save-bed", "directory '" + parent.string() + "' does not exist");
-        if (fs::is_directory(*s.save_bed, ec)) throw usage_error("--save-bed", "'" + save_bed + "' is a directory");
-    }
+    prepare_outputs(s);
+    s.robust.program = program_name();
+    s.robust.arguments = saved_arguments(s);
     if (s.drive.duration == 0.0 && !s.save_bed && !s.quiet)
         std::cerr << said("--duration 0 without --save-bed: the bed is prepared and kept in ") << (s.out / "bed.data").string() << " only\n";
     return s;
@@ -397,10 +580,30 @@ inline nlohmann::json bed_json(const sc::bed_metrics& m, const sc::physics& ph, 
     return j;
 }
 
+/// The plotting script: $INTRUDER_PLOT_SCRIPT, else plot_intruder.py in INTRUDER_SCRIPT_DIR
+/// relative to this program's folder (so an installed or moved program finds its own).
+inline fs::path plot_script() {
+    const char* env = std::getenv("INTRUDER_PLOT_SCRIPT");
+    if (env && *env) return fs::path(env);
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    return (exe.parent_path() / INTRUDER_SCRIPT_DIR / "plot_intruder.py").lexically_normal();
+}
+
+/// A wait status from std::system in words.
+inline std::string wait_status_text(int status, const std::string& python) {
+    if (status == -1) return "could not start a shell";
+    if (WIFEXITED(status)) {
+        const int code = WEXITSTATUS(status);
+        return "exit status " + std::to_string(code) + (code == 127 ? ": " + python + " not found" : std::string());
+    }
+    if (WIFSIGNALED(status)) return "killed by " + talus_programs::interrupted::signal_name(WTERMSIG(status));
+    return "wait status " + std::to_string(status);
+}
+
 /// Runs the plotting script on the output directory; false (with a warning) when it fails.
 inline bool make_plots(const fs::path& out, bool quiet) {
-    const char* env = std::getenv("INTRUDER_PLOT_SCRIPT");
-    const fs::path script = env && *env ? fs::path(env) : fs::path(INTRUDER_PLOT_SCRIPT);
+    const fs::path script = plot_script();
     const char* python_env = std::getenv("INTRUDER_PYTHON");
     const std::string python = python_env && *python_env ? python_env : "/usr/bin/python3";
     std::error_code ec;
@@ -417,7 +620,7 @@ inline bool make_plots(const fs::path& out, bool quiet) {
                                 (quiet ? " > /dev/null" : "");
     const int status = std::system(command.c_str());
     if (status != 0) {
-        std::cerr << said("warning: the plotting script failed (status ") << status << "); no pictures\n";
+        std::cerr << said("warning: the plotting script failed (") << wait_status_text(status, python) << "); no pictures\n";
         return false;
     }
     return true;
@@ -438,13 +641,20 @@ int run(int argc, char** argv, const std::string& model_name, const std::string&
     const auto refused = [&] {
         std::error_code ec;
         if (bed_copy) fs::remove(*bed_copy, ec);
+        release_claimed_output();
         return 2;
     };
+    // Outside the try: an error ends the progress line before it is printed.
+    std::optional<progress_line> progress_holder;
+    const auto end_progress = [&] {
+        if (progress_holder) progress_holder->done();
+    };
+    talus_programs::catch_interrupts();
     try {
         const auto parsed = parse(argc, argv, drag);
         if (!parsed) return 0;
         const settings& s = *parsed;
-        progress_line progress(!s.quiet);
+        progress_line& progress = progress_holder.emplace(!s.quiet);
         const auto program_start = std::chrono::steady_clock::now();
 
         // The bed: loaded, cached in the output directory, or prepared.
@@ -491,6 +701,7 @@ int run(int argc, char** argv, const std::string& model_name, const std::string&
                           talus::io::format_number(s.bed.depth) + " d (seed " + std::to_string(s.bed.seed) + ")");
             const auto start = std::chrono::steady_clock::now();
             auto observe = [&](const sc::settle_progress& p) {
+                talus_programs::throw_if_interrupted("while preparing the bed");
                 const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
                 progress.show(talus_programs::settle_text(program_name(), p.stage, p.time, p.kinetic_energy_per_particle,
                                                           p.target, wall));
@@ -581,7 +792,14 @@ int run(int argc, char** argv, const std::string& model_name, const std::string&
             std::cerr << "\n";
         }
         return 0;
+    } catch (const talus_programs::interrupted& e) {
+        end_progress();
+        std::cerr << said(e.what());
+        if (e.checkpoint.empty()) std::cerr << "; nothing to resume\n";
+        else std::cerr << "; the run is saved in " << e.checkpoint << ": continue it with " << program_name() << " --resume " << e.checkpoint << "\n";
+        return e.exit_code();
     } catch (const usage_error& e) {
+        end_progress();
         std::cerr << said(e.what()) << "\n";
         return refused();
     } catch (const talus::invalid_parameter& e) {
@@ -593,13 +811,16 @@ int run(int argc, char** argv, const std::string& model_name, const std::string&
             {"threads", "--threads"},     {"speed", "--speed"},         {"ramp time", "--ramp-time"}};
         const auto flag = flags.find(e.parameter());
         const std::string message = e.what();
+        end_progress();
         std::cerr << program_name() << ": "
                   << (flag == flags.end() ? message : flag->second + message.substr(e.parameter().size())) << "\n";
         return refused();
     } catch (const talus::simulation_failure& e) {
+        end_progress();
         std::cerr << said("simulation failed: ") << e.what() << "\n";
         return 1;
     } catch (const std::exception& e) {
+        end_progress();
         std::cerr << said("error: ") << e.what() << "\n";
         return 1;
     }

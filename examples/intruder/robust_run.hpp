@@ -16,6 +16,7 @@
 #include <talus/scenario/scenario.hpp>
 #include <talus/theory/time_step.hpp>
 
+#include "../common/interrupt.hpp"        // checkpoint and stop on SIGINT, SIGTERM, SIGHUP
 #include "../common/time_step_check.hpp"  // the time-step check, shared with phase_diagram
 
 #include <CLI/CLI.hpp>
@@ -43,19 +44,34 @@ namespace sc = talus::scenario;
 
 struct options {
     std::optional<fs::path> checkpoint, resume;
-    std::optional<double> checkpoint_every;  ///< simulated seconds; none: only at the end
+    std::optional<double> checkpoint_every;  ///< simulated seconds; none: every checkpoint_wall_seconds
+    /// No --checkpoint: the program checkpoints to OUT/run.checkpoint anyway (removed when the run
+    /// completes), so that a long run can always be resumed.
+    bool checkpoint_by_default = false;
+    double checkpoint_wall_seconds = 600.0;  ///< without --checkpoint-every
+    std::string program;    ///< stored in checkpoints: --resume FILE alone continues the run
+    std::string arguments;  ///< the run's flags, one per line, paths absolute
     std::optional<double> vtk_every;         ///< none: no VTK frames
     std::optional<double> dump_every;        ///< none: no LAMMPS dump
     bool force = false;             ///< run a dt the time-step check refuses
 };
 
+/// A number for a message: 6 significant digits.
+inline std::string short_number(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", v);
+    return text;
+}
+
 /// Registers the flags on the program's CLI::App.
 inline void add_options(CLI::App& app, options& o) {
     app.add_option_function<std::string>("--checkpoint", [&o](const std::string& v) { o.checkpoint = fs::path(v); },
-                                         "write the complete state to this file (atomically) every --checkpoint-every s and at the end");
-    app.add_option("--checkpoint-every", o.checkpoint_every, "simulated time between checkpoints [s] (needs --checkpoint)");
+                                         "write the complete state to this file (atomically) every --checkpoint-every s and at the end "
+                                         "(default OUT/run.checkpoint, every 10 wall minutes and on SIGINT/SIGTERM/SIGHUP, removed when the run completes)");
+    app.add_option("--checkpoint-every", o.checkpoint_every, "simulated time between checkpoints [s] (default: every 10 wall minutes)");
     app.add_option_function<std::string>("--resume", [&o](const std::string& v) { o.resume = fs::path(v); },
-                                         "continue an interrupted run from this checkpoint (give the same flags as the run)");
+                                         "continue an interrupted run from its checkpoint: the file carries the run's flags "
+                                         "(only --threads, --quiet, --no-plots may be given again, or a flag with its value unchanged)");
     app.add_option("--vtk-every", o.vtk_every, "simulated time between ParaView frames (OUT/vtk/*.vtp, OUT/particles.pvd) [s]");
     app.add_option("--dump-every", o.dump_every, "simulated time between LAMMPS dump frames (OUT/particles.dump) [s]");
     app.add_flag("--force", o.force, "run a --dt the time-step check refuses");
@@ -68,21 +84,25 @@ inline void validate(const options& o, double dt) {
         talus::require_positive(flag, *v);
         if (*v < dt * (1.0 - 1e-9)) throw talus::invalid_parameter(flag, "must not be shorter than --dt");
     };
-    if (!o.checkpoint && o.checkpoint_every) throw talus::invalid_parameter("--checkpoint-every", "needs --checkpoint FILE");
     interval("--checkpoint-every", o.checkpoint_every);
     interval("--vtk-every", o.vtk_every);
     interval("--dump-every", o.dump_every);
+    if (o.resume) {
+        std::error_code ec;
+        if (!fs::is_regular_file(*o.resume, ec) || !std::ifstream(*o.resume))
+            throw talus::invalid_parameter("--resume", "cannot read '" + o.resume->string() + "'");
+    }
+}
+
+/// Checks the checkpoint's folder; after the output directory exists (the default checkpoint,
+/// or --checkpoint OUT/FILE, goes there).
+inline void validate_paths(const options& o) {
     if (o.checkpoint) {
         const fs::path parent = o.checkpoint->has_parent_path() ? o.checkpoint->parent_path() : fs::path(".");
         std::error_code ec;
         if (!fs::is_directory(parent, ec)) throw talus::invalid_parameter("--checkpoint", "directory '" + parent.string() + "' does not exist");
         if (fs::is_directory(*o.checkpoint, ec)) throw talus::invalid_parameter("--checkpoint", "'" + o.checkpoint->string() + "' is a directory");
         if (::access(parent.c_str(), W_OK) != 0) throw talus::invalid_parameter("--checkpoint", "directory '" + parent.string() + "' is not writable");
-    }
-    if (o.resume) {
-        std::error_code ec;
-        if (!fs::is_regular_file(*o.resume, ec) || !std::ifstream(*o.resume))
-            throw talus::invalid_parameter("--resume", "cannot read '" + o.resume->string() + "'");
     }
 }
 
@@ -240,6 +260,8 @@ sc::run_result run(const sc::physics& ph, const sc::bed& b, const sc::drive_spec
     const auto save = [&](const fs::path& file, const Simulation& state) {
         talus::io::checkpoint_extra extra;
         extra.put("intruder.fingerprint", print);
+        extra.put("intruder.program", o.program);
+        extra.put("intruder.arguments", o.arguments);
         extra.put("intruder.samples", sc::flatten_samples(result.samples));
         extra.put("intruder.trajectory_bytes", trajectory->durable_size());
         extra.put("intruder.dump_bytes", dump ? dump->durable_size() : std::uint64_t{0});
@@ -254,6 +276,7 @@ sc::run_result run(const sc::physics& ph, const sc::bed& b, const sc::drive_spec
         extra.put("intruder.snapshot_index", index);
         talus::io::save_checkpoint(state, file, extra);
     };
+    auto last_checkpoint = std::chrono::steady_clock::now();
     // Everything due at the current step, in a fixed order; the checkpoint last.
     const auto events = [&](bool first) {
         const std::uint64_t done = sim.step_count();
@@ -268,7 +291,10 @@ sc::run_result run(const sc::physics& ph, const sc::bed& b, const sc::drive_spec
         }
         if (vtk && (done % vtk_every == 0 || done == steps)) vtk->write_frame(p, sim.time());
         if (dump && (done % dump_every == 0 || done == steps)) dump->write_frame(static_cast<std::int64_t>(done), sim.time(), p);
-        if (o.checkpoint && !first && ((checkpoint_every && done % checkpoint_every == 0) || done == steps)) save(*o.checkpoint, sim);
+        if (o.checkpoint && !first && ((checkpoint_every && done % checkpoint_every == 0) || (done == steps && !o.checkpoint_by_default))) {
+            save(*o.checkpoint, sim);
+            last_checkpoint = std::chrono::steady_clock::now();
+        }
     };
     if (!o.resume) events(true);
     progress(sim.time(), sim.step_count(), steps);
@@ -299,10 +325,32 @@ sc::run_result run(const sc::physics& ph, const sc::bed& b, const sc::drive_spec
         events(false);
         last_good = sim;
         progress(sim.time(), sim.step_count(), steps);
+        if (o.checkpoint && sim.step_count() < steps) {
+            const auto now = std::chrono::steady_clock::now();
+            if (const int number = talus_programs::pending_signal()) {
+                save(*o.checkpoint, sim);
+                throw talus_programs::interrupted(number, o.checkpoint->string(),
+                                                  "at t = " + short_number(sim.time()) + " s (step " +
+                                                      std::to_string(sim.step_count()) + " of " + std::to_string(steps) + ")");
+            }
+            if (!checkpoint_every && std::chrono::duration<double>(now - last_checkpoint).count() >= o.checkpoint_wall_seconds) {
+                save(*o.checkpoint, sim);
+                last_checkpoint = now;
+            }
+        }
+    }
+    if (o.checkpoint_by_default) {
+        std::error_code ec;
+        fs::remove(*o.checkpoint, ec);  // the run is complete: nothing to resume
     }
     trajectory->finish();
     if (dump) dump->finish();
-    if (!snapshot_index.empty()) talus::io::write_csv(out / "snapshots" / "index.csv", {"k", "t", "step"}, snapshot_index);
+    if (!snapshot_index.empty()) {
+        std::string index = "k,t,step\n";  // k and step as integers
+        for (const auto& r : snapshot_index)
+            index += std::to_string(std::llround(r[0])) + "," + talus::io::format_number(r[1]) + "," + std::to_string(std::llround(r[2])) + "\n";
+        talus::io::write_file_atomically(out / "snapshots" / "index.csv", index);
+    }
 
     result.steps = steps;
     result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -59,7 +59,7 @@ intruder_case("--depth below the bed" "--depth|300|${out}" 2 STDERR "--depth.*do
 intruder_case("zero --depth" "--depth|0|${out}" 2 STDERR "^intruder: --depth: must be positive and finite, got 0" ONE_ERROR_LINE)
 intruder_case("too few --particles for the width: no depth fits"
   "--particles|60|--width|10|--depth|4|${out}" 2 STDERR "^intruder: --particles: .*at least 93 discs" ONE_ERROR_LINE)
-intruder_case("negative --seed" "--seed|-1|${out}" 2 STDERR "--seed" ONE_ERROR_LINE)
+intruder_case("negative --bed-seed" "--bed-seed|-1|${out}" 2 STDERR "--bed-seed" ONE_ERROR_LINE)
 intruder_case("zero --threads" "--threads|0|${out}" 2 STDERR "^intruder: --threads: must lie in 1..1024, got 0" ONE_ERROR_LINE)
 intruder_case("too many --snapshots" "--snapshots|101|${out}" 2 STDERR "^intruder: --snapshots: must lie in 0..100, got 101" ONE_ERROR_LINE)
 intruder_case("--sample-every below --dt" "--sample-every|1e-9|${out}" 2 STDERR "--sample-every" ONE_ERROR_LINE)
@@ -67,6 +67,10 @@ intruder_case("unknown --preset" "--preset|huge|${out}" 2 STDERR "--preset" ONE_
 intruder_case("missing --bed file" "--bed|${work}/no-such-bed.data|${out}" 2 STDERR "--bed" ONE_ERROR_LINE)
 intruder_case("unwritable --out" "--out|/proc/intruder-cannot-write-here" 2 STDERR "--out" ONE_ERROR_LINE)
 intruder_case("--save-bed into a missing directory" "--save-bed|${work}/no/such/dir/bed.data|${out}" 2 STDERR "--save-bed" ONE_ERROR_LINE)
+intruder_case("--save-bed where no file can be created, refused before any work"
+  "--save-bed|/proc/bed.data|${out}" 2 STDERR "^intruder: --save-bed: directory '/proc' is not writable" ONE_ERROR_LINE ABSENT_PATH ${work}/refused)
+intruder_case("--version" "--version" 0 STDOUT "^intruder [(]talus [0-9]+[.][0-9]+[.][0-9]+[)]")
+intruder_case("--version" "--version" 0 STDOUT "^drag [(]talus [0-9]+[.][0-9]+[.][0-9]+[)]" TOOL drag)
 
 # --print-config prints the resolved parameters (key=value, in this order) and exits 0 without
 # running or writing anything: the presets' values without running them.
@@ -81,10 +85,14 @@ intruder_case("--preset demo --print-config: the reduced bed at dt = 5e-7 s"
 intruder_case("--print-config: flags override the preset"
   "--preset|paper|--particles|500|--dt|2e-7|--print-config|--out|${work}/print-config" 0
   STDOUT "preset=paper\nparticles=500\nwidth_d=200\n.*dt=2e-07\nsteps=50000000\n" ABSENT_PATH ${work}/print-config)
+intruder_case("--print-config: diameters, densities, masses, wall friction"
+  "--preset|paper|--print-config|--out|${work}/print-config" 0
+  STDOUT "diameter_min=0[.]008\ndiameter_max=0[.]012\nbed_density=2500\nbed_disc_mass_mean_diameter=0[.]00130899[0-9]*\nintruder_density=1000\nintruder_mass=0[.]113097[0-9]*\n.*friction_wall=0[.]3\n"
+  ABSENT_PATH ${work}/print-config)
 intruder_case("--print-config still refuses bad values" "--dt|0|--print-config|${out}" 2 STDERR "--dt" ONE_ERROR_LINE)
 
 # A tiny bed (150 discs, 12 d wide, intruder 5.5 d deep): prepare and save only.
-set(tiny --particles|150|--width|12|--depth|5.5|--seed|3|--quiet)
+set(tiny --particles|150|--width|12|--depth|5.5|--bed-seed|3|--quiet)
 add_test(NAME "intruder cli: --duration 0 --save-bed prepares and saves the bed only"
   COMMAND ${CMAKE_COMMAND} -DTOOL=${tool} "-DARGS=${tiny}|--duration|0|--save-bed|${work}/tiny.data|--out|${work}/prepare"
           -DEXPECT_RC=0 -P ${run_case})
@@ -132,6 +140,12 @@ intruder_case("--integrator verlet-implicit above 2 m/s: 1e-5 s"
 intruder_case("unknown --integrator" "--integrator|rk45|${out}" 2 STDERR "--integrator" ONE_ERROR_LINE)
 intruder_case("a frequency the step cannot resolve" "--frequency|1e9|${out}" 2
   STDERR "^intruder: --frequency: f = 1e[+]09 Hz: its period 1/f spans 0[.]002 steps" ONE_ERROR_LINE)
+
+# An installed program, its prefix moved, finds its plotting script (share/talus/, relative to bin/).
+add_test(NAME "intruder cli: installed and moved, it draws its pictures; a missing python is named"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/installed_plots.sh ${CMAKE_BINARY_DIR} ${work}/tiny.data ${work}/installed)
+set_tests_properties("intruder cli: installed and moved, it draws its pictures; a missing python is named" PROPERTIES
+  FIXTURES_REQUIRED intruder_tiny_bed)
 
 # The progress line on stderr (simulated time, %, steps/s, ETA; the last one is always printed) and
 # --quiet turning it off: 2000 steps from the saved bed.

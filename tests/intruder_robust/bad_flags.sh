@@ -19,18 +19,24 @@ awk '/^# talus/ { next }
      /^Atoms/ { atoms = NR }
      atoms && NR == atoms + 4 { $6 = sprintf("%.17g", $6 + 1e-9) }
      { print }' "$work/bed.data" > "$work/other_bed.data"
-# The checkpoint with its record intruder.fingerprint renamed and the checksum recomputed.
-python3 - "$work/full.checkpoint" "$work/no_record.checkpoint" <<'PY'
+# The checkpoint with one record renamed and the checksum recomputed: without intruder.fingerprint
+# (refused), and without intruder.arguments (a checkpoint that does not carry its run's flags: they
+# must be given again, and the run's fingerprint decides).
+rename_record() {  # rename_record FROM TO RECORD NEW-NAME
+python3 - "$@" <<'PY'
 import sys
 data = open(sys.argv[1], "rb").read()[:-8]
-old, new = b"intruder.fingerprint", b"intruder.fingerprinX"
-assert old in data
+old, new = sys.argv[3].encode(), sys.argv[4].encode()
+assert old in data and len(old) == len(new)
 data = data.replace(old, new)
 h = 14695981039346656037  # FNV-1a 64 of every byte before it (io/archive.hpp)
 for c in data:
     h = ((h ^ c) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
 open(sys.argv[2], "wb").write(data + h.to_bytes(8, "little"))
 PY
+}
+rename_record "$work/full.checkpoint" "$work/no_arguments.checkpoint" intruder.arguments intruder.argumentX
+rename_record "$work/no_arguments.checkpoint" "$work/no_record.checkpoint" intruder.fingerprint intruder.fingerprinX
 failures=0
 case_() {  # case_ NAME FLAG-REGEX ARGS...
   local name=$1 expect=$2
@@ -56,7 +62,6 @@ case_() {  # case_ NAME FLAG-REGEX ARGS...
     echo "ok   $name: $err"
   fi
 }
-case_ every_without_file '^intruder: --checkpoint-every: needs --checkpoint' --duration 0.01 --checkpoint-every 0.01
 case_ zero_every '^intruder: --checkpoint-every: must be positive and finite, got 0$' --duration 0.01 --checkpoint "$work/x.checkpoint" --checkpoint-every 0
 case_ negative_vtk '^intruder: --vtk-every: must be positive and finite, got -1$' --duration 0.01 --vtk-every -1
 case_ nan_dump '^intruder: --dump-every: must be positive and finite, got nan$' --duration 0.01 --dump-every nan
@@ -66,16 +71,21 @@ case_ checkpoint_is_dir '^intruder: --checkpoint: .* is a directory' --duration 
 case_ resume_missing '^intruder: --resume: cannot read' --duration 0.01 --resume "$work/no-such.checkpoint"
 case_ resume_corrupt '^intruder: --resume: .*checksum mismatch' --duration 0.15 --resume "$work/corrupt.checkpoint"
 case_ resume_foreign '^intruder: --resume: .*not a talus' --duration 0.15 --resume "$work/bed.data"
-case_ resume_other_run '^intruder: --resume: .*checkpoint of another run' --duration 0.2 --resume "$work/full.checkpoint"
+case_ resume_other_run '^intruder: --resume: .*checkpoint of another run' --duration 0.2 --resume "$work/no_arguments.checkpoint"
+# A checkpoint carries its run's flags: one given again must keep its value.
+case_ resume_changed_flag '^intruder: --duration: the interrupted run was started with --duration 0.08; --resume FILE continues the run as it was started \(drop --duration\)$' \
+  --duration 0.2 --resume "$work/full.checkpoint"
+case_ resume_other_out '^intruder: --out: the interrupted run was started with --out .*/run; ' --resume "$work/full.checkpoint"
+case_ resume_duration_zero '^intruder: --resume: --duration 0 leaves nothing to continue$' --duration 0 --resume "$work/no_arguments.checkpoint"
 case_ resume_truncated "^intruder: --resume: $work/truncated.checkpoint: truncated" --duration 0.15 --resume "$work/truncated.checkpoint"
 case_ resume_no_record "^intruder: --resume: $work/no_record.checkpoint: checkpoint record 'intruder.fingerprint': is missing\$" \
   --duration 0.15 --resume "$work/no_record.checkpoint"
 full_run=(--duration 0.08 --sample-every 1e-3 --snapshots 4 --checkpoint-every 0.01 --vtk-every 0.02 --dump-every 0.02)
-case_ resume_wrong_out "^intruder: --resume: $work/full.checkpoint: the interrupted run's partial output '.*/trajectory.csv.partial' is missing: give the --out" \
-  "${full_run[@]}" --checkpoint "$work/x.checkpoint" --resume "$work/full.checkpoint"
+case_ resume_wrong_out "^intruder: --resume: $work/no_arguments.checkpoint: the interrupted run's partial output '.*/trajectory.csv.partial' is missing: give the --out" \
+  "${full_run[@]}" --checkpoint "$work/x.checkpoint" --resume "$work/no_arguments.checkpoint"
 bed_file="$work/other_bed.data"
-case_ resume_other_bed "^intruder: --resume: $work/full.checkpoint: checkpoint of another run .*the bed of the interrupted run" \
-  "${full_run[@]}" --checkpoint "$work/x.checkpoint" --resume "$work/full.checkpoint"
+case_ resume_other_bed "^intruder: --resume: $work/no_arguments.checkpoint: checkpoint of another run .*the bed of the interrupted run" \
+  "${full_run[@]}" --checkpoint "$work/x.checkpoint" --resume "$work/no_arguments.checkpoint"
 bed_file="$work/truncated_bed.data"
 case_ bed_truncated "^intruder: --bed: $work/truncated_bed.data: truncated" --duration 0.01
 bed_file="$work/corrupt_bed.data"

@@ -7,7 +7,7 @@ tool=$1 work=$2
 rm -rf "$work"
 mkdir -p "$work"
 for threads in 1 2; do
-  "$tool" --particles 150 --width 12 --depth 5.5 --seed 3 --duration 0 --threads "$threads" \
+  "$tool" --particles 150 --width 12 --depth 5.5 --bed-seed 3 --duration 0 --threads "$threads" \
     --save-bed "$work/bed-$threads.data" --out "$work/out-$threads" --quiet --no-plots
   grep -q "\"threads\": $threads" "$work/out-$threads/summary.json" ||
     { echo "FAIL: summary.json does not record --threads $threads" >&2; exit 1; }

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # drag_resume.sh DRAG INTRUDER WORK: a drag killed with SIGKILL and resumed ends bit-identical
 # (kill_resume.sh with the drag's flags, in WORK/drag), and the intruder program refuses the
-# drag's checkpoint in one line naming the drag's driver: a checkpoint is resumed only by a program
-# of the same simulation type.
+# drag's checkpoint in one line naming the program that wrote it: a checkpoint is resumed only by a
+# program of the same simulation type.
 set -euo pipefail
 drag=$1 intruder=$2 work=$3
 here=$(dirname "$0")
@@ -16,7 +16,7 @@ if "$intruder" --bed "$work/drag/bed.data" --frequency 10 --duration 0.08 --quie
   echo "FAIL: the intruder program resumed a drag's checkpoint" >&2
   exit 1
 fi
-expected="^intruder: --resume: .*checkpoint of a different simulation type .*driver talus::drive::prescribed_velocity<talus::drive::constant_velocity>;"
+expected="^intruder: --resume: .*full.checkpoint: a checkpoint of a 'drag' run: continue it with drag --resume "
 if [[ $(wc -l < "$work/drag/other.err") -ne 1 ]] || ! grep -q "$expected" "$work/drag/other.err"; then
   echo "FAIL: expected one line matching '$expected', got:" >&2
   cat "$work/drag/other.err" >&2

@@ -173,7 +173,7 @@ public:
         if (in.bad()) fail("read error");
         if (bytes_.size() < detail::archive_magic.size() ||
             std::string_view(bytes_).substr(0, detail::archive_magic.size()) != detail::archive_magic) {
-            fail(bytes_.empty() ? "empty file, not a talus " + kind : "not a talus " + kind + " (unknown file format)");
+            fail(bytes_.empty() ? "empty file, not a " + kind : "not a " + kind + " (unknown file format)");
         }
         // Footer and checksum first: a truncated or corrupt file is reported as such.
         constexpr std::size_t footer = 4 + 8 + 8;

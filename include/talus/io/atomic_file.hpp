@@ -16,6 +16,7 @@
 #include <memory>
 #include <ostream>
 #include <stdexcept>
+#include <vector>
 #include <streambuf>
 #include <string>
 #include <utility>
@@ -321,6 +322,21 @@ inline std::size_t remove_stale_temporaries(const std::filesystem::path& target)
             removed += std::filesystem::remove(entry.path(), ignored) ? 1 : 0;
         }
     }
+    return removed;
+}
+
+/// remove_stale_temporaries for every writer's temporaries in `directory` (".<any>.tmp-<pid>-...").
+inline std::size_t remove_stale_temporaries_in(const std::filesystem::path& directory) {
+    std::size_t removed = 0;
+    std::error_code error;
+    std::vector<std::filesystem::path> targets;
+    for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
+        const std::string name = entry.path().filename().string();
+        const std::size_t mark = name.find(".tmp-");
+        if (name.size() > 1 && name[0] == '.' && mark != std::string::npos && mark > 1)
+            targets.push_back(directory / name.substr(1, mark - 1));
+    }
+    for (const auto& target : targets) removed += remove_stale_temporaries(target);
     return removed;
 }
 

@@ -373,6 +373,19 @@ void save_checkpoint(const Sim& sim, const std::filesystem::path& path, const ch
     w.write(path);
 }
 
+/// The extra records of a checkpoint, without loading its state: what a program needs to know of
+/// the run before it can build the simulation to load it into. Same refusals as load_checkpoint
+/// for a foreign, truncated or corrupt file.
+inline checkpoint_extra read_checkpoint_extra(const std::filesystem::path& path) {
+    const archive_reader r(path, std::string(checkpoint_kind), checkpoint_version);
+    try {
+        return checkpoint_extra::read_from(r);
+    } catch (const invalid_parameter& e) {
+        if (e.parameter() == path.string()) throw;
+        throw invalid_parameter(path.string(), e.what());
+    }
+}
+
 /// Loads a checkpoint written by save_checkpoint into `sim`, which must be constructed with the
 /// same configuration (materials, pair parameters, boundary, gravity, driver target); the
 /// particles, time, history, integrator and driver state are replaced, and the run continues with
