@@ -10,7 +10,7 @@ include(doctest)
 # CTest names a case "<group>: <case>"; `<group> --source-file='*test_io.cpp'` runs one file.
 set(talus_test_groups_physics test_cavity test_collision test_composition test_energy test_gear test_implicit_friction
     test_tangential test_time_step test_validation test_wake)
-set(talus_test_groups_engine test_checkpoint test_determinism test_fast_paths test_health test_io
+set(talus_test_groups_engine test_bed_file test_checkpoint test_determinism test_fast_paths test_health test_io
     test_kernel test_neighbor test_scenario test_smoke)
 
 # talus_add_test_group(NAME FILES... [OPTIONS COMPILE-OPTION...]): FILES (tests/<file>.cpp) as

@@ -2738,6 +2738,21 @@ inline std::size_t remove_stale_temporaries(const std::filesystem::path& target)
     return removed;
 }
 
+/// remove_stale_temporaries for every writer's temporaries in `directory` (".<any>.tmp-<pid>-...").
+inline std::size_t remove_stale_temporaries_in(const std::filesystem::path& directory) {
+    std::size_t removed = 0;
+    std::error_code error;
+    std::vector<std::filesystem::path> targets;
+    for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
+        const std::string name = entry.path().filename().string();
+        const std::size_t mark = name.find(".tmp-");
+        if (name.size() > 1 && name[0] == '.' && mark != std::string::npos && mark > 1)
+            targets.push_back(directory / name.substr(1, mark - 1));
+    }
+    for (const auto& target : targets) removed += remove_stale_temporaries(target);
+    return removed;
+}
+
 /// Writes `path` atomically: `write(std::ostream&)` fills a temporary file in the same directory,
 /// which is fsynced and renamed over `path`. On any failure the target is untouched and no
 /// temporary file is left: I/O failures throw std::runtime_error("<path>: <reason>"); an
@@ -2904,7 +2919,7 @@ public:
         if (in.bad()) fail("read error");
         if (bytes_.size() < detail::archive_magic.size() ||
             std::string_view(bytes_).substr(0, detail::archive_magic.size()) != detail::archive_magic) {
-            fail(bytes_.empty() ? "empty file, not a talus " + kind : "not a talus " + kind + " (unknown file format)");
+            fail(bytes_.empty() ? "empty file, not a " + kind : "not a " + kind + " (unknown file format)");
         }
         // Footer and checksum first: a truncated or corrupt file is reported as such.
         constexpr std::size_t footer = 4 + 8 + 8;
@@ -3435,6 +3450,19 @@ void save_checkpoint(const Sim& sim, const std::filesystem::path& path, const ch
     w.write(path);
 }
 
+/// The extra records of a checkpoint, without loading its state: what a program needs to know of
+/// the run before it can build the simulation to load it into. Same refusals as load_checkpoint
+/// for a foreign, truncated or corrupt file.
+inline checkpoint_extra read_checkpoint_extra(const std::filesystem::path& path) {
+    const archive_reader r(path, std::string(checkpoint_kind), checkpoint_version);
+    try {
+        return checkpoint_extra::read_from(r);
+    } catch (const invalid_parameter& e) {
+        if (e.parameter() == path.string()) throw;
+        throw invalid_parameter(path.string(), e.what());
+    }
+}
+
 /// Loads a checkpoint written by save_checkpoint into `sim`, which must be constructed with the
 /// same configuration (materials, pair parameters, boundary, gravity, driver target); the
 /// particles, time, history, integrator and driver state are replaced, and the run continues with
@@ -3738,6 +3766,7 @@ struct lammps_atom {
     Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
     Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();
     std::array<int, 3> image{};  ///< LAMMPS image flags (periodic wraps); 0 for talus beds
+    std::size_t line = 0;        ///< its line in the file read (for messages); 0 when not read
 };
 
 /// A LAMMPS data file: title line, orthogonal box [lower, upper), atom types, atoms.
@@ -3844,6 +3873,9 @@ public:
         throw invalid_parameter(path_.string() + ":" + std::to_string(line_number_), problem);
     }
     [[noreturn]] void fail_file(const std::string& problem) const { throw invalid_parameter(path_.string(), problem); }
+    [[noreturn]] void fail_at(std::size_t line, const std::string& problem) const {
+        throw invalid_parameter(path_.string() + ":" + std::to_string(line), problem);
+    }
 
     static std::string_view strip_comment(std::string_view line) {
         const std::size_t hash = line.find('#');
@@ -4073,18 +4105,29 @@ inline lammps_data read_lammps_data(const std::filesystem::path& path) {
     // Sections.
     bool have_atoms = false, have_velocities = false;
     std::unordered_map<std::uint32_t, std::size_t> index_of_id;
+    const auto count_mismatch = [&](const char* section, long long lines) {
+        return "the header says " + std::to_string(atom_count) + " atoms, the " + section + " section has " +
+               std::to_string(lines) + " lines";
+    };
     const auto read_section_lines = [&](const char* section, auto&& parse_line) {
         for (long long k = 0; k < atom_count; ++k) {
             if (!in.next_content(content, raw)) {
                 in.fail(std::string("truncated: the ") + section + " section ends after " + std::to_string(k) + " of " +
                         std::to_string(atom_count) + " lines");
             }
-            if (detail::is_section_keyword(content)) {
-                in.fail(std::string("the ") + section + " section has only " + std::to_string(k) + " of " +
-                        std::to_string(atom_count) + " lines before the next section");
-            }
+            if (detail::is_section_keyword(content)) in.fail(count_mismatch(section, k));
             parse_line(detail::line_reader::split(content));
         }
+        // More lines than the header's count: say so, not "unsupported section" at the first extra line.
+        if (!in.next_content(content, raw)) return;
+        if (detail::is_section_keyword(content)) {
+            in.unread();
+            return;
+        }
+        const std::size_t first_extra = in.line_number();
+        long long lines = atom_count + 1;
+        while (in.next_content(content, raw) && !detail::is_section_keyword(content)) ++lines;
+        in.fail_at(first_extra, count_mismatch(section, lines));
     };
     while (in.next_content(content, raw)) {
         const auto w = detail::line_reader::split(content);
@@ -4106,6 +4149,7 @@ inline lammps_data read_lammps_data(const std::filesystem::path& path) {
                             "[ix iy iz]), got " + std::to_string(f.size()));
                 }
                 lammps_atom a{};
+                a.line = in.line_number();
                 a.id = in.integer<std::uint32_t>(f[0], "atom id");
                 if (a.id == 0) in.fail("atom id 0 (LAMMPS ids start at 1)");
                 a.type = in.integer<int>(f[1], "atom type");
@@ -4116,6 +4160,16 @@ inline lammps_data read_lammps_data(const std::filesystem::path& path) {
                 if (!(a.diameter > 0.0)) in.fail("diameter must be positive");
                 a.density = in.real(f[3], "density");
                 if (!(a.density > 0.0)) in.fail("density must be positive");
+                {  // LAMMPS derives the mass and inertia (sphere convention): they must be usable numbers
+                    const double r = 0.5 * a.diameter, m = detail::sphere_mass(r, a.density);
+                    const double inertia = body_model{}.inertia(m, r);
+                    if (!(r > 0.0 && m > 0.0 && std::isfinite(m) && inertia > 0.0 && std::isfinite(inertia) &&
+                          std::isfinite(1.0 / m) && std::isfinite(1.0 / inertia))) {
+                        in.fail("diameter " + format_number(a.diameter) + " and density " + format_number(a.density) +
+                                " give a mass " + format_number(m) + " and inertia " + format_number(inertia) +
+                                " that are not positive finite numbers");
+                    }
+                }
                 for (int c = 0; c < 3; ++c) a.position[c] = in.real(f[4 + c], "coordinate");
                 if (!detail::inside_box(data, a.position)) in.fail("atom " + std::to_string(a.id) + " lies outside the box");
                 if (f.size() == 10) {
@@ -7927,6 +7981,83 @@ std::pair<bed, preparation_report> resize_intruder(const physics& ph, bed b, dou
 
 namespace talus::scenario {
 
+/// Disc overlaps beyond this fraction of the smaller radius are refused at load: the bound of the
+/// runs' health check (simulation::set_health_check), which would stop the run at its first check.
+/// Settled beds are far below it but not tiny: Hertz overlaps grow with depth and softness, and at
+/// E = 5 MPa the committed beds reach 5 % (8 d deep) and 17 % (37 d deep) of the smaller radius;
+/// at E = 70 GPa, 0.01 %.
+inline constexpr double max_bed_overlap = 0.5;
+
+/// Overlaps between the discs of `p`, each relative to the smaller radius of its pair.
+struct overlap_summary {
+    double worst = 0.0;                 ///< largest (0 when no two discs touch)
+    std::size_t first = 0, second = 0;  ///< indices of the worst pair
+    std::size_t above = 0;              ///< pairs whose overlap exceeds the threshold
+};
+
+/// Every overlapping pair in O(N): each disc is entered into the cells of a grid (side two median
+/// radii) that its bounding square covers; a pair is examined in one cell, the lowest of the two
+/// squares' intersection. Discs much larger than the median are compared with all the others.
+inline overlap_summary disc_overlaps(const particle_set<space2>& p, double threshold) {
+    overlap_summary s;
+    const std::size_t n = p.size();
+    if (n < 2) return s;
+    const auto examine = [&](std::size_t i, std::size_t j) {
+        const double reach = p.radius[i] + p.radius[j];
+        const double d2 = (p.position[i] - p.position[j]).squaredNorm();
+        if (!(d2 < reach * reach)) return;
+        const double relative = (reach - std::sqrt(d2)) / std::min(p.radius[i], p.radius[j]);
+        if (relative > threshold) ++s.above;
+        if (relative > s.worst) s = {relative, std::min(i, j), std::max(i, j), s.above};
+    };
+    std::vector<double> radii(p.radius.begin(), p.radius.end());
+    std::nth_element(radii.begin(), radii.begin() + static_cast<std::ptrdiff_t>(n / 2), radii.end());
+    double h = 2.0 * radii[n / 2];
+    double lo_x = p.position[0].x(), lo_y = p.position[0].y(), span = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        lo_x = std::min(lo_x, p.position[i].x() - p.radius[i]);
+        lo_y = std::min(lo_y, p.position[i].y() - p.radius[i]);
+    }
+    for (std::size_t i = 0; i < n; ++i)
+        span = std::max({span, p.position[i].x() + p.radius[i] - lo_x, p.position[i].y() + p.radius[i] - lo_y});
+    h = std::max(h, span / 1e9);  // cell indices fit 32 bits
+    std::vector<std::size_t> large;
+    std::vector<std::array<std::uint32_t, 2>> low(n);
+    std::vector<std::pair<std::uint64_t, std::size_t>> entries;  // (cell, disc)
+    entries.reserve(4 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const double r = p.radius[i];
+        if (r > 8.0 * h) {  // would cover more than 16 x 16 cells
+            large.push_back(i);
+            continue;
+        }
+        const auto cell = [&](double v, double lo) { return static_cast<std::uint32_t>(std::floor((v - lo) / h)); };
+        const std::uint32_t x0 = cell(p.position[i].x() - r, lo_x), x1 = cell(p.position[i].x() + r, lo_x);
+        const std::uint32_t y0 = cell(p.position[i].y() - r, lo_y), y1 = cell(p.position[i].y() + r, lo_y);
+        low[i] = {x0, y0};
+        for (std::uint32_t cx = x0; cx <= x1; ++cx)
+            for (std::uint32_t cy = y0; cy <= y1; ++cy) entries.emplace_back((std::uint64_t{cx} << 32) | cy, i);
+    }
+    std::sort(entries.begin(), entries.end());
+    for (std::size_t a = 0; a < entries.size();) {
+        std::size_t b = a;
+        while (b < entries.size() && entries[b].first == entries[a].first) ++b;
+        const auto cx = static_cast<std::uint32_t>(entries[a].first >> 32), cy = static_cast<std::uint32_t>(entries[a].first);
+        for (std::size_t u = a; u < b; ++u)
+            for (std::size_t v = u + 1; v < b; ++v) {
+                const std::size_t i = entries[u].second, j = entries[v].second;
+                if (std::max(low[i][0], low[j][0]) == cx && std::max(low[i][1], low[j][1]) == cy) examine(i, j);
+            }
+        a = b;
+    }
+    std::vector<char> is_large(n, 0);
+    for (std::size_t i : large) is_large[i] = 1;
+    for (std::size_t i : large)
+        for (std::size_t j = 0; j < n; ++j)
+            if (j != i && (!is_large[j] || j > i)) examine(i, j);
+    return s;
+}
+
 /// Writes `b` to `path` (atomically). `title` goes on the file's first line.
 inline void save_bed(const std::filesystem::path& path, const bed& b, const std::string& title) {
     if (!b.has_intruder()) throw invalid_parameter("bed", "has no intruder");
@@ -7948,13 +8079,30 @@ inline void save_bed(const std::filesystem::path& path, const bed& b, const std:
 /// Reads a bed: exactly one type-2 atom (the intruder), the others bed discs (type 1). The box's
 /// xlo/xhi are the walls and ylo the floor; the container is moved to [0, xhi - xlo] x [0, inf).
 /// Masses and inertias follow LAMMPS's and talus's sphere convention (m = 4/3 pi r^3 rho, I = 2/5 m r^2).
+/// Refused (talus::invalid_parameter naming the file, and the line when one line is at fault): what
+/// read_lammps_data refuses, other than 2 types or 1 intruder, out-of-plane values, a disc beyond a
+/// wall or the floor by more than half its radius, two discs overlapping by more than
+/// max_bed_overlap of the smaller radius.
 inline bed load_bed(const std::filesystem::path& path) {
     const auto data = io::read_lammps_data(path);
     const std::string where = path.string();
     if (data.atom_types > 2) throw invalid_parameter(where, "has " + std::to_string(data.atom_types) + " atom types; a bed has 2 (1 = disc, 2 = intruder)");
+    const auto at = [&](std::uint32_t id) {  // "<file>:<line>" of atom `id`
+        for (const auto& a : data.atoms)
+            if (a.id == id && a.line > 0) return where + ":" + std::to_string(a.line);
+        return where;
+    };
+    for (const auto& a : data.atoms)
+        if (a.position.z() != 0.0 || a.velocity.z() != 0.0 || a.angular_velocity.x() != 0.0 || a.angular_velocity.y() != 0.0)
+            throw invalid_parameter(at(a.id), "atom " + std::to_string(a.id) +
+                                                  " has a z, vz, wx or wy that is not 0 (a bed is 2D)");
     bed b;
     b.width = data.upper[0] - data.lower[0];
-    io::append_particles(data, b.particles, {bed_material, intruder_material});
+    try {
+        io::append_particles(data, b.particles, {bed_material, intruder_material});
+    } catch (const invalid_parameter& e) {
+        throw invalid_parameter(where, e.what());
+    }
     std::size_t intruders = 0;
     for (std::size_t i = 0; i < b.particles.size(); ++i) {
         if (b.particles.material[i] == intruder_material) b.intruder = i, ++intruders;
@@ -7968,8 +8116,21 @@ inline bed load_bed(const std::filesystem::path& path) {
         const auto& x = b.particles.position[i];
         const double r = b.particles.radius[i];
         if (x.x() - r < -0.5 * r || x.x() + r > b.width + 0.5 * r || x.y() - r < -0.5 * r)
-            throw invalid_parameter(where, "atom " + std::to_string(b.particles.id[i] + 1) +
-                                               " overlaps a wall or the floor by more than half its radius");
+            throw invalid_parameter(at(b.particles.id[i] + 1), "atom " + std::to_string(b.particles.id[i] + 1) +
+                                                                  " overlaps a wall or the floor by more than half its radius");
+    }
+    const overlap_summary o = disc_overlaps(b.particles, max_bed_overlap);
+    if (o.above > 0) {
+        const std::uint32_t i = b.particles.id[o.first] + 1, j = b.particles.id[o.second] + 1;
+        char amount[64];
+        std::snprintf(amount, sizeof amount, "%.3g %%", 100.0 * o.worst);
+        const bool same = b.particles.position[o.first] == b.particles.position[o.second];
+        throw invalid_parameter(
+            where, "atoms " + std::to_string(i) + " and " + std::to_string(j) +
+                       (same ? " have the same centre" : std::string(" overlap by ") + amount + " of the smaller radius") +
+                       ": not a settled bed (" + std::to_string(o.above) + (o.above == 1 ? " pair overlaps" : " pairs overlap") +
+                       " by more than the " + std::to_string(static_cast<int>(100.0 * max_bed_overlap)) +
+                       " % a run allows)");
     }
     return b;
 }

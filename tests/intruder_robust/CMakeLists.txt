@@ -65,3 +65,19 @@ set_tests_properties("intruder robust: a bed prepared on 1 and on 2 threads is b
 
 add_test(NAME "intruder robust: several threads restart with bounded OpenMP spinning unless the caller chose the waits"
          COMMAND ${here}/wait_policy.sh ${tool})
+
+add_test(NAME "intruder robust: a bed with coincident or overlapping discs is refused at load, exit 2, one line, no trajectory"
+         COMMAND ${here}/overlapping_bed.sh ${tool} ${PROJECT_SOURCE_DIR}/tests/phase_diagram_cli/tiny_bed.data
+                 ${CMAKE_CURRENT_BINARY_DIR}/overlapping-bed)
+
+# Busy loops on every core for a fraction of a second: run alone, so that no other case shares them.
+add_test(NAME "intruder robust: several threads on a busy machine restart with passive OpenMP waits"
+         COMMAND ${here}/wait_policy_busy.sh ${tool})
+set_tests_properties("intruder robust: several threads on a busy machine restart with passive OpenMP waits"
+                     PROPERTIES RUN_SERIAL TRUE)
+
+# Signals, --resume FILE alone, one run per --out, an earlier run's outputs cleared.
+add_test(NAME "intruder robust: SIGTERM INT HUP checkpoint and exit 128+n, --resume FILE alone finishes byte-identical, busy --out refused"
+         COMMAND ${here}/interrupt_resume.sh ${tool} ${work})
+set_tests_properties("intruder robust: SIGTERM INT HUP checkpoint and exit 128+n, --resume FILE alone finishes byte-identical, busy --out refused"
+                     PROPERTIES FIXTURES_REQUIRED intruder_robust_bed)

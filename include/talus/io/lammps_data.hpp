@@ -62,6 +62,7 @@ struct lammps_atom {
     Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
     Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();
     std::array<int, 3> image{};  ///< LAMMPS image flags (periodic wraps); 0 for talus beds
+    std::size_t line = 0;        ///< its line in the file read (for messages); 0 when not read
 };
 
 /// A LAMMPS data file: title line, orthogonal box [lower, upper), atom types, atoms.
@@ -168,6 +169,9 @@ public:
         throw invalid_parameter(path_.string() + ":" + std::to_string(line_number_), problem);
     }
     [[noreturn]] void fail_file(const std::string& problem) const { throw invalid_parameter(path_.string(), problem); }
+    [[noreturn]] void fail_at(std::size_t line, const std::string& problem) const {
+        throw invalid_parameter(path_.string() + ":" + std::to_string(line), problem);
+    }
 
     static std::string_view strip_comment(std::string_view line) {
         const std::size_t hash = line.find('#');
@@ -397,18 +401,29 @@ inline lammps_data read_lammps_data(const std::filesystem::path& path) {
     // Sections.
     bool have_atoms = false, have_velocities = false;
     std::unordered_map<std::uint32_t, std::size_t> index_of_id;
+    const auto count_mismatch = [&](const char* section, long long lines) {
+        return "the header says " + std::to_string(atom_count) + " atoms, the " + section + " section has " +
+               std::to_string(lines) + " lines";
+    };
     const auto read_section_lines = [&](const char* section, auto&& parse_line) {
         for (long long k = 0; k < atom_count; ++k) {
             if (!in.next_content(content, raw)) {
                 in.fail(std::string("truncated: the ") + section + " section ends after " + std::to_string(k) + " of " +
                         std::to_string(atom_count) + " lines");
             }
-            if (detail::is_section_keyword(content)) {
-                in.fail(std::string("the ") + section + " section has only " + std::to_string(k) + " of " +
-                        std::to_string(atom_count) + " lines before the next section");
-            }
+            if (detail::is_section_keyword(content)) in.fail(count_mismatch(section, k));
             parse_line(detail::line_reader::split(content));
         }
+        // More lines than the header's count: say so, not "unsupported section" at the first extra line.
+        if (!in.next_content(content, raw)) return;
+        if (detail::is_section_keyword(content)) {
+            in.unread();
+            return;
+        }
+        const std::size_t first_extra = in.line_number();
+        long long lines = atom_count + 1;
+        while (in.next_content(content, raw) && !detail::is_section_keyword(content)) ++lines;
+        in.fail_at(first_extra, count_mismatch(section, lines));
     };
     while (in.next_content(content, raw)) {
         const auto w = detail::line_reader::split(content);
@@ -430,6 +445,7 @@ inline lammps_data read_lammps_data(const std::filesystem::path& path) {
                             "[ix iy iz]), got " + std::to_string(f.size()));
                 }
                 lammps_atom a{};
+                a.line = in.line_number();
                 a.id = in.integer<std::uint32_t>(f[0], "atom id");
                 if (a.id == 0) in.fail("atom id 0 (LAMMPS ids start at 1)");
                 a.type = in.integer<int>(f[1], "atom type");
@@ -440,6 +456,16 @@ inline lammps_data read_lammps_data(const std::filesystem::path& path) {
                 if (!(a.diameter > 0.0)) in.fail("diameter must be positive");
                 a.density = in.real(f[3], "density");
                 if (!(a.density > 0.0)) in.fail("density must be positive");
+                {  // LAMMPS derives the mass and inertia (sphere convention): they must be usable numbers
+                    const double r = 0.5 * a.diameter, m = detail::sphere_mass(r, a.density);
+                    const double inertia = body_model{}.inertia(m, r);
+                    if (!(r > 0.0 && m > 0.0 && std::isfinite(m) && inertia > 0.0 && std::isfinite(inertia) &&
+                          std::isfinite(1.0 / m) && std::isfinite(1.0 / inertia))) {
+                        in.fail("diameter " + format_number(a.diameter) + " and density " + format_number(a.density) +
+                                " give a mass " + format_number(m) + " and inertia " + format_number(inertia) +
+                                " that are not positive finite numbers");
+                    }
+                }
                 for (int c = 0; c < 3; ++c) a.position[c] = in.real(f[4 + c], "coordinate");
                 if (!detail::inside_box(data, a.position)) in.fail("atom " + std::to_string(a.id) + " lies outside the box");
                 if (f.size() == 10) {
