@@ -12,6 +12,7 @@
 #include "../common/command_line.hpp"  // one-line refusals
 #include "../common/openmp_waits.hpp"  // bounded OpenMP spinning for several threads
 #include "../common/interrupt.hpp"     // SIGINT, SIGTERM, SIGHUP: checkpoint and stop
+#include "../common/output_paths.hpp"  // can a file be made there
 #include "../common/progress.hpp"      // progress lines, ETA
 #include "../common/run_lock.hpp"      // one run per --out
 #include "robust_run.hpp"  // checkpoints, resume, VTK/dump, time-step check, blow-up handling
@@ -383,20 +384,6 @@ inline settings merge_with_checkpoint(settings now, bool drag) {
     return std::move(*merged);
 }
 
-/// Whether a file can be created in `dir` (tried: permission bits say nothing for root, or on a
-/// read-only or virtual file system).
-inline bool can_create_in(const fs::path& dir) {
-    const fs::path probe = dir / (".intruder-write-test-" + std::to_string(::getpid()));
-    std::error_code ec;
-    bool ok = false;
-    {
-        std::ofstream test(probe);
-        ok = test && (test << "x") && test.flush();
-    }
-    fs::remove(probe, ec);
-    return ok;
-}
-
 /// The output directory this process made or locked: a refused run (exit 2) takes them back.
 struct output_claim {
     fs::path dir;
@@ -422,7 +409,8 @@ inline void prepare_outputs(settings& s) {
     claimed_output() = {s.out, !fs::exists(s.out, ec), false};
     fs::create_directories(s.out, ec);
     if (ec || !fs::is_directory(s.out)) throw usage_error("--out", "cannot create directory '" + out + "'");
-    if (!can_create_in(s.out)) throw usage_error("--out", "directory '" + out + "' is not writable");
+    if (const auto problem = talus_programs::file_creation_problem(s.out); !problem.empty())
+        throw usage_error("--out", "directory '" + out + "' is not writable: " + problem);
     std::string holder;
     auto lock = talus_programs::directory_lock::try_acquire(s.out, holder);
     if (!lock) throw usage_error("--out", talus_programs::locked_message(s.out, holder));
@@ -432,7 +420,8 @@ inline void prepare_outputs(settings& s) {
         const fs::path parent = s.save_bed->has_parent_path() ? s.save_bed->parent_path() : fs::path(".");
         if (!fs::is_directory(parent, ec)) throw usage_error("--save-bed", "directory '" + parent.string() + "' does not exist");
         if (fs::is_directory(*s.save_bed, ec)) throw usage_error("--save-bed", "'" + s.save_bed->string() + "' is a directory");
-        if (!can_create_in(parent)) throw usage_error("--save-bed", "directory '" + parent.string() + "' is not writable");
+        if (const auto problem = talus_programs::file_creation_problem(parent); !problem.empty())
+            throw usage_error("--save-bed", "directory '" + parent.string() + "' is not writable: " + problem);
     }
     if (!s.robust.checkpoint) {
         s.robust.checkpoint = s.out / "run.checkpoint";
