@@ -14,6 +14,7 @@
 #include <talus/simulation.hpp>
 
 #include "../common/command_line.hpp"  // one-line refusals
+#include "../common/openmp_waits.hpp"  // several threads: bounded spinning, passive waits on a busy machine
 #include <CLI/CLI.hpp>
 #include <sys/resource.h>
 #include <time.h>
@@ -130,6 +131,7 @@ int run(const bench_settings& b) {
     std::printf("integrator=%s\ndt=%.6g\namplitude=%.6g\nfrequency=%.6g\nparticles=%zu\nsteps=%ld\nthreads=%d\nseconds=%.6g\ncontacts=%zu\nneighbour_builds=%zu\n",
                 std::string(Integrator::name()).c_str(), b.dt, b.amplitude, b.frequency, sim.particles().size(), b.steps, b.threads, seconds,
                 sim.contacts().size(), sim.neighbors().build_count() - builds_before);
+    std::printf("omp_waits=%s\n", talus_programs::omp_waits().c_str());
     if constexpr (requires { sim.integrator().statistics(); }) {
         const auto& st = sim.integrator().statistics();
         std::printf("friction_sweeps_mean=%.3g\nfriction_sweeps_most=%u\nfriction_unconverged_steps=%llu\n", st.mean_sweeps(),
@@ -181,6 +183,7 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     talus_programs::add_version_flag(app, "bench");
     if (const auto code = talus_programs::parse_or_exit_code(app, argc, argv, "bench")) return *code;
+    talus_programs::prefer_bounded_spinning(b.threads, argv);  // the waits are printed (omp_waits=)
     if (integrator == "verlet-implicit" && o_dt->count() == 0) b.dt = talus_programs::implicit_friction_dt(b.amplitude);
     try {
         namespace ti = talus::integrate;

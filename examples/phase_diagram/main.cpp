@@ -9,6 +9,7 @@
 #include <talus/theory/cavity.hpp>
 
 #include "../common/command_line.hpp"  // one-line refusals
+#include "../common/interrupt.hpp"     // SIGINT, SIGTERM, SIGHUP: runs in flight checkpoint, then exit
 #include "../common/openmp_waits.hpp"   // bounded OpenMP spinning for --threads-per-run
 #include "../common/output_paths.hpp"   // --out checked before any work
 #include "../common/progress.hpp"         // step rate and ETA of a run in flight
@@ -609,7 +610,8 @@ nlohmann::json do_run(const settings& s, const run_point& pt, const sc::bed& bas
     scale_intruder_mass(b, s.mass_factor);
     try {
         sc::run_checkpoint checkpoint;
-        if (s.checkpoint_every > 0.0) checkpoint = {dir / "run.checkpoint", s.checkpoint_every, key};
+        if (s.checkpoint_every > 0.0)
+            checkpoint = {dir / "run.checkpoint", s.checkpoint_every, key, [] { return talus_programs::pending_signal() != 0; }};
         const auto r =
             s.integrator == "verlet-implicit"
                 ? sc::run_experiment<implicit_simulation_type>(s.physics, b, spec, run_progress{s, pt}, s.bed.surface_column, checkpoint)
@@ -926,10 +928,11 @@ int sweep(const settings& s, const ranks& world) {
     const double column = s.bed.surface_column * s.physics.mean_diameter;
     std::atomic<std::size_t> next{0};
     std::mutex output;
-    std::vector<std::string> errors, held;
+    std::vector<std::string> errors, held, stopped;
     const auto start = std::chrono::steady_clock::now();
     auto worker = [&] {
         for (;;) {
+            if (talus_programs::pending_signal()) return;  // no new run after a signal
             const std::size_t n = next.fetch_add(1);
             if (n >= todo.size()) return;
             const auto& pt = points[todo[n]];
@@ -962,6 +965,9 @@ int sweep(const settings& s, const ranks& world) {
                                  j.value("wall_time", 0.0),
                                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
                 }
+            } catch (const sc::run_stopped& e) {
+                std::lock_guard lock(output);
+                stopped.push_back(pt.id + " at t = " + format_number(e.time) + " s");
             } catch (const std::exception& e) {
                 std::lock_guard lock(output);
                 errors.push_back(pt.id + ": " + e.what());
@@ -974,6 +980,15 @@ int sweep(const settings& s, const ranks& world) {
     worker();
     for (auto& t : pool) t.join();
     for (const auto& e : errors) std::cerr << "phase_diagram: error: " << e << "\n";
+    if (const int number = talus_programs::pending_signal()) {
+        std::string list;
+        for (const auto& r : stopped) list += (list.empty() ? "" : ", ") + r;
+        std::cerr << "phase_diagram: interrupted by " << talus_programs::interrupted::signal_name(number) << ": "
+                  << (stopped.empty() ? std::string("no run was in flight")
+                                      : std::to_string(stopped.size()) + " run(s) in flight saved their checkpoints (" + list + ")")
+                  << "; run the same command to continue\n";
+        return 128 + number;
+    }
     if ((code = world.agree(errors.empty() ? 0 : 1)) != 0) return code;
     // Runs another invocation holds: results.csv marks them pending until a rerun finds them done.
     for (const auto& h : held)
@@ -1018,6 +1033,7 @@ int main(int argc, char** argv) {
     MPI_Comm_rank(MPI_COMM_WORLD, &world.rank);
     MPI_Comm_size(MPI_COMM_WORLD, &world.size);
 #endif
+    talus_programs::catch_interrupts();
     int code = 0;
     try {
         const auto parsed = parse(argc, argv);

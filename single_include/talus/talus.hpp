@@ -8430,7 +8430,19 @@ struct run_checkpoint {
     std::filesystem::path file;
     double every = 0.0;       ///< simulated time between saves [s]
     std::string fingerprint;  ///< identifies the run's inputs
+    /// Asked between chunks of steps (at most 1,000): true saves a checkpoint there and throws
+    /// run_stopped (a program's signal handler sets what it reads; the run resumes from the file).
+    std::function<bool()> stop_requested;
     bool enabled() const { return !file.empty() && every > 0.0; }
+};
+
+/// run_experiment stopped on request (run_checkpoint::stop_requested), its state saved.
+struct run_stopped : std::runtime_error {
+    run_stopped(double t, std::uint64_t step_count, const std::filesystem::path& file)
+        : std::runtime_error("stopped at t = " + format_number(t) + " s, step " + std::to_string(step_count) + "; saved in " + file.string()),
+          time(t), steps(step_count) {}
+    double time;
+    std::uint64_t steps;
 };
 
 /// The simulation of a run on bed `b`, initialised at t = 0: the intruder driven by the spec's motion,
@@ -8525,6 +8537,10 @@ run_result run_experiment(const physics& ph, const bed& b, const drive_spec& spe
         if (next % every == 0 || next == steps) take_sample();
         if (save_every && next % save_every == 0 && next < steps) save();
         observe.progress(sim.time(), next, steps);
+        if (save_every && next < steps && checkpoint.stop_requested && checkpoint.stop_requested()) {
+            if (next % save_every != 0) save();
+            throw run_stopped(sim.time(), next, checkpoint.file);
+        }
     }
     if (checkpoint.enabled()) {
         std::error_code ec;

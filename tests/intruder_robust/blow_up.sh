@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# blow_up.sh INTRUDER WORK: a bed with two discs pushed 0.7 d into each other blows up; the run
-# stops with a diagnostic naming step and particles, writes the last good state, exits non-zero.
-# Then the last good state is resumable: a disc thrown at the floor at 20 m/s overlaps it beyond
-# the bound a few hundred steps in; `--resume OUT/last_good.checkpoint` (same flags) is accepted
+# blow_up.sh INTRUDER WORK: a disc thrown at the floor at 20 m/s overlaps it beyond the bound a
+# few hundred steps in (a bed whose discs overlap at the start is refused at load instead:
+# overlapping_bed.sh); the run stops with a diagnostic naming step and particle, writes the last
+# good state, exits non-zero. Then the last good state is resumable: `--resume OUT/last_good.checkpoint` (same flags) is accepted
 # (a refused file exits 2 with a `--resume:` line), continues from that state and, the run being
 # deterministic, fails again at the same step (exit 1) with the same last good state and the same
 # partial trajectory, byte for byte.
@@ -10,14 +10,12 @@ set -uo pipefail
 tool=$1 work=$2
 out="$work/blow"
 rm -rf "$out"
-# Disc 2 moved onto disc 1 (0.3 of its diameter apart); the checksum lines dropped (a deliberate edit).
+# Disc 1 given v_y = -20 m/s (the checksum lines dropped: a deliberate edit).
 awk '/^# talus/ { next }
-     /^Atoms/ { atoms = NR }
-     atoms && NR == atoms + 2 { x = $5; d = $3 }
-     atoms && NR == atoms + 3 { $5 = x + 0.3 * d; $6 = prev6 }
-     atoms && NR == atoms + 2 { prev6 = $6 }
-     { print }' "$work/bed.data" > "$work/squeezed.data"
-err=$("$tool" --bed "$work/squeezed.data" --frequency 10 --duration 0.01 --quiet --no-plots --out "$out" 2>&1)
+     /^Velocities/ { velocities = NR }
+     velocities && NR == velocities + 2 { $3 = -20 }
+     { print }' "$work/bed.data" > "$work/thrown.data"
+err=$("$tool" --bed "$work/thrown.data" --frequency 10 --duration 0.01 --quiet --no-plots --out "$out" 2>&1)
 rc=$?
 echo "$err"
 line=$(printf '%s\n' "$err" | grep -v '^intruder: warning: ')
@@ -29,11 +27,6 @@ test -s "$out/last_good.checkpoint" && test -s "$out/last_good.vtp" || { echo "F
 [[ ! -e $out/trajectory.csv && ! -e $out/summary.json ]] || { echo "FAIL: a failed run left final outputs" >&2; exit 1; }
 echo "blow-up: exit $rc, last good state written"
 
-# Disc 1 given v_y = -20 m/s (the checksum lines dropped).
-awk '/^# talus/ { next }
-     /^Velocities/ { velocities = NR }
-     velocities && NR == velocities + 2 { $3 = -20 }
-     { print }' "$work/bed.data" > "$work/thrown.data"
 out="$work/blow-resume"
 rm -rf "$out"
 args=(--bed "$work/thrown.data" --frequency 10 --duration 0.01 --sample-every 1e-4 --quiet --no-plots --out "$out")

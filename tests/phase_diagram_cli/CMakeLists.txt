@@ -125,6 +125,9 @@ add_test(NAME "phase_diagram cli: a run finished by another invocation meanwhile
 # A sweep killed in the middle of a run continues that run from its checkpoint, bit-identical.
 add_test(NAME "phase_diagram cli: SIGKILL mid-run, the rerun continues from the run's checkpoint, identical results"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh ${tool} ${bed} ${work}/kill_resume)
+# SIGTERM: the run in flight saves its state where it is; the rerun continues it, bit-identical.
+add_test(NAME "phase_diagram cli: SIGTERM mid-run saves the run where it is, exit 143, the rerun continues it, identical results"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/term_resume.sh ${tool} ${bed} ${work}/term_resume)
 
 # The plot scripts (tools/) on a tiny sweep, with Debian's Python (python3-matplotlib, which
 # tools/install-deps installs); skipped, with a note, where matplotlib is not importable.
