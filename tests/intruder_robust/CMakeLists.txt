@@ -81,3 +81,9 @@ add_test(NAME "intruder robust: SIGTERM INT HUP checkpoint and exit 128+n, --res
          COMMAND ${here}/interrupt_resume.sh ${tool} ${work})
 set_tests_properties("intruder robust: SIGTERM INT HUP checkpoint and exit 128+n, --resume FILE alone finishes byte-identical, busy --out refused"
                      PROPERTIES FIXTURES_REQUIRED intruder_robust_bed)
+
+# On a terminal: the progress line unpadded, an error on a line of its own.
+add_test(NAME "intruder robust: on a terminal the progress line is unpadded and an error starts its own line"
+         COMMAND ${here}/terminal_progress.sh ${tool} ${work})
+set_tests_properties("intruder robust: on a terminal the progress line is unpadded and an error starts its own line"
+                     PROPERTIES FIXTURES_REQUIRED intruder_robust_bed SKIP_RETURN_CODE 77)
