@@ -41,7 +41,7 @@ def main():
             sys.exit(f"plot_bounds_by_amplitude: {path}: {e}")
         for key in ("g_c_by_amplitude", "rise_frequency_by_amplitude"):
             if key not in theory:
-                sys.exit(f"plot_bounds_by_amplitude: {path}: no {key} (a theory.json from before session 7?)")
+                sys.exit(f"plot_bounds_by_amplitude: {path}: no {key} (a theory.json written before phase_diagram recorded the bounds at each amplitude?)")
         series.append((label, theory))
     f_c = args.f_c if args.f_c is not None else series[0][1].get("f_c", 9.04)
 

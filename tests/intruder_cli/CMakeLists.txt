@@ -166,7 +166,7 @@ set_tests_properties("intruder cli: progress line on stderr" "intruder cli: --qu
 find_program(INTRUDER_TEST_LMP NAMES lmp lmp_serial lmp_stable)
 add_test(NAME "intruder cli: LAMMPS reads the saved bed"
   COMMAND ${INTRUDER_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps_round_trip.py ${work}/tiny.data
-          ${work}/lammps "${INTRUDER_TEST_LMP}" ${PROJECT_SOURCE_DIR}/../shared/bench/lammps-bed.in)
+          ${work}/lammps "${INTRUDER_TEST_LMP}" ${PROJECT_SOURCE_DIR}/tools/lammps-bed.in)
 set_tests_properties("intruder cli: LAMMPS reads the saved bed" PROPERTIES FIXTURES_REQUIRED intruder_tiny_bed
   SKIP_RETURN_CODE 77)
 
