@@ -141,3 +141,9 @@ if(no_matplotlib EQUAL 0)
 else()
   message(STATUS "talus: ${debian_python} cannot import matplotlib: the plot-script test is left out")
 endif()
+
+# tools/boundary.py (the boundary with statistical errors) on ensembles of known statistics.
+add_test(NAME "phase_diagram cli: boundary.py finds known crossings within their errors and tests what is constant"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/boundary.sh ${work}/boundary)
+set_tests_properties("phase_diagram cli: boundary.py finds known crossings within their errors and tests what is constant"
+  PROPERTIES SKIP_RETURN_CODE 77)

@@ -316,7 +316,7 @@ struct run_checkpoint {
     std::string fingerprint;  ///< identifies the run's inputs
     /// Asked between chunks of steps (at most 1,000): true saves a checkpoint there and throws
     /// run_stopped (a program's signal handler sets what it reads; the run resumes from the file).
-    std::function<bool()> stop_requested;
+    std::function<bool()> stop_requested{};
     bool enabled() const { return !file.empty() && every > 0.0; }
 };
 
