@@ -600,6 +600,10 @@ inline bool make_plots(const fs::path& out, bool quiet) {
         std::cerr << said("warning: plotting script ") << script << " not found; no pictures\n";
         return false;
     }
+    if (python.find('/') != std::string::npos && ::access(python.c_str(), X_OK) != 0) {
+        std::cerr << said("warning: the plotting script's python ") << python << " is not an executable file; no pictures\n";
+        return false;
+    }
     auto quote = [](const std::string& s) {
         std::string q = "'";
         for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # installed_plots.sh BUILD-DIR BED WORK: `cmake --install` into a prefix, the prefix moved elsewhere;
 # the installed intruder finds its plotting script relative to itself and draws rise.png and
-# snapshots.png. A python that cannot be started gives a warning that says so (not a raw wait
-# status), and the run still exits 0 with its data.
+# snapshots.png. A python that is not there, or that fails, gives a warning that says so (not a
+# raw wait status), and the run still exits 0 with its data.
 set -uo pipefail
 build=$1 bed=$2 work=$3
 rm -rf "$work"
@@ -20,7 +20,13 @@ done
 err=$(INTRUDER_PYTHON=/nonexistent/python3 "$tool" "${args[@]}" --out "$work/no-python" 2>&1)
 rc=$?
 [[ $rc -eq 0 && -s $work/no-python/trajectory.csv ]] || { echo "FAIL: without python: exit $rc" >&2; failures=1; }
-[[ $err == "intruder: warning: the plotting script failed (exit status 127: /nonexistent/python3 not found); no pictures" ]] ||
+[[ $err == "intruder: warning: the plotting script's python /nonexistent/python3 is not an executable file; no pictures" ]] ||
   { echo "FAIL: without python, unexpected message: $err" >&2; failures=1; }
+# A python that starts but fails: its exit status in words, not a raw wait status.
+printf '#!/bin/sh\nexit 3\n' > "$work/failing-python"
+chmod +x "$work/failing-python"
+err=$(INTRUDER_PYTHON="$work/failing-python" "$tool" "${args[@]}" --out "$work/failing" 2>&1)
+[[ $err == "intruder: warning: the plotting script failed (exit status 3); no pictures" ]] ||
+  { echo "FAIL: a failing python, unexpected message: $err" >&2; failures=1; }
 [[ $failures -eq 0 ]] && echo "installed into a prefix, moved: the pictures drawn; a missing python named: $err"
 exit $failures
