@@ -147,3 +147,10 @@ add_test(NAME "phase_diagram cli: boundary.py finds known crossings within their
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/boundary.sh ${work}/boundary)
 set_tests_properties("phase_diagram cli: boundary.py finds known crossings within their errors and tests what is constant"
   PROPERTIES SKIP_RETURN_CODE 77)
+
+# tools/lammps_vs_talus.py and tools/lammps-intruder.in: both ensembles run and compare; LAMMPS's
+# intruder follows the prescribed v_x with y and rotation free.
+add_test(NAME "phase_diagram cli: lammps_vs_talus.py compares two ensembles; the LAMMPS deck prescribes v_x only"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lammps_vs_talus.sh ${CMAKE_BINARY_DIR} ${bed} ${work}/lammps_vs_talus)
+set_tests_properties("phase_diagram cli: lammps_vs_talus.py compares two ensembles; the LAMMPS deck prescribes v_x only"
+  PROPERTIES SKIP_RETURN_CODE 77)
