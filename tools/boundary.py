@@ -82,7 +82,7 @@ def fit_crossing(points):
     slope = sum(wi * (p[0] - fm) * (p[1] - rm) for wi, p in zip(w, window)) / sff
     if slope >= 0.0:
         return None
-    return fm - rm / slope, slope, fm, rm
+    return fm - rm / slope, slope, fm, rm, (window[0][0], window[-1][0])
 
 
 def chi2_survival(x, dof):
@@ -218,8 +218,7 @@ def main():
                                (A, "/".join(str(stats[(A, f)][0]) for f in freqs)))
             c = crossings[A]
             if c is not None:
-                f0, se, _, (_, slope, fm, rm) = c
-                xs = [min(freqs), max(freqs)]
+                f0, se, _, (_, slope, fm, rm, xs) = c  # the line over its fit window
                 ax.plot(xs, [rm + slope * (x - fm) for x in xs], "--", color=line[0].get_color(), lw=1)
                 ax.errorbar([f0], [0.0], xerr=[se], fmt="s", color=line[0].get_color(), capsize=4)
         ax.axhline(0.0, color="k", lw=0.8)
