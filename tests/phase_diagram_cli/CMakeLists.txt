@@ -154,3 +154,7 @@ add_test(NAME "phase_diagram cli: lammps_vs_talus.py compares two ensembles; the
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lammps_vs_talus.sh ${CMAKE_BINARY_DIR} ${bed} ${work}/lammps_vs_talus)
 set_tests_properties("phase_diagram cli: lammps_vs_talus.py compares two ensembles; the LAMMPS deck prescribes v_x only"
   PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME "phase_diagram cli: the committed boundary tables are what boundary.py computes from the committed runs"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/committed_boundary.sh ${work}/committed_boundary)
+set_tests_properties("phase_diagram cli: the committed boundary tables are what boundary.py computes from the committed runs"
+  PROPERTIES SKIP_RETURN_CODE 77)
