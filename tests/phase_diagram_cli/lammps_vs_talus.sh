@@ -2,10 +2,11 @@
 # lammps_vs_talus.sh BUILD BED WORK: tools/lammps_vs_talus.py on a tiny bed, 2 seeds, 0.005 s: both
 # ensembles run and are compared (finite means, errors and z); LAMMPS's intruder follows the
 # prescribed v_x = A sin(2 pi f t) (within 1e-9 m/s at every sample: tools/lammps-intruder.in) with
-# y and rotation free (both change); a second call runs nothing again. Skipped (77) without lmp,
+# y and rotation free (both change); the talus bed stays at rest under the deck's law; a second
+# call runs nothing again. Skipped (77) without lmp,
 # except where CI=true (CI installs it).
 set -uo pipefail
-build=$1 bed=$2 work=$3
+build=$1 bed=$(realpath "$2") work=$3
 root=$(cd "$(dirname "$0")/../.." && pwd)
 if ! command -v lmp > /dev/null; then
   [[ ${CI:-} == true ]] && { echo "FAIL: no lmp (tools/install-deps installs it)" >&2; exit 1; }
@@ -30,6 +31,18 @@ for seed in (0, 1):
         sys.exit("FAIL: seed %d: the intruder's y or rotation does not move" % seed)
 print("lammps_vs_talus: talus %s +- %s d/s, LAMMPS %s +- %s d/s (z = %s); LAMMPS v_x = A sin(omega t) within 1e-9 m/s"
       % (row["talus_mean_d_per_s"], row["talus_se"], row["lammps_mean_d_per_s"], row["lammps_se"], row["z"]))
+PY
+# At rest: the talus bed stays at rest under the deck's law (A = 0). Without the deck's wall
+# modulus correction the intruder rose 44 um in 20 ms here.
+(cd "$work" && lmp -in "$root/tools/lammps-intruder.in" -log none -screen none -var data "$bed" -var amplitude 0 -var frequency 5 \
+   -var duration 0.005 -var dt 5e-7 -var seed 0 -var kick 0 -var out "$work/rest.txt" -var every 1000) || { echo "FAIL: the rest run" >&2; exit 1; }
+/usr/bin/python3 - "$work/rest.txt" <<'PY' || exit 1
+import sys
+rows = [list(map(float, l.split())) for l in open(sys.argv[1]) if l[0].isdigit()]
+drift = max(abs(r[2] - rows[0][2]) for r in rows)
+if drift > 1e-8:
+    sys.exit("FAIL: the bed is not at rest in LAMMPS: the intruder moves %.3g m in %.3g s" % (drift, rows[-1][0]))
+print("at rest in LAMMPS: the intruder moves %.2g m in %.3g s" % (drift, rows[-1][0]))
 PY
 before=$(stat -c %Y "$work/lammps/seed_0.txt" "$work/lammps/seed_1.txt")
 sleep 1
