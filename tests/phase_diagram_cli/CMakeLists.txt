@@ -150,9 +150,9 @@ set_tests_properties("phase_diagram cli: boundary.py finds known crossings withi
 
 # tools/lammps_vs_talus.py and tools/lammps-intruder.in: both ensembles run and compare; LAMMPS's
 # intruder follows the prescribed v_x with y and rotation free.
-add_test(NAME "phase_diagram cli: lammps_vs_talus.py compares two ensembles; the LAMMPS deck prescribes v_x only"
+add_test(NAME "phase_diagram cli: lammps_vs_talus.py compares two ensembles, the LAMMPS deck prescribes v_x only, the bed stays at rest"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lammps_vs_talus.sh ${CMAKE_BINARY_DIR} ${bed} ${work}/lammps_vs_talus)
-set_tests_properties("phase_diagram cli: lammps_vs_talus.py compares two ensembles; the LAMMPS deck prescribes v_x only"
+set_tests_properties("phase_diagram cli: lammps_vs_talus.py compares two ensembles, the LAMMPS deck prescribes v_x only, the bed stays at rest"
   PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME "phase_diagram cli: the committed boundary tables are what boundary.py computes from the committed runs"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/committed_boundary.sh ${work}/committed_boundary)
