@@ -312,14 +312,14 @@ inline bool is_path_flag(const std::string& flag) {
 }
 inline std::string absolute_text(const std::string& path) { return fs::absolute(fs::path(path)).lexically_normal().string(); }
 
-/// The run's flags as a checkpoint keeps them (one token per line): everything but the flags that
-/// may change, paths absolute, and --out always, so that `--resume FILE` alone, from any folder,
-/// continues the same run.
+/// The run's flags as a checkpoint keeps them (one token per line): everything but this command's
+/// own (--resume, --threads, --quiet, --no-plots, --print-config), paths absolute, and --out always,
+/// so that `--resume FILE` alone, from any folder, continues the same run (--force included).
 inline std::string saved_arguments(const settings& s) {
     std::string text;
     const auto token = [&](const std::string& t) { text += t + "\n"; };
     for (const auto& [flag, values] : s.given) {
-        if (may_change_on_resume(flag) || flag == "--out") continue;
+        if ((may_change_on_resume(flag) && flag != "--force") || flag == "--out") continue;
         token(flag);
         for (const auto& v : values) token(is_path_flag(flag) ? absolute_text(v) : v);
     }
@@ -375,7 +375,7 @@ inline settings merge_with_checkpoint(settings now, bool drag) {
                                           "; --resume FILE continues the run as it was started (drop " + flag + ")");
     }
     for (const auto& [flag, values] : now.given) {
-        if (!may_change_on_resume(flag)) continue;
+        if (!may_change_on_resume(flag) || original->given.count(flag)) continue;  // --force: once
         args.push_back(flag);
         args.insert(args.end(), values.begin(), values.end());
     }

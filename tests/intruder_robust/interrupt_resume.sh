@@ -98,6 +98,21 @@ err=$("$tool" "${base[@]}" --duration 0.02 --out "$work/reuse" 2>&1 >/dev/null)
 grep -q "^intruder: cleared the earlier run's outputs in $work/reuse: trajectory.csv, summary.json, particles.pvd, vtk/, snapshots/$" <<< "$err" ||
   fail "no line saying what was cleared: $err"
 
+# --force is part of the run: a run started with it resumes from its file alone. dt = 2.5e-5 s
+# resolves the fixture bed's shortest contact with fewer than 50 steps (refused without --force).
+rm -rf "$work/forced"
+"$tool" "${base[@]}" --duration 2 --dt 2.5e-5 --force --checkpoint-every 0.005 --out "$work/forced" \
+  2> "$work/forced.err" &
+pid=$!
+for _ in $(seq 1200); do [[ -f $work/forced/run.checkpoint ]] && break; kill -0 "$pid" 2>/dev/null || break; sleep 0.05; done
+kill -TERM "$pid"; wait "$pid"
+rc=$?
+if [[ $rc -ne 143 ]]; then
+  fail "the forced run: exit $rc, expected 143: $(tail -1 "$work/forced.err")"
+else
+  "$tool" --resume "$work/forced/run.checkpoint" --quiet 2> "$work/forced-resume.err" || fail "--resume alone of a --force run: $(cat "$work/forced-resume.err")"
+fi
+
 # --checkpoint inside an --out that the run itself creates.
 "$tool" "${base[@]}" --duration 0.002 --out "$work/made" --checkpoint "$work/made/end.checkpoint" --quiet ||
   fail "--checkpoint OUT/FILE with a new --out OUT was refused"
