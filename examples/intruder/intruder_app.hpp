@@ -198,7 +198,8 @@ inline std::optional<settings> parse_arguments(std::vector<std::string> args, bo
         o_amplitude = app.add_option("--amplitude", amplitude, "A: velocity amplitude [m/s] (preset: 1)");
         o_frequency = app.add_option("--frequency", frequency, "f: drive frequency [Hz] (preset: 2.5)");
     }
-    auto* o_duration = app.add_option("--duration", duration, "simulated time [s]; 0 prepares (and with --save-bed saves) the bed only");
+    auto* o_duration = app.add_option("--duration", duration, drag ? "simulated time [s] (demo 1, paper 1.5); 0 prepares (and with --save-bed saves) the bed only"
+                                          : "simulated time [s] (demo 1, paper 10); 0 prepares (and with --save-bed saves) the bed only");
     auto* o_dt = app.add_option("--dt", dt, "time step [s] (demo 5e-7; paper 1e-6, the paper's; verlet-implicit: 2e-5 up to 1 m/s, 1.75e-5 up to 2 m/s, 1e-5 above)");
     app.add_option("--integrator", s.integrator, talus_programs::integrator_help)
         ->check(CLI::IsMember(talus_programs::integrator_names))
@@ -208,8 +209,8 @@ inline std::optional<settings> parse_arguments(std::vector<std::string> args, bo
     auto* o_depth = app.add_option("--depth", depth, "intruder centre below the free surface, in d (demo 11, paper 37)");
     auto* o_seed = app.add_option("--bed-seed", seed, "random seed of the bed preparation (unsigned integer, default 1)");
     auto* o_intruder_x = app.add_option("--intruder-x", intruder_x, drag ? "intruder centre from the left wall, in d (presets: demo 5.25, paper 63.1, centring the path; otherwise the middle)" : "intruder centre from the left wall, in d (demo: 8.63, centring its stroke; otherwise the middle)");
-    auto* o_bed = app.add_option("--bed", bed_file, "start from a saved bed (LAMMPS data file)");
-    auto* o_save_bed = app.add_option("--save-bed", save_bed, "also save the prepared bed to this file");
+    auto* o_bed = app.add_option("--bed", bed_file, "start from a saved bed (LAMMPS data file; default: prepare one, or reuse OUT/bed.data when its parameters match)");
+    auto* o_save_bed = app.add_option("--save-bed", save_bed, "also save the prepared bed to this file (default: only OUT/bed.data)");
     app.add_option("--out", out, "output directory (default " + out + ")");
     app.add_option("--threads", threads, "worker threads (default 1; results do not depend on it)");
     auto* o_sample = app.add_option("--sample-every", sample_every, "simulated time between trajectory samples [s] (preset: 1e-3)");

@@ -71,9 +71,9 @@ inline void add_options(CLI::App& app, options& o) {
     app.add_option("--checkpoint-every", o.checkpoint_every, "simulated time between checkpoints [s] (default: every 10 wall minutes)");
     app.add_option_function<std::string>("--resume", [&o](const std::string& v) { o.resume = fs::path(v); },
                                          "continue an interrupted run from its checkpoint: the file carries the run's flags "
-                                         "(only --threads, --quiet, --no-plots may be given again, or a flag with its value unchanged)");
-    app.add_option("--vtk-every", o.vtk_every, "simulated time between ParaView frames (OUT/vtk/*.vtp, OUT/particles.pvd) [s]");
-    app.add_option("--dump-every", o.dump_every, "simulated time between LAMMPS dump frames (OUT/particles.dump) [s]");
+                                         "(only --threads, --quiet, --no-plots, --force may be given again, or a flag with its value unchanged)");
+    app.add_option("--vtk-every", o.vtk_every, "simulated time between ParaView frames (OUT/vtk/*.vtp, OUT/particles.pvd) [s] (default: none)");
+    app.add_option("--dump-every", o.dump_every, "simulated time between LAMMPS dump frames (OUT/particles.dump) [s] (default: none)");
     app.add_flag("--force", o.force, "run a --dt the time-step check refuses");
 }
 
