@@ -262,6 +262,35 @@ TEST_CASE("linear spring-dashpot: the restitution equals its design e") {
     CHECK_THROWS_AS(contact::clamped_dashpot_damping_ratio(0.1), invalid_parameter);
 }
 
+TEST_CASE("Hertz with a constant dashpot (LAMMPS's damping velocity): the simulation against the reference integration") {
+    const auto c = pair_of(bed, bed);
+    // The reference: eta = 0 is the elastic Hertz collision (closed forms); halving its step changes
+    // nothing that matters.
+    const auto elastic = theory::hertz_dashpot_collision(c, 0.0, 1.0);
+    CHECK(elastic.restitution == approx(1.0, 1e-8));
+    CHECK(elastic.contact_time == approx(theory::elastic_contact_time(c, 1.0), 1e-7));
+    CHECK(elastic.max_overlap == approx(theory::elastic_max_overlap(c, 1.0), 1e-7));
+    for (double eta : {6.528e-3, 0.05}) {
+        for (double v : {0.3, 1.0, 3.0}) {
+            CAPTURE(eta);
+            CAPTURE(v);
+            const auto exact = theory::hertz_dashpot_collision(c, eta, v);
+            const auto finer = theory::hertz_dashpot_collision(c, eta, v, 40000);
+            CHECK(exact.restitution == approx(finer.restitution, 1e-7));
+            CHECK(exact.contact_time == approx(finer.contact_time, 1e-7));
+            CHECK(exact.restitution < 1.0);
+            const contact::hertz_dashpot::parameters law{eta};
+            const double k = c.stiffness();
+            const auto r = collide<contact::hertz_dashpot>(law, bed, &bed, v, exact.contact_time / 2000.0,
+                                                           [&](double d, double rate) { return k * d * std::sqrt(std::max(d, 0.0)) + eta * rate; });
+            CHECK(r.restitution == approx(exact.restitution, 2e-4));
+            CHECK(r.contact_time == approx(exact.contact_time, 2e-4));
+        }
+    }
+    // A stronger dashpot dissipates more; the paper's law at its a is far from this one at slow impacts.
+    CHECK(theory::hertz_dashpot_collision(c, 0.05, 1.0).restitution < theory::hertz_dashpot_collision(c, 6.528e-3, 1.0).restitution);
+}
+
 TEST_CASE("time-step advisor: contact time at the fastest impact and a dt that resolves it") {
     const auto contact = pair_of(bed, bed);
     const auto advice = theory::advise_time_step(contact, {paper_damping}, 4.0);

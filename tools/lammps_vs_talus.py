@@ -3,9 +3,11 @@
 
 usage: /usr/bin/python3 tools/lammps_vs_talus.py --bed BED.data --amplitude A --frequency F
            --duration T --seeds K --out DIR [--build build] [--integrator verlet-implicit]
-           [--lammps-dt 5e-7] [--kick 0.01] [--jobs 2] [--lmp lmp]
+           [--lammps-dt 5e-7] [--kick 0.01] [--jobs 2] [--lmp lmp] [--talus-contact paper|lammps-granular]
 
-talus: `phase_diagram --seeds K` (seed 0 the bed as saved, seeds 1..K-1 kicked) into DIR/talus.
+talus: `phase_diagram --seeds K` (seed 0 the bed as saved, seeds 1..K-1 kicked) into DIR/talus;
+with --talus-contact lammps-granular talus runs LAMMPS's law (the deck's constant normal dashpot)
+into DIR/talus-lammps-granular, the control that splits a difference into law and code.
 LAMMPS: tools/lammps-intruder.in (its law and how it differs from the paper's are in the deck's
 header) for seeds 0..K-1 (seed 0 as saved, the others with LAMMPS's own random kicks of the same
 size), DIR/lammps/seed_<k>.txt. Both ensembles' initial rise rates are (y(T) - y(0)) / T, as
@@ -91,6 +93,7 @@ def main():
     ap.add_argument("--kick", type=float, default=0.01)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--lmp", default="lmp")
+    ap.add_argument("--talus-contact", default="paper", choices=["paper", "lammps-granular"])
     a = ap.parse_args()
     if not os.path.isfile(a.bed):
         fail("--bed: cannot read '%s'" % a.bed)
@@ -103,10 +106,10 @@ def main():
         fail("--build: %s is not built (cmake --build %s --target phase_diagram)" % (tool, a.build))
     os.makedirs(os.path.join(a.out, "lammps"), exist_ok=True)
 
-    talus_dir = os.path.join(a.out, "talus")
+    talus_dir = os.path.join(a.out, "talus" if a.talus_contact == "paper" else "talus-" + a.talus_contact)
     talus = subprocess.Popen([tool, "--bed", a.bed, "--amplitudes", repr(a.amplitude), "--frequencies", repr(a.frequency),
                               "--duration", repr(a.duration), "--initial-window", repr(a.duration), "--seeds", str(a.seeds),
-                              "--kick", repr(a.kick), "--integrator", a.integrator, "--threads", str(max(1, a.jobs // 2)),
+                              "--kick", repr(a.kick), "--integrator", a.integrator, "--contact", a.talus_contact, "--threads", str(max(1, a.jobs // 2)),
                               "--quiet", "--out", talus_dir])
     with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, a.jobs - a.jobs // 2)) as pool:
         lammps_files = list(pool.map(lambda k: run_lammps(a, k, os.path.join(a.out, "lammps")), range(a.seeds)))
@@ -125,11 +128,12 @@ def main():
     combined = math.hypot(st, sl)
     out = io.StringIO()
     w = csv.writer(out, lineterminator="\n")
-    w.writerow(["amplitude", "frequency", "duration", "talus_integrator", "seeds", "talus_mean_d_per_s", "talus_se", "lammps_mean_d_per_s",
+    w.writerow(["amplitude", "frequency", "duration", "talus_integrator", "talus_contact", "seeds", "talus_mean_d_per_s", "talus_se", "lammps_mean_d_per_s",
                 "lammps_se", "difference", "combined_se", "z"])
-    w.writerow([a.amplitude, a.frequency, a.duration, a.integrator, a.seeds, "%.5g" % mt, "%.3g" % st, "%.5g" % ml, "%.3g" % sl,
+    w.writerow([a.amplitude, a.frequency, a.duration, a.integrator, a.talus_contact, a.seeds, "%.5g" % mt, "%.3g" % st, "%.5g" % ml, "%.3g" % sl,
                 "%.4g" % (ml - mt), "%.3g" % combined, "%.3g" % ((ml - mt) / combined if combined > 0 else float("nan"))])
-    atomic_write(os.path.join(a.out, "comparison.csv"), out.getvalue())
+    atomic_write(os.path.join(a.out, "comparison.csv" if a.talus_contact == "paper" else "comparison-" + a.talus_contact + ".csv"),
+                 out.getvalue())
     sys.stdout.write(out.getvalue())
 
 

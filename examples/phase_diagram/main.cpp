@@ -54,6 +54,10 @@ namespace sc = talus::scenario;
 using talus::io::format_number;
 using simulation_type = sc::paper_simulation;
 using implicit_simulation_type = sc::implicit_friction_simulation;
+// --contact lammps-granular: LAMMPS's form of the law (tools/lammps-intruder.in), verlet-implicit only.
+using lammps_law_simulation_type =
+    sc::intruder_simulation<talus::contact::model<talus::contact::hertz_dashpot, talus::contact::viscous_coulomb>,
+                            talus::integrate::verlet_implicit_friction>;
 
 
 /// Bad input: one line naming the flag, exit code 2.
@@ -107,6 +111,7 @@ struct settings {
     std::vector<double> frequencies{1, 2.5, 5, 8, 10, 12, 15, 20};
     int seeds = 1;
     std::string integrator = "gear";  ///< gear or verlet-implicit
+    std::string contact = "paper";    ///< paper or lammps-granular (the normal law)
     std::string ensemble = "kick";  ///< kick: velocity kick on one bed; beds: one settled bed per seed
     double kick = 0.01;             ///< [m/s]
     sc::physics physics;
@@ -179,6 +184,15 @@ std::optional<settings> parse(int argc, char** argv) {
     app.add_option("--integrator", s.integrator, talus_programs::integrator_help)
         ->check(CLI::IsMember(talus_programs::integrator_names))
         ->default_val("gear");
+    app.add_option("--contact", s.contact,
+                   "the normal law: paper (viscoelastic Hertz, a k sqrt(d) damping) or lammps-granular (Hertz with the "
+                   "constant dashpot --dashpot-damping: the law of tools/lammps-intruder.in, to split a difference from LAMMPS "
+                   "into law and code; with --integrator verlet-implicit)")
+        ->check(CLI::IsMember({"paper", "lammps-granular"}))
+        ->default_val("paper");
+    app.add_option("--dashpot-damping", s.physics.dashpot_damping,
+                   "eta [N s/m] of --contact lammps-granular (default 6.528e-3, tools/lammps-intruder.in's)")
+        ->default_val(6.528e-3);
     app.add_option("--sample-every", s.drive.sample_every, "simulated time between trajectory samples [s]")->default_val(1e-3);
     app.add_option("--initial-window", s.drive.initial_window, "the initial rise rate is taken over t <= this [s]")->default_val(1.5);
     auto* o_bed = app.add_option("--bed", bed_file, "the settled bed for every run (LAMMPS data file, e.g. from intruder --save-bed)");
@@ -276,6 +290,9 @@ std::optional<settings> parse(int argc, char** argv) {
         talus::require_integer_in_range("--threads", s.threads, 1, 1024);
         talus::require_integer_in_range("--threads-per-run", s.threads_per_run, 1, 1024);
         talus::require_non_negative("--checkpoint-every", s.checkpoint_every);
+        if (s.contact == "lammps-granular" && s.integrator != "verlet-implicit")
+            throw usage_error("--contact: lammps-granular runs with --integrator verlet-implicit only");
+        talus::require_non_negative("--dashpot-damping", s.physics.dashpot_damping);
         talus::require_positive("--progress-every", s.progress_every);
         // No fixed upper bound: the time-step check against the bed's contact time decides (below).
         talus::require_positive("--dt", s.drive.dt);
@@ -329,7 +346,9 @@ std::optional<settings> parse(int argc, char** argv) {
             if (s.integrator == "verlet-implicit" && o_dt->count() == 0)
                 s.drive.dt = talus_programs::implicit_friction_dt(largest_amplitude);
             s.time_step_notes =
-                s.integrator == "verlet-implicit"
+                s.contact == "lammps-granular"
+                    ? talus_programs::check_time_step<lammps_law_simulation_type>(s.physics, checked, s.drive.dt, largest_amplitude, s.force)
+                : s.integrator == "verlet-implicit"
                     ? talus_programs::check_time_step<implicit_simulation_type>(s.physics, checked, s.drive.dt, largest_amplitude, s.force)
                     : talus_programs::check_time_step<simulation_type>(s.physics, checked, s.drive.dt, largest_amplitude, s.force);
         }
@@ -521,6 +540,7 @@ std::string run_key(const settings& s, const std::string& bed_fingerprint, int s
     std::ostringstream o;
     o << "v1 bed=" << bed_fingerprint << " seed=" << seed << " ensemble=" << s.ensemble;
     if (s.integrator != "gear") o << " integrator=" << s.integrator;  // gear's keys are those of earlier sweeps
+    if (s.contact != "paper") o << " contact=" << s.contact << " eta=" << format_number(s.physics.dashpot_damping);
     for (double v : {s.kick, s.mass_factor, s.drive.duration, s.drive.dt, s.drive.sample_every, s.drive.initial_window,
                      s.drive.settled_rate, s.drive.wall_margin, s.physics.young_modulus, s.physics.poisson_ratio,
                      s.physics.damping_time, s.physics.tangential_damping, s.physics.friction_bed, s.physics.friction_intruder,
@@ -591,7 +611,8 @@ nlohmann::json do_run(const settings& s, const run_point& pt, const sc::bed& bas
     const double a_omega = pt.amplitude * 2.0 * std::numbers::pi * pt.frequency;
     nlohmann::json j{{"key", key}, {"amplitude", pt.amplitude}, {"frequency", pt.frequency}, {"seed", pt.seed},
                      {"A_omega", a_omega}, {"dt", spec.dt}, {"duration", spec.duration}, {"run", pt.id},
-                     {"integrator", s.integrator}};
+                     {"integrator", s.integrator},
+                     {"contact", s.contact}};
     sc::bed b = base;
     const auto metrics = sc::measure(b, column);
     j["initial_depth"] = metrics.depth;
@@ -613,7 +634,9 @@ nlohmann::json do_run(const settings& s, const run_point& pt, const sc::bed& bas
         if (s.checkpoint_every > 0.0)
             checkpoint = {dir / "run.checkpoint", s.checkpoint_every, key, [] { return talus_programs::pending_signal() != 0; }};
         const auto r =
-            s.integrator == "verlet-implicit"
+            s.contact == "lammps-granular"
+                ? sc::run_experiment<lammps_law_simulation_type>(s.physics, b, spec, run_progress{s, pt}, s.bed.surface_column, checkpoint)
+            : s.integrator == "verlet-implicit"
                 ? sc::run_experiment<implicit_simulation_type>(s.physics, b, spec, run_progress{s, pt}, s.bed.surface_column, checkpoint)
                 : sc::run_experiment<simulation_type>(s.physics, b, spec, run_progress{s, pt}, s.bed.surface_column, checkpoint);
         std::vector<std::vector<double>> rows;

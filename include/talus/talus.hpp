@@ -4,6 +4,7 @@
 
 #include <talus/boundary/box.hpp>
 #include <talus/contact/cundall_strack.hpp>
+#include <talus/contact/hertz_dashpot.hpp>
 #include <talus/contact/hertz_viscoelastic.hpp>
 #include <talus/contact/linear_spring_dashpot.hpp>
 #include <talus/contact/model.hpp>

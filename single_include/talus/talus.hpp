@@ -519,10 +519,43 @@ struct cundall_strack {
 }  // namespace talus::contact
 // ---- end talus/contact/cundall_strack.hpp ----
 
-// ---- begin talus/contact/hertz_viscoelastic.hpp ----
-// Viscoelastic Hertz normal force (Brilliantov, Spahn, Hertzsch, Poeschel, PRE 53, 5382, 1996).
+// ---- begin talus/contact/hertz_dashpot.hpp ----
+// Hertz normal force with a constant-coefficient dashpot: LAMMPS's `pair granular hertz/material
+// ... damping velocity limit_damping`, the normal law of tools/lammps-intruder.in. A variant, not
+// the paper's law (hertz_viscoelastic, whose damping grows as sqrt(d)): it lets talus run LAMMPS's
+// law, so that a difference between the two codes can be split into law and code.
 
 #include <algorithm>
+
+namespace talus::contact {
+
+/// F_n = k d^{3/2} + eta d_dot, clamped at zero, with k = (4/3) E* sqrt(R_eff) and eta constant.
+struct hertz_dashpot {
+    struct parameters {
+        double damping = 6.528e-3;  ///< eta [N s/m] (tools/lammps-intruder.in's default)
+    };
+    struct pair_cache {
+        double stiffness;  ///< k [N/m^{3/2}]
+        double damping;    ///< eta [N s/m]
+    };
+
+    static pair_cache make_cache(const pair_info& info, const parameters& p) {
+        require_non_negative("dashpot damping", p.damping);
+        return {4.0 / 3.0 * effective_modulus(info.first, info.second) * std::sqrt(info.effective_radius), p.damping};
+    }
+    static double force(const pair_cache& c, double overlap, double overlap_rate) {
+        return std::max(c.stiffness * overlap * std::sqrt(overlap) + c.damping * overlap_rate, 0.0);
+    }
+    static double elastic_energy(const pair_cache& c, double overlap) {
+        return 0.4 * c.stiffness * overlap * overlap * std::sqrt(overlap);
+    }
+};
+
+}  // namespace talus::contact
+// ---- end talus/contact/hertz_dashpot.hpp ----
+
+// ---- begin talus/contact/hertz_viscoelastic.hpp ----
+// Viscoelastic Hertz normal force (Brilliantov, Spahn, Hertzsch, Poeschel, PRE 53, 5382, 1996).
 
 namespace talus::contact {
 
@@ -7048,6 +7081,52 @@ inline time_step_advice advise_time_step(const head_on_contact& c, const contact
     return {tc, steps_per_contact, tc / steps_per_contact};
 }
 
+/// Head-on collision of Hertz with a constant dashpot (contact::hertz_dashpot):
+/// m x'' = -max(0, k x^{3/2} + eta x'), x(0) = 0, x'(0) = v. Fixed-step RK4 with `steps` steps per
+/// elastic contact time, to where the force returns to zero (linear interpolation);
+/// e = -x'/v there, the peak overlap from the step where x' changes sign (parabola). Its error,
+/// halving the step, is below 1e-7 in e and t_c at the default (tests/test_collision.cpp).
+inline collision_outcome hertz_dashpot_collision(const head_on_contact& c, double eta, double impact_speed, int steps = 20000) {
+    require_positive("impact speed", impact_speed);
+    require_non_negative("dashpot damping", eta);
+    const double k = c.stiffness(), m = c.effective_mass;
+    const double h = elastic_contact_time(c, impact_speed) / steps;
+    const auto accel = [&](double x, double v) { return -(k * x * std::sqrt(std::max(x, 0.0)) + eta * v) / m; };
+    const auto force = [&](double x, double v) { return k * x * std::sqrt(std::max(x, 0.0)) + eta * v; };
+    double x = 0.0, v = impact_speed, t = 0.0, peak = 0.0;
+    for (int n = 0; n < 100 * steps; ++n) {
+        const double f0 = force(x, v), x0 = x, v0 = v;
+        const double k1x = v, k1v = accel(x, v);
+        const double k2x = v + 0.5 * h * k1v, k2v = accel(x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+        const double k3x = v + 0.5 * h * k2v, k3v = accel(x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+        const double k4x = v + h * k3v, k4v = accel(x + h * k3x, v + h * k3v);
+        x += h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+        v += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+        if (v0 > 0.0 && v <= 0.0) peak = std::max(peak, x0 + v0 * v0 / (v0 - v) * h * 0.5);  // vertex, to O(h^2)
+        peak = std::max(peak, x);
+        const double f1 = force(x, v);
+        if (n > 0 && f0 > 0.0 && f1 <= 0.0) {
+            // Where the force reaches zero; without a dashpot that is x = 0, where x (not x^{3/2}) is linear.
+            const double s = eta > 0.0 ? f0 / (f0 - f1) : x0 / (x0 - x);
+            return {-(v0 + s * (v - v0)) / impact_speed, t + s * h, peak};
+        }
+        t += h;
+    }
+    throw invalid_parameter("hertz dashpot collision", "did not end within 100 elastic contact times");
+}
+
+/// Advice for Hertz with a constant dashpot: the shortest contact from hertz_dashpot_collision.
+/// (A template, so that advise_time_step(c, {a}, v) keeps meaning the viscoelastic law.)
+template <class Parameters>
+    requires std::same_as<Parameters, contact::hertz_dashpot::parameters>
+time_step_advice advise_time_step(const head_on_contact& c, const Parameters& p, double max_impact_speed,
+                                  double steps_per_contact = default_steps_per_contact) {
+    require_positive("max impact speed", max_impact_speed);
+    require_positive("steps per contact", steps_per_contact);
+    const double tc = hertz_dashpot_collision(c, p.damping, max_impact_speed).contact_time;
+    return {tc, steps_per_contact, tc / steps_per_contact};
+}
+
 /// Advice for the linear spring-dashpot law (contact time independent of speed).
 inline time_step_advice advise_time_step(double effective_mass, const contact::linear_spring_dashpot::parameters& p,
                                          double steps_per_contact = default_steps_per_contact) {
@@ -7135,8 +7214,9 @@ template <class Sim>
 time_step_report assess_time_step(const Sim& sim, double dt, double max_impact_speed,
                                   double steps_per_contact = default_steps_per_contact, int loaded_contacts = 4) {
     using Normal = typename Sim::contact_type::normal;
-    static_assert(std::is_same_v<Normal, contact::hertz_viscoelastic> || std::is_same_v<Normal, contact::linear_spring_dashpot>,
-                  "assess_time_step knows the contact time of hertz_viscoelastic and linear_spring_dashpot only");
+    static_assert(std::is_same_v<Normal, contact::hertz_viscoelastic> || std::is_same_v<Normal, contact::hertz_dashpot> ||
+                      std::is_same_v<Normal, contact::linear_spring_dashpot>,
+                  "assess_time_step knows the contact time of hertz_viscoelastic, hertz_dashpot and linear_spring_dashpot only");
     require_positive("dt", dt);
     require_positive("max impact speed", max_impact_speed);
     require_positive("steps per contact", steps_per_contact);
@@ -7162,7 +7242,7 @@ time_step_report assess_time_step(const Sim& sim, double dt, double max_impact_s
     r.integrator = std::string(Sim::integrator_type::name());
     const auto contact_time = [&](const head_on_contact& c, std::size_t a, std::size_t b) {
         const auto& params = table(a, b).normal;
-        if constexpr (std::is_same_v<Normal, contact::hertz_viscoelastic>)
+        if constexpr (std::is_same_v<Normal, contact::hertz_viscoelastic> || std::is_same_v<Normal, contact::hertz_dashpot>)
             return advise_time_step(c, params, max_impact_speed, steps_per_contact).contact_time;
         else
             return advise_time_step(c.effective_mass, params, steps_per_contact).contact_time;
@@ -7292,6 +7372,9 @@ struct physics {
     double friction_intruder = 0.4;    ///< mu between the intruder and a bed disc
     double friction_wall = 0.3;        ///< mu against the walls (paper silent: as bed-bed)
     double tangential_stiffness = 1e3; ///< k_t [N/m], only for a Cundall-Strack variant
+    /// eta [N s/m] of the hertz_dashpot variant (LAMMPS's constant normal damping; the paper's a
+    /// k sqrt(d) for two mean discs at the largest overlap of a 1 m/s impact), only for that variant
+    double dashpot_damping = 6.528e-3;
     double gravity = 9.81;             ///< [m/s^2]
     /// Spheres confined to the plane (the paper's masses): m = 4/3 pi r^3 rho, I = 2/5 m r^2.
     body_model body{body::sphere, 0.01};
@@ -7313,6 +7396,7 @@ struct physics {
         require_non_negative("intruder friction", friction_intruder);
         require_non_negative("wall friction", friction_wall);
         require_positive("tangential stiffness", tangential_stiffness);
+        require_non_negative("dashpot damping", dashpot_damping);
         require_positive("gravity", gravity);
     }
 
@@ -7334,6 +7418,10 @@ struct law_parameters<contact::hertz_viscoelastic> {
     static contact::hertz_viscoelastic::parameters make(const physics& ph, double, double damping_time) {
         return {damping_time > 0.0 ? damping_time : ph.damping_time};
     }
+};
+template <>
+struct law_parameters<contact::hertz_dashpot> {
+    static contact::hertz_dashpot::parameters make(const physics& ph, double, double) { return {ph.dashpot_damping}; }
 };
 template <>
 struct law_parameters<contact::viscous_coulomb> {

@@ -40,6 +40,10 @@ pd_case("--out under a file" "--bed|${bed}|--amplitudes|0.1|--frequencies|5|--du
   STDERR "^phase_diagram: --out: cannot create directory '[^\n]*CTestTestfile.cmake/sweep': Not a directory\n$")
 pd_case("non-numeric --amplitudes" "--amplitudes|1,x" 2 STDERR "^phase_diagram: --amplitudes: 'x' is not a finite number\n$")
 pd_case("zero frequency" "--frequencies|0,1" 2 STDERR "^phase_diagram: --frequencies: values must be positive, got 0\n$")
+pd_case("--contact lammps-granular needs verlet-implicit" "--contact|lammps-granular" 2
+  STDERR "^phase_diagram: --contact: lammps-granular runs with --integrator verlet-implicit only\n$")
+pd_case("--dashpot-damping below zero" "--contact|lammps-granular|--integrator|verlet-implicit|--dashpot-damping|-1" 2
+  STDERR "^phase_diagram: --dashpot-damping: must be finite and not negative, got -1\n$")
 pd_case("--seeds 0" "--seeds|0" 2 STDERR "^phase_diagram: --seeds: must lie in 1..10000, got 0\n$")
 pd_case("--threads-per-run 0" "--threads-per-run|0" 2 STDERR "^phase_diagram: --threads-per-run: must lie in 1..1024, got 0\n$")
 # The time-step check (examples/common/time_step_check.hpp) on the planned 20,000-disc bed, before

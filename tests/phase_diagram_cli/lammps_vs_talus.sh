@@ -44,6 +44,11 @@ if drift > 1e-8:
     sys.exit("FAIL: the bed is not at rest in LAMMPS: the intruder moves %.3g m in %.3g s" % (drift, rows[-1][0]))
 print("at rest in LAMMPS: the intruder moves %.2g m in %.3g s" % (drift, rows[-1][0]))
 PY
+# talus with LAMMPS's law (--talus-contact lammps-granular) runs beside, into its own folder and table.
+/usr/bin/python3 "$root/tools/lammps_vs_talus.py" "${args[@]}" --talus-contact lammps-granular > /dev/null ||
+  { echo "FAIL: the comparison with talus on LAMMPS's law failed" >&2; exit 1; }
+[[ -s $work/comparison-lammps-granular.csv && -d $work/talus-lammps-granular/runs ]] || { echo "FAIL: no lammps-granular table" >&2; exit 1; }
+grep -q '"contact": "lammps-granular"' "$work"/talus-lammps-granular/runs/*_s0/summary.json || { echo "FAIL: the runs do not name their law" >&2; exit 1; }
 before=$(stat -c %Y "$work/lammps/seed_0.txt" "$work/lammps/seed_1.txt")
 sleep 1
 /usr/bin/python3 "$root/tools/lammps_vs_talus.py" "${args[@]}" > /dev/null || { echo "FAIL: the second call failed" >&2; exit 1; }

@@ -5,6 +5,7 @@
 
 #include <talus/boundary/box.hpp>
 #include <talus/contact/cundall_strack.hpp>
+#include <talus/contact/hertz_dashpot.hpp>
 #include <talus/contact/hertz_viscoelastic.hpp>
 #include <talus/contact/model.hpp>
 #include <talus/contact/viscous_coulomb.hpp>
@@ -75,6 +76,9 @@ struct physics {
     double friction_intruder = 0.4;    ///< mu between the intruder and a bed disc
     double friction_wall = 0.3;        ///< mu against the walls (paper silent: as bed-bed)
     double tangential_stiffness = 1e3; ///< k_t [N/m], only for a Cundall-Strack variant
+    /// eta [N s/m] of the hertz_dashpot variant (LAMMPS's constant normal damping; the paper's a
+    /// k sqrt(d) for two mean discs at the largest overlap of a 1 m/s impact), only for that variant
+    double dashpot_damping = 6.528e-3;
     double gravity = 9.81;             ///< [m/s^2]
     /// Spheres confined to the plane (the paper's masses): m = 4/3 pi r^3 rho, I = 2/5 m r^2.
     body_model body{body::sphere, 0.01};
@@ -96,6 +100,7 @@ struct physics {
         require_non_negative("intruder friction", friction_intruder);
         require_non_negative("wall friction", friction_wall);
         require_positive("tangential stiffness", tangential_stiffness);
+        require_non_negative("dashpot damping", dashpot_damping);
         require_positive("gravity", gravity);
     }
 
@@ -117,6 +122,10 @@ struct law_parameters<contact::hertz_viscoelastic> {
     static contact::hertz_viscoelastic::parameters make(const physics& ph, double, double damping_time) {
         return {damping_time > 0.0 ? damping_time : ph.damping_time};
     }
+};
+template <>
+struct law_parameters<contact::hertz_dashpot> {
+    static contact::hertz_dashpot::parameters make(const physics& ph, double, double) { return {ph.dashpot_damping}; }
 };
 template <>
 struct law_parameters<contact::viscous_coulomb> {

@@ -8,6 +8,7 @@
 /// with d the overlap, d' > 0 while approaching and a the damping time [s]. The force is never
 /// attractive, so a collision ends when the force reaches zero (before the overlap does).
 
+#include <talus/contact/hertz_dashpot.hpp>
 #include <talus/contact/hertz_viscoelastic.hpp>
 #include <talus/contact/linear_spring_dashpot.hpp>
 #include <talus/core/error.hpp>
@@ -17,6 +18,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <concepts>
 #include <numbers>
 #include <string>
 
@@ -325,6 +327,52 @@ inline time_step_advice advise_time_step(const head_on_contact& c, const contact
     require_positive("max impact speed", max_impact_speed);
     require_positive("steps per contact", steps_per_contact);
     const double tc = viscoelastic_collision(p.damping_time, c, max_impact_speed).contact_time;
+    return {tc, steps_per_contact, tc / steps_per_contact};
+}
+
+/// Head-on collision of Hertz with a constant dashpot (contact::hertz_dashpot):
+/// m x'' = -max(0, k x^{3/2} + eta x'), x(0) = 0, x'(0) = v. Fixed-step RK4 with `steps` steps per
+/// elastic contact time, to where the force returns to zero (linear interpolation);
+/// e = -x'/v there, the peak overlap from the step where x' changes sign (parabola). Its error,
+/// halving the step, is below 1e-7 in e and t_c at the default (tests/test_collision.cpp).
+inline collision_outcome hertz_dashpot_collision(const head_on_contact& c, double eta, double impact_speed, int steps = 20000) {
+    require_positive("impact speed", impact_speed);
+    require_non_negative("dashpot damping", eta);
+    const double k = c.stiffness(), m = c.effective_mass;
+    const double h = elastic_contact_time(c, impact_speed) / steps;
+    const auto accel = [&](double x, double v) { return -(k * x * std::sqrt(std::max(x, 0.0)) + eta * v) / m; };
+    const auto force = [&](double x, double v) { return k * x * std::sqrt(std::max(x, 0.0)) + eta * v; };
+    double x = 0.0, v = impact_speed, t = 0.0, peak = 0.0;
+    for (int n = 0; n < 100 * steps; ++n) {
+        const double f0 = force(x, v), x0 = x, v0 = v;
+        const double k1x = v, k1v = accel(x, v);
+        const double k2x = v + 0.5 * h * k1v, k2v = accel(x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+        const double k3x = v + 0.5 * h * k2v, k3v = accel(x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+        const double k4x = v + h * k3v, k4v = accel(x + h * k3x, v + h * k3v);
+        x += h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+        v += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+        if (v0 > 0.0 && v <= 0.0) peak = std::max(peak, x0 + v0 * v0 / (v0 - v) * h * 0.5);  // vertex, to O(h^2)
+        peak = std::max(peak, x);
+        const double f1 = force(x, v);
+        if (n > 0 && f0 > 0.0 && f1 <= 0.0) {
+            // Where the force reaches zero; without a dashpot that is x = 0, where x (not x^{3/2}) is linear.
+            const double s = eta > 0.0 ? f0 / (f0 - f1) : x0 / (x0 - x);
+            return {-(v0 + s * (v - v0)) / impact_speed, t + s * h, peak};
+        }
+        t += h;
+    }
+    throw invalid_parameter("hertz dashpot collision", "did not end within 100 elastic contact times");
+}
+
+/// Advice for Hertz with a constant dashpot: the shortest contact from hertz_dashpot_collision.
+/// (A template, so that advise_time_step(c, {a}, v) keeps meaning the viscoelastic law.)
+template <class Parameters>
+    requires std::same_as<Parameters, contact::hertz_dashpot::parameters>
+time_step_advice advise_time_step(const head_on_contact& c, const Parameters& p, double max_impact_speed,
+                                  double steps_per_contact = default_steps_per_contact) {
+    require_positive("max impact speed", max_impact_speed);
+    require_positive("steps per contact", steps_per_contact);
+    const double tc = hertz_dashpot_collision(c, p.damping, max_impact_speed).contact_time;
     return {tc, steps_per_contact, tc / steps_per_contact};
 }
 

@@ -88,8 +88,9 @@ template <class Sim>
 time_step_report assess_time_step(const Sim& sim, double dt, double max_impact_speed,
                                   double steps_per_contact = default_steps_per_contact, int loaded_contacts = 4) {
     using Normal = typename Sim::contact_type::normal;
-    static_assert(std::is_same_v<Normal, contact::hertz_viscoelastic> || std::is_same_v<Normal, contact::linear_spring_dashpot>,
-                  "assess_time_step knows the contact time of hertz_viscoelastic and linear_spring_dashpot only");
+    static_assert(std::is_same_v<Normal, contact::hertz_viscoelastic> || std::is_same_v<Normal, contact::hertz_dashpot> ||
+                      std::is_same_v<Normal, contact::linear_spring_dashpot>,
+                  "assess_time_step knows the contact time of hertz_viscoelastic, hertz_dashpot and linear_spring_dashpot only");
     require_positive("dt", dt);
     require_positive("max impact speed", max_impact_speed);
     require_positive("steps per contact", steps_per_contact);
@@ -115,7 +116,7 @@ time_step_report assess_time_step(const Sim& sim, double dt, double max_impact_s
     r.integrator = std::string(Sim::integrator_type::name());
     const auto contact_time = [&](const head_on_contact& c, std::size_t a, std::size_t b) {
         const auto& params = table(a, b).normal;
-        if constexpr (std::is_same_v<Normal, contact::hertz_viscoelastic>)
+        if constexpr (std::is_same_v<Normal, contact::hertz_viscoelastic> || std::is_same_v<Normal, contact::hertz_dashpot>)
             return advise_time_step(c, params, max_impact_speed, steps_per_contact).contact_time;
         else
             return advise_time_step(c.effective_mass, params, steps_per_contact).contact_time;
