@@ -105,6 +105,19 @@ def main():
     if not os.access(tool, os.X_OK):
         fail("--build: %s is not built (cmake --build %s --target phase_diagram)" % (tool, a.build))
     os.makedirs(os.path.join(a.out, "lammps"), exist_ok=True)
+    # LAMMPS's runs are reused only for the same inputs (talus's are keyed by phase_diagram).
+    inputs = {"bed": os.path.abspath(a.bed), "amplitude": a.amplitude, "frequency": a.frequency, "duration": a.duration,
+              "lammps_dt": a.lammps_dt, "kick": a.kick}
+    record = os.path.join(a.out, "lammps", "inputs.json")
+    if os.path.exists(record):
+        with open(record) as f:
+            before = json.load(f)
+        changed = [k for k in inputs if before.get(k) != inputs[k]]
+        if changed:
+            fail("--out: %s holds LAMMPS runs of other inputs (%s); choose another --out" %
+                 (a.out, ", ".join("%s %s, now %s" % (k, before.get(k), inputs[k]) for k in changed)))
+    else:
+        atomic_write(record, json.dumps(inputs, indent=1) + "\n")
 
     talus_dir = os.path.join(a.out, "talus" if a.talus_contact == "paper" else "talus-" + a.talus_contact)
     talus = subprocess.Popen([tool, "--bed", a.bed, "--amplitudes", repr(a.amplitude), "--frequencies", repr(a.frequency),

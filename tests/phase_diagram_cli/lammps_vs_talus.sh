@@ -49,6 +49,9 @@ PY
   { echo "FAIL: the comparison with talus on LAMMPS's law failed" >&2; exit 1; }
 [[ -s $work/comparison-lammps-granular.csv && -d $work/talus-lammps-granular/runs ]] || { echo "FAIL: no lammps-granular table" >&2; exit 1; }
 grep -q '"contact": "lammps-granular"' "$work"/talus-lammps-granular/runs/*_s0/summary.json || { echo "FAIL: the runs do not name their law" >&2; exit 1; }
+# Another drive into the same --out is refused (LAMMPS's runs would be reused for it).
+err=$(/usr/bin/python3 "$root/tools/lammps_vs_talus.py" "${args[@]/#0.2/0.3}" 2>&1)
+[[ $? -ne 0 && $err == *"holds LAMMPS runs of other inputs (amplitude 0.2, now 0.3)"* ]] || { echo "FAIL: other inputs reused: $err" >&2; exit 1; }
 before=$(stat -c %Y "$work/lammps/seed_0.txt" "$work/lammps/seed_1.txt")
 sleep 1
 /usr/bin/python3 "$root/tools/lammps_vs_talus.py" "${args[@]}" > /dev/null || { echo "FAIL: the second call failed" >&2; exit 1; }
