@@ -27,14 +27,9 @@ import os
 import random
 import sys
 
+import talus_figures  # tools/, next to this script
+
 D = 0.01  # bed disc diameter [m]
-
-
-def atomic_write(path, text):
-    tmp = path + ".tmp-%d" % os.getpid()
-    with open(tmp, "w") as f:
-        f.write(text)
-    os.replace(tmp, path)
 
 
 def read_runs(dirs):
@@ -140,7 +135,7 @@ def main():
         m, se = mean_se(rates[(A, f)])
         stats[(A, f)] = (len(rates[(A, f)]), m, se)
         w.writerow([A, f, len(rates[(A, f)]), "%.6g" % m, "%.3g" % se])
-    atomic_write(a.table, out.getvalue())
+    talus_figures.write_text_atomically(a.table, out.getvalue())
 
     rng = random.Random(20261221)
     crossings = {}
@@ -200,7 +195,7 @@ def main():
     text.write("\n")
     cw.writerows(tests)
     if a.crossings:
-        atomic_write(a.crossings, text.getvalue())
+        talus_figures.write_text_atomically(a.crossings, text.getvalue())
     sys.stdout.write(text.getvalue())
 
     if a.out:
@@ -227,9 +222,7 @@ def main():
         ax.set_title(a.title or "rise/sink boundary")
         ax.legend(fontsize=8)
         fig.tight_layout()
-        tmp = a.out + ".tmp-%d.png" % os.getpid()
-        fig.savefig(tmp, dpi=130)
-        os.replace(tmp, a.out)
+        talus_figures.save_atomically(fig, a.out, 130)
 
 
 if __name__ == "__main__":

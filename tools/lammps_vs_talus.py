@@ -26,19 +26,14 @@ import os
 import subprocess
 import sys
 
+import talus_figures  # tools/, next to this script
+
 D = 0.01
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
 def fail(message):
     sys.exit("lammps_vs_talus.py: " + message)
-
-
-def atomic_write(path, text):
-    tmp = path + ".tmp-%d" % os.getpid()
-    with open(tmp, "w") as f:
-        f.write(text)
-    os.replace(tmp, path)
 
 
 def lammps_rate(path, duration):
@@ -117,7 +112,7 @@ def main():
             fail("--out: %s holds LAMMPS runs of other inputs (%s); choose another --out" %
                  (a.out, ", ".join("%s %s, now %s" % (k, before.get(k), inputs[k]) for k in changed)))
     else:
-        atomic_write(record, json.dumps(inputs, indent=1) + "\n")
+        talus_figures.write_text_atomically(record, json.dumps(inputs, indent=1) + "\n")
 
     talus_dir = os.path.join(a.out, "talus" if a.talus_contact == "paper" else "talus-" + a.talus_contact)
     talus = subprocess.Popen([tool, "--bed", a.bed, "--amplitudes", repr(a.amplitude), "--frequencies", repr(a.frequency),
@@ -145,7 +140,7 @@ def main():
                 "lammps_se", "difference", "combined_se", "z"])
     w.writerow([a.amplitude, a.frequency, a.duration, a.integrator, a.talus_contact, a.seeds, "%.5g" % mt, "%.3g" % st, "%.5g" % ml, "%.3g" % sl,
                 "%.4g" % (ml - mt), "%.3g" % combined, "%.3g" % ((ml - mt) / combined if combined > 0 else float("nan"))])
-    atomic_write(os.path.join(a.out, "comparison.csv" if a.talus_contact == "paper" else "comparison-" + a.talus_contact + ".csv"),
+    talus_figures.write_text_atomically(os.path.join(a.out, "comparison.csv" if a.talus_contact == "paper" else "comparison-" + a.talus_contact + ".csv"),
                  out.getvalue())
     sys.stdout.write(out.getvalue())
 
