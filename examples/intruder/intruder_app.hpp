@@ -12,7 +12,7 @@
 #include "../common/command_line.hpp"  // one-line refusals
 #include "../common/openmp_waits.hpp"  // bounded OpenMP spinning for several threads
 #include "../common/interrupt.hpp"     // SIGINT, SIGTERM, SIGHUP: checkpoint and stop
-#include "../common/output_paths.hpp"  // can a file be made there
+#include "../common/output_paths.hpp"  // output paths checked before any work
 #include "../common/progress.hpp"      // progress lines, ETA
 #include "../common/run_lock.hpp"      // one run per --out
 #include "robust_run.hpp"  // checkpoints, resume, VTK/dump, time-step check, blow-up handling
@@ -408,22 +408,13 @@ inline void prepare_outputs(settings& s) {
     const std::string out = s.out.string();
     std::error_code ec;
     claimed_output() = {s.out, !fs::exists(s.out, ec), false};
-    fs::create_directories(s.out, ec);
-    if (ec || !fs::is_directory(s.out)) throw usage_error("--out", "cannot create directory '" + out + "'");
-    if (const auto problem = talus_programs::file_creation_problem(s.out); !problem.empty())
-        throw usage_error("--out", "directory '" + out + "' is not writable: " + problem);
+    talus_programs::prepare_output_directory("--out", s.out);
     std::string holder;
     auto lock = talus_programs::directory_lock::try_acquire(s.out, holder);
     if (!lock) throw usage_error("--out", talus_programs::locked_message(s.out, holder));
     s.lock = std::make_shared<talus_programs::directory_lock>(std::move(*lock));
     claimed_output().locked = true;
-    if (s.save_bed) {
-        const fs::path parent = s.save_bed->has_parent_path() ? s.save_bed->parent_path() : fs::path(".");
-        if (!fs::is_directory(parent, ec)) throw usage_error("--save-bed", "directory '" + parent.string() + "' does not exist");
-        if (fs::is_directory(*s.save_bed, ec)) throw usage_error("--save-bed", "'" + s.save_bed->string() + "' is a directory");
-        if (const auto problem = talus_programs::file_creation_problem(parent); !problem.empty())
-            throw usage_error("--save-bed", "directory '" + parent.string() + "' is not writable: " + problem);
-    }
+    if (s.save_bed) talus_programs::check_output_file("--save-bed", *s.save_bed);
     if (!s.robust.checkpoint) {
         s.robust.checkpoint = s.out / "run.checkpoint";
         s.robust.checkpoint_by_default = true;

@@ -68,7 +68,7 @@ intruder_case("missing --bed file" "--bed|${work}/no-such-bed.data|${out}" 2 STD
 intruder_case("unwritable --out" "--out|/proc/intruder-cannot-write-here" 2 STDERR "--out" ONE_ERROR_LINE)
 intruder_case("--save-bed into a missing directory" "--save-bed|${work}/no/such/dir/bed.data|${out}" 2 STDERR "--save-bed" ONE_ERROR_LINE)
 intruder_case("--save-bed where no file can be created, refused before any work"
-  "--save-bed|/proc/bed.data|${out}" 2 STDERR "^intruder: --save-bed: directory '/proc' is not writable" ONE_ERROR_LINE ABSENT_PATH ${work}/refused)
+  "--save-bed|/proc/bed.data|${out}" 2 STDERR "^intruder: --save-bed: cannot write in '/proc': " ONE_ERROR_LINE ABSENT_PATH ${work}/refused)
 intruder_case("--help shows the defaults" "--help" 0
   STDOUT "--duration FLOAT +simulated time [[]s[]] [(]demo 1, paper 10[)].*--bed TEXT +start from a saved bed [(]LAMMPS data file. default: prepare one.*--vtk-every FLOAT .*[(]default: none[)].*--dump-every FLOAT .*[(]default: none[)]")
 intruder_case("--version" "--version" 0 STDOUT "^intruder [(]talus [0-9]+[.][0-9]+[.][0-9]+[)]")
