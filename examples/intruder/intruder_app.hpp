@@ -344,8 +344,7 @@ inline settings merge_with_checkpoint(settings now, bool drag) {
     try {
         extra = talus::io::read_checkpoint_extra(*now.robust.resume);
     } catch (const talus::invalid_parameter& e) {
-        const std::string file = now.robust.resume->string(), message = e.what();
-        throw usage_error("--resume", message.rfind(file + ": ", 0) == 0 ? message : file + ": " + message);
+        throw intruder_robust::resume_refusal(*now.robust.resume, e);
     }
     if (!extra.contains("intruder.arguments")) return now;
     const std::string file = now.robust.resume->string();

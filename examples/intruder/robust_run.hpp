@@ -106,6 +106,12 @@ inline void validate_paths(const options& o) {
     }
 }
 
+/// A refusal of the --resume file as one line, `--resume: FILE: problem` (the file named once).
+inline talus::invalid_parameter resume_refusal(const fs::path& file, const talus::invalid_parameter& e) {
+    const std::string name = file.string(), message = e.what();
+    return talus::invalid_parameter("--resume", message.rfind(name + ": ", 0) == 0 ? message : name + ": " + message);
+}
+
 /// The time-step check against the bed (examples/common/time_step_check.hpp): refuses (exit 2) a
 /// dt not shorter than the shortest contact, and one with fewer than 50 steps per contact unless
 /// --force; warns about the integrator's damping stability limit. Returns the warning lines.
@@ -236,8 +242,7 @@ sc::run_result run(const sc::physics& ph, const sc::bed& b, const sc::drive_spec
                                                                            "' is missing: give the --out of the interrupted run");
             }
         } catch (const talus::invalid_parameter& e) {
-            const std::string file = o.resume->string(), message = e.what();
-            throw talus::invalid_parameter("--resume", message.rfind(file + ": ", 0) == 0 ? message : file + ": " + message);
+            throw resume_refusal(*o.resume, e);
         }
         trajectory.emplace(talus::io::csv_writer::resume(out / "trajectory.csv", sc::sample_columns(), trajectory_bytes, result.samples.size()));
         if (dump_every)
