@@ -7091,8 +7091,8 @@ inline collision_outcome hertz_dashpot_collision(const head_on_contact& c, doubl
     require_non_negative("dashpot damping", eta);
     const double k = c.stiffness(), m = c.effective_mass;
     const double h = elastic_contact_time(c, impact_speed) / steps;
-    const auto accel = [&](double x, double v) { return -(k * x * std::sqrt(std::max(x, 0.0)) + eta * v) / m; };
-    const auto force = [&](double x, double v) { return k * x * std::sqrt(std::max(x, 0.0)) + eta * v; };
+    const auto force = [&](double x, double v) { return k * x * std::sqrt(std::max(x, 0.0)) + eta * v; };  // unclamped
+    const auto accel = [&](double x, double v) { return -force(x, v) / m; };
     double x = 0.0, v = impact_speed, t = 0.0, peak = 0.0;
     for (int n = 0; n < 100 * steps; ++n) {
         const double f0 = force(x, v), x0 = x, v0 = v;
