@@ -4,6 +4,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -451,6 +452,94 @@ TEST_CASE("resize_intruder: D -> D' at the same mass in the same bed, the overla
 
     CHECK_THROWS_AS(resize_intruder<paper_simulation>(ph, b, 0.0, spec), invalid_parameter);
     CHECK_THROWS_AS(resize_intruder<paper_simulation>(ph, b, 0.7 * b.width, spec), invalid_parameter);  // crosses the walls
+}
+
+TEST_CASE("use_disc_bodies: m = rho pi r^2 t and I = m r^2 / 2, a body of radius 3t/4 keeps its mass; resettle comes to rest") {
+    const physics ph;
+    bed b = small_bed();
+    const bed before = b;
+    const double d = ph.mean_diameter, t = 2.0 / 3.0 * d;
+    use_disc_bodies(b, t);
+    const std::size_t k = b.intruder;
+    for (std::size_t i = 0; i < b.particles.size(); ++i) {
+        const double r = b.particles.radius[i];
+        const double rho = i == k ? ph.intruder_density : ph.bed_density;
+        CHECK(b.particles.mass[i] == doctest::Approx(rho * std::numbers::pi * r * r * t).epsilon(1e-14));
+        CHECK(b.particles.inverse_mass[i] == 1.0 / b.particles.mass[i]);
+        CHECK(1.0 / b.particles.inverse_inertia[i] == doctest::Approx(0.5 * b.particles.mass[i] * r * r).epsilon(1e-14));
+        // The sphere's mass times 3t / 4r: equal at r = 3t/4 = d/2, heavier below, lighter above.
+        CHECK(b.particles.mass[i] == doctest::Approx(before.particles.mass[i] * 0.75 * t / r).epsilon(1e-14));
+    }
+    // The intruder (r = 3 d) is 6 times lighter; per area it is 0.4 times a bed disc (rho t against
+    // the bed's rho t), where as a sphere it was 2.4 times a disc of diameter d.
+    CHECK(b.particles.mass[k] == doctest::Approx(before.particles.mass[k] / 6.0).epsilon(1e-14));
+    // A held body stays held.
+    bed held = before;
+    held.particles.inverse_mass[k] = 0.0;
+    held.particles.inverse_inertia[k] = 0.0;
+    use_disc_bodies(held, t);
+    CHECK(held.particles.inverse_mass[k] == 0.0);
+    CHECK(held.particles.inverse_inertia[k] == 0.0);
+    CHECK_THROWS_AS(use_disc_bodies(held, 0.0), invalid_parameter);
+    // The masses survive a bed file (which stores densities: to the nearest double); the inertias come
+    // back by use_disc_inertias.
+    const fs::path file = scratch("disc_bodies") / "disc.data";
+    save_bed(file, b, "disc bodies");
+    bed reloaded = load_bed(file);
+    use_disc_inertias(reloaded);
+    for (std::size_t i = 0; i < b.particles.size(); ++i) {
+        CHECK(reloaded.particles.mass[i] == doctest::Approx(b.particles.mass[i]).epsilon(1e-15));
+        CHECK(reloaded.particles.inverse_inertia[i] == doctest::Approx(b.particles.inverse_inertia[i]).epsilon(1e-14));
+    }
+
+    // With the new weights the bed is not at rest; resettle brings it to the paper's rest.
+    auto spec = small_spec();
+    spec.relax_energy = 1e-13;
+    spec.check_time = 0.01;
+    bed settled = b;
+    const auto report = resettle<paper_simulation>(ph, settled, spec);
+    CHECK(report.metrics.kinetic_energy_per_particle < spec.rest_energy);
+    CHECK(report.settle_steps > 0);
+    CHECK(settled.particles.size() == b.particles.size());
+    CHECK(settled.particles.mass == b.particles.mass);
+    CHECK(settled.particles.inverse_mass[settled.intruder] == b.particles.inverse_mass[k]);  // released after the held stage
+    std::vector<double> moved;
+    for (std::size_t i = 0; i < b.particles.size(); ++i)
+        moved.push_back((settled.particles.position[i] - b.particles.position[i]).norm());
+    std::sort(moved.begin(), moved.end());
+    const double median = moved[moved.size() / 2];
+    MESSAGE("disc bodies resettled: median displacement " << median / d << " d, largest " << moved.back() / d
+                                                          << " d, intruder "
+                                                          << (settled.particles.position[k] - b.particles.position[k]).norm() / d << " d");
+    CHECK(median > 0.0);       // the weights changed: the overlaps did
+    CHECK(median < 0.5 * d);   // and the packing stayed a packing (the frictionless relaxation lets it flow a little)
+    CHECK(moved.back() < 2.0 * d);
+}
+
+TEST_CASE("an intruder with a locked rotation (inverse inertia 0) keeps omega = 0 exactly, with both integrators") {
+    bed b = small_bed();
+    b.particles.inverse_inertia[b.intruder] = 0.0;
+    b.particles.angular_velocity[b.intruder] = 0.0;  // the settled bed's residual spin (1e-10 rad/s) would stay
+    const physics ph;
+    drive_spec spec;
+    spec.amplitude = 0.3;
+    spec.frequency = 10.0;
+    spec.duration = 0.02;
+    spec.sample_every = 1e-4;
+    recorder gear_samples, implicit_samples;
+    run_experiment<paper_simulation>(ph, b, spec, gear_samples);
+    spec.dt = 1e-5;
+    run_experiment<implicit_friction_simulation>(ph, b, spec, implicit_samples);
+    for (const auto* rec : {&gear_samples, &implicit_samples}) {
+        REQUIRE(rec->samples.size() > 100);
+        double max_vy = 0.0;
+        for (std::size_t n = 0; n < rec->samples.size(); ++n) {
+            CHECK(rec->samples[n].omega == 0.0);
+            CHECK(rec->angles[n] == 0.0);
+            max_vy = std::max(max_vy, std::abs(rec->samples[n].vy));
+        }
+        CHECK(max_vy > 1e-4);  // still pushed through the bed: its y is free
+    }
 }
 
 TEST_CASE("the drive imposes v_x = A sin(2 pi f t) exactly, y and the rotation stay free") {

@@ -120,6 +120,9 @@ struct settings {
     std::optional<fs::path> bed_file;
     std::optional<double> resize_diameter;  ///< --resize-intruder: the --bed's intruder at this D, same mass [m]
     double mass_factor = 1.0;
+    bool resettle = false;       ///< --resettle: the bodies' changes put into the bed, which settles again
+    bool disc_masses = false;    ///< --disc-masses: disc bodies (mass ~ r^2) instead of spheres
+    bool lock_rotation = false;  ///< --lock-rotation: the intruder does not rotate
     fs::path out = "phase-diagram-out";
     int threads = 1;
     int threads_per_run = 1;         ///< worker threads of each run and of the bed preparation
@@ -161,6 +164,25 @@ void scale_intruder_mass(sc::bed& b, double factor) {
     p.mass[k] *= factor;
     p.inverse_mass[k] /= factor;
     p.inverse_inertia[k] /= factor;
+}
+
+/// --disc-masses: the disc thickness 2d/3, so that a disc of the mean diameter d keeps its mass.
+double disc_thickness(const sc::physics& ph) { return 2.0 / 3.0 * ph.mean_diameter; }
+
+/// The bodies of the runs, put into a bed settled with the paper's: the mass factor and the disc
+/// bodies (what --resettle settles), and the locked rotation.
+void change_bodies(sc::bed& b, const settings& s) {
+    scale_intruder_mass(b, s.mass_factor);
+    if (s.disc_masses) sc::use_disc_bodies(b, disc_thickness(s.physics));
+    if (s.lock_rotation) b.particles.inverse_inertia[b.intruder] = 0.0, b.particles.angular_velocity[b.intruder] = 0.0;
+}
+
+/// A run's bodies from its bed file: a resettled bed already has its masses (a file stores masses,
+/// not the disc bodies' inertia); any other gets change_bodies.
+void bodies_of_run(sc::bed& b, const settings& s) {
+    if (!s.resettle) return change_bodies(b, s);
+    if (s.disc_masses) sc::use_disc_inertias(b);
+    if (s.lock_rotation) b.particles.inverse_inertia[b.intruder] = 0.0, b.particles.angular_velocity[b.intruder] = 0.0;
 }
 
 std::optional<settings> parse(int argc, char** argv) {
@@ -211,6 +233,15 @@ std::optional<settings> parse(int argc, char** argv) {
     app.add_option("--kick", s.kick, "velocity kick of the kick ensemble [m/s] (default 0.01)")->default_val(0.01);
     app.add_option("--mass-factor", s.mass_factor, "multiply the intruder's mass and moment of inertia (the paper's M -> 2M, 4M, 8M)")
         ->default_val(1.0);
+    auto* o_resettle = app.add_flag("--resettle", s.resettle,
+                                    "with --bed: --mass-factor and --disc-masses put into the bed, which is relaxed again and "
+                                    "checked for rest, so that every run starts at rest (without it, --mass-factor changes the "
+                                    "intruder at t = 0 in a bed settled for the paper's mass); made once as DIR/bed-resettled.data");
+    auto* o_disc = app.add_flag("--disc-masses", s.disc_masses,
+                                "with --bed: every body a disc of thickness 2d/3 (m = rho pi r^2 t, I = m r^2 / 2) instead of a "
+                                "sphere (m = 4/3 rho pi r^3, I = 2/5 m r^2): a disc of diameter d keeps its mass, the intruder's "
+                                "falls 6 times, below the mass of the bed it displaces; implies --resettle");
+    app.add_flag("--lock-rotation", s.lock_rotation, "the intruder does not rotate (its moment of inertia infinite)");
     app.add_option("--young-modulus", s.physics.young_modulus, "E of every body [Pa] (default 5e6, the paper's)")->default_val(5e6);
     app.add_option("--damping-time", s.physics.damping_time, "a of the viscoelastic normal force [s] (default 1.5e-6, the paper's)")
         ->default_val(1.5e-6);
@@ -318,6 +349,12 @@ std::optional<settings> parse(int argc, char** argv) {
         }
         if (given(o_resize) && !given(o_bed))
             throw usage_error("--resize-intruder: resizes the intruder of a --bed (a prepared bed takes --intruder-diameter)");
+        for (const auto* o : {o_resettle, o_disc}) {
+            if (given(o) && !given(o_bed)) throw usage_error(o->get_name() + ": changes the bodies of a --bed");
+            if (given(o) && given(o_resize))
+                throw usage_error(o->get_name() + ": --resize-intruder settles a bed of its own; give one of the two");
+        }
+        if (s.disc_masses) s.resettle = true;
         if (given(o_particles)) talus::require_integer_in_range("--particles", particles, 1, 50'000'000);
         if (given(o_particles)) s.bed.particles = static_cast<std::size_t>(particles);
         if (given(o_width)) s.bed.width = width;
@@ -342,7 +379,7 @@ std::optional<settings> parse(int argc, char** argv) {
             } else {
                 checked = talus_programs::planned_bed(s.physics, s.bed);
             }
-            scale_intruder_mass(checked, s.mass_factor);  // as the runs do: a lighter intruder has shorter contacts
+            change_bodies(checked, s);  // as the runs have them: a lighter intruder has shorter contacts
             if (s.integrator == "verlet-implicit" && o_dt->count() == 0)
                 s.drive.dt = talus_programs::implicit_friction_dt(largest_amplitude);
             s.time_step_notes =
@@ -541,6 +578,9 @@ std::string run_key(const settings& s, const std::string& bed_fingerprint, int s
     o << "v1 bed=" << bed_fingerprint << " seed=" << seed << " ensemble=" << s.ensemble;
     if (s.integrator != "gear") o << " integrator=" << s.integrator;  // gear's keys are those of earlier sweeps
     if (s.contact != "paper") o << " contact=" << s.contact << " eta=" << format_number(s.physics.dashpot_damping);
+    if (s.resettle) o << " resettled";  // the bed's fingerprint holds the masses
+    if (s.disc_masses) o << " disc_masses";
+    if (s.lock_rotation) o << " lock_rotation";
     for (double v : {s.kick, s.mass_factor, s.drive.duration, s.drive.dt, s.drive.sample_every, s.drive.initial_window,
                      s.drive.settled_rate, s.drive.wall_margin, s.physics.young_modulus, s.physics.poisson_ratio,
                      s.physics.damping_time, s.physics.tangential_damping, s.physics.friction_bed, s.physics.friction_intruder,
@@ -628,7 +668,10 @@ nlohmann::json do_run(const settings& s, const run_point& pt, const sc::bed& bas
         return j;
     }
     perturb(b, pt.seed, s.kick);
-    scale_intruder_mass(b, s.mass_factor);
+    bodies_of_run(b, s);
+    if (s.resettle || s.lock_rotation)
+        j["bodies"] = {{"resettled", s.resettle}, {"disc_masses", s.disc_masses}, {"lock_rotation", s.lock_rotation},
+                       {"intruder_mass", b.particles.mass[b.intruder]}};
     try {
         sc::run_checkpoint checkpoint;
         if (s.checkpoint_every > 0.0)
@@ -797,7 +840,7 @@ std::size_t assemble(const settings& s, const std::vector<run_point>& points, co
 
 /// The bed file of ensemble member `seed` (prepared by rank 0 when missing or stale).
 fs::path bed_path(const settings& s, int seed) {
-    if (s.bed_file) return s.resize_diameter ? s.out / "bed-resized.data" : *s.bed_file;
+    if (s.bed_file) return s.resize_diameter ? s.out / "bed-resized.data" : s.resettle ? s.out / "bed-resettled.data" : *s.bed_file;
     const std::uint64_t bed_seed = s.bed.seed + (s.ensemble == "beds" ? static_cast<std::uint64_t>(seed) : 0u);
     return s.out / ("bed-seed" + std::to_string(bed_seed) + ".data");
 }
@@ -859,9 +902,35 @@ void resize_bed(const settings& s, bool quiet) {
     sc::save_bed(path, b, title);
 }
 
+/// DIR/bed-resettled.data: the --bed with the runs' bodies (--mass-factor, --disc-masses), settled
+/// again (made when missing or made from another bed or other bodies).
+void resettle_bed(const settings& s, bool quiet) {
+    const fs::path path = bed_path(s, 0);
+    const std::string title = "talus phase_diagram resettled bed source=" + fingerprint(file_text(*s.bed_file)) +
+                              " mass_factor=" + format_number(s.mass_factor) + " disc_masses=" + (s.disc_masses ? "1" : "0");
+    if (first_line(path) == title) return;
+    sc::bed b;
+    try {
+        b = sc::load_bed(*s.bed_file);
+    } catch (const talus::invalid_parameter& e) {
+        throw usage_error(std::string("--bed: ") + e.what());
+    }
+    if (!quiet) std::cerr << "phase_diagram: settling " << s.bed_file->string() << " again with the runs' bodies -> " << path.string() << "\n";
+    const Eigen::Vector2d before = b.particles.position[b.intruder];
+    scale_intruder_mass(b, s.mass_factor);
+    if (s.disc_masses) sc::use_disc_bodies(b, disc_thickness(s.physics));
+    const auto report = sc::resettle<simulation_type>(s.physics, b, s.bed, settle_progress_lines(s, quiet));
+    if (!quiet)
+        std::cerr << "phase_diagram: settled in " << format_number(report.wall_seconds) << " s: the intruder moved "
+                  << format_number((b.particles.position[b.intruder] - before).norm() / s.physics.mean_diameter)
+                  << " d, depth " << format_number(report.metrics.depth / s.physics.mean_diameter) << " d\n";
+    sc::save_bed(path, b, title);
+}
+
 void prepare_beds(const settings& s, bool quiet) {
     if (s.bed_file) {
         if (s.resize_diameter) resize_bed(s, quiet);
+        if (s.resettle) resettle_bed(s, quiet);
         return;
     }
     const int beds = s.ensemble == "beds" ? s.seeds : 1;
@@ -887,7 +956,7 @@ nlohmann::json write_theory(const settings& s, const sc::bed& bed) {
     settings t = s;
     t.cavity.intruder_diameter = 2.0 * bed.particles.radius[bed.intruder];
     t.cavity.gravity = s.physics.gravity;
-    t.cavity.intruder_mass = bed.particles.mass[bed.intruder] * s.mass_factor;
+    t.cavity.intruder_mass = bed.particles.mass[bed.intruder] * (s.resettle ? 1.0 : s.mass_factor);
     const auto samples = read_sweep_samples(s.out / "results.csv");
     auto j = theory_json(t, &samples);
     talus::io::write_file_atomically(s.out / "theory.json", j.dump(2) + "\n");

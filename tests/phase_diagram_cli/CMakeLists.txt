@@ -78,6 +78,12 @@ pd_case("--resize-intruder without --bed" "--resize-intruder|0.12" 2
 pd_case("--resize-intruder 0" "--bed|${bed}|--resize-intruder|0" 2 STDERR "^phase_diagram: --resize-intruder: must be positive and finite, got 0\n$")
 pd_case("--mass-factor negative" "--mass-factor|-2" 2 STDERR "^phase_diagram: --mass-factor: must be positive and finite, got -2\n$")
 pd_case("--initial-window 0" "--initial-window|0" 2 STDERR "^phase_diagram: --initial-window: must be positive and finite, got 0\n$")
+pd_case("--disc-masses without --bed" "--disc-masses" 2 STDERR "^phase_diagram: --disc-masses: changes the bodies of a --bed\n$")
+pd_case("--resettle without --bed" "--resettle|--mass-factor|2" 2 STDERR "^phase_diagram: --resettle: changes the bodies of a --bed\n$")
+pd_case("--resettle with --resize-intruder" "--bed|${bed}|--resettle|--resize-intruder|0.07" 2
+  STDERR "^phase_diagram: --resettle: --resize-intruder settles a bed of its own; give one of the two\n$")
+add_test(NAME "phase_diagram cli: --disc-masses and --resettle settle the changed bed once, --lock-rotation keeps omega 0"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bodies.sh ${tool} ${bed} ${work}/bodies)
 add_test(NAME "phase_diagram cli: --resize-intruder makes the resized bed once, and its runs are not the original bed's"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resize.sh ${tool} ${bed} ${work}/resize)
 # The paper's numbers (section IV): f_c = 9.04 Hz, A_min = 0.54 m/s; g_c = 2 phi/(eps M) = 2*3/(0.5*0.113) = 106.19 m/s^2.

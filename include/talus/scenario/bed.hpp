@@ -496,6 +496,64 @@ std::pair<bed, preparation_report> prepare_bed(const physics& ph, const bed_spec
     return {std::move(placed), report};
 }
 
+/// Settles `b` again after its bodies changed (a resized intruder, scaled or disc masses), as
+/// prepare_bed ends: the frictionless, quenched relaxation (relax_dt, settle_damping_time,
+/// relax_energy, relax_quiet_time), first with the intruder held, then free, and the rest check at
+/// the paper's parameters (check_dt, check_time, rest_energy; max_stage_time, threads). A frictional
+/// settle would not come to rest: a viscous tangential force holds nothing at zero sliding speed,
+/// so the bed creeps. Holding the intruder first lets the discs close the gaps around it while it
+/// stays where it was; released unbalanced, it would ring for seconds at the paper's restitution.
+/// Returns the stages' steps and simulated time and the settled bed's metrics.
+template <class Simulation>
+preparation_report resettle(const physics& ph, bed& b, const bed_spec& spec, const settle_observer& observe = {}) {
+    const auto wall_start = std::chrono::steady_clock::now();
+    ph.validate();
+    spec.validate();
+    if (!b.has_intruder()) throw invalid_parameter("bed", "has no intruder");
+    preparation_report report;
+    const physics frictionless = detail::without_friction(ph);
+    const double inverse_mass = b.particles.inverse_mass[b.intruder];
+    b.particles.inverse_mass[b.intruder] = 0.0;
+    b.particles.velocity[b.intruder].setZero();
+    detail::settle_in<Simulation>(b, frictionless, spec.settle_damping_time, spec.threads, report,
+                                  [&](auto& sim) { return detail::relax(sim, spec, "relax, intruder held", observe); });
+    b.particles.inverse_mass[b.intruder] = inverse_mass;
+    detail::settle_in<Simulation>(b, frictionless, spec.settle_damping_time, spec.threads, report,
+                                  [&](auto& sim) { return detail::relax(sim, spec, "relax", observe); });
+    detail::settle_in<Simulation>(b, ph, 0.0, spec.threads, report,
+                                  [&](auto& sim) { return detail::rest_check(sim, spec, observe); });
+    report.placement_attempts = 1;
+    report.metrics = measure(b, spec.surface_column * ph.mean_diameter);
+    report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    return report;
+}
+
+/// Every body of `b` becomes a disc of thickness `thickness` of its own density: m = rho pi r^2 t,
+/// I = m r^2 / 2, where rho = m / (4/3 pi r^3) is read from the sphere bodies `b` must have (a bed
+/// file's convention). With t = 4 r0 / 3 a body of radius r0 keeps its mass. The bed is then no
+/// longer at rest: resettle it.
+inline void use_disc_bodies(bed& b, double thickness) {
+    require_positive("disc thickness", thickness);
+    const body_model sphere{body::sphere}, disc{body::disc, thickness};
+    auto& p = b.particles;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const double density = p.mass[i] / sphere.mass(p.radius[i], 1.0);
+        const bool held = p.inverse_mass[i] == 0.0;
+        p.mass[i] = disc.mass(p.radius[i], density);
+        p.inverse_mass[i] = held ? 0.0 : 1.0 / p.mass[i];
+        if (p.inverse_inertia[i] != 0.0) p.inverse_inertia[i] = 1.0 / disc.inertia(p.mass[i], p.radius[i]);
+    }
+}
+
+/// The moments of inertia of disc bodies, I = m r^2 / 2, for a bed of disc masses read from a file
+/// (which stores masses, and whose convention gives I = 2/5 m r^2); held rotations stay held.
+inline void use_disc_inertias(bed& b) {
+    const body_model disc{body::disc};
+    auto& p = b.particles;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.inverse_inertia[i] != 0.0) p.inverse_inertia[i] = 1.0 / disc.inertia(p.mass[i], p.radius[i]);
+}
+
 /// The paper's D -> D' test in one settled bed: the intruder of `b` gets `radius` at the same
 /// centre and the same mass (its moment of inertia the body model's at the new radius), the bed
 /// discs the new disc overlaps (more deeply than the intruder's contacts at rest) are removed, and
@@ -536,25 +594,8 @@ std::pair<bed, preparation_report> resize_intruder(const physics& ph, bed b, dou
     b.particles = detail::kept(b.particles, keep);
     b.intruder = k - removed_before;
 
-    preparation_report report;
+    preparation_report report = resettle<Simulation>(ph, b, spec, observe);
     report.moved_discs = removed;
-    // As prepare_bed ends: frictionless, quenched relaxations, then the rest check with friction
-    // (a frictional settle does not come to rest: a viscous tangential force holds nothing at zero
-    // sliding speed, so the bed creeps). First with the intruder held (zero inverse mass), so the
-    // discs close the gaps around it and it stays where it was; then free, so it finds its force
-    // balance (released unbalanced, it would ring for seconds at the paper's restitution).
-    const physics frictionless = detail::without_friction(ph);
-    b.particles.inverse_mass[b.intruder] = 0.0;
-    b.particles.velocity[b.intruder].setZero();
-    detail::settle_in<Simulation>(b, frictionless, spec.settle_damping_time, spec.threads, report,
-                                  [&](auto& sim) { return detail::relax(sim, spec, "relax, intruder held", observe); });
-    b.particles.inverse_mass[b.intruder] = 1.0 / b.particles.mass[b.intruder];
-    detail::settle_in<Simulation>(b, frictionless, spec.settle_damping_time, spec.threads, report,
-                                  [&](auto& sim) { return detail::relax(sim, spec, "relax", observe); });
-    detail::settle_in<Simulation>(b, ph, 0.0, spec.threads, report,
-                                  [&](auto& sim) { return detail::rest_check(sim, spec, observe); });
-    report.placement_attempts = 1;
-    report.metrics = measure(b, spec.surface_column * ph.mean_diameter);
     report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     return {std::move(b), report};
 }
