@@ -181,7 +181,7 @@ TEST_CASE("bed protocol at 70 GPa: a settling collision loses what it loses at 5
     CHECK(stiff_hit.restitution == doctest::Approx(soft_hit.restitution).epsilon(1e-9));
     CHECK(stiff_hit.contact_time / stiff.relax_dt == doctest::Approx(soft_hit.contact_time / paper.relax_dt).epsilon(1e-9));
     // Unscaled, the damping time would make the stiff collision far more dissipative (the failed
-    // 70 GPa preparation of docs/reproduction.md).
+    // 70 GPa preparation of docs/figures/science/young_modulus/README.md).
     CHECK(soft_hit.restitution == doctest::Approx(0.608).epsilon(1e-2));
     CHECK(collision(7e10, paper).restitution < 0.01);
 }

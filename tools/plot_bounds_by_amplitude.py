@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """The cavity model's bounds measured at each amplitude on its own, against A, for one or more
-sweeps (docs/reproduction.md, "The bounds at each amplitude").
+sweeps (docs/figures/science/bounds/README.md).
 
 usage: /usr/bin/python3 tools/plot_bounds_by_amplitude.py --out FIG.png [--g-c 120] [--f-c 9.04] LABEL=SWEEP/theory.json ...
 

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Figures of a phase_diagram sweep (docs/reproduction.md).
+"""Figures of a phase_diagram sweep (docs/phase_diagram.md).
 
 usage: /usr/bin/python3 tools/plot_phase_diagram.py SWEEP_DIR [--out FIG_DIR] [--g-c 120] [--d 0.01]
 

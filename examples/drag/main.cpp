@@ -1,6 +1,6 @@
 // drag: the paper's bed and contact physics with the intruder dragged one way, v_x rising through a
 // half-cosine ramp to a constant v (y and rotation free): the lift of a dragged intruder, which the
-// oscillation's long slow strokes also feel (docs/reproduction.md, "A constant-speed drag").
+// oscillation's long slow strokes also feel (docs/figures/science/full20k/drag/README.md).
 //
 // The same program as `intruder` (examples/intruder/intruder_app.hpp; examples/intruder/CMakeLists.txt
 // builds this file too): only the motion differs, and with it the drive's flags (--speed,

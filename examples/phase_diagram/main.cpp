@@ -1,6 +1,6 @@
 // phase_diagram: the paper's (A, f) sweep of the oscillating intruder, resumable and parallel
 // (threads, and MPI ranks when built with MPI), plus the cavity model's numbers (--theory).
-// Flags, outputs, the ensemble perturbation and the resume rule: docs/reproduction.md.
+// Flags, outputs, the ensemble perturbation and the resume rule: docs/phase_diagram.md.
 
 #include <talus/io/atomic_file.hpp>
 #include <talus/io/csv.hpp>
@@ -590,7 +590,7 @@ std::string run_key(const settings& s, const std::string& bed_fingerprint, int s
 }
 
 /// The ensemble's perturbation of seed k >= 1: every bed disc gets a velocity uniform in a disc of
-/// radius `kick`, drawn in particle order from random_source(k) (portable, docs/reproduction.md).
+/// radius `kick`, drawn in particle order from random_source(k) (portable, docs/phase_diagram.md).
 void perturb(sc::bed& b, int seed, double kick) {
     if (seed == 0 || kick == 0.0) return;
     sc::random_source random(static_cast<std::uint64_t>(seed));

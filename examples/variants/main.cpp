@@ -1,7 +1,7 @@
 // variants: the paper's experiment with the integrator and the tangential law swapped at compile
 // time (Gear vs odeint's RK4 vs verlet-implicit-friction; viscous-Coulomb vs Cundall-Strack), one
 // table of initial rise rates.
-// Each variant is one alias of talus::scenario::intruder_simulation; docs/reproduction.md.
+// Each variant is one alias of talus::scenario::intruder_simulation; docs/figures/science/README.md, "Variants".
 
 #include <talus/integrate/odeint.hpp>
 #include <talus/io/atomic_file.hpp>

@@ -1,7 +1,7 @@
 // wake: the paper's claim (iii) measured. Drives the intruder on a settled bed for a few periods
 // and records, at every sample, the empty area in its wake and the speed of the discs under it
 // (scenario::measure_wake): a rising and a sinking case side by side show whether sinking comes
-// with a large cavity within the first period. docs/reproduction.md.
+// with a large cavity within the first period. docs/figures/science/full20k/wake/README.md.
 
 #include <talus/io/atomic_file.hpp>
 #include <talus/io/csv.hpp>

@@ -1,7 +1,8 @@
 #pragma once
 // The cavity model of Huang, Ran and Blumenfeld (seed paper, section IV): the bounds of rising and
 // sinking of a horizontally oscillating intruder, its dimensionless groups, and an estimator of the
-// critical acceleration g_c from sweep data. Derivations: docs/reproduction.md.
+// critical acceleration g_c from sweep data. The numbers: docs/figures/science/README.md,
+// "The cavity model's numbers"; measured at each amplitude: docs/figures/science/bounds/README.md.
 
 #include <talus/core/error.hpp>
 
