@@ -382,6 +382,12 @@ TEST_CASE("bed preparation refuses a depth that does not fit and a wall-hugging 
 }
 
 namespace {
+/// x(t) - x(0) of centred strokes, written out on its own.
+double centred_x(const drive_spec& s, double t) {
+    const double w = s.angular_frequency(), A = s.amplitude;
+    return w * t < std::numbers::pi ? 0.5 * A / w * (1.0 - std::cos(w * t)) : -A / w * std::cos(w * t);
+}
+
 struct recorder {
     std::vector<intruder_sample> samples;
     std::vector<double> angles;
@@ -581,6 +587,59 @@ TEST_CASE("the drive imposes v_x = A sin(2 pi f t) exactly, y and the rotation s
     } catch (const invalid_parameter& e) {
         CHECK(e.parameter() == "amplitude");
     }
+}
+
+TEST_CASE("centred strokes: half speed over the first half period, then x = -A/w cos w t, continuous, its derivatives exact") {
+    const double A = 0.8, f = 12.0, w = 2.0 * std::numbers::pi * f, T = 1.0 / f;
+    const drive::sinusoid paper{A, f, 0.0}, centred{A, f, 0.0, 0.5};
+    for (double t : {0.0, 0.1 * T, 0.3 * T, 0.49 * T}) {
+        const auto p = paper.derivatives(t), c = centred.derivatives(t);
+        for (int k = 0; k < 6; ++k) CHECK(c[k] == doctest::Approx(0.5 * p[k]).scale(1e-12));
+    }
+    for (double t : {0.51 * T, 0.75 * T, 1.3 * T, 7.77 * T}) {
+        const auto p = paper.derivatives(t), c = centred.derivatives(t);
+        CHECK(std::abs(c[0] + A / w * std::cos(w * t)) < 1e-12 * A / w);
+        for (int k = 1; k < 6; ++k) CHECK(c[k] == p[k]);
+    }
+    // Continuous in x and v at the half period; each derivative that of the one before (centred
+    // differences away from the half period's acceleration jump).
+    const double h = 1e-7 * T;
+    CHECK(centred.derivatives(0.5 * T + h)[0] == doctest::Approx(centred.derivatives(0.5 * T - h)[0]).epsilon(1e-9));
+    CHECK(std::abs(centred.derivatives(0.5 * T + h)[1]) < 1e-5 * A);
+    for (double t : {0.2 * T, 0.8 * T, 3.1 * T})
+        for (int k = 0; k < 5; ++k) {
+            const double numeric = (centred.derivatives(t + h)[k] - centred.derivatives(t - h)[k]) / (2 * h);
+            CHECK(numeric == doctest::Approx(centred.derivatives(t)[k + 1]).epsilon(1e-6));
+        }
+    // The reach the checks use: [-A/w, A/w] instead of [0, 2A/w]; the unscaled profile is the paper's.
+    drive_spec s;
+    s.amplitude = A;
+    s.frequency = f;
+    CHECK(intruder_motion<drive::sinusoid>::reach(s) == std::pair<double, double>{0.0, 2.0 * A / w});
+    s.centred_strokes = true;
+    CHECK(intruder_motion<drive::sinusoid>::reach(s).first == doctest::Approx(-A / w));
+    CHECK(intruder_motion<drive::sinusoid>::reach(s).second == doctest::Approx(A / w));
+    CHECK(intruder_motion<drive::sinusoid>::profile(s).first_half_stroke == 0.5);
+    // In a run the intruder's x follows it: strokes from x0 - A/w to x0 + A/w.
+    const auto& b = small_bed();
+    const physics ph;
+    drive_spec run;
+    run.amplitude = 0.3;
+    run.frequency = 10.0;
+    run.duration = 0.25;
+    run.sample_every = 1e-4;
+    run.dt = 1e-5;
+    run.centred_strokes = true;
+    recorder rec;
+    run_experiment<implicit_friction_simulation>(ph, b, run, rec);
+    const double x0 = b.particles.position[b.intruder].x(), reach = run.amplitude / run.angular_frequency();
+    double lo = 0.0, hi = 0.0;
+    for (const auto& x : rec.samples) {
+        CHECK(std::abs(x.x - x0 - centred_x(run, x.t)) < 1e-12);
+        lo = std::min(lo, x.x - x0), hi = std::max(hi, x.x - x0);
+    }
+    CHECK(lo == doctest::Approx(-reach).epsilon(1e-3));
+    CHECK(hi == doctest::Approx(reach).epsilon(1e-3));
 }
 
 TEST_CASE("a drag imposes the ramp to v_x = v exactly, y and the rotation stay free, and a drag into a wall is refused") {

@@ -113,30 +113,19 @@ def chi2_survival(x, dof):
     return math.exp(-z + a * math.log(z) - math.lgamma(a)) * h
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("dirs", nargs="+")
-    ap.add_argument("--table", required=True, help="per (A, f): n, mean, se [d/s]")
-    ap.add_argument("--crossings", help="per amplitude: f0, A omega0, A omega0^2 with errors; then the constancy tests")
-    ap.add_argument("--out", help="figure (PNG)")
-    ap.add_argument("--bootstrap", type=int, default=2000)
-    ap.add_argument("--title", default="")
-    a = ap.parse_args()
-    if a.bootstrap < 100:
-        sys.exit("boundary.py: --bootstrap: at least 100 resamples, got %d" % a.bootstrap)
-    rates = read_runs(a.dirs)
-    amplitudes = sorted({A for A, _ in rates})
-
-    out = io.StringIO()
-    w = csv.writer(out, lineterminator="\n")
-    w.writerow(["amplitude", "frequency", "seeds", "mean_rate_d_per_s", "se_d_per_s"])
+def point_statistics(rates):
+    """(A, f) -> (n, mean, se) of the rates."""
     stats = {}
-    for (A, f) in sorted(rates):
-        m, se = mean_se(rates[(A, f)])
-        stats[(A, f)] = (len(rates[(A, f)]), m, se)
-        w.writerow([A, f, len(rates[(A, f)]), "%.6g" % m, "%.3g" % se])
-    talus_figures.write_text_atomically(a.table, out.getvalue())
+    for key in sorted(rates):
+        m, se = mean_se(rates[key])
+        stats[key] = (len(rates[key]), m, se)
+    return stats
 
+
+def bootstrap_crossings(rates, stats, bootstrap):
+    """A -> (f0, se of f0, fraction of resamples without a crossing, the fit) or None: the zero
+    crossing of each amplitude's mean rates and its bootstrap error over the seeds (fixed seed)."""
+    amplitudes = sorted({A for A, _ in rates})
     rng = random.Random(20261221)
     crossings = {}
     for A in amplitudes:
@@ -147,7 +136,7 @@ def main():
             crossings[A] = None
             continue
         samples, lost = [], 0
-        for _ in range(a.bootstrap):
+        for _ in range(bootstrap):
             resampled = []
             for f in freqs:
                 v = rates[(A, f)]
@@ -161,8 +150,13 @@ def main():
                 samples.append(fit[0])
         mean_f = sum(samples) / len(samples) if samples else float("nan")
         se_f = math.sqrt(sum((s - mean_f) ** 2 for s in samples) / (len(samples) - 1)) if len(samples) > 1 else float("nan")
-        crossings[A] = (best[0], se_f, lost / a.bootstrap, best)
+        crossings[A] = (best[0], se_f, lost / bootstrap, best)
 
+    return crossings
+
+
+def crossing_tables(amplitudes, stats, crossings):
+    """The rows of crossings.csv: per amplitude, then the constancy test of each candidate."""
     rows = [["amplitude", "f0_hz", "se_f0_hz", "A_omega0", "se_A_omega0", "A_omega0_sq", "se_A_omega0_sq", "bootstrap_without_crossing",
              "seeds_per_point"]]
     quantities = {"f0": [], "A_omega0": [], "A_omega0_sq": []}
@@ -189,6 +183,34 @@ def main():
         chi2 = sum(((v - mean) / s) ** 2 for v, s in vs)
         dof = len(vs) - 1
         tests.append([k, "%.4g" % mean, "%.2g" % (1.0 / math.sqrt(wsum)), "%.3g" % chi2, dof, "%.3g" % chi2_survival(chi2, dof)])
+    return rows, tests
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("dirs", nargs="+")
+    ap.add_argument("--table", required=True, help="per (A, f): n, mean, se [d/s]")
+    ap.add_argument("--crossings", help="per amplitude: f0, A omega0, A omega0^2 with errors; then the constancy tests")
+    ap.add_argument("--out", help="figure (PNG)")
+    ap.add_argument("--bootstrap", type=int, default=2000)
+    ap.add_argument("--title", default="")
+    a = ap.parse_args()
+    if a.bootstrap < 100:
+        sys.exit("boundary.py: --bootstrap: at least 100 resamples, got %d" % a.bootstrap)
+    rates = read_runs(a.dirs)
+    amplitudes = sorted({A for A, _ in rates})
+
+    out = io.StringIO()
+    w = csv.writer(out, lineterminator="\n")
+    w.writerow(["amplitude", "frequency", "seeds", "mean_rate_d_per_s", "se_d_per_s"])
+    stats = point_statistics(rates)
+    for (A, f), (n, m, se) in sorted(stats.items()):
+        w.writerow([A, f, n, "%.6g" % m, "%.3g" % se])
+    talus_figures.write_text_atomically(a.table, out.getvalue())
+
+    crossings = bootstrap_crossings(rates, stats, a.bootstrap)
+
+    rows, tests = crossing_tables(amplitudes, stats, crossings)
     text = io.StringIO()
     cw = csv.writer(text, lineterminator="\n")
     cw.writerows(rows)

@@ -223,6 +223,14 @@ std::optional<settings> parse(int argc, char** argv) {
     auto* o_depth = app.add_option("--depth", depth, "without --bed: intruder depth in d (default 37)");
     auto* o_x = app.add_option("--intruder-x", intruder_x, "without --bed: intruder centre from the left wall in d (default: middle)");
     auto* o_bed_seed = app.add_option("--bed-seed", bed_seed, "without --bed: seed of the (first) bed preparation (default 1)");
+    std::string bed_relaxation = "frictionless";
+    auto* o_relaxation = app.add_option("--bed-relaxation", bed_relaxation,
+                                        "without --bed: frictionless (the protocol: poured with gamma_t = 0.5 N s/m, relaxed "
+                                        "without friction) or paper (poured and relaxed with the paper's law, friction and "
+                                        "gamma_t, stepped by verlet-implicit: a friction-prepared bed; it creeps and does not "
+                                        "reach the rest criterion, docs/figures/science/controls/README.md)")
+                             ->check(CLI::IsMember({"frictionless", "paper"}))
+                             ->default_val("frictionless");
     auto* o_tolerance = app.add_option("--depth-tolerance", s.bed.depth_tolerance,
                                        "without --bed: accepted |intruder depth - --depth| in d (default 0.5)");
     app.add_option("--seeds", s.seeds, "runs per (A, f): seed 0 is the bed as settled, seeds 1..K-1 perturbed (--ensemble)")
@@ -242,6 +250,9 @@ std::optional<settings> parse(int argc, char** argv) {
                                 "sphere (m = 4/3 rho pi r^3, I = 2/5 m r^2): a disc of diameter d keeps its mass, the intruder's "
                                 "falls 6 times, below the mass of the bed it displaces; implies --resettle");
     app.add_flag("--lock-rotation", s.lock_rotation, "the intruder does not rotate (its moment of inertia infinite)");
+    app.add_flag("--centred-strokes", s.drive.centred_strokes,
+                 "the first half period at half the speed, so that the strokes span [-A/w, A/w] about the intruder's "
+                 "start, not [0, 2A/w] (the paper's v_x = A sin w t from rest)");
     app.add_option("--young-modulus", s.physics.young_modulus, "E of every body [Pa] (default 5e6, the paper's)")->default_val(5e6);
     app.add_option("--damping-time", s.physics.damping_time, "a of the viscoelastic normal force [s] (default 1.5e-6, the paper's)")
         ->default_val(1.5e-6);
@@ -334,7 +345,7 @@ std::optional<settings> parse(int argc, char** argv) {
         talus::require_positive("--initial-window", s.drive.initial_window);
         s.physics.validate();
         if (given(o_bed)) {
-            for (const auto* o : {o_particles, o_width, o_depth, o_x, o_bed_seed, o_tolerance})
+            for (const auto* o : {o_particles, o_width, o_depth, o_x, o_bed_seed, o_tolerance, o_relaxation})
                 if (given(o)) throw usage_error(o->get_name() + ": the bed file fixes the bed; drop it or --bed");
             if (given(o_diameter))
                 throw usage_error("--intruder-diameter: the bed file fixes the intruder; --resize-intruder resizes it");
@@ -360,6 +371,7 @@ std::optional<settings> parse(int argc, char** argv) {
         if (given(o_width)) s.bed.width = width;
         if (given(o_depth)) s.bed.depth = depth;
         s.bed.intruder_x = given(o_x) ? intruder_x : -1.0;
+        s.bed.paper_law_throughout = bed_relaxation == "paper";
         if (!talus::io::parse_integer(bed_seed, s.bed.seed)) throw usage_error("--bed-seed: must be an unsigned integer, got '" + bed_seed + "'");
         s.bed.scale_to_young_modulus(s.physics.young_modulus);  // a stiffer bed needs shorter steps and damping to settle
         s.bed.check_dt = std::min(s.bed.check_dt, s.drive.dt);
@@ -581,6 +593,7 @@ std::string run_key(const settings& s, const std::string& bed_fingerprint, int s
     if (s.resettle) o << " resettled";  // the bed's fingerprint holds the masses
     if (s.disc_masses) o << " disc_masses";
     if (s.lock_rotation) o << " lock_rotation";
+    if (s.drive.centred_strokes) o << " centred_strokes";
     for (double v : {s.kick, s.mass_factor, s.drive.duration, s.drive.dt, s.drive.sample_every, s.drive.initial_window,
                      s.drive.settled_rate, s.drive.wall_margin, s.physics.young_modulus, s.physics.poisson_ratio,
                      s.physics.damping_time, s.physics.tangential_damping, s.physics.friction_bed, s.physics.friction_intruder,
@@ -653,6 +666,7 @@ nlohmann::json do_run(const settings& s, const run_point& pt, const sc::bed& bas
                      {"A_omega", a_omega}, {"dt", spec.dt}, {"duration", spec.duration}, {"run", pt.id},
                      {"integrator", s.integrator},
                      {"contact", s.contact}};
+    if (s.drive.centred_strokes) j["centred_strokes"] = true;
     sc::bed b = base;
     const auto metrics = sc::measure(b, column);
     j["initial_depth"] = metrics.depth;
@@ -851,6 +865,7 @@ std::string bed_title(const settings& s, std::uint64_t seed) {
       << " depth_d=" << format_number(s.bed.depth) << " intruder_x_d=" << format_number(s.bed.intruder_x)
       << " D=" << format_number(s.physics.intruder_diameter) << " E=" << format_number(s.physics.young_modulus)
       << " a=" << format_number(s.physics.damping_time) << " seed=" << seed;
+    if (s.bed.paper_law_throughout) o << " relaxation=paper";
     return o.str();
 }
 
@@ -941,7 +956,9 @@ void prepare_beds(const settings& s, bool quiet) {
         const std::string title = bed_title(s, spec.seed);
         if (first_line(path) == title) continue;
         if (!quiet) std::cerr << "phase_diagram: preparing " << path.string() << " (" << spec.particles << " discs)\n";
-        auto [b, report] = sc::prepare_bed<simulation_type>(s.physics, spec, settle_progress_lines(s, quiet));
+        auto [b, report] = s.bed.paper_law_throughout  // Gear is unstable at the paper's gamma_t and the pour's step
+                               ? sc::prepare_bed<implicit_simulation_type>(s.physics, spec, settle_progress_lines(s, quiet))
+                               : sc::prepare_bed<simulation_type>(s.physics, spec, settle_progress_lines(s, quiet));
         if (!quiet)
             std::cerr << "phase_diagram: bed ready in " << format_number(report.wall_seconds) << " s: height "
                       << format_number(report.metrics.bed_height / s.physics.mean_diameter) << " d, depth "

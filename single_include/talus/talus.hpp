@@ -1080,12 +1080,15 @@ private:
     std::vector<double> values_;
 };
 
-/// v(t) = A sin(2 pi f (t - t0)), starting at rest displacement at t0.
+/// v(t) = A sin(2 pi f (t - t0)), starting at rest displacement at t0: the strokes span
+/// [0, 2A/w]. With first_half_stroke = 1/2 the first half period runs at half the speed, so that
+/// the strokes afterwards span [-A/w, A/w], centred on the start (x = -A/w cos w t).
 /// `derivatives(t)` returns displacement since t0 and d^k x/dt^k for k = 1..5.
 struct sinusoid {
     double amplitude = 0.0;  ///< A [m/s]
     double frequency = 0.0;  ///< f [Hz]
     double start_time = 0.0; ///< t0 [s]
+    double first_half_stroke = 1.0;  ///< the velocity's scale over the first half period
 
     std::array<double, 6> derivatives(double t) const {
         const double w = 2.0 * std::numbers::pi * frequency;
@@ -1093,6 +1096,14 @@ struct sinusoid {
         const double c = std::cos(w * (t - start_time));
         const double a = amplitude;
         if (w == 0.0) return {0, 0, 0, 0, 0, 0};
+        if (first_half_stroke != 1.0) {
+            if (w * (t - start_time) < std::numbers::pi) {
+                const double k = first_half_stroke * a;
+                return {k / w * (1.0 - c), k * s, k * w * c, -k * w * w * s, -k * w * w * w * c, k * w * w * w * w * s};
+            }
+            const double offset = (first_half_stroke - 1.0) * 2.0 * a / w;  // the first stroke's shortfall
+            return {a / w * (1.0 - c) + offset, a * s, a * w * c, -a * w * w * s, -a * w * w * w * c, a * w * w * w * w * s};
+        }
         return {a / w * (1.0 - c), a * s, a * w * c, -a * w * w * s, -a * w * w * w * c, a * w * w * w * w * s};
     }
 };
@@ -7549,6 +7560,11 @@ struct bed_spec {
     double max_stage_time = 30.0;         ///< simulated time a stage may take before the bed is declared unsettleable [s]
     double check_every = 1e-3;            ///< simulated time between kinetic-energy checks [s]
     double surface_column = 2.0;          ///< column width of the free-surface definition, in d
+    /// Pour and relax with the paper's law (its friction and gamma_t) instead of pouring with
+    /// pour_tangential_damping and relaxing without friction: a friction-prepared bed. The
+    /// simulation type must then be stable at the paper's gamma_t at pour_dt and relax_dt
+    /// (verlet-implicit is; Gear is not, docs/model.md).
+    bool paper_law_throughout = false;
     int max_placement_attempts = 4;
     int threads = 1;                      ///< worker threads (results do not depend on it)
 
@@ -7816,6 +7832,11 @@ inline physics without_friction(physics ph) {
     return ph;
 }
 
+/// The law of the relaxations: without friction, or the paper's (spec.paper_law_throughout).
+inline physics relaxation_law(const physics& ph, const bed_spec& spec) {
+    return spec.paper_law_throughout ? ph : without_friction(ph);
+}
+
 /// One settling stage of `b` in an undriven `Simulation` with contact law `law` and damping time
 /// `damping_time`: `stage(sim)` runs it and returns its steps; steps and simulated time go to `report`.
 template <class Simulation, class Stage>
@@ -7828,8 +7849,8 @@ void settle_in(bed& b, const physics& law, double damping_time, int threads, pre
     b.particles = std::move(sim.particles());
 }
 
-/// The frictionless, quenched relaxation (relax_dt, relax_energy, relax_quiet_time); the spins
-/// are dropped first, since without friction nothing can change them.
+/// The quenched relaxation (relax_dt, relax_energy, relax_quiet_time); the spins are dropped
+/// first, since without friction nothing can change them (and with it they would only be damped).
 template <class Undriven>
 std::uint64_t relax(Undriven& sim, const bed_spec& spec, std::string_view stage, const settle_observer& observe) {
     for (auto& w : sim.particles().angular_velocity) w = 0.0;
@@ -7899,10 +7920,10 @@ std::pair<bed, preparation_report> prepare_bed(const physics& ph, const bed_spec
 
     preparation_report report;
     physics pouring = ph;
-    pouring.tangential_damping = spec.pour_tangential_damping;
-    const physics frictionless = detail::without_friction(ph);
+    if (!spec.paper_law_throughout) pouring.tangential_damping = spec.pour_tangential_damping;
+    const physics relaxing = detail::relaxation_law(ph, spec);
     auto relax = [&](bed& b) {
-        detail::settle_in<Simulation>(b, frictionless, spec.settle_damping_time, spec.threads, report,
+        detail::settle_in<Simulation>(b, relaxing, spec.settle_damping_time, spec.threads, report,
                                       [&](auto& sim) { return detail::relax(sim, spec, "relax", observe); });
     };
 
@@ -7998,12 +8019,14 @@ std::pair<bed, preparation_report> prepare_bed(const physics& ph, const bed_spec
 }
 
 /// Settles `b` again after its bodies changed (a resized intruder, scaled or disc masses), as
-/// prepare_bed ends: the frictionless, quenched relaxation (relax_dt, settle_damping_time,
-/// relax_energy, relax_quiet_time), first with the intruder held, then free, and the rest check at
-/// the paper's parameters (check_dt, check_time, rest_energy; max_stage_time, threads). A frictional
-/// settle would not come to rest: a viscous tangential force holds nothing at zero sliding speed,
-/// so the bed creeps. Holding the intruder first lets the discs close the gaps around it while it
-/// stays where it was; released unbalanced, it would ring for seconds at the paper's restitution.
+/// prepare_bed ends: the quenched relaxation (relax_dt, settle_damping_time, relax_energy,
+/// relax_quiet_time; without friction unless spec.paper_law_throughout), first with the intruder
+/// held, then free, and the rest check at the paper's parameters (check_dt, check_time,
+/// rest_energy; max_stage_time, threads). Without friction by default: the paper's viscous
+/// tangential force holds nothing at zero sliding speed, so friction slows the relaxation but
+/// does not change what rest is. Holding the intruder first lets the discs close the gaps around
+/// it while it stays where it was; released unbalanced, it would ring for seconds at the paper's
+/// restitution.
 /// Returns the stages' steps and simulated time and the settled bed's metrics.
 template <class Simulation>
 preparation_report resettle(const physics& ph, bed& b, const bed_spec& spec, const settle_observer& observe = {}) {
@@ -8012,14 +8035,14 @@ preparation_report resettle(const physics& ph, bed& b, const bed_spec& spec, con
     spec.validate();
     if (!b.has_intruder()) throw invalid_parameter("bed", "has no intruder");
     preparation_report report;
-    const physics frictionless = detail::without_friction(ph);
+    const physics relaxing = detail::relaxation_law(ph, spec);
     const double inverse_mass = b.particles.inverse_mass[b.intruder];
     b.particles.inverse_mass[b.intruder] = 0.0;
     b.particles.velocity[b.intruder].setZero();
-    detail::settle_in<Simulation>(b, frictionless, spec.settle_damping_time, spec.threads, report,
+    detail::settle_in<Simulation>(b, relaxing, spec.settle_damping_time, spec.threads, report,
                                   [&](auto& sim) { return detail::relax(sim, spec, "relax, intruder held", observe); });
     b.particles.inverse_mass[b.intruder] = inverse_mass;
-    detail::settle_in<Simulation>(b, frictionless, spec.settle_damping_time, spec.threads, report,
+    detail::settle_in<Simulation>(b, relaxing, spec.settle_damping_time, spec.threads, report,
                                   [&](auto& sim) { return detail::relax(sim, spec, "relax", observe); });
     detail::settle_in<Simulation>(b, ph, 0.0, spec.threads, report,
                                   [&](auto& sim) { return detail::rest_check(sim, spec, observe); });
@@ -8280,6 +8303,7 @@ namespace talus::scenario {
 struct drive_spec {
     double amplitude = 1.0;        ///< A [m/s] (oscillation)
     double frequency = 2.5;        ///< f [Hz] (oscillation)
+    bool centred_strokes = false;  ///< oscillation: strokes centred on the start (x in [-A/w, A/w]), not [0, 2A/w]
     double speed = 0.5;            ///< v [m/s] (drag; negative drags towards the left wall)
     double ramp_time = 0.05;       ///< the drag reaches its speed through a half-cosine ramp this long [s]
     double duration = 10.0;        ///< simulated time [s]
@@ -8334,7 +8358,7 @@ struct intruder_motion;
 template <>
 struct intruder_motion<drive::sinusoid> {
     static constexpr const char* name = "oscillating";
-    static constexpr const char* reach_text = "the stroke 2A/(2 pi f)";
+    static constexpr const char* reach_text = "the stroke 2A/(2 pi f)";  // centred or not
     static constexpr const char* remedy = "a smaller amplitude or a higher frequency";
     static constexpr const char* speed_parameter = "amplitude";
     static void validate(const drive_spec& s) {
@@ -8346,10 +8370,13 @@ struct intruder_motion<drive::sinusoid> {
                                                      format_number(1.0 / (s.frequency * s.dt)) + " steps of dt = " +
                                                      format_number(s.dt) + " s, fewer than 20; lower f or dt");
     }
-    static drive::sinusoid profile(const drive_spec& s) { return {s.amplitude, s.frequency, 0.0}; }
-    /// x(t) - x(0) = A/w (1 - cos w t) spans [0, 2A/w].
+    static drive::sinusoid profile(const drive_spec& s) {
+        return {s.amplitude, s.frequency, 0.0, s.centred_strokes ? 0.5 : 1.0};
+    }
+    /// x(t) - x(0) = A/w (1 - cos w t) spans [0, 2A/w]; centred strokes span [-A/w, A/w].
     static std::pair<double, double> reach(const drive_spec& s) {
         const double stroke = 2.0 * s.amplitude / s.angular_frequency();
+        if (s.centred_strokes) return {-0.5 * std::abs(stroke), 0.5 * std::abs(stroke)};
         return {std::min(0.0, stroke), std::max(0.0, stroke)};
     }
     static double peak_speed(const drive_spec& s) { return std::abs(s.amplitude); }

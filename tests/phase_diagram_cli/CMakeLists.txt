@@ -168,3 +168,8 @@ add_test(NAME "phase_diagram cli: the committed boundary tables are what boundar
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/committed_boundary.sh ${work}/committed_boundary)
 set_tests_properties("phase_diagram cli: the committed boundary tables are what boundary.py computes from the committed runs"
   PROPERTIES SKIP_RETURN_CODE 77)
+# tools/report.py: docs/reproduction.md is recomputed from the committed runs and its template.
+add_test(NAME "phase_diagram cli: docs/reproduction.md is what tools/report.py computes from the committed data"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report.sh ${work}/report)
+set_tests_properties("phase_diagram cli: docs/reproduction.md is what tools/report.py computes from the committed data"
+  PROPERTIES SKIP_RETURN_CODE 77)

@@ -47,5 +47,21 @@ PY
 free=$(/usr/bin/python3 -c "import csv,sys; print(max(abs(float(r['omega'])) for r in csv.DictReader(open(sys.argv[1]))) > 1e-3)" \
   "$work/free/runs/A0.3_f10_s0/trajectory.csv")
 [[ $free == True ]] || fail "the free intruder does not turn: the lock test would not see a change"
-[[ $status -eq 0 ]] && echo "bodies: disc masses and resettled masses made once, reused, their own runs; a locked intruder never turns"
+# --centred-strokes: x spans [x0 - A/w, x0 + A/w] (A = 0.3 m/s, f = 10 Hz: A/w = 4.77 mm) over two periods,
+# the summary says so, and the run is not the paper's run of the same (A, f).
+centred=(--amplitudes 0.3 --frequencies 10 --duration 0.2 --integrator verlet-implicit --dt 1e-5 --sample-every 1e-3)
+"$tool" --bed "$bed" "${centred[@]}" --centred-strokes --out "$work/centred" --quiet 2>/dev/null
+span=$(/usr/bin/python3 - "$work/centred/runs/A0.3_f10_s0/trajectory.csv" <<'PY'
+import csv, math, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+x = [float(r["x"]) - float(rows[0]["x"]) for r in rows]
+reach = 0.3 / (2 * math.pi * 10)
+print(round(min(x) / reach, 2), round(max(x) / reach, 2))
+PY
+)
+[[ $span == "-1.0 1.0" ]] || fail "centred strokes span $span A/w, not -1 to 1"
+[[ $(json "$work/centred/runs/A0.3_f10_s0/summary.json" "j.get('centred_strokes')") == True ]] || fail "the summary does not say centred"
+err=$("$tool" --bed "$bed" "${centred[@]}" --out "$work/centred" 2>&1 >/dev/null)
+[[ $err == *"0 already finished, 1 to do"* ]] || fail "the paper's strokes were taken for the centred run: $err"
+[[ $status -eq 0 ]] && echo "bodies: disc masses and resettled masses made once, reused, their own runs; a locked intruder never turns; centred strokes span -A/w..A/w"
 exit $status

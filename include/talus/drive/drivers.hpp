@@ -55,12 +55,15 @@ private:
     std::vector<double> values_;
 };
 
-/// v(t) = A sin(2 pi f (t - t0)), starting at rest displacement at t0.
+/// v(t) = A sin(2 pi f (t - t0)), starting at rest displacement at t0: the strokes span
+/// [0, 2A/w]. With first_half_stroke = 1/2 the first half period runs at half the speed, so that
+/// the strokes afterwards span [-A/w, A/w], centred on the start (x = -A/w cos w t).
 /// `derivatives(t)` returns displacement since t0 and d^k x/dt^k for k = 1..5.
 struct sinusoid {
     double amplitude = 0.0;  ///< A [m/s]
     double frequency = 0.0;  ///< f [Hz]
     double start_time = 0.0; ///< t0 [s]
+    double first_half_stroke = 1.0;  ///< the velocity's scale over the first half period
 
     std::array<double, 6> derivatives(double t) const {
         const double w = 2.0 * std::numbers::pi * frequency;
@@ -68,6 +71,14 @@ struct sinusoid {
         const double c = std::cos(w * (t - start_time));
         const double a = amplitude;
         if (w == 0.0) return {0, 0, 0, 0, 0, 0};
+        if (first_half_stroke != 1.0) {
+            if (w * (t - start_time) < std::numbers::pi) {
+                const double k = first_half_stroke * a;
+                return {k / w * (1.0 - c), k * s, k * w * c, -k * w * w * s, -k * w * w * w * c, k * w * w * w * w * s};
+            }
+            const double offset = (first_half_stroke - 1.0) * 2.0 * a / w;  // the first stroke's shortfall
+            return {a / w * (1.0 - c) + offset, a * s, a * w * c, -a * w * w * s, -a * w * w * w * c, a * w * w * w * w * s};
+        }
         return {a / w * (1.0 - c), a * s, a * w * c, -a * w * w * s, -a * w * w * w * c, a * w * w * w * w * s};
     }
 };

@@ -48,6 +48,11 @@ struct bed_spec {
     double max_stage_time = 30.0;         ///< simulated time a stage may take before the bed is declared unsettleable [s]
     double check_every = 1e-3;            ///< simulated time between kinetic-energy checks [s]
     double surface_column = 2.0;          ///< column width of the free-surface definition, in d
+    /// Pour and relax with the paper's law (its friction and gamma_t) instead of pouring with
+    /// pour_tangential_damping and relaxing without friction: a friction-prepared bed. The
+    /// simulation type must then be stable at the paper's gamma_t at pour_dt and relax_dt
+    /// (verlet-implicit is; Gear is not, docs/model.md).
+    bool paper_law_throughout = false;
     int max_placement_attempts = 4;
     int threads = 1;                      ///< worker threads (results do not depend on it)
 
@@ -315,6 +320,11 @@ inline physics without_friction(physics ph) {
     return ph;
 }
 
+/// The law of the relaxations: without friction, or the paper's (spec.paper_law_throughout).
+inline physics relaxation_law(const physics& ph, const bed_spec& spec) {
+    return spec.paper_law_throughout ? ph : without_friction(ph);
+}
+
 /// One settling stage of `b` in an undriven `Simulation` with contact law `law` and damping time
 /// `damping_time`: `stage(sim)` runs it and returns its steps; steps and simulated time go to `report`.
 template <class Simulation, class Stage>
@@ -327,8 +337,8 @@ void settle_in(bed& b, const physics& law, double damping_time, int threads, pre
     b.particles = std::move(sim.particles());
 }
 
-/// The frictionless, quenched relaxation (relax_dt, relax_energy, relax_quiet_time); the spins
-/// are dropped first, since without friction nothing can change them.
+/// The quenched relaxation (relax_dt, relax_energy, relax_quiet_time); the spins are dropped
+/// first, since without friction nothing can change them (and with it they would only be damped).
 template <class Undriven>
 std::uint64_t relax(Undriven& sim, const bed_spec& spec, std::string_view stage, const settle_observer& observe) {
     for (auto& w : sim.particles().angular_velocity) w = 0.0;
@@ -398,10 +408,10 @@ std::pair<bed, preparation_report> prepare_bed(const physics& ph, const bed_spec
 
     preparation_report report;
     physics pouring = ph;
-    pouring.tangential_damping = spec.pour_tangential_damping;
-    const physics frictionless = detail::without_friction(ph);
+    if (!spec.paper_law_throughout) pouring.tangential_damping = spec.pour_tangential_damping;
+    const physics relaxing = detail::relaxation_law(ph, spec);
     auto relax = [&](bed& b) {
-        detail::settle_in<Simulation>(b, frictionless, spec.settle_damping_time, spec.threads, report,
+        detail::settle_in<Simulation>(b, relaxing, spec.settle_damping_time, spec.threads, report,
                                       [&](auto& sim) { return detail::relax(sim, spec, "relax", observe); });
     };
 
@@ -497,12 +507,14 @@ std::pair<bed, preparation_report> prepare_bed(const physics& ph, const bed_spec
 }
 
 /// Settles `b` again after its bodies changed (a resized intruder, scaled or disc masses), as
-/// prepare_bed ends: the frictionless, quenched relaxation (relax_dt, settle_damping_time,
-/// relax_energy, relax_quiet_time), first with the intruder held, then free, and the rest check at
-/// the paper's parameters (check_dt, check_time, rest_energy; max_stage_time, threads). A frictional
-/// settle would not come to rest: a viscous tangential force holds nothing at zero sliding speed,
-/// so the bed creeps. Holding the intruder first lets the discs close the gaps around it while it
-/// stays where it was; released unbalanced, it would ring for seconds at the paper's restitution.
+/// prepare_bed ends: the quenched relaxation (relax_dt, settle_damping_time, relax_energy,
+/// relax_quiet_time; without friction unless spec.paper_law_throughout), first with the intruder
+/// held, then free, and the rest check at the paper's parameters (check_dt, check_time,
+/// rest_energy; max_stage_time, threads). Without friction by default: the paper's viscous
+/// tangential force holds nothing at zero sliding speed, so friction slows the relaxation but
+/// does not change what rest is. Holding the intruder first lets the discs close the gaps around
+/// it while it stays where it was; released unbalanced, it would ring for seconds at the paper's
+/// restitution.
 /// Returns the stages' steps and simulated time and the settled bed's metrics.
 template <class Simulation>
 preparation_report resettle(const physics& ph, bed& b, const bed_spec& spec, const settle_observer& observe = {}) {
@@ -511,14 +523,14 @@ preparation_report resettle(const physics& ph, bed& b, const bed_spec& spec, con
     spec.validate();
     if (!b.has_intruder()) throw invalid_parameter("bed", "has no intruder");
     preparation_report report;
-    const physics frictionless = detail::without_friction(ph);
+    const physics relaxing = detail::relaxation_law(ph, spec);
     const double inverse_mass = b.particles.inverse_mass[b.intruder];
     b.particles.inverse_mass[b.intruder] = 0.0;
     b.particles.velocity[b.intruder].setZero();
-    detail::settle_in<Simulation>(b, frictionless, spec.settle_damping_time, spec.threads, report,
+    detail::settle_in<Simulation>(b, relaxing, spec.settle_damping_time, spec.threads, report,
                                   [&](auto& sim) { return detail::relax(sim, spec, "relax, intruder held", observe); });
     b.particles.inverse_mass[b.intruder] = inverse_mass;
-    detail::settle_in<Simulation>(b, frictionless, spec.settle_damping_time, spec.threads, report,
+    detail::settle_in<Simulation>(b, relaxing, spec.settle_damping_time, spec.threads, report,
                                   [&](auto& sim) { return detail::relax(sim, spec, "relax", observe); });
     detail::settle_in<Simulation>(b, ph, 0.0, spec.threads, report,
                                   [&](auto& sim) { return detail::rest_check(sim, spec, observe); });

@@ -34,6 +34,7 @@ namespace talus::scenario {
 struct drive_spec {
     double amplitude = 1.0;        ///< A [m/s] (oscillation)
     double frequency = 2.5;        ///< f [Hz] (oscillation)
+    bool centred_strokes = false;  ///< oscillation: strokes centred on the start (x in [-A/w, A/w]), not [0, 2A/w]
     double speed = 0.5;            ///< v [m/s] (drag; negative drags towards the left wall)
     double ramp_time = 0.05;       ///< the drag reaches its speed through a half-cosine ramp this long [s]
     double duration = 10.0;        ///< simulated time [s]
@@ -88,7 +89,7 @@ struct intruder_motion;
 template <>
 struct intruder_motion<drive::sinusoid> {
     static constexpr const char* name = "oscillating";
-    static constexpr const char* reach_text = "the stroke 2A/(2 pi f)";
+    static constexpr const char* reach_text = "the stroke 2A/(2 pi f)";  // centred or not
     static constexpr const char* remedy = "a smaller amplitude or a higher frequency";
     static constexpr const char* speed_parameter = "amplitude";
     static void validate(const drive_spec& s) {
@@ -100,10 +101,13 @@ struct intruder_motion<drive::sinusoid> {
                                                      format_number(1.0 / (s.frequency * s.dt)) + " steps of dt = " +
                                                      format_number(s.dt) + " s, fewer than 20; lower f or dt");
     }
-    static drive::sinusoid profile(const drive_spec& s) { return {s.amplitude, s.frequency, 0.0}; }
-    /// x(t) - x(0) = A/w (1 - cos w t) spans [0, 2A/w].
+    static drive::sinusoid profile(const drive_spec& s) {
+        return {s.amplitude, s.frequency, 0.0, s.centred_strokes ? 0.5 : 1.0};
+    }
+    /// x(t) - x(0) = A/w (1 - cos w t) spans [0, 2A/w]; centred strokes span [-A/w, A/w].
     static std::pair<double, double> reach(const drive_spec& s) {
         const double stroke = 2.0 * s.amplitude / s.angular_frequency();
+        if (s.centred_strokes) return {-0.5 * std::abs(stroke), 0.5 * std::abs(stroke)};
         return {std::min(0.0, stroke), std::max(0.0, stroke)};
     }
     static double peak_speed(const drive_spec& s) { return std::abs(s.amplitude); }

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# report.sh WORK: docs/reproduction.md is what tools/report.py computes from the committed data and
+# docs/reproduction.in.md; a report with one number changed, or a template naming a field that is
+# not computed, fails the check.
+set -uo pipefail
+work=$1
+root=$(cd "$(dirname "$0")/../.." && pwd)
+[[ -x /usr/bin/python3 ]] || { echo "SKIP: no /usr/bin/python3"; exit 77; }
+rm -rf "$work"
+mkdir -p "$work"
+status=0
+fail() { echo "FAIL: $*" >&2; status=1; }
+out=$(/usr/bin/python3 "$root/tools/report.py" --check 2>&1) || fail "the committed report: $out"
+# One number changed: the first "± " error in the report gets another digit.
+sed '0,/± 0\.\([0-9]\)/s//± 0.9\1/' "$root/docs/reproduction.md" > "$work/changed.md"
+cmp -s "$root/docs/reproduction.md" "$work/changed.md" && fail "the test did not change a number"
+err=$(/usr/bin/python3 "$root/tools/report.py" --check --report "$work/changed.md" 2>&1 >/dev/null)
+[[ $? -ne 0 && $err == *"changed.md is not what tools/report.py computes"* ]] || fail "a changed number passed: $err"
+{ cat "$root/docs/reproduction.in.md"; echo "{{no_such_field}}"; } > "$work/template.md"
+err=$(/usr/bin/python3 "$root/tools/report.py" --check --template "$work/template.md" 2>&1 >/dev/null)
+[[ $? -ne 0 && $err == *"names fields that are not computed: no_such_field"* ]] || fail "an unknown field passed: $err"
+[[ $status -eq 0 ]] && echo "report: docs/reproduction.md recomputed from the committed data; a changed number and an unknown field are caught"
+exit $status

@@ -1,0 +1,409 @@
+#!/usr/bin/python3
+"""docs/reproduction.md from its template and the committed data.
+
+usage: /usr/bin/python3 tools/report.py [--check] [--template FILE] [--report FILE]
+
+Every number of the report is computed here from the committed runs under docs/figures/science/
+(summary.json files, LAMMPS trajectories, theory.json), and put into docs/reproduction.in.md in
+place of its {{name}} fields; the result is docs/reproduction.md (written atomically). --check
+writes nothing and fails (exit 1, with a diff) when docs/reproduction.md is not what the template
+and the data give, or when the template names a field that is not computed; the tests run it, so
+the text and the data cannot drift. Rates are initial rise rates (y(T) - y(0)) / T in d/s
+(d = 0.01 m); an ensemble's error is the standard error of the mean, s / sqrt(n).
+"""
+import argparse
+import difflib
+import glob
+import gzip
+import json
+import math
+import os
+import re
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import boundary  # noqa: E402  (tools/, next to this script)
+import talus_figures  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SCIENCE = os.path.join(ROOT, "docs", "figures", "science")
+TEMPLATE = os.path.join(ROOT, "docs", "reproduction.in.md")
+REPORT = os.path.join(ROOT, "docs", "reproduction.md")
+D = 0.01  # bed disc diameter [m]
+D_ = D
+STAYS = 0.5  # |rate| <= this [d/s]: the intruder stays (the one-seed diagram's rule)
+
+
+def fail(message):
+    sys.exit("report.py: " + message)
+
+
+# --- reading -----------------------------------------------------------------------------------
+
+def summaries(directory):
+    """The usable summary.json records of a phase_diagram output directory (or of a folder of runs)."""
+    files = sorted(glob.glob(os.path.join(SCIENCE, directory, "runs", "*", "summary.json")) or
+                   glob.glob(os.path.join(SCIENCE, directory, "*", "summary.json")) or
+                   glob.glob(os.path.join(SCIENCE, directory, "summary.json")))
+    if not files:
+        fail("%s: no runs with a summary.json" % os.path.join("docs/figures/science", directory))
+    records = []
+    for path in files:
+        with open(path) as f:
+            j = json.load(f)
+        if j.get("status") in (None, "failed", "stroke_too_wide") or j.get("initial_rise_rate") is None:
+            continue
+        records.append(j)
+    return records
+
+
+def rates(directory):
+    """(A, f) -> [rate in d/s], in seed order."""
+    out = {}
+    for j in sorted(summaries(directory), key=lambda j: (j["amplitude"], j["frequency"], j["seed"])):
+        out.setdefault((float(j["amplitude"]), float(j["frequency"])), []).append(j["initial_rise_rate"] / D)
+    return out
+
+
+def one(directory, amplitude, frequency):
+    """The rates of one point of a directory (fails if the point is missing)."""
+    r = rates(directory).get((float(amplitude), float(frequency)))
+    if not r:
+        fail("%s: no runs at A = %g m/s, f = %g Hz" % (directory, amplitude, frequency))
+    return r
+
+
+def lammps_rates(directory):
+    """The rates of LAMMPS's seed_<k>.txt.gz trajectories (t x y vx vy omega per line)."""
+    out = []
+    for path in sorted(glob.glob(os.path.join(SCIENCE, directory, "seed_*.txt.gz")),
+                       key=lambda p: int(re.search(r"seed_(\d+)", p).group(1))):
+        with gzip.open(path, "rt") as f:
+            rows = [list(map(float, line.split())) for line in f if line.strip() and not line.startswith(("#", "t "))]
+        out.append((rows[-1][2] - rows[0][2]) / (rows[-1][0] - rows[0][0]) / D)
+    if not out:
+        fail("%s: no LAMMPS trajectories" % directory)
+    return out
+
+
+# --- numbers as text ---------------------------------------------------------------------------
+
+def number(v, digits=2):
+    return "%+.*f" % (digits, v)
+
+
+def mean_se(values):
+    return boundary.mean_se(values)
+
+
+def ensemble(values, digits=2):
+    """'+0.75 ± 0.17' (mean ± standard error)."""
+    m, se = mean_se(values)
+    return "%s ± %.*f" % (number(m, digits), digits, se)
+
+
+def difference(a, b, digits=2):
+    """b - a with its combined error and z."""
+    ma, sa = mean_se(a)
+    mb, sb = mean_se(b)
+    se = math.hypot(sa, sb)
+    return "%s ± %.*f (z = %+.1f)" % (number(mb - ma, digits), digits, se, (mb - ma) / se)
+
+
+def point(A, f):
+    return "(%g, %g)" % (A, f)
+
+
+# --- the sections --------------------------------------------------------------------------------
+
+def one_seed_diagram(v):
+    """Claims (i), (ii), A_min from the full-scale one-seed diagram (Gear at 5e-7 s, 1.5 s)."""
+    runs = summaries("full20k/sweep")
+    seed0 = {(j["amplitude"], j["frequency"]): j["initial_rise_rate"] / D for j in runs if j["seed"] == 0}
+    v["diagram_points"] = str(len(seed0))
+    low = {k: r for k, r in seed0.items() if k[0] <= 1.0}
+    sink = [k for k, r in low.items() if r < -STAYS]
+    lowest = min(low, key=low.get)
+    v["claim_i"] = "%d points at A <= 1 m/s: %d sink; lowest rate %s d/s at %s" % (
+        len(low), len(sink), number(low[lowest]), point(*lowest))
+    v["claim_i_verdict"] = "**agrees**" if not sink else "**disagrees**"
+    ii = {k: r for k, r in seed0.items() if k[0] >= 1.0 and k[1] <= 10.0}
+    rising = [k for k, r in ii.items() if r > STAYS]
+    others = ", ".join("%s %s" % (point(*k), number(ii[k])) for k in sorted(ii) if ii[k] <= STAYS)
+    eight = [k for k in ii if k[1] <= 8.0]
+    v["claim_ii"] = "%d of %d points at A >= 1 m/s, f <= 10 Hz rise; not: %s" % (len(rising), len(ii), others or "none")
+    v["claim_ii_verdict"] = ("**agrees for f <= 8 Hz** (%d of %d)" % (sum(1 for k in eight if ii[k] > STAYS), len(eight))
+                             if all(ii[k] > STAYS for k in eight) else "**partly**")
+    second = [j for j in runs if j["seed"] == 1 and j["amplitude"] == 4.0 and j["frequency"] == 8.0]
+    v["claim_ii_second_seed"] = number(second[0]["initial_rise_rate"] / D) if second else "-"
+    half = {k: r for k, r in seed0.items() if k[0] == 0.5}
+    up = [k for k in sorted(half) if half[k] > STAYS]
+    v["claim_amin"] = "%d points at A = 0.5 m/s: %d rise (%s)" % (
+        len(half), len(up), ", ".join("%s %s" % (point(*k), number(half[k])) for k in up) or "none")
+
+
+def cavity_numbers(v):
+    with open(os.path.join(SCIENCE, "bounds", "full20k", "theory.json")) as f:
+        t = json.load(f)
+    v["model_f_c"] = "%.2f" % t["f_c"]
+    v["model_A_min"] = "%.2f" % t["A_min"]
+    v["model_g_c"] = "%.0f" % t["g_c_from_phi_epsilon"]
+
+
+def boundary_section(v):
+    """Item 1: the boundary at each amplitude with bootstrap errors and the constancy tests."""
+    r = boundary.read_runs([os.path.join(SCIENCE, "boundary", "sweep")])
+    stats = boundary.point_statistics(r)
+    crossings = boundary.bootstrap_crossings(r, stats, 2000)
+    amplitudes = sorted({A for A, _ in r})
+    rows, tests = boundary.crossing_tables(amplitudes, stats, crossings)
+    lines = ["| A [m/s] | mean rate [d/s] at f [Hz] (seeds per point) | f0 [Hz] | A omega0 [m/s²] |", "|---|---|---|---|"]
+    found = []
+    for A in amplitudes:
+        cells = ", ".join("%g: %s" % (f, ensemble(r[(A, f)])) for B, f in sorted(r) if B == A)
+        seeds = "/".join(sorted({str(stats[k][0]) for k in stats if k[0] == A}))
+        c = crossings[A]
+        if c is None:
+            lines.append("| %g | %s (%s) | no change of sign | - |" % (A, cells, seeds))
+            continue
+        f0, se = c[0], c[1]
+        found.append((A, f0, se))
+        lines.append("| %g | %s (%s) | %.2f ± %.2f | %.0f ± %.0f |" % (A, cells, seeds, f0, se, 2 * math.pi * f0 * A,
+                                                                    2 * math.pi * se * A))
+    v["boundary_table"] = "\n".join(lines)
+    v["boundary_amplitudes"] = ", ".join("%g" % A for A, _, _ in found)
+    v["boundary_runs"] = str(sum(len(x) for x in r.values()))
+    names = {"f0": "f0 (the paper's f_c)", "A_omega0": "A omega0 (the paper's g_c)", "A_omega0_sq": "A omega0²"}
+    units = {"f0": "Hz", "A_omega0": "m/s²", "A_omega0_sq": "m/s³"}
+    t = ["| constant along the boundary? | weighted mean | chi² | dof | p |", "|---|---|---|---|---|"]
+    for q, mean, se, chi2, dof, p in tests[1:]:
+        t.append("| %s | %s ± %s %s | %s | %s | %s |" % (names[q], mean, se, units[q], chi2, dof, p))
+    v["constancy_table"] = "\n".join(t)
+    g = [(A, 2 * math.pi * f0 * A, 2 * math.pi * se * A) for A, f0, se in found]
+    v["boundary_g_c"] = ", ".join("%.0f ± %.0f m/s² (A = %g m/s)" % (x, s, A) for A, x, s in g)
+    v["boundary_paper_distance"] = ", ".join("%.0f" % ((x - 120.0) / math.hypot(s, 5.0)) for _, x, s in g)
+    v["boundary_f0"] = ", ".join("%.1f ± %.1f Hz (A = %g m/s)" % (f0, se, A) for A, f0, se in found)
+
+
+def equivalence_section(v):
+    lines = ["| point (A, f) | Gear 5e-7 s | verlet-implicit 1.75e-5 s | difference (z) |", "|---|---|---|---|"]
+    zs = []
+    for A, f in ((2, 5), (2, 12), (2, 20)):
+        g, i = one("equivalence/gear", A, f), one("equivalence/vif", A, f)
+        lines.append("| %s, 6,000 discs, 0.5 s | %s (%d) | %s (%d) | %s |" % (point(A, f), ensemble(g), len(g), ensemble(i), len(i),
+                                                                         difference(g, i)))
+    g, i = one("equivalence/full20k/gear", 2, 5), one("equivalence/full20k/vif", 2, 5)
+    lines.append("| (2, 5), 20,000 discs, 0.3 s | %s (%d) | %s (%d) | %s |" % (ensemble(g), len(g), ensemble(i), len(i), difference(g, i)))
+    v["equivalence_table"] = "\n".join(lines)
+
+
+def lammps_section(v):
+    lines = ["| point (A, f) | talus, paper's law | talus, LAMMPS's law | LAMMPS 5e-7 s | LAMMPS - talus (same law) |",
+             "|---|---|---|---|---|"]
+    for A, f in ((1, 2.5), (4, 20)):
+        base = "lammps600/A%g_f%g" % (A, f)
+        tp = one(base + "/talus", A, f)
+        tl = one(base + "/talus-lammps-granular", A, f)
+        lm = lammps_rates(base + "/lammps")
+        lines.append("| %s | %s (%d) | %s (%d) | %s (%d) | %s |" % (point(A, f), ensemble(tp), len(tp), ensemble(tl), len(tl),
+                                                                 ensemble(lm), len(lm), difference(tl, lm)))
+    v["lammps_table"] = "\n".join(lines)
+    half = lammps_rates("lammps600/A1_f2.5/lammps-dt2.5e-7")
+    n = len(half)
+    same = lammps_rates("lammps600/A1_f2.5/lammps")[:n]
+    talus = one("lammps600/A1_f2.5/talus", 1, 2.5)[:n]
+    v["lammps_dt"] = "%s d/s at 2.5e-7 s against %s at 5e-7 s (seeds 0-%d: %s) and talus's %s" % (
+        ensemble(half), ensemble(same), n - 1, difference(same, half), ensemble(talus))
+
+
+def crossing_of(points):
+    """f0 ± se (Hz) of {(A, f): rates} at one amplitude, or None (boundary.py's fit and bootstrap)."""
+    stats = boundary.point_statistics(points)
+    c = boundary.bootstrap_crossings(points, stats, 2000)
+    (A,) = {A for A, _ in points}
+    return (c[A][0], c[A][1]) if c[A] is not None else None
+
+
+# (label, directory, control label): the changes of the controls section, each beside its control.
+CHANGES = [
+    ("the paper's model (the reference)", "equivalence/vif", None),
+    ("intruder rotation locked", "controls/lock", "the paper's model (the reference)"),
+    ("e = 0.8 (a = 7.98e-5 s)", "controls/e08", "the paper's model (the reference)"),
+    ("bed settled again, sphere masses", "controls/resettled", "the paper's model (the reference)"),
+    ("disc masses (bed settled again)", "controls/disc", "bed settled again, sphere masses"),
+    ("strokes centred on the start", "controls/centred", "the paper's model (the reference)"),
+    ("Gear at the paper's 1e-6 s", "controls/gear1e-6", "the paper's model (the reference)"),
+]
+CONTROL_POINTS = ((2.0, 12.0), (2.0, 20.0))
+
+
+def controls_section(v):
+    """Item 2: each change at the two points around the A = 2 m/s boundary of the 6,000-disc bed."""
+    data = {}
+    for label, directory, _ in CHANGES:
+        if not glob.glob(os.path.join(SCIENCE, directory, "runs", "*", "summary.json")):
+            continue
+        data[label] = {k: one(directory, *k) for k in CONTROL_POINTS}
+    lines = ["| change | 12 Hz | 20 Hz | shift at 12 Hz | shift at 20 Hz | f0 [Hz] | A omega0 [m/s²] |",
+             "|---|---|---|---|---|---|---|"]
+    shifts = []
+    for label, directory, control in CHANGES:
+        if label not in data:
+            continue
+        r = data[label]
+        c = crossing_of(r)
+        cells = [ensemble(r[k]) + " (%d)" % len(r[k]) for k in CONTROL_POINTS]
+        if control is None:
+            cells += ["-", "-"]
+        else:
+            cells += [difference(data[control][k], r[k]) for k in CONTROL_POINTS]
+            shifts.append((label, control, c))
+        f0 = "%.1f ± %.1f" % c if c else "no crossing"
+        g = "%.0f ± %.0f" % (2 * math.pi * 2.0 * c[0], 2 * math.pi * 2.0 * c[1]) if c else "-"
+        lines.append("| %s | %s | %s | %s |" % (label, " | ".join(cells), f0, g))
+    v["controls_table"] = "\n".join(lines)
+    # The undriven controls: does a changed bed move the intruder by itself?
+    rest = []
+    for label, directory in (("paper's bed", "controls/rest"), ("disc masses", "controls/disc-rest")):
+        if glob.glob(os.path.join(SCIENCE, directory, "runs", "*", "summary.json")):
+            r = one(directory, 0.0, 12.0)
+            rest.append("%s %s d/s (%d seeds)" % (label, ", ".join("%+.1e" % x for x in r), len(r)))
+    v["controls_rest"] = ("Undriven (A = 0) controls, 0.5 s: " + "; ".join(rest) + ".") if rest else ""
+    moves = []
+    for label, control, c in shifts:
+        ref = crossing_of(data[control])
+        if c and ref:
+            moves.append("%s: %s Hz (z = %+.1f)" % (label, number(c[0] - ref[0], 1), (c[0] - ref[0]) / math.hypot(c[1], ref[1])))
+    v["controls_reading"] = ("Shifts of f0 against each change's control: " + "; ".join(moves) + ".") if moves else ""
+    # Which changes move the rates by two combined errors or more, and in which direction.
+    significant, toward = [], []
+    for label, control, _ in shifts:
+        zs = []
+        for k in CONTROL_POINTS:
+            (ma, sa), (mb, sb) = mean_se(data[control][k]), mean_se(data[label][k])
+            zs.append((mb - ma) / math.hypot(sa, sb))
+        if max(abs(z) for z in zs) >= 2.0:
+            significant.append("%s (z = %s at 12 and 20 Hz)" % (label, " and ".join("%+.1f" % z for z in zs)))
+        if min(zs) <= -2.0:
+            toward.append(label)
+    paper_f = 120.0 / (2 * math.pi * 2.0)
+    v["controls_verdict"] = (
+        "Changes that move the rates by two combined errors or more: %s. %s" %
+        ("; ".join(significant) or "none",
+         ("Towards the paper's boundary (f = g_c / (2 pi A) = %.1f Hz at A = 2 m/s, i.e. lower rates): %s." %
+          (paper_f, ", ".join(toward))) if toward else
+         "None moves the boundary towards the paper's (f = g_c / (2 pi A) = %.1f Hz at A = 2 m/s, which would need lower "
+         "rates at both points)." % paper_f))
+
+
+def friction_relaxation(v):
+    """A bed poured and relaxed with the paper's law: the progress lines of its failed preparation."""
+    path = os.path.join(SCIENCE, "controls", "friction-relaxation", "bed600.log")
+    with open(path) as f:
+        text = f.read()
+    lines = re.findall(r"t = ([0-9.]+) s  E/particle = ([0-9.e+-]+) J", text)
+    end = re.search(r"still ([0-9.e+-]+) J after ([0-9.]+) s simulated \(target ([0-9.e+-]+) J\)", text)
+    if not lines or not end:
+        fail("%s: not the log of a failed frictional relaxation" % os.path.relpath(path, ROOT))
+    late = [float(e) for t, e in lines if float(t) >= 0.5 * float(end.group(2))]
+    v["friction_relax"] = ("after %.0f s simulated the kinetic energy is still %.1e J per disc (%.1e to %.1e J over its second "
+                           "half), against the relaxation's target of %s J and the paper's rest criterion of 1e-15 J" %
+                           (float(end.group(2)), float(end.group(1)), min(late), max(late), end.group(3)))
+
+
+def size_and_stiffness(v):
+    """The paper's D -> 2D (full scale, the same bed and mass) and E tests (reduced scale), one seed each."""
+    D = {(j["amplitude"], j["frequency"], j["seed"]): j["initial_rise_rate"] / D_ for j in summaries("full20k/sweep")}
+    D2 = {(j["amplitude"], j["frequency"], j["seed"]): j["initial_rise_rate"] / D_ for j in summaries("full20k/2D")}
+    cells = []
+    for key in sorted(D2):
+        cells.append("%s seed %d: D %s, 2D %s" % (point(key[0], key[1]), key[2], number(D[key]), number(D2[key])))
+    v["claim_2d"] = "; ".join(cells)
+    at5 = [k for k in D2 if k[:2] == (2.0, 5.0)]
+    at8 = [k for k in D2 if k[:2] == (4.0, 8.0)]
+    more = all(D2[k] > D[k] + STAYS for k in at5)
+    same = all(abs(D2[k] - D[k]) <= STAYS for k in at5)
+    faster = all(D2[k] < D[k] - STAYS for k in at8)
+    v["claim_2d_verdict"] = ("(2, 5) **%s** over 1.5 s; (4, 8) **%s**" %
+                             ("agrees" if more else "the same rate" if same else "does not rise more",
+                              "disagrees: 2D sinks faster in every seed" if faster else "agrees"))
+    rises = []
+    for E in ("5e6", "2e7", "1e8", "7e10"):
+        (j,) = summaries("young_modulus/E" + E)
+        rises.append((float(E), 100.0 * j["final_rise"]))
+    values = [r for _, r in rises]
+    m = sum(values) / len(values)
+    sd = math.sqrt(sum((x - m) ** 2 for x in values) / (len(values) - 1))
+    v["claim_E"] = ("600 discs, M = 0.3 kg, (1, 2.5), 0.5 s, one seed: rise %s cm (mean %+.1f, sd %.1f)" %
+                    (", ".join("%+.2f (E = %g Pa)" % (r, E) for E, r in rises), m, sd))
+    order = [r for _, r in rises]
+    monotonic = all(a < b for a, b in zip(order, order[1:])) or all(a > b for a, b in zip(order, order[1:]))
+    v["claim_E_verdict"] = ("**agrees**: no order in E over four decades; but it sinks where the paper's rose"
+                            if not monotonic and m < 0 else "see the data")
+
+
+MASSES = (1, 2, 4, 8)
+
+
+def mass_section(v):
+    lines = ["| mass | undriven, bed settled for it | (4, 8), bed settled for it | (4, 8), mass changed at t = 0 |",
+             "|---|---|---|---|"]
+    settled = {}
+    for m in MASSES:
+        d = "controls/mass-resettled-M%d" % m
+        if not glob.glob(os.path.join(SCIENCE, d, "runs", "*", "summary.json")):
+            continue
+        settled[m] = one(d, 4, 8)
+        rest = one("controls/mass-rest-M%d" % m, 0, 8)
+        changed = one("controls/mass-unrelaxed-M%d" % m, 4, 8) if m != 1 else settled[m]
+        lines.append("| %dM | %s | %s (%d) | %s (%d) |" % (m, ", ".join(number(x, 3) for x in rest), ensemble(settled[m]),
+                                                        len(settled[m]), ensemble(changed), len(changed)))
+    v["mass_table"] = "\n".join(lines) if settled else "(These runs are not in yet.)"
+    if settled:
+        v["mass_claim"] = ", ".join("%dM %s" % (m, ensemble(settled[m])) for m in sorted(settled))
+        order = [mean_se(settled[m])[0] for m in sorted(settled)]
+        v["mass_verdict"] = ("**agrees**: the rate falls with the mass" if all(a > b for a, b in zip(order, order[1:]))
+                             else "**not monotonic** in the mass")
+    else:
+        v["mass_claim"], v["mass_verdict"] = "(the runs are not in yet)", "-"
+
+
+SECTIONS = [one_seed_diagram, cavity_numbers, boundary_section, equivalence_section, lammps_section, controls_section,
+            friction_relaxation, mass_section, size_and_stiffness]
+
+
+def render(template_path):
+    values = {}
+    for section in SECTIONS:
+        section(values)
+    with open(template_path) as f:
+        template = f.read()
+    missing = sorted(set(re.findall(r"\{\{(\w+)\}\}", template)) - set(values))
+    if missing:
+        fail("%s names fields that are not computed: %s" % (os.path.relpath(template_path, ROOT), ", ".join(missing)))
+    header = ("<!-- Generated by tools/report.py from docs/reproduction.in.md and the data under docs/figures/science/: "
+              "edit those and run /usr/bin/python3 tools/report.py -->\n")
+    return header + re.sub(r"\{\{(\w+)\}\}", lambda m: values[m.group(1)], template)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--check", action="store_true", help="fail when docs/reproduction.md differs from what the data give")
+    ap.add_argument("--template", default=TEMPLATE, help="the template (default docs/reproduction.in.md)")
+    ap.add_argument("--report", default=REPORT, help="the report written or checked (default docs/reproduction.md)")
+    a = ap.parse_args()
+    text = render(a.template)
+    if a.check:
+        with open(a.report) as f:
+            current = f.read()
+        if current != text:
+            sys.stdout.writelines(difflib.unified_diff(current.splitlines(True), text.splitlines(True),
+                                                       "docs/reproduction.md", "tools/report.py"))
+            fail("%s is not what tools/report.py computes from the committed data: run it" % os.path.relpath(a.report, ROOT))
+        print("report.py: %s is what the template and the committed data give" % os.path.relpath(a.report, ROOT))
+        return
+    talus_figures.write_text_atomically(a.report, text)
+
+
+if __name__ == "__main__":
+    main()
