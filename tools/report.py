@@ -358,8 +358,8 @@ def mass_section(v):
         changed = one("controls/mass-unrelaxed-M%d" % m, 4, 8) if m != 1 else settled[m]
         lines.append("| %dM | %s | %s (%d) | %s (%d) |" % (m, ", ".join(number(x, 3) for x in rest), ensemble(settled[m]),
                                                         len(settled[m]), ensemble(changed), len(changed)))
-    v["mass_table"] = "\n".join(lines) if settled else "(These runs are not in yet.)"
-    if settled:
+    v["mass_table"] = "\n".join(lines) if len(settled) >= 2 else "(These runs are not in yet.)"
+    if len(settled) >= 2:
         v["mass_claim"] = ", ".join("%dM %s" % (m, ensemble(settled[m])) for m in sorted(settled))
         order = [mean_se(settled[m])[0] for m in sorted(settled)]
         v["mass_verdict"] = ("**agrees**: the rate falls with the mass" if all(a > b for a, b in zip(order, order[1:]))
