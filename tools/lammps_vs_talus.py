@@ -19,6 +19,7 @@ already done (their files present) are not run again, so an interrupted comparis
 import argparse
 import concurrent.futures
 import csv
+import hashlib
 import io
 import json
 import math
@@ -100,14 +101,17 @@ def main():
     if not os.access(tool, os.X_OK):
         fail("--build: %s is not built (cmake --build %s --target phase_diagram)" % (tool, a.build))
     os.makedirs(os.path.join(a.out, "lammps"), exist_ok=True)
-    # LAMMPS's runs are reused only for the same inputs (talus's are keyed by phase_diagram).
-    inputs = {"bed": os.path.abspath(a.bed), "amplitude": a.amplitude, "frequency": a.frequency, "duration": a.duration,
+    # LAMMPS's runs are reused only for the same inputs (talus's are keyed by phase_diagram); the
+    # bed by its contents, wherever it lies (a record of an older version names its path: not compared).
+    with open(a.bed, "rb") as f:
+        bed_sha256 = hashlib.sha256(f.read()).hexdigest()
+    inputs = {"bed_sha256": bed_sha256, "amplitude": a.amplitude, "frequency": a.frequency, "duration": a.duration,
               "lammps_dt": a.lammps_dt, "kick": a.kick}
     record = os.path.join(a.out, "lammps", "inputs.json")
     if os.path.exists(record):
         with open(record) as f:
             before = json.load(f)
-        changed = [k for k in inputs if before.get(k) != inputs[k]]
+        changed = [k for k in inputs if before.get(k) != inputs[k] and not (k == "bed_sha256" and k not in before and "bed" in before)]
         if changed:
             fail("--out: %s holds LAMMPS runs of other inputs (%s); choose another --out" %
                  (a.out, ", ".join("%s %s, now %s" % (k, before.get(k), inputs[k]) for k in changed)))

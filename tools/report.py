@@ -237,11 +237,15 @@ CHANGES = [
 CONTROL_POINTS = ((2.0, 12.0), (2.0, 20.0))
 
 
+def has_runs(directory):
+    return bool(glob.glob(os.path.join(SCIENCE, directory, "runs", "*", "summary.json")))
+
+
 def controls_section(v):
     """Item 2: each change at the two points around the A = 2 m/s boundary of the 6,000-disc bed."""
     data = {}
     for label, directory, _ in CHANGES:
-        if not glob.glob(os.path.join(SCIENCE, directory, "runs", "*", "summary.json")):
+        if not has_runs(directory):
             continue
         data[label] = {k: one(directory, *k) for k in CONTROL_POINTS}
     lines = ["| change | 12 Hz | 20 Hz | shift at 12 Hz | shift at 20 Hz | f0 [Hz] | A omega0 [m/s²] |",
