@@ -198,22 +198,28 @@ def equivalence_section(v):
 
 
 def lammps_section(v):
-    lines = ["| point (A, f) | talus, paper's law | talus, LAMMPS's law | LAMMPS 5e-7 s | LAMMPS - talus (same law) |",
-             "|---|---|---|---|---|"]
-    for A, f in ((1, 2.5), (4, 20)):
+    """Item 5: the 600-disc bed in talus (both laws) and LAMMPS (at 5e-7 s and at 2.5e-7 s)."""
+    lines = ["| point (A, f) | talus, paper's law | talus, LAMMPS's law | LAMMPS 5e-7 s | LAMMPS 2.5e-7 s | "
+             "LAMMPS 2.5e-7 s - talus, same law | law's effect in talus |", "|---|---|---|---|---|---|---|"]
+    for A, f in ((1, 2.5), (2, 10), (4, 20)):
         base = "lammps600/A%g_f%g" % (A, f)
+        if not os.path.isdir(os.path.join(SCIENCE, base)):
+            continue
         tp = one(base + "/talus", A, f)
         tl = one(base + "/talus-lammps-granular", A, f)
-        lm = lammps_rates(base + "/lammps")
-        lines.append("| %s | %s (%d) | %s (%d) | %s (%d) | %s |" % (point(A, f), ensemble(tp), len(tp), ensemble(tl), len(tl),
-                                                                 ensemble(lm), len(lm), difference(tl, lm)))
+        coarse = os.path.join(SCIENCE, base, "lammps")
+        lm = lammps_rates(base + "/lammps") if os.path.isdir(coarse) else None
+        fine = lammps_rates(base + "/lammps-dt2.5e-7") if os.path.isdir(os.path.join(SCIENCE, base, "lammps-dt2.5e-7")) else None
+        if fine and len(fine) < len(tl):
+            fine = None  # the step study's first seeds only: not the comparison
+        lines.append("| %s | %s (%d) | %s (%d) | %s | %s | %s | %s |" % (
+            point(A, f), ensemble(tp), len(tp), ensemble(tl), len(tl), "%s (%d)" % (ensemble(lm), len(lm)) if lm else "-",
+            "%s (%d)" % (ensemble(fine), len(fine)) if fine else "-", difference(tl, fine) if fine else "-", difference(tp, tl)))
     v["lammps_table"] = "\n".join(lines)
     half = lammps_rates("lammps600/A1_f2.5/lammps-dt2.5e-7")
-    n = len(half)
-    same = lammps_rates("lammps600/A1_f2.5/lammps")[:n]
-    talus = one("lammps600/A1_f2.5/talus", 1, 2.5)[:n]
-    v["lammps_dt"] = "%s d/s at 2.5e-7 s against %s at 5e-7 s (seeds 0-%d: %s) and talus's %s" % (
-        ensemble(half), ensemble(same), n - 1, difference(same, half), ensemble(talus))
+    same = lammps_rates("lammps600/A1_f2.5/lammps")[:len(half)]
+    v["lammps_dt"] = "%s d/s at 2.5e-7 s against %s at 5e-7 s (the same %d seeds: %s)" % (
+        ensemble(half), ensemble(same), len(half), difference(same, half))
 
 
 def crossing_of(points):
