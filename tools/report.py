@@ -183,6 +183,24 @@ def boundary_section(v):
     v["boundary_g_c"] = ", ".join("%.0f ± %.0f m/s² (A = %g m/s)" % (x, s, A) for A, x, s in g)
     v["boundary_paper_distance"] = ", ".join("%.0f" % ((x - 120.0) / math.hypot(s, 5.0)) for _, x, s in g)
     v["boundary_f0"] = ", ".join("%.1f ± %.1f Hz (A = %g m/s)" % (f0, se, A) for A, f0, se in found)
+    with open(os.path.join(SCIENCE, "bounds", "full20k", "theory.json")) as f:
+        f_c = json.load(f)["f_c"]
+    above = all(f0 - 2 * se > f_c for _, f0, se in found)
+    p = {q: float(p) for q, mean, se, chi2, dof, p in tests[1:]}
+    moves = p.get("f0", 1.0) < 0.05
+    v["claim_fc_verdict"] = ("**disagrees**: rising goes on above f_c at every amplitude" if above else "**partly**") + (
+        ", and the crossing moves with A (p = %.1g for one f0)" % p["f0"] if moves else "")
+    paper_out = all(abs(x - 120.0) > 2 * math.hypot(s_, 5.0) for _, x, s_ in g)
+    kept = [names[q] for q, mean, se, chi2, dof, pv in tests[1:] if float(pv) >= 0.05]
+    gone = [names[q] for q, mean, se, chi2, dof, pv in tests[1:] if float(pv) < 0.05]
+    grows = all(b_[1] > a_[1] for a_, b_ in zip(g, g[1:]))
+    v["boundary_reading"] = (
+        "The paper's g_c = A omega0 would be one number; here it %s with A. Rejected as constant along the boundary "
+        "(p < 0.05): %s; not rejected: %s (%d amplitudes: %d degree%s of freedom)." % (
+            "grows" if grows else "changes", ", ".join(gone) or "none", ", ".join(kept) or "none", len(found),
+            len(found) - 1, "" if len(found) == 2 else "s"))
+    v["claim_gc_verdict"] = ("**disagrees**" if paper_out else "**partly**") + (
+        ", and A omega0 is not constant (p = %.1g)" % p["A_omega0"] if p.get("A_omega0", 1.0) < 0.05 else "")
 
 
 def equivalence_section(v):
@@ -201,6 +219,7 @@ def lammps_section(v):
     """Item 5: the 600-disc bed in talus (both laws) and LAMMPS (at 5e-7 s and at 2.5e-7 s)."""
     lines = ["| point (A, f) | talus, paper's law | talus, LAMMPS's law | LAMMPS 5e-7 s | LAMMPS 2.5e-7 s | "
              "LAMMPS 2.5e-7 s - talus, same law | law's effect in talus |", "|---|---|---|---|---|---|---|"]
+    fine_z = []
     for A, f in ((1, 2.5), (2, 10), (4, 20)):
         base = "lammps600/A%g_f%g" % (A, f)
         if not os.path.isdir(os.path.join(SCIENCE, base)):
@@ -212,10 +231,20 @@ def lammps_section(v):
         fine = lammps_rates(base + "/lammps-dt2.5e-7") if os.path.isdir(os.path.join(SCIENCE, base, "lammps-dt2.5e-7")) else None
         if fine and len(fine) < len(tl):
             fine = None  # the step study's first seeds only: not the comparison
+        if fine:
+            (mf, sf), (ml, sl) = mean_se(fine), mean_se(tl)
+            fine_z.append((point(A, f), (mf - ml) / math.hypot(sf, sl)))
         lines.append("| %s | %s (%d) | %s (%d) | %s | %s | %s | %s |" % (
             point(A, f), ensemble(tp), len(tp), ensemble(tl), len(tl), "%s (%d)" % (ensemble(lm), len(lm)) if lm else "-",
             "%s (%d)" % (ensemble(fine), len(fine)) if fine else "-", difference(tl, fine) if fine else "-", difference(tp, tl)))
     v["lammps_table"] = "\n".join(lines)
+    agree = [(pt, z) for pt, z in fine_z if abs(z) < 2.0]
+    if fine_z:
+        v["lammps_verdict"] = (
+            "With LAMMPS at 2.5e-7 s and both codes on the same law, the codes agree within two combined errors at %d of "
+            "%d points (z = %s)." % (len(agree), len(fine_z), ", ".join("%+.1f at %s" % (z, pt) for pt, z in fine_z)))
+    else:
+        v["lammps_verdict"] = "LAMMPS at 2.5e-7 s for all 8 seeds is not in yet."
     half = lammps_rates("lammps600/A1_f2.5/lammps-dt2.5e-7")
     same = lammps_rates("lammps600/A1_f2.5/lammps")[:len(half)]
     v["lammps_dt"] = "%s d/s at 2.5e-7 s against %s at 5e-7 s (the same %d seeds: %s)" % (
@@ -334,9 +363,9 @@ def size_and_stiffness(v):
     more = all(D2[k] > D[k] + STAYS for k in at5)
     same = all(abs(D2[k] - D[k]) <= STAYS for k in at5)
     faster = all(D2[k] < D[k] - STAYS for k in at8)
-    v["claim_2d_verdict"] = ("(2, 5) **%s** over 1.5 s; (4, 8) **%s**" %
-                             ("agrees" if more else "the same rate" if same else "does not rise more",
-                              "disagrees: 2D sinks faster in every seed" if faster else "agrees"))
+    v["claim_2d_verdict"] = ("(2, 5) %s over 1.5 s; (4, 8) %s" %
+                             ("**agrees**" if more else "**disagrees**: the same rate" if same else "**disagrees**",
+                              "**disagrees**: 2D sinks faster in every seed" if faster else "**agrees**"))
     rises = []
     for E in ("5e6", "2e7", "1e8", "7e10"):
         (j,) = summaries("young_modulus/E" + E)
