@@ -460,7 +460,7 @@ TEST_CASE("resize_intruder: D -> D' at the same mass in the same bed, the overla
     CHECK_THROWS_AS(resize_intruder<paper_simulation>(ph, b, 0.7 * b.width, spec), invalid_parameter);  // crosses the walls
 }
 
-TEST_CASE("use_disc_bodies: m = rho pi r^2 t and I = m r^2 / 2, a body of radius 3t/4 keeps its mass; resettle comes to rest") {
+TEST_CASE("use_disc_bodies: m = rho pi r^2 t and I = m r^2 / 2, a body of radius 3t/4 keeps its mass, and resettle comes to rest") {
     const physics ph;
     bed b = small_bed();
     const bed before = b;
