@@ -526,6 +526,7 @@ TEST_CASE("an intruder with a locked rotation (inverse inertia 0) keeps omega = 
     bed b = small_bed();
     b.particles.inverse_inertia[b.intruder] = 0.0;
     b.particles.angular_velocity[b.intruder] = 0.0;  // the settled bed's residual spin (1e-10 rad/s) would stay
+    b.particles.angle[b.intruder] = 0.0;             // a bed fresh from its preparation keeps the angle it turned
     const physics ph;
     drive_spec spec;
     spec.amplitude = 0.3;
