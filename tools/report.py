@@ -261,7 +261,7 @@ def crossing_of(points):
 
 # (label, directory, control label): the changes of the controls section, each beside its control.
 CHANGES = [
-    ("the paper's model (the reference)", "equivalence/vif", None),
+    ("the paper's model (the reference)", "controls/reference", None),
     ("intruder rotation locked", "controls/lock", "the paper's model (the reference)"),
     ("e = 0.8 (a = 7.98e-5 s)", "controls/e08", "the paper's model (the reference)"),
     ("bed settled again, sphere masses", "controls/resettled", "the paper's model (the reference)"),
@@ -381,6 +381,32 @@ def size_and_stiffness(v):
                             if not monotonic and m < 0 else "see the data")
 
 
+def size_section(v):
+    """The paper's D -> 2D with errors: the 6,000-disc bed with its intruder resized (same M) and
+    settled again, 8 seeds, 0.5 s, an undriven control of the resized bed."""
+    if not has_runs("controls/size-2D"):
+        v["size_table"], v["size_claim"], v["size_verdict"] = "(These runs are not in yet.)", "(not in yet)", "-"
+        return
+    lines = ["| point (A, f) | D = 6 d | 2D = 12 d, the same M, bed settled again | 2D - D |", "|---|---|---|---|"]
+    verdicts, cells = [], []
+    for (A, f), reference in (((2, 5), "equivalence/vif"), ((4, 8), "controls/size-D")):
+        d, d2 = one(reference, A, f), one("controls/size-2D", A, f)
+        lines.append("| %s | %s (%d) | %s (%d) | %s |" % (point(A, f), ensemble(d), len(d), ensemble(d2), len(d2), difference(d, d2)))
+        (m1, s1), (m2, s2) = mean_se(d), mean_se(d2)
+        z = (m2 - m1) / math.hypot(s1, s2)
+        cells.append("%s D %s, 2D %s" % (point(A, f), ensemble(d), ensemble(d2)))
+        verdicts.append((point(A, f), z))
+    v["size_table"] = "\n".join(lines)
+    rest = one("controls/size-2D-rest", 0, 5)
+    v["size_rest"] = ", ".join("%+.1e" % x for x in rest)
+    v["size_claim"] = "; ".join(cells)
+    (p5, z5), (p8, z8) = verdicts
+    v["size_verdict"] = ("(2, 5) %s (z = %+.1f); (4, 8) %s (z = %+.1f)" % (
+        "**agrees**: 2D rises more" if z5 >= 2 else "**disagrees**: 2D does not rise more" if z5 > -2 else "**disagrees**: 2D rises less",
+        z5, "**agrees**: hardly distinguishable" if abs(z8) < 2 else "**disagrees**: 2D %s" % ("sinks faster" if z8 < 0 else "rises more"),
+        z8))
+
+
 MASSES = (1, 2, 4, 8)
 
 
@@ -395,9 +421,12 @@ def mass_section(v):
         settled[m] = one(d, 4, 8)
         rest = one("controls/mass-rest-M%d" % m, 0, 8)
         changed = one("controls/mass-unrelaxed-M%d" % m, 4, 8) if m != 1 else settled[m]
-        lines.append("| %dM | %s | %s (%d) | %s (%d) |" % (m, ", ".join(number(x, 3) for x in rest), ensemble(settled[m]),
+        lines.append("| %dM | %s | %s (%d) | %s (%d) |" % (m, ", ".join("%+.1e" % x for x in rest), ensemble(settled[m]),
                                                         len(settled[m]), ensemble(changed), len(changed)))
     v["mass_table"] = "\n".join(lines) if len(settled) >= 2 else "(These runs are not in yet.)"
+    v["mass_reading"] = ("Changing the mass at t = 0 instead, minus settling it first: " + "; ".join(
+        "%dM %s" % (m, difference(settled[m], one("controls/mass-unrelaxed-M%d" % m, 4, 8))) for m in sorted(settled) if m != 1) +
+        ".") if len(settled) >= 2 else ""
     if len(settled) >= 2:
         v["mass_claim"] = ", ".join("%dM %s" % (m, ensemble(settled[m])) for m in sorted(settled))
         order = [mean_se(settled[m])[0] for m in sorted(settled)]
@@ -408,7 +437,7 @@ def mass_section(v):
 
 
 SECTIONS = [one_seed_diagram, cavity_numbers, boundary_section, equivalence_section, lammps_section, controls_section,
-            friction_relaxation, mass_section, size_and_stiffness]
+            friction_relaxation, mass_section, size_and_stiffness, size_section]
 
 
 def render(template_path):
