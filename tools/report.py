@@ -245,10 +245,24 @@ def lammps_section(v):
             "%d points (z = %s)." % (len(agree), len(fine_z), ", ".join("%+.1f at %s" % (z, pt) for pt, z in fine_z)))
     else:
         v["lammps_verdict"] = "LAMMPS at 2.5e-7 s for all 8 seeds is not in yet."
-    half = lammps_rates("lammps600/A1_f2.5/lammps-dt2.5e-7")
-    same = lammps_rates("lammps600/A1_f2.5/lammps")[:len(half)]
-    v["lammps_dt"] = "%s d/s at 2.5e-7 s against %s at 5e-7 s (the same %d seeds: %s)" % (
-        ensemble(half), ensemble(same), len(half), difference(same, half))
+    steps = []
+    for A, f in ((1, 2.5), (2, 10), (4, 20)):
+        base = "lammps600/A%g_f%g" % (A, f)
+        if all(os.path.isdir(os.path.join(SCIENCE, base, d)) for d in ("lammps", "lammps-dt2.5e-7")):
+            fine = lammps_rates(base + "/lammps-dt2.5e-7")
+            coarse = lammps_rates(base + "/lammps")[:len(fine)]
+            steps.append("%s %s" % (point(A, f), difference(coarse, fine)))
+    v["lammps_dt"] = "LAMMPS at 2.5e-7 s minus LAMMPS at 5e-7 s, the same seeds: " + "; ".join(steps)
+    control = "lammps600/A4_f20/talus-lammps-granular-dt2.5e-6"
+    if has_runs(control):
+        small = one(control, 4, 20)
+        v["lammps_talus_dt"] = (
+            "At the sinking point talus on LAMMPS's law at 2.5e-6 s instead of its 1e-5 s gives %s d/s (%d seeds; "
+            "minus 1e-5 s: %s; LAMMPS at 2.5e-7 s minus it: %s)." % (
+                ensemble(small), len(small), difference(one("lammps600/A4_f20/talus-lammps-granular", 4, 20), small),
+                difference(small, lammps_rates("lammps600/A4_f20/lammps-dt2.5e-7"))))
+    else:
+        v["lammps_talus_dt"] = ""
 
 
 def crossing_of(points):
