@@ -339,6 +339,18 @@ def controls_section(v):
             significant.append("%s (z = %s at 12 and 20 Hz)" % (label, " and ".join("%+.1f" % z for z in zs)))
         if min(zs) <= -2.0:
             toward.append(label)
+    if "Gear at the paper's 1e-6 s" in data:
+        g = data["Gear at the paper's 1e-6 s"]
+        stable = {k: one("equivalence/gear", *k) for k in CONTROL_POINTS}
+        c1, c2 = crossing_of(g), crossing_of(stable)
+        v["gear_step"] = (
+            " Against Gear at its stable 5e-7 s (the equivalence study's 8 seeds), Gear at 1e-6 s gives %s at 12 Hz and %s at "
+            "20 Hz; f0 %s (5e-7 s: %.1f ± %.1f Hz)." % (
+                difference(stable[(2.0, 12.0)], g[(2.0, 12.0)]), difference(stable[(2.0, 20.0)], g[(2.0, 20.0)]),
+                "%s Hz (z = %+.1f)" % (number(c1[0] - c2[0], 1), (c1[0] - c2[0]) / math.hypot(c1[1], c2[1])) if c1 and c2 else "-",
+                c2[0], c2[1]) if c2 else "")
+    else:
+        v["gear_step"] = ""
     paper_f = 120.0 / (2 * math.pi * 2.0)
     v["controls_verdict"] = (
         "Changes that move the rates by two combined errors or more: %s. %s" %
