@@ -166,15 +166,34 @@ void scale_intruder_mass(sc::bed& b, double factor) {
     p.inverse_inertia[k] /= factor;
 }
 
+/// A bed file the sweep was given (--bed, or a bed made from it), its problems reported as --bed's.
+sc::bed load_given_bed(const fs::path& path) {
+    try {
+        return sc::load_bed(path);
+    } catch (const talus::invalid_parameter& e) {
+        throw usage_error(std::string("--bed: ") + e.what());
+    }
+}
+
 /// --disc-masses: the disc thickness 2d/3, so that a disc of the mean diameter d keeps its mass.
 double disc_thickness(const sc::physics& ph) { return 2.0 / 3.0 * ph.mean_diameter; }
 
-/// The bodies of the runs, put into a bed settled with the paper's: the mass factor and the disc
-/// bodies (what --resettle settles), and the locked rotation.
-void change_bodies(sc::bed& b, const settings& s) {
+/// The runs' masses put into a bed settled with the paper's: the mass factor and the disc bodies
+/// (what --resettle settles).
+void change_masses(sc::bed& b, const settings& s) {
     scale_intruder_mass(b, s.mass_factor);
     if (s.disc_masses) sc::use_disc_bodies(b, disc_thickness(s.physics));
+}
+
+/// --lock-rotation: the intruder does not turn.
+void lock_rotation(sc::bed& b, const settings& s) {
     if (s.lock_rotation) b.particles.inverse_inertia[b.intruder] = 0.0, b.particles.angular_velocity[b.intruder] = 0.0;
+}
+
+/// The runs' bodies in a bed settled with the paper's (the time-step check's bed).
+void change_bodies(sc::bed& b, const settings& s) {
+    change_masses(b, s);
+    lock_rotation(b, s);
 }
 
 /// A run's bodies from its bed file: a resettled bed already has its masses (a file stores masses,
@@ -182,7 +201,7 @@ void change_bodies(sc::bed& b, const settings& s) {
 void bodies_of_run(sc::bed& b, const settings& s) {
     if (!s.resettle) return change_bodies(b, s);
     if (s.disc_masses) sc::use_disc_inertias(b);
-    if (s.lock_rotation) b.particles.inverse_inertia[b.intruder] = 0.0, b.particles.angular_velocity[b.intruder] = 0.0;
+    lock_rotation(b, s);
 }
 
 std::optional<settings> parse(int argc, char** argv) {
@@ -383,11 +402,7 @@ std::optional<settings> parse(int argc, char** argv) {
         {
             sc::bed checked;
             if (s.bed_file) {
-                try {
-                    checked = sc::load_bed(*s.bed_file);
-                } catch (const talus::invalid_parameter& e) {
-                    throw usage_error(std::string("--bed: ") + e.what());
-                }
+                checked = load_given_bed(*s.bed_file);
             } else {
                 checked = talus_programs::planned_bed(s.physics, s.bed);
             }
@@ -898,12 +913,7 @@ void resize_bed(const settings& s, bool quiet) {
     const std::string title = "talus phase_diagram resized bed source=" + fingerprint(file_text(*s.bed_file)) +
                               " D=" + format_number(*s.resize_diameter);
     if (first_line(path) == title) return;
-    sc::bed source;
-    try {
-        source = sc::load_bed(*s.bed_file);
-    } catch (const talus::invalid_parameter& e) {
-        throw usage_error(std::string("--bed: ") + e.what());
-    }
+    sc::bed source = load_given_bed(*s.bed_file);
     if (!quiet) std::cerr << "phase_diagram: resizing the intruder of " << s.bed_file->string() << " to D = "
                           << format_number(*s.resize_diameter) << " m -> " << path.string() << "\n";
     const Eigen::Vector2d before = source.particles.position[source.intruder];
@@ -924,16 +934,10 @@ void resettle_bed(const settings& s, bool quiet) {
     const std::string title = "talus phase_diagram resettled bed source=" + fingerprint(file_text(*s.bed_file)) +
                               " mass_factor=" + format_number(s.mass_factor) + " disc_masses=" + (s.disc_masses ? "1" : "0");
     if (first_line(path) == title) return;
-    sc::bed b;
-    try {
-        b = sc::load_bed(*s.bed_file);
-    } catch (const talus::invalid_parameter& e) {
-        throw usage_error(std::string("--bed: ") + e.what());
-    }
+    sc::bed b = load_given_bed(*s.bed_file);
     if (!quiet) std::cerr << "phase_diagram: settling " << s.bed_file->string() << " again with the runs' bodies -> " << path.string() << "\n";
     const Eigen::Vector2d before = b.particles.position[b.intruder];
-    scale_intruder_mass(b, s.mass_factor);
-    if (s.disc_masses) sc::use_disc_bodies(b, disc_thickness(s.physics));
+    change_masses(b, s);
     const auto report = sc::resettle<simulation_type>(s.physics, b, s.bed, settle_progress_lines(s, quiet));
     if (!quiet)
         std::cerr << "phase_diagram: settled in " << format_number(report.wall_seconds) << " s: the intruder moved "
@@ -1005,11 +1009,7 @@ int sweep(const settings& s, const ranks& world) {
     std::vector<std::string> bed_prints;
     for (int k = 0; k < (s.ensemble == "beds" ? s.seeds : 1); ++k) {
         const fs::path path = bed_path(s, k);
-        try {
-            beds.push_back(sc::load_bed(path));
-        } catch (const talus::invalid_parameter& e) {
-            throw usage_error(std::string("--bed: ") + e.what());
-        }
+        beds.push_back(load_given_bed(path));
         bed_prints.push_back(fingerprint(file_text(path)));
     }
     auto bed_of = [&](int seed) { return s.ensemble == "beds" ? static_cast<std::size_t>(seed) : std::size_t{0}; };

@@ -71,15 +71,14 @@ struct sinusoid {
         const double c = std::cos(w * (t - start_time));
         const double a = amplitude;
         if (w == 0.0) return {0, 0, 0, 0, 0, 0};
+        double k = a, offset = 0.0;  // this half period's speed, and the first stroke's shortfall
         if (first_half_stroke != 1.0) {
-            if (w * (t - start_time) < std::numbers::pi) {
-                const double k = first_half_stroke * a;
-                return {k / w * (1.0 - c), k * s, k * w * c, -k * w * w * s, -k * w * w * w * c, k * w * w * w * w * s};
-            }
-            const double offset = (first_half_stroke - 1.0) * 2.0 * a / w;  // the first stroke's shortfall
-            return {a / w * (1.0 - c) + offset, a * s, a * w * c, -a * w * w * s, -a * w * w * w * c, a * w * w * w * w * s};
+            if (w * (t - start_time) < std::numbers::pi)
+                k = first_half_stroke * a;
+            else
+                offset = (first_half_stroke - 1.0) * 2.0 * a / w;
         }
-        return {a / w * (1.0 - c), a * s, a * w * c, -a * w * w * s, -a * w * w * w * c, a * w * w * w * w * s};
+        return {k / w * (1.0 - c) + offset, k * s, k * w * c, -k * w * w * s, -k * w * w * w * c, k * w * w * w * w * s};
     }
 };
 
