@@ -19,6 +19,7 @@ already done (their files present) are not run again, so an interrupted comparis
 import argparse
 import concurrent.futures
 import csv
+import gzip
 import hashlib
 import io
 import json
@@ -38,8 +39,10 @@ def fail(message):
 
 
 def lammps_rate(path, duration):
+    """(y(T) - y(0)) / T of a LAMMPS trajectory (t x y vx vy omega_z lines; gzipped when it ends in
+    .gz) in m/s, or None when it stops before `duration`."""
     rows = []
-    with open(path) as f:
+    with (gzip.open(path, "rt") if path.endswith(".gz") else open(path)) as f:
         for line in f:
             if line.startswith("#") or line.startswith("t "):
                 continue

@@ -14,7 +14,6 @@ the text and the data cannot drift. Rates are initial rise rates (y(T) - y(0)) /
 import argparse
 import difflib
 import glob
-import gzip
 import json
 import math
 import os
@@ -23,6 +22,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import boundary  # noqa: E402  (tools/, next to this script)
+import lammps_vs_talus  # noqa: E402
 import talus_figures  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -73,14 +73,15 @@ def one(directory, amplitude, frequency):
     return r
 
 
-def lammps_rates(directory):
-    """The rates of LAMMPS's seed_<k>.txt.gz trajectories (t x y vx vy omega per line)."""
+def lammps_rates(directory, duration=0.5):
+    """The rates of LAMMPS's seed_<k>.txt.gz trajectories of `duration` seconds, in seed order."""
     out = []
     for path in sorted(glob.glob(os.path.join(SCIENCE, directory, "seed_*.txt.gz")),
                        key=lambda p: int(re.search(r"seed_(\d+)", p).group(1))):
-        with gzip.open(path, "rt") as f:
-            rows = [list(map(float, line.split())) for line in f if line.strip() and not line.startswith(("#", "t "))]
-        out.append((rows[-1][2] - rows[0][2]) / (rows[-1][0] - rows[0][0]) / D)
+        rate = lammps_vs_talus.lammps_rate(path, duration)
+        if rate is None:
+            fail("%s: ends before %g s" % (os.path.relpath(path, ROOT), duration))
+        out.append(rate / D)
     if not out:
         fail("%s: no LAMMPS trajectories" % directory)
     return out
