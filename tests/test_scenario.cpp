@@ -262,6 +262,35 @@ TEST_CASE("bed preparation: rest below the paper's 1e-15 J per particle, the int
     CHECK(sim.kinetic_energy() / static_cast<double>(b.particles.size()) < spec.rest_energy);
 }
 
+TEST_CASE("a bed made with the paper's law throughout: it never meets the relaxation's target, and a timed settle takes it as it is") {
+    const physics ph;
+    bed_spec spec = small_spec();
+    spec.paper_law_throughout = true;
+    spec.max_stage_time = 1.0;
+    // The paper's viscous tangential force holds nothing at rest: the quenched relaxation creeps on.
+    CHECK_THROWS_AS(prepare_bed<implicit_friction_simulation>(ph, spec), simulation_failure);
+
+    spec.friction_settle_time = 0.3;
+    const auto report = prepare_bed<implicit_friction_simulation>(ph, spec).second;
+    const double d = ph.mean_diameter;
+    MESSAGE("friction-settled bed: packing " << report.metrics.packing_fraction << ", E/particle "
+                                             << report.metrics.kinetic_energy_per_particle << " J, "
+                                             << report.placement_attempts << " attempt(s)");
+    CHECK(std::abs(report.metrics.depth - spec.depth * d) <= spec.depth_tolerance * d);
+    // Two timed relaxations at least (the pile, the placed intruder) and the timed rest check.
+    CHECK(report.settle_time >= (1.0 + report.placement_attempts) * spec.friction_settle_time + spec.check_time - 1e-9);
+    // Below the pour's end, but not at rest: the viscous tangential force holds a sheared contact
+    // only while it slides (at about m g / gamma_t, 1 mm/s), so the bed creeps.
+    CHECK(report.metrics.kinetic_energy_per_particle < spec.pour_energy);
+    CHECK(report.metrics.kinetic_energy_per_particle > spec.rest_energy);
+
+    bed_spec frictionless = small_spec();
+    frictionless.friction_settle_time = 0.3;  // times the paper's law only
+    CHECK_THROWS_AS(frictionless.validate(), invalid_parameter);
+    spec.friction_settle_time = -1.0;
+    CHECK_THROWS_AS(spec.validate(), invalid_parameter);
+}
+
 TEST_CASE("the intruder's hole is cut where the intruder goes, also when the raise is several d (narrow bed)") {
     // 100 discs on the deposit lattice in a 10 d box, the intruder aimed 4.5 d below the top: the
     // cut discs raise the surface by ~3 d, so the cut area depends strongly on y (the hole near

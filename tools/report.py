@@ -362,6 +362,33 @@ def controls_section(v):
          "rates at both points)." % paper_f))
 
 
+GEAR_FULL_POINTS = ((2.0, 12.0), (2.0, 14.0))
+
+
+def gear_full_scale(v):
+    """Gear at the paper's 1e-6 s on the full bed, beside the boundary sweep's runs at the same points."""
+    if not has_runs("boundary/gear1e-6"):
+        v["gear_full"] = "not run yet"
+        return
+    sweep = rates("boundary/sweep")
+    ref = {k: sweep[k] for k in GEAR_FULL_POINTS}
+    gear = {k: one("boundary/gear1e-6", *k) for k in GEAR_FULL_POINTS}
+    cells = ["%g Hz %s (%d seeds) against %s, a shift of %s" % (k[1], ensemble(gear[k]), len(gear[k]), ensemble(ref[k]),
+                                                                 difference(ref[k], gear[k])) for k in GEAR_FULL_POINTS]
+    c_ref = crossing_of({k: x for k, x in sweep.items() if k[0] == 2.0})
+    c_gear = crossing_of(gear)
+    means = [mean_se(gear[k])[0] for k in GEAR_FULL_POINTS]
+    if c_gear:
+        shift = c_gear[0] - c_ref[0]
+        crossing = ("; f0 = %.1f ± %.1f Hz (A omega0 = %.0f ± %.0f m/s²) against the sweep's %.1f ± %.1f Hz, a shift of "
+                    "%s Hz (z = %+.1f)" % (c_gear[0], c_gear[1], 4 * math.pi * c_gear[0], 4 * math.pi * c_gear[1],
+                                           c_ref[0], c_ref[1], number(shift, 1), shift / math.hypot(c_gear[1], c_ref[1])))
+    else:
+        crossing = "; no change of sign between them: f0 lies %s (the sweep's: %.1f ± %.1f Hz)" % (
+            "below 12 Hz" if max(means) < 0 else "above 14 Hz", c_ref[0], c_ref[1])
+    v["gear_full"] = "; ".join(cells) + crossing
+
+
 def friction_relaxation(v):
     """A bed poured and relaxed with the paper's law: the progress lines of its failed preparation."""
     path = os.path.join(SCIENCE, "controls", "friction-relaxation", "bed600.log")
@@ -464,7 +491,7 @@ def mass_section(v):
 
 
 SECTIONS = [one_seed_diagram, cavity_numbers, boundary_section, equivalence_section, lammps_section, controls_section,
-            friction_relaxation, mass_section, size_and_stiffness, size_section]
+            gear_full_scale, friction_relaxation, mass_section, size_and_stiffness, size_section]
 
 
 def render(template_path):

@@ -28,10 +28,11 @@ inline std::string clock_text(double seconds) {
 /// shows how far the kinetic energy per particle is from the stage's target.
 inline std::string settle_text(std::string_view program, std::string_view stage, double simulated_time,
                                double energy_per_particle, double target, double wall_seconds) {
-    char line[200];
-    std::snprintf(line, sizeof line, "%.*s: bed  %-10.*s  t = %.3f s  E/particle = %.2e J (target %.0e)  %s",
+    char line[200], ends[32] = "timed";  // a timed stage (target 0) ends at its time, whatever its energy
+    if (target > 0.0) std::snprintf(ends, sizeof ends, "target %.0e", target);
+    std::snprintf(line, sizeof line, "%.*s: bed  %-10.*s  t = %.3f s  E/particle = %.2e J (%s)  %s",
                   static_cast<int>(program.size()), program.data(), static_cast<int>(stage.size()), stage.data(),
-                  simulated_time, energy_per_particle, target, clock_text(wall_seconds).c_str());
+                  simulated_time, energy_per_particle, ends, clock_text(wall_seconds).c_str());
     return line;
 }
 

@@ -247,9 +247,15 @@ std::optional<settings> parse(int argc, char** argv) {
                                         "without --bed: frictionless (the protocol: poured with gamma_t = 0.5 N s/m, relaxed "
                                         "without friction) or paper (poured and relaxed with the paper's law, friction and "
                                         "gamma_t, stepped by verlet-implicit: a friction-prepared bed; it creeps and does not "
-                                        "reach the rest criterion, docs/figures/science/controls/README.md)")
+                                        "reach the rest criterion without --bed-settle-time, "
+                                        "docs/figures/science/controls/README.md)")
                              ->check(CLI::IsMember({"frictionless", "paper"}))
                              ->default_val("frictionless");
+    double bed_settle_time = 0.0;
+    auto* o_settle_time = app.add_option("--bed-settle-time", bed_settle_time,
+                                         "with --bed-relaxation paper: each relaxation is this long under the paper's law, "
+                                         "unquenched, and the bed is taken as it is then, still creeping (no rest criterion; "
+                                         "its energy is reported) [s]");
     auto* o_tolerance = app.add_option("--depth-tolerance", s.bed.depth_tolerance,
                                        "without --bed: accepted |intruder depth - --depth| in d (default 0.5)");
     app.add_option("--seeds", s.seeds, "runs per (A, f): seed 0 is the bed as settled, seeds 1..K-1 perturbed (--ensemble)")
@@ -364,7 +370,7 @@ std::optional<settings> parse(int argc, char** argv) {
         talus::require_positive("--initial-window", s.drive.initial_window);
         s.physics.validate();
         if (given(o_bed)) {
-            for (const auto* o : {o_particles, o_width, o_depth, o_x, o_bed_seed, o_tolerance, o_relaxation})
+            for (const auto* o : {o_particles, o_width, o_depth, o_x, o_bed_seed, o_tolerance, o_relaxation, o_settle_time})
                 if (given(o)) throw usage_error(o->get_name() + ": the bed file fixes the bed; drop it or --bed");
             if (given(o_diameter))
                 throw usage_error("--intruder-diameter: the bed file fixes the intruder; --resize-intruder resizes it");
@@ -391,6 +397,11 @@ std::optional<settings> parse(int argc, char** argv) {
         if (given(o_depth)) s.bed.depth = depth;
         s.bed.intruder_x = given(o_x) ? intruder_x : -1.0;
         s.bed.paper_law_throughout = bed_relaxation == "paper";
+        if (given(o_settle_time)) {
+            talus::require_positive("--bed-settle-time", bed_settle_time);
+            if (!s.bed.paper_law_throughout) throw usage_error("--bed-settle-time: times the relaxation of --bed-relaxation paper");
+            s.bed.friction_settle_time = bed_settle_time;
+        }
         if (!talus::io::parse_integer(bed_seed, s.bed.seed)) throw usage_error("--bed-seed: must be an unsigned integer, got '" + bed_seed + "'");
         s.bed.scale_to_young_modulus(s.physics.young_modulus);  // a stiffer bed needs shorter steps and damping to settle
         s.bed.check_dt = std::min(s.bed.check_dt, s.drive.dt);
@@ -881,6 +892,7 @@ std::string bed_title(const settings& s, std::uint64_t seed) {
       << " D=" << format_number(s.physics.intruder_diameter) << " E=" << format_number(s.physics.young_modulus)
       << " a=" << format_number(s.physics.damping_time) << " seed=" << seed;
     if (s.bed.paper_law_throughout) o << " relaxation=paper";
+    if (s.bed.friction_settle_time > 0.0) o << " settle_time=" << format_number(s.bed.friction_settle_time);
     return o.str();
 }
 
@@ -966,7 +978,9 @@ void prepare_beds(const settings& s, bool quiet) {
         if (!quiet)
             std::cerr << "phase_diagram: bed ready in " << format_number(report.wall_seconds) << " s: height "
                       << format_number(report.metrics.bed_height / s.physics.mean_diameter) << " d, depth "
-                      << format_number(report.metrics.depth / s.physics.mean_diameter) << " d\n";
+                      << format_number(report.metrics.depth / s.physics.mean_diameter) << " d, packing "
+                      << format_number(report.metrics.packing_fraction) << ", E/particle "
+                      << format_number(report.metrics.kinetic_energy_per_particle) << " J\n";
         sc::save_bed(path, b, title);
     }
 }

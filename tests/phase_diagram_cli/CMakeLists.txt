@@ -80,6 +80,12 @@ pd_case("--mass-factor negative" "--mass-factor|-2" 2 STDERR "^phase_diagram: --
 pd_case("--initial-window 0" "--initial-window|0" 2 STDERR "^phase_diagram: --initial-window: must be positive and finite, got 0\n$")
 pd_case("--disc-masses without --bed" "--disc-masses" 2 STDERR "^phase_diagram: --disc-masses: changes the bodies of a --bed\n$")
 pd_case("--resettle without --bed" "--resettle|--mass-factor|2" 2 STDERR "^phase_diagram: --resettle: changes the bodies of a --bed\n$")
+pd_case("--bed-settle-time without --bed-relaxation paper" "--bed-settle-time|1" 2
+  STDERR "^phase_diagram: --bed-settle-time: times the relaxation of --bed-relaxation paper\n$")
+pd_case("--bed-settle-time with --bed" "--bed|${bed}|--bed-settle-time|1" 2
+  STDERR "^phase_diagram: --bed-settle-time: the bed file fixes the bed; drop it or --bed\n$")
+pd_case("--bed-settle-time not positive" "--bed-relaxation|paper|--bed-settle-time|0" 2
+  STDERR "^phase_diagram: --bed-settle-time: must be positive and finite, got 0\n$")
 pd_case("--resettle with --resize-intruder" "--bed|${bed}|--resettle|--resize-intruder|0.07" 2
   STDERR "^phase_diagram: --resettle: --resize-intruder settles a bed of its own; give one of the two\n$")
 add_test(NAME "phase_diagram cli: --disc-masses and --resettle settle the changed bed once, --lock-rotation keeps omega 0"

@@ -53,6 +53,13 @@ struct bed_spec {
     /// simulation type must then be stable at the paper's gamma_t at pour_dt and relax_dt
     /// (verlet-implicit is; Gear is not, docs/model.md).
     bool paper_law_throughout = false;
+    /// With paper_law_throughout and > 0: every relaxation is this long under the paper's friction
+    /// and gamma_t (damping time settle_damping_time), unquenched, and ends there whatever its energy, and the rest check runs check_time without
+    /// a criterion (the report's metrics give its energy). The paper's law never meets relax_energy (it
+    /// creeps towards a frictionless equilibrium), so this is the bed the paper's law makes in a
+    /// given time: a friction-poured bed, still creeping, whose creep the runs' undriven controls
+    /// measure [s].
+    double friction_settle_time = 0.0;
     int max_placement_attempts = 4;
     int threads = 1;                      ///< worker threads (results do not depend on it)
 
@@ -94,6 +101,9 @@ struct bed_spec {
         require_positive("max stage time", max_stage_time);
         require_positive("check every", check_every);
         require_positive("surface column", surface_column);
+        require_non_negative("friction settle time", friction_settle_time);
+        if (friction_settle_time > 0.0 && !paper_law_throughout)
+            throw invalid_parameter("friction settle time", "times the paper's law: needs paper_law_throughout");
         if (max_placement_attempts < 1) throw invalid_parameter("max placement attempts", "must be at least 1");
         if (threads < 1) throw invalid_parameter("threads", "must be at least 1");
     }
@@ -312,6 +322,30 @@ std::uint64_t settle_stage(Undriven& sim, double dt, double target, double min_t
     }
 }
 
+/// Runs an undriven simulation for `duration` of simulated time at `dt`, whatever its energy
+/// (progress with target 0). Returns the steps taken. Throws simulation_failure when the energy
+/// is not finite.
+template <class Undriven>
+std::uint64_t timed_stage(Undriven& sim, double dt, double duration, double check_every, std::string_view stage,
+                          const settle_observer& observe) {
+    sim.initialize(dt);
+    const auto check = static_cast<std::uint64_t>(std::max(1.0, std::round(check_every / dt)));
+    const auto total = static_cast<std::uint64_t>(std::max(1.0, std::round(duration / dt)));
+    const double n = static_cast<double>(sim.particles().size());
+    std::uint64_t steps = 0;
+    while (steps < total) {
+        const std::uint64_t chunk = std::min(check, total - steps);
+        sim.run(chunk);
+        steps += chunk;
+        const double e = sim.kinetic_energy() / n;
+        if (observe) observe({stage, sim.time(), e, 0.0, steps});
+        if (!std::isfinite(e))
+            throw simulation_failure("bed preparation (" + std::string(stage) + "): non-finite kinetic energy at t = " +
+                                     format_rounded(sim.time()) + " s");
+    }
+    return steps;
+}
+
 namespace detail {
 
 /// `ph` with every friction coefficient zero (the relaxation's law).
@@ -339,17 +373,23 @@ void settle_in(bed& b, const physics& law, double damping_time, int threads, pre
 
 /// The quenched relaxation (relax_dt, relax_energy, relax_quiet_time); the spins are dropped
 /// first, since without friction nothing can change them (and with it they would only be damped).
+/// With a friction settle time: that long of the paper's law, unquenched, spins kept.
 template <class Undriven>
 std::uint64_t relax(Undriven& sim, const bed_spec& spec, std::string_view stage, const settle_observer& observe) {
+    if (spec.friction_settle_time > 0.0)
+        return timed_stage(sim, spec.relax_dt, spec.friction_settle_time, spec.check_every, stage, observe);
     for (auto& w : sim.particles().angular_velocity) w = 0.0;
     return settle_stage(sim, spec.relax_dt, spec.relax_energy, 0.0, spec.max_stage_time, spec.check_every, true, stage,
                         observe, spec.relax_quiet_time);
 }
 
 /// The paper's rest check: check_time at check_dt with the paper's parameters, then the kinetic
-/// energy per particle below rest_energy.
+/// energy per particle below rest_energy (with a friction settle time: no criterion).
 template <class Undriven>
 std::uint64_t rest_check(Undriven& sim, const bed_spec& spec, const settle_observer& observe) {
+    if (spec.friction_settle_time > 0.0)
+        return timed_stage(sim, spec.check_dt, spec.check_time, std::min(spec.check_every, spec.check_time), "rest check",
+                           observe);
     return settle_stage(sim, spec.check_dt, spec.rest_energy, spec.check_time, spec.max_stage_time,
                         std::min(spec.check_every, spec.check_time), false, "rest check", observe);
 }
