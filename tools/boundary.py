@@ -41,19 +41,13 @@ def read_runs(dirs):
         for path in files:
             with open(path) as f:
                 j = json.load(f)
-            if j.get("status") in (None, "failed", "stroke_too_wide") or j.get("initial_rise_rate") is None:
+            if not talus_figures.usable_run(j):
                 continue
             rates.setdefault((float(j["amplitude"]), float(j["frequency"])), []).append(float(j["initial_rise_rate"]) / D)
     return rates
 
 
-def mean_se(values):
-    n = len(values)
-    m = sum(values) / n
-    if n < 2:
-        return m, float("nan")
-    s2 = sum((v - m) ** 2 for v in values) / (n - 1)
-    return m, math.sqrt(s2 / n)
+mean_se = talus_figures.mean_se
 
 
 def fit_crossing(points):

@@ -45,7 +45,7 @@ def load(directory, d):
     for summary in sorted(glob.glob(os.path.join(directory, "runs", "*", "summary.json"))):
         with open(summary) as f:
             j = json.load(f)
-        if j.get("status") in (None, "failed", "stroke_too_wide") or j.get("initial_rise_rate") is None:
+        if not talus_figures.usable_run(j):
             continue
         times, rise = [], []
         trajectory = os.path.join(os.path.dirname(summary), "trajectory.csv")
@@ -60,13 +60,7 @@ def load(directory, d):
     return points
 
 
-def mean_and_error(values):
-    n = len(values)
-    mean = sum(values) / n
-    if n < 2:
-        return mean, float("nan")
-    var = sum((v - mean) ** 2 for v in values) / (n - 1)
-    return mean, math.sqrt(var / n)
+mean_and_error = talus_figures.mean_se
 
 
 def interpolate(times, values, t):

@@ -71,11 +71,7 @@ def run_lammps(a, seed, out):
     return target
 
 
-def mean_se(values):
-    n = len(values)
-    m = sum(values) / n
-    se = math.sqrt(sum((v - m) ** 2 for v in values) / (n - 1) / n) if n > 1 else float("nan")
-    return m, se
+mean_se = talus_figures.mean_se
 
 
 def main():

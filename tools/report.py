@@ -51,7 +51,7 @@ def summaries(directory):
     for path in files:
         with open(path) as f:
             j = json.load(f)
-        if j.get("status") in (None, "failed", "stroke_too_wide") or j.get("initial_rise_rate") is None:
+        if not talus_figures.usable_run(j):
             continue
         records.append(j)
     return records
@@ -93,8 +93,7 @@ def number(v, digits=2):
     return "%+.*f" % (digits, v)
 
 
-def mean_se(values):
-    return boundary.mean_se(values)
+mean_se = talus_figures.mean_se
 
 
 def ensemble(values, digits=2):
@@ -206,7 +205,6 @@ def boundary_section(v):
 
 def equivalence_section(v):
     lines = ["| point (A, f) | Gear 5e-7 s | verlet-implicit 1.75e-5 s | difference (z) |", "|---|---|---|---|"]
-    zs = []
     for A, f in ((2, 5), (2, 12), (2, 20)):
         g, i = one("equivalence/gear", A, f), one("equivalence/vif", A, f)
         lines.append("| %s, 6,000 discs, 0.5 s | %s (%d) | %s (%d) | %s |" % (point(A, f), ensemble(g), len(g), ensemble(i), len(i),
@@ -283,6 +281,7 @@ CHANGES = [
     ("disc masses (bed settled again)", "controls/disc", "bed settled again, sphere masses"),
     ("strokes centred on the start", "controls/centred", "the paper's model (the reference)"),
     ("Gear at the paper's 1e-6 s", "controls/gear1e-6", "the paper's model (the reference)"),
+    ("bed made with the paper's law (3 s)", "controls/friction", "the paper's model (the reference)"),
 ]
 CONTROL_POINTS = ((2.0, 12.0), (2.0, 20.0))
 
@@ -318,7 +317,8 @@ def controls_section(v):
     v["controls_table"] = "\n".join(lines)
     # The undriven controls: does a changed bed move the intruder by itself?
     rest = []
-    for label, directory in (("paper's bed", "controls/rest"), ("disc masses", "controls/disc-rest")):
+    for label, directory in (("paper's bed", "controls/rest"), ("disc masses", "controls/disc-rest"),
+                             ("bed made with the paper's law", "controls/friction-rest")):
         if glob.glob(os.path.join(SCIENCE, directory, "runs", "*", "summary.json")):
             r = one(directory, 0.0, 12.0)
             rest.append("%s %s d/s (%d seeds)" % (label, ", ".join("%+.1e" % x for x in r), len(r)))
@@ -387,6 +387,29 @@ def gear_full_scale(v):
         crossing = "; no change of sign between them: f0 lies %s (the sweep's: %.1f ± %.1f Hz)" % (
             "below 12 Hz" if max(means) < 0 else "above 14 Hz", c_ref[0], c_ref[1])
     v["gear_full"] = "; ".join(cells) + crossing
+
+
+def bed_metrics(directory):
+    """The bed of a run folder's bed.json (the "bed" record of an intruder summary)."""
+    with open(os.path.join(SCIENCE, directory, "bed.json")) as f:
+        return json.load(f)["bed"]
+
+
+def friction_bed(v):
+    """The bed poured and settled with the paper's law for a given time, beside the reference bed."""
+    if not has_runs("controls/friction"):
+        v["friction_bed"] = "not run yet"
+        return
+    made, ref = bed_metrics("controls/friction"), bed_metrics("controls/reference")
+    rest = one("controls/friction-rest", 0.0, 12.0)
+    m, se = mean_se(rest)
+    v["friction_bed"] = (
+        "its packing fraction is %.3f against the reference bed's %.3f, its bed %.1f d high against %.1f d, and it still "
+        "moves with %.1e J per disc (the reference: %.0e J); undriven, its intruder moves at %s d/s (%d seeds) while "
+        "the reference's moves at %s d/s" % (
+            made["packing_fraction"], ref["packing_fraction"], made["bed_height_d"], ref["bed_height_d"],
+            made["kinetic_energy_per_particle"], ref["kinetic_energy_per_particle"],
+            "%+.3f ± %.3f" % (m, se), len(rest), ", ".join("%+.1e" % x for x in one("controls/rest", 0.0, 12.0))))
 
 
 def friction_relaxation(v):
@@ -491,7 +514,7 @@ def mass_section(v):
 
 
 SECTIONS = [one_seed_diagram, cavity_numbers, boundary_section, equivalence_section, lammps_section, controls_section,
-            gear_full_scale, friction_relaxation, mass_section, size_and_stiffness, size_section]
+            gear_full_scale, friction_bed, friction_relaxation, mass_section, size_and_stiffness, size_section]
 
 
 def render(template_path):

@@ -1,6 +1,24 @@
 """Shared by the plot scripts: every output file is written atomically (a temporary file in the
-same directory, then renamed), so a killed or failed plot never leaves half a file."""
+same directory, then renamed), so a killed or failed plot never leaves half a file; and the two
+rules every tool applies to phase_diagram runs: which summaries count, and an ensemble's mean
+with its standard error."""
+import math
 import os
+
+
+def usable_run(summary):
+    """A phase_diagram summary.json record that has a rate (not failed, not refused for its stroke)."""
+    return (summary.get("status") not in (None, "failed", "stroke_too_wide") and
+            summary.get("initial_rise_rate") is not None)
+
+
+def mean_se(values):
+    """(mean, standard error s / sqrt(n)); the error is nan for one value."""
+    n = len(values)
+    m = sum(values) / n
+    if n < 2:
+        return m, float("nan")
+    return m, math.sqrt(sum((v - m) ** 2 for v in values) / (n - 1) / n)
 
 
 def _temporary(path):
