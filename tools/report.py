@@ -142,6 +142,32 @@ def one_seed_diagram(v):
         len(half), len(up), ", ".join("%s %s" % (point(*k), number(half[k])) for k in up) or "none")
 
 
+    rise_speed(v, seed0)
+
+
+def rise_speed(v, seed0):
+    """The cavity model's rise rate v_rise = alpha sqrt(g / 2D) d tan(theta) = 2 f_c d tan(theta), one number
+    for every A and f <= f_c (theta = 45 degrees, the paper's), against the one-seed diagram's rising points."""
+    with open(os.path.join(SCIENCE, "bounds", "full20k", "theory.json")) as f:
+        f_c = json.load(f)["f_c"]
+    model = 2.0 * f_c * math.tan(math.radians(45.0))  # d/s
+    rising = {k: r for k, r in seed0.items() if k[0] >= 1.0 and k[1] <= f_c and r > STAYS}
+    if not rising:
+        fail("full20k/sweep: no rising point at A >= 1 m/s, f <= f_c")
+    lo, hi = min(rising.values()), max(rising.values())
+    by_f = sorted(k for k in rising if k[0] == 2.0)
+    by_A = sorted(k for k in rising if k[1] == min(f for _, f in rising))
+    v["model_rise_speed"] = "%.0f" % model
+    v["claim_rise_speed"] = (
+        "one seed, full scale, the %d rising points at A >= 1 m/s, f <= f_c: %.1f to %.1f d/s; at A = 2 m/s from %s "
+        "(%g Hz) to %s (%g Hz); at %g Hz from %s (A = %g m/s) to %s (A = %g m/s)" % (
+            len(rising), lo, hi, number(rising[by_f[0]], 1), by_f[0][1], number(rising[by_f[-1]], 1), by_f[-1][1],
+            by_A[0][1], number(rising[by_A[0]], 1), by_A[0][0], number(rising[by_A[-1]], 1), by_A[-1][0]))
+    v["claim_rise_speed_verdict"] = (
+        "**disagrees**: the rate changes %.0f-fold with A and f; %.0f d/s is met only at low f and large A" % (hi / lo, model)
+        if hi / lo > 2.0 else "**agrees**: one rate within a factor 2")
+
+
 def cavity_numbers(v):
     with open(os.path.join(SCIENCE, "bounds", "full20k", "theory.json")) as f:
         t = json.load(f)
