@@ -131,6 +131,15 @@ std::vector<double> vtp_array(const std::string& xml, const std::string& name) {
 
 }  // namespace
 
+TEST_CASE("fnv1a64: the published FNV-1a 64-bit test vectors, and pieces hash as their concatenation") {
+    CHECK(fnv1a64("") == 0xcbf29ce484222325ull);
+    CHECK(fnv1a64("a") == 0xaf63dc4c8601ec8cull);
+    CHECK(fnv1a64("foobar") == 0x85944171f73967e8ull);
+    CHECK(fnv1a64("bar", fnv1a64("foo")) == fnv1a64("foobar"));
+    CHECK(hex16(0x85944171f73967e8ull) == "85944171f73967e8");
+    CHECK(hex16(10) == "000000000000000a");
+}
+
 TEST_CASE("write_atomically replaces the file and leaves no temporary behind") {
     scratch_dir dir("atomic_replace");
     const fs::path target = dir.path / "out.txt";

@@ -138,10 +138,10 @@ int run(const bench_settings& b) {
                     st.most_sweeps, static_cast<unsigned long long>(st.unconverged_steps));
     }
     // FNV-1a over the final state's bits: equal hashes mean bit-identical runs (thread counts, builds).
+    // Its start is not FNV's offset basis (a digit short), kept so that recorded hashes stay comparable.
     std::uint64_t hash = 1469598103934665603ull;
     const auto mix = [&hash](const auto& array) {
-        const auto* bytes = reinterpret_cast<const unsigned char*>(array.data());
-        for (std::size_t k = 0; k < array.size() * sizeof(array[0]); ++k) hash = (hash ^ bytes[k]) * 1099511628211ull;
+        hash = talus::fnv1a64({reinterpret_cast<const char*>(array.data()), array.size() * sizeof(array[0])}, hash);
     };
     const auto& p = sim.particles();
     mix(p.position), mix(p.velocity), mix(p.angle), mix(p.angular_velocity), mix(p.force), mix(p.torque);

@@ -474,11 +474,7 @@ inline std::string bed_key(const sc::physics& ph, const sc::bed_spec& b) {
                      ph.young_modulus, ph.poisson_ratio, ph.damping_time, ph.tangential_damping, ph.friction_bed,
                      ph.friction_intruder, ph.friction_wall, ph.tangential_stiffness, ph.gravity})
         put(v);
-    std::uint64_t h = 14695981039346656037ull;
-    for (unsigned char c : o.str()) h = (h ^ c) * 1099511628211ull;
-    char hex[17];
-    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-    return hex;
+    return talus::hex16(talus::fnv1a64(o.str()));
 }
 
 inline std::string bed_title(const std::string& key, const sc::bed_spec& b) {

@@ -596,11 +596,7 @@ std::vector<run_point> make_points(const settings& s) {
 
 /// FNV-1a of a text, as 16 hex digits.
 std::string fingerprint(const std::string& text) {
-    std::uint64_t h = 14695981039346656037ull;
-    for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
-    char hex[17];
-    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-    return hex;
+    return talus::hex16(talus::fnv1a64(text));
 }
 
 std::string file_text(const fs::path& path) {

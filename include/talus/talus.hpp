@@ -22,6 +22,7 @@
 #include <talus/io/vtk.hpp>
 #include <talus/neighbor/brute_force.hpp>
 #include <talus/neighbor/verlet_list.hpp>
+#include <talus/core/hash.hpp>
 #include <talus/core/spatial_sort.hpp>
 #include <talus/simulation.hpp>
 #include <talus/theory/cavity.hpp>

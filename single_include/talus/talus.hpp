@@ -2460,6 +2460,35 @@ private:
 // and checksum, and names the file and the problem in a talus::invalid_parameter when anything is
 // off (foreign, truncated, corrupt, or a checkpoint of another program or version).
 
+// ---- begin talus/core/hash.hpp ----
+// The one checksum of talus: FNV-1a, 64 bit (bed-file footers, archives, run keys, state hashes).
+// Cheap, and it catches truncation and flipped digits; not a cryptographic hash.
+
+#include <cstdio>
+
+namespace talus {
+
+inline constexpr std::uint64_t fnv1a64_offset_basis = 14695981039346656037ull;
+
+/// FNV-1a of `bytes`, continuing from `hash` (so a sequence of pieces hashes as their concatenation).
+inline std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t hash = fnv1a64_offset_basis) noexcept {
+    for (unsigned char c : bytes) {
+        hash ^= c;
+        hash *= 1099511628211ull;
+    }
+    return hash;
+}
+
+/// 16 lower-case hex digits.
+inline std::string hex16(std::uint64_t v) {
+    char buffer[17];
+    std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(v));
+    return buffer;
+}
+
+}  // namespace talus
+// ---- end talus/core/hash.hpp ----
+
 // ---- begin talus/io/atomic_file.hpp ----
 // Crash-safe output: every file talus writes appears complete or not at all.
 //
@@ -2470,7 +2499,6 @@ private:
 
 #include <atomic>
 #include <cerrno>
-#include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <memory>
@@ -2866,14 +2894,7 @@ inline const char* archive_type_name(std::uint8_t code) {
     }
 }
 
-inline std::uint64_t archive_checksum(std::string_view bytes) {
-    std::uint64_t hash = 14695981039346656037ull;  // FNV-1a 64
-    for (unsigned char c : bytes) {
-        hash ^= c;
-        hash *= 1099511628211ull;
-    }
-    return hash;
-}
+inline std::uint64_t archive_checksum(std::string_view bytes) { return fnv1a64(bytes); }
 
 }  // namespace detail
 
@@ -3830,21 +3851,6 @@ inline constexpr std::string_view lammps_data_marker = "# talus lammps_data 1";
 inline constexpr std::string_view lammps_data_footer = "# talus end: fnv1a64 ";
 inline constexpr std::string_view lammps_data_footer_tail = " over all bytes above this line";
 
-/// FNV-1a, 64 bit: a cheap checksum that catches truncation and flipped digits.
-inline std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t hash = 14695981039346656037ull) {
-    for (unsigned char c : bytes) {
-        hash ^= c;
-        hash *= 1099511628211ull;
-    }
-    return hash;
-}
-
-inline std::string hex16(std::uint64_t v) {
-    char buffer[17];
-    std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(v));
-    return buffer;
-}
-
 /// Sphere volume exactly as body_model{body::sphere}.mass evaluates it (same operation order), so
 /// that density * volume reproduces a mass bit for bit.
 inline double sphere_mass(double radius, double density) { return body_model{}.mass(radius, density); }
@@ -4054,7 +4060,7 @@ inline void write_lammps_data(const std::filesystem::path& path, const lammps_da
     }
     body << '\n';
     const std::string text = std::move(body).str();
-    const std::string footer = std::string(detail::lammps_data_footer) + detail::hex16(detail::fnv1a64(text)) +
+    const std::string footer = std::string(detail::lammps_data_footer) + hex16(fnv1a64(text)) +
                                std::string(detail::lammps_data_footer_tail) + '\n';
     write_atomically(path, [&](std::ostream& out) {
         out.write(text.data(), static_cast<std::streamsize>(text.size()));
@@ -4098,7 +4104,7 @@ inline lammps_data read_lammps_data(const std::filesystem::path& path) {
         }
         const std::string_view rest =
             detail::line_reader::trim(std::string_view(all).substr(footer + detail::lammps_data_footer.size()));
-        const std::string expected = detail::hex16(detail::fnv1a64(std::string_view(all).substr(0, footer)));
+        const std::string expected = hex16(fnv1a64(std::string_view(all).substr(0, footer)));
         if (rest != expected + std::string(detail::lammps_data_footer_tail)) {
             in.fail_file("checksum mismatch: the file is corrupted or was edited (for deliberate edits delete both "
                          "'# talus' comment lines)");

@@ -13,6 +13,7 @@
 // off (foreign, truncated, corrupt, or a checkpoint of another program or version).
 
 #include <talus/core/error.hpp>
+#include <talus/core/hash.hpp>
 #include <talus/core/particles.hpp>
 #include <talus/io/atomic_file.hpp>
 
@@ -77,14 +78,7 @@ inline const char* archive_type_name(std::uint8_t code) {
     }
 }
 
-inline std::uint64_t archive_checksum(std::string_view bytes) {
-    std::uint64_t hash = 14695981039346656037ull;  // FNV-1a 64
-    for (unsigned char c : bytes) {
-        hash ^= c;
-        hash *= 1099511628211ull;
-    }
-    return hash;
-}
+inline std::uint64_t archive_checksum(std::string_view bytes) { return fnv1a64(bytes); }
 
 }  // namespace detail
 

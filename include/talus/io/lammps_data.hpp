@@ -28,6 +28,7 @@
 // so the density column is a real density and LAMMPS computes the same masses.
 
 #include <talus/core/error.hpp>
+#include <talus/core/hash.hpp>
 #include <talus/core/particles.hpp>
 #include <talus/core/space.hpp>
 #include <talus/io/atomic_file.hpp>
@@ -82,21 +83,6 @@ namespace detail {
 inline constexpr std::string_view lammps_data_marker = "# talus lammps_data 1";
 inline constexpr std::string_view lammps_data_footer = "# talus end: fnv1a64 ";
 inline constexpr std::string_view lammps_data_footer_tail = " over all bytes above this line";
-
-/// FNV-1a, 64 bit: a cheap checksum that catches truncation and flipped digits.
-inline std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t hash = 14695981039346656037ull) {
-    for (unsigned char c : bytes) {
-        hash ^= c;
-        hash *= 1099511628211ull;
-    }
-    return hash;
-}
-
-inline std::string hex16(std::uint64_t v) {
-    char buffer[17];
-    std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(v));
-    return buffer;
-}
 
 /// Sphere volume exactly as body_model{body::sphere}.mass evaluates it (same operation order), so
 /// that density * volume reproduces a mass bit for bit.
@@ -307,7 +293,7 @@ inline void write_lammps_data(const std::filesystem::path& path, const lammps_da
     }
     body << '\n';
     const std::string text = std::move(body).str();
-    const std::string footer = std::string(detail::lammps_data_footer) + detail::hex16(detail::fnv1a64(text)) +
+    const std::string footer = std::string(detail::lammps_data_footer) + hex16(fnv1a64(text)) +
                                std::string(detail::lammps_data_footer_tail) + '\n';
     write_atomically(path, [&](std::ostream& out) {
         out.write(text.data(), static_cast<std::streamsize>(text.size()));
@@ -351,7 +337,7 @@ inline lammps_data read_lammps_data(const std::filesystem::path& path) {
         }
         const std::string_view rest =
             detail::line_reader::trim(std::string_view(all).substr(footer + detail::lammps_data_footer.size()));
-        const std::string expected = detail::hex16(detail::fnv1a64(std::string_view(all).substr(0, footer)));
+        const std::string expected = hex16(fnv1a64(std::string_view(all).substr(0, footer)));
         if (rest != expected + std::string(detail::lammps_data_footer_tail)) {
             in.fail_file("checksum mismatch: the file is corrupted or was edited (for deliberate edits delete both "
                          "'# talus' comment lines)");
