@@ -388,31 +388,38 @@ def controls_section(v):
          "rates at both points)." % paper_f))
 
 
-GEAR_FULL_POINTS = ((2.0, 12.0), (2.0, 14.0))
-
-
 def gear_full_scale(v):
-    """Gear at the paper's 1e-6 s on the full bed, beside the boundary sweep's runs at the same points."""
+    """Gear at the paper's 1e-6 s on the full bed at A = 2 m/s, beside the boundary sweep's runs at the same points."""
     if not has_runs("boundary/gear1e-6"):
         v["gear_full"] = "not run yet"
         return
     sweep = rates("boundary/sweep")
-    ref = {k: sweep[k] for k in GEAR_FULL_POINTS}
-    gear = {k: one("boundary/gear1e-6", *k) for k in GEAR_FULL_POINTS}
-    cells = ["%g Hz %s (%d seeds) against %s, a shift of %s" % (k[1], ensemble(gear[k]), len(gear[k]), ensemble(ref[k]),
-                                                                 difference(ref[k], gear[k])) for k in GEAR_FULL_POINTS]
-    c_ref = crossing_of({k: x for k, x in sweep.items() if k[0] == 2.0})
-    c_gear = crossing_of(gear)
-    means = [mean_se(gear[k])[0] for k in GEAR_FULL_POINTS]
+    gear = rates("boundary/gear1e-6")
+    points = sorted(gear)
+    if any(k not in sweep for k in points):
+        fail("boundary/gear1e-6: a point the boundary sweep does not have")
+    cells = ["%g Hz %s (%d seeds) against %s, a shift of %s" % (k[1], ensemble(gear[k]), len(gear[k]), ensemble(sweep[k]),
+                                                                 difference(sweep[k], gear[k])) for k in points]
+    reference = {k: x for k, x in sweep.items() if k[0] == 2.0}
+    c_ref = crossing_of(reference)
+    c_gear = crossing_of(gear) if len(points) > 1 else None
     if c_gear:
         shift = c_gear[0] - c_ref[0]
-        crossing = ("; f0 = %.1f ± %.1f Hz (A omega0 = %.0f ± %.0f m/s²) against the sweep's %.1f ± %.1f Hz, a shift of "
-                    "%s Hz (z = %+.1f)" % (c_gear[0], c_gear[1], 4 * math.pi * c_gear[0], 4 * math.pi * c_gear[1],
-                                           c_ref[0], c_ref[1], number(shift, 1), shift / math.hypot(c_gear[1], c_ref[1])))
+        tail = ("; f0 = %.1f ± %.1f Hz (A omega0 = %.0f ± %.0f m/s²) against the sweep's %.1f ± %.1f Hz, a shift of "
+                "%s Hz (z = %+.1f)" % (c_gear[0], c_gear[1], 4 * math.pi * c_gear[0], 4 * math.pi * c_gear[1],
+                                       c_ref[0], c_ref[1], number(shift, 1), shift / math.hypot(c_gear[1], c_ref[1])))
+    elif len(points) == 1:
+        # One frequency: the shift of the rate moves the crossing along the sweep's own line.
+        stats = boundary.point_statistics(reference)
+        line = boundary.fit_crossing([(f, stats[(A, f)][1], stats[(A, f)][2]) for A, f in sorted(stats)])
+        (ma, sa), (mb, sb) = mean_se(sweep[points[0]]), mean_se(gear[points[0]])
+        shift, se = -(mb - ma) / line[1], math.hypot(sa, sb) / abs(line[1])
+        tail = ("; along the sweep's line through the crossing (%.2f d/s per Hz) that moves f0 by %s ± %.1f Hz, to "
+                "%.1f Hz (A omega0 = %.0f m/s²; the line's own error not included)" % (
+                    line[1], number(shift, 1), se, c_ref[0] + shift, 4 * math.pi * (c_ref[0] + shift)))
     else:
-        crossing = "; no change of sign between them: f0 lies %s (the sweep's: %.1f ± %.1f Hz)" % (
-            "below 12 Hz" if max(means) < 0 else "above 14 Hz", c_ref[0], c_ref[1])
-    v["gear_full"] = "; ".join(cells) + crossing
+        tail = "; no change of sign between them"
+    v["gear_full"] = "; ".join(cells) + tail
 
 
 def bed_metrics(directory):
