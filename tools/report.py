@@ -437,12 +437,12 @@ def friction_bed(v):
     rest = one("controls/friction-rest", 0.0, 12.0)
     m, se = mean_se(rest)
     v["friction_bed"] = (
-        "its packing fraction is %.3f against the reference bed's %.3f, its bed %.1f d high against %.1f d, and it still "
-        "moves with %.1e J per disc (the reference: %.0e J); undriven, its intruder moves at %s d/s (%d seeds) while "
-        "the reference's moves at %s d/s" % (
+        "its packing fraction is %.3f against the reference bed's %.3f, its bed %.1f d high against %.1f d with the "
+        "intruder %.1f d deep against %.1f d, and it still moves with %.1e J per disc (the reference: %.0e J); "
+        "undriven, its intruder moves at %s d/s (%d seeds) while the reference's moves at %s d/s" % (
             made["packing_fraction"], ref["packing_fraction"], made["bed_height_d"], ref["bed_height_d"],
-            made["kinetic_energy_per_particle"], ref["kinetic_energy_per_particle"],
-            "%+.3f ± %.3f" % (m, se), len(rest), ", ".join("%+.1e" % x for x in one("controls/rest", 0.0, 12.0))))
+            made["depth_d"], ref["depth_d"], made["kinetic_energy_per_particle"], ref["kinetic_energy_per_particle"],
+            "%+.4f (s.e. %.0e)" % (m, se), len(rest), ", ".join("%+.1e" % x for x in one("controls/rest", 0.0, 12.0))))
 
 
 def friction_relaxation(v):
