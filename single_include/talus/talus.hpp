@@ -7571,11 +7571,11 @@ struct bed_spec {
     /// (verlet-implicit is; Gear is not, docs/model.md).
     bool paper_law_throughout = false;
     /// With paper_law_throughout and > 0: every relaxation is this long under the paper's friction
-    /// and gamma_t (damping time settle_damping_time), unquenched, and ends there whatever its energy, and the rest check runs check_time without
-    /// a criterion (the report's metrics give its energy). The paper's law never meets relax_energy (it
-    /// creeps towards a frictionless equilibrium), so this is the bed the paper's law makes in a
-    /// given time: a friction-poured bed, still creeping, whose creep the runs' undriven controls
-    /// measure [s].
+    /// and gamma_t (damping time settle_damping_time), unquenched, and ends there whatever its
+    /// energy; the rest check runs check_time without a criterion (the report's metrics give the
+    /// energy). The paper's law never meets relax_energy (it creeps towards a frictionless
+    /// equilibrium), so this is the bed the paper's law makes in a given time: friction-poured,
+    /// still creeping, its creep measured by the runs' undriven controls [s].
     double friction_settle_time = 0.0;
     int max_placement_attempts = 4;
     int threads = 1;                      ///< worker threads (results do not depend on it)
