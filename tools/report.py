@@ -176,6 +176,16 @@ def cavity_numbers(v):
     v["model_g_c"] = "%.0f" % t["g_c_from_phi_epsilon"]
 
 
+def interpolated_crossing(stats, A):
+    """The zero of the straight line through the two frequencies that bracket the first change of sign of
+    the mean rate at amplitude A: a check of the fitted line's shape, not of the statistics."""
+    means = sorted((f, stats[(B, f)][1]) for B, f in stats if B == A)
+    for (f1, m1), (f2, m2) in zip(means, means[1:]):
+        if m1 > 0.0 >= m2:
+            return f1 + m1 / (m1 - m2) * (f2 - f1)
+    fail("boundary/sweep: no change of sign at A = %g m/s" % A)
+
+
 def boundary_section(v):
     """Item 1: the boundary at each amplitude with bootstrap errors and the constancy tests."""
     r = boundary.read_runs([os.path.join(SCIENCE, "boundary", "sweep")])
@@ -183,20 +193,29 @@ def boundary_section(v):
     crossings = boundary.bootstrap_crossings(r, stats, 2000)
     amplitudes = sorted({A for A, _ in r})
     rows, tests = boundary.crossing_tables(amplitudes, stats, crossings)
-    lines = ["| A [m/s] | mean rate [d/s] at f [Hz] (seeds per point) | f0 [Hz] | A omega0 [m/s²] |", "|---|---|---|---|"]
+    lines = ["| A [m/s] | mean rate [d/s] at f [Hz] (seeds per point) | f0 [Hz] | A omega0 [m/s²] | "
+             "f0 interpolated [Hz] |", "|---|---|---|---|---|"]
     found = []
     for A in amplitudes:
         cells = ", ".join("%g: %s" % (f, ensemble(r[(A, f)])) for B, f in sorted(r) if B == A)
         seeds = "/".join(sorted({str(stats[k][0]) for k in stats if k[0] == A}))
         c = crossings[A]
         if c is None:
-            lines.append("| %g | %s (%s) | no change of sign | - |" % (A, cells, seeds))
+            lines.append("| %g | %s (%s) | no change of sign | - | - |" % (A, cells, seeds))
             continue
         f0, se = c[0], c[1]
         found.append((A, f0, se))
-        lines.append("| %g | %s (%s) | %.2f ± %.2f | %.0f ± %.0f |" % (A, cells, seeds, f0, se, 2 * math.pi * f0 * A,
-                                                                    2 * math.pi * se * A))
+        lines.append("| %g | %s (%s) | %.2f ± %.2f | %.0f ± %.0f | %.2f |" % (
+            A, cells, seeds, f0, se, 2 * math.pi * f0 * A, 2 * math.pi * se * A, interpolated_crossing(stats, A)))
     v["boundary_table"] = "\n".join(lines)
+    # Claim (ii) on the ensembles: the boundary's points at A >= 1 m/s, f <= 10 Hz.
+    ii = sorted(k for k in stats if k[0] >= 1.0 and k[1] <= 10.0)
+    sinking = [k for k in ii if stats[k][1] + 2 * stats[k][2] < 0.0]
+    v["claim_ii_ensemble"] = ", ".join("%s %s" % (point(*k), ensemble(r[k])) for k in ii)
+    if sinking:
+        v["claim_ii_verdict"] = "**disagrees at A = %s m/s**: %s sink%s by two errors or more in 4 seeds; %s in the one-seed diagram" % (
+            "/".join(sorted({"%g" % k[0] for k in sinking})), ", ".join(point(*k) for k in sinking),
+            "" if len(sinking) > 1 else "s", v["claim_ii_verdict"].replace("**", ""))
     v["boundary_amplitudes"] = ", ".join("%g" % A for A, _, _ in found)
     v["boundary_runs"] = str(sum(len(x) for x in r.values()))
     names = {"f0": "f0 (the paper's f_c)", "A_omega0": "A omega0 (the paper's g_c)", "A_omega0_sq": "A omega0²"}
@@ -211,20 +230,45 @@ def boundary_section(v):
     v["boundary_f0"] = ", ".join("%.1f ± %.1f Hz (A = %g m/s)" % (f0, se, A) for A, f0, se in found)
     with open(os.path.join(SCIENCE, "bounds", "full20k", "theory.json")) as f:
         f_c = json.load(f)["f_c"]
-    above = all(f0 - 2 * se > f_c for _, f0, se in found)
+    above = [A for A, f0, se in found if f0 - 2 * se > f_c]
+    below = [A for A, f0, se in found if f0 + 2 * se < f_c]
     p = {q: float(p) for q, mean, se, chi2, dof, p in tests[1:]}
     moves = p.get("f0", 1.0) < 0.05
-    v["claim_fc_verdict"] = ("**disagrees**: rising goes on above f_c at every amplitude" if above else "**partly**") + (
-        ", and the crossing moves with A (p = %.1g for one f0)" % p["f0"] if moves else "")
+    amplitudes_text = lambda As: ", ".join("%g" % A for A in As) + " m/s"  # noqa: E731
+    if len(above) == len(found):
+        verdict = "**disagrees**: rising goes on above f_c at every amplitude"
+    elif above:
+        verdict = "**disagrees at A = %s**: rising goes on above f_c there%s" % (
+            amplitudes_text(above), "; at A = %s it ends below f_c" % amplitudes_text(below) if below else "")
+    else:
+        verdict = "**agrees**: no crossing above f_c"
+    v["claim_fc_verdict"] = verdict + (
+        "; the crossing moves with A (p = %.1g for one f0), not the one frequency of the model" % p["f0"] if moves else "")
     paper_out = all(abs(x - 120.0) > 2 * math.hypot(s_, 5.0) for _, x, s_ in g)
     kept = [names[q] for q, mean, se, chi2, dof, pv in tests[1:] if float(pv) >= 0.05]
     gone = [names[q] for q, mean, se, chi2, dof, pv in tests[1:] if float(pv) < 0.05]
     grows = all(b_[1] > a_[1] for a_, b_ in zip(g, g[1:]))
+    spread = {q: (max(x) - min(x)) / (sum(x) / len(x)) for q, x in (
+        ("f0", [f0 for _, f0, _ in found]), ("A_omega0", [x for _, x, _ in g]),
+        ("A_omega0_sq", [2 * math.pi * f0 * 2 * math.pi * f0 * A for A, f0, _ in found]))}
+    least = min(tests[1:], key=lambda t: float(t[3]))[0]
+    # Which amplitude makes A omega0 fail: its constancy with each amplitude left out.
+    left_out = []
+    for A_out, _, _ in g if len(g) > 2 else []:
+        rest = [(x, s_) for A, x, s_ in g if A != A_out]
+        w = [1.0 / s_ ** 2 for _, s_ in rest]
+        mean = sum(wi * x for wi, (x, _) in zip(w, rest)) / sum(w)
+        chi2 = sum(((x - mean) / s_) ** 2 for x, s_ in rest)
+        left_out.append("without A = %g m/s: %.0f ± %.0f m/s², p = %.2g" % (
+            A_out, mean, 1.0 / math.sqrt(sum(w)), boundary.chi2_survival(chi2, len(rest) - 1)))
+    v["boundary_left_out"] = ("A omega0's constancy with one amplitude left out: " + "; ".join(left_out) + ".") if left_out else ""
     v["boundary_reading"] = (
         "The paper's g_c = A omega0 would be one number; here it %s with A. Rejected as constant along the boundary "
-        "(p < 0.05): %s; not rejected: %s (%d amplitudes: %d degree%s of freedom)." % (
+        "(p < 0.05): %s; not rejected: %s (%d amplitudes: %d degree%s of freedom). Closest to constant: %s, which spreads "
+        "by %.0f %% of its mean over the amplitudes (f0 by %.0f %%, A omega0² by %.0f %%)." % (
             "grows" if grows else "changes", ", ".join(gone) or "none", ", ".join(kept) or "none", len(found),
-            len(found) - 1, "" if len(found) == 2 else "s"))
+            len(found) - 1, "" if len(found) == 2 else "s", names[least], 100 * spread[least], 100 * spread["f0"],
+            100 * spread["A_omega0_sq"]))
     v["claim_gc_verdict"] = ("**disagrees**" if paper_out else "**partly**") + (
         ", and A omega0 is not constant (p = %.1g)" % p["A_omega0"] if p.get("A_omega0", 1.0) < 0.05 else "")
 
