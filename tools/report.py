@@ -225,6 +225,7 @@ def boundary_section(v):
         t.append("| %s | %s ± %s %s | %s | %s | %s |" % (names[q], mean, se, units[q], chi2, dof, p))
     v["constancy_table"] = "\n".join(t)
     g = [(A, 2 * math.pi * f0 * A, 2 * math.pi * se * A) for A, f0, se in found]
+    v["_boundary_g"] = g
     v["boundary_g_c"] = ", ".join("%.0f ± %.0f m/s² (A = %g m/s)" % (x, s, A) for A, x, s in g)
     v["boundary_paper_distance"] = ", ".join("%.0f" % ((x - 120.0) / math.hypot(s, 5.0)) for _, x, s in g)
     v["boundary_f0"] = ", ".join("%.1f ± %.1f Hz (A = %g m/s)" % (f0, se, A) for A, f0, se in found)
@@ -252,6 +253,7 @@ def boundary_section(v):
         ("f0", [f0 for _, f0, _ in found]), ("A_omega0", [x for _, x, _ in g]),
         ("A_omega0_sq", [2 * math.pi * f0 * 2 * math.pi * f0 * A for A, f0, _ in found]))}
     least = min(tests[1:], key=lambda t: float(t[3]))[0]
+    v["_constancy_kept"] = kept
     # Which amplitude makes A omega0 fail: its constancy with each amplitude left out.
     left_out = []
     for A_out, _, _ in g if len(g) > 2 else []:
@@ -308,6 +310,7 @@ def lammps_section(v):
             "%s (%d)" % (ensemble(fine), len(fine)) if fine else "-", difference(tl, fine) if fine else "-", difference(tp, tl)))
     v["lammps_table"] = "\n".join(lines)
     agree = [(pt, z) for pt, z in fine_z if abs(z) < 2.0]
+    v["_lammps_z"] = fine_z
     if fine_z:
         v["lammps_verdict"] = (
             "With LAMMPS at 2.5e-7 s and both codes on the same law, the codes agree within two combined errors at %d of "
@@ -590,8 +593,66 @@ def mass_section(v):
         v["mass_claim"], v["mass_verdict"] = "(the runs are not in yet)", "-"
 
 
+def conclusion(v):
+    """What the disagreement with the paper's g_c comes from, as far as the controlled changes show it."""
+    g = v["_boundary_g"]
+    values = [x for _, x, _ in g]
+    distance = [(x - 120.0) / math.hypot(s_, 5.0) for _, x, s_ in g]
+    data = {label: {k: one(directory, *k) for k in CONTROL_POINTS} for label, directory, _ in CHANGES if has_runs(directory)}
+    ref_label = CHANGES[0][0]
+    ref = crossing_of(data[ref_label])
+    toward, away, neutral = [], [], []
+    for label, _, control in CHANGES[1:]:
+        if label not in data:
+            continue
+        zs = [(mean_se(data[label][k])[0] - mean_se(data[control][k])[0]) /
+              math.hypot(mean_se(data[label][k])[1], mean_se(data[control][k])[1]) for k in CONTROL_POINTS]
+        if min(zs) <= -2.0:
+            toward.append(label)
+        elif max(zs) >= 2.0:
+            away.append(label)
+        else:
+            neutral.append(label)
+    kept = v["_constancy_kept"]
+    lines = ["At full scale the boundary lies at A omega0 = %.0f-%.0f m/s² for A = %s m/s, %.0f-%.0f combined errors above "
+             "the paper's 120 ± 5 m/s², and %s." % (
+                 min(values), max(values), ", ".join("%g" % A for A, _, _ in g), min(distance), max(distance),
+                 "none of f0, A omega0 and A omega0² is constant along it" if not kept else
+                 "of f0, A omega0 and A omega0² only %s is consistent with constant along it" % " and ".join(kept))]
+    z = v.get("_lammps_z", [])
+    if z:
+        lines.append("The code is not the cause as far as an established code can tell: on the same law LAMMPS agrees "
+                     "within two combined errors at %d of %d points of the 600-disc bed (largest |z| = %.1f; the "
+                     "LAMMPS section has that point at a smaller step)." % (
+                         sum(1 for _, x in z if abs(x) < 2.0), len(z), max(abs(x) for _, x in z)))
+    for label in toward:
+        c = crossing_of(data[label])
+        if c and ref:
+            g_ref, g_new = 4 * math.pi * ref[0], 4 * math.pi * c[0]
+            lines.append("Of the %d controlled changes of the model and the protocol, one moves the boundary towards the "
+                         "paper's: %s lowers A omega0 on the 6,000-disc bed from %.0f ± %.0f to %.0f ± %.0f m/s², %.0f %% "
+                         "of the way to 120; at full scale: %s." % (
+                             len(data) - 1, label, g_ref, 4 * math.pi * ref[1], g_new, 4 * math.pi * c[1],
+                             100 * (g_ref - g_new) / (g_ref - 120.0), v["gear_full"]) if len(toward) == 1 else
+                         "%s moves the boundary towards the paper's: A omega0 %.0f ± %.0f against %.0f ± %.0f m/s²." % (
+                             label, g_new, 4 * math.pi * c[1], g_ref, 4 * math.pi * ref[1]))
+    if away:
+        text = "; ".join(away)
+        lines.append("%s%s move%s it the other way." % (text[0].upper(), text[1:], "s" if len(away) == 1 else ""))
+    if neutral:
+        lines.append("None of the others (%s) shifts the rates by two combined errors." % "; ".join(neutral))
+    if toward:
+        c = crossing_of(data[toward[0]])
+        rest = 4 * math.pi * c[0] - 120.0
+        lines.append("What remains of the gap, %.0f m/s² (%.0f combined errors), is not explained by any change tried here." % (
+            rest, rest / math.hypot(4 * math.pi * c[1], 5.0)))
+    else:
+        lines.append("No change tried here explains the gap.")
+    v["conclusion"] = " ".join(lines)
+
+
 SECTIONS = [one_seed_diagram, cavity_numbers, boundary_section, equivalence_section, lammps_section, controls_section,
-            gear_full_scale, friction_bed, friction_relaxation, mass_section, size_and_stiffness, size_section]
+            gear_full_scale, friction_bed, friction_relaxation, mass_section, size_and_stiffness, size_section, conclusion]
 
 
 def render(template_path):
