@@ -22,6 +22,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import boundary  # noqa: E402  (tools/, next to this script)
+import compare_ensembles  # noqa: E402
 import lammps_vs_talus  # noqa: E402
 import talus_figures  # noqa: E402
 
@@ -438,7 +439,7 @@ def controls_section(v):
 def gear_full_scale(v):
     """Gear at the paper's 1e-6 s on the full bed at A = 2 m/s, beside the boundary sweep's runs at the same points."""
     if not has_runs("boundary/gear1e-6"):
-        v["gear_full"] = "not run yet"
+        v["gear_full"], v["_gear_full_z"] = "not run yet", []
         return
     sweep = rates("boundary/sweep")
     gear = rates("boundary/gear1e-6")
@@ -447,6 +448,9 @@ def gear_full_scale(v):
         fail("boundary/gear1e-6: a point the boundary sweep does not have")
     cells = ["%g Hz %s (%d seeds) against %s, a shift of %s" % (k[1], ensemble(gear[k]), len(gear[k]), ensemble(sweep[k]),
                                                                  difference(sweep[k], gear[k])) for k in points]
+    zs = [(mean_se(gear[k])[0] - mean_se(sweep[k])[0]) / math.hypot(mean_se(gear[k])[1], mean_se(sweep[k])[1])
+          for k in points]
+    v["_gear_full_z"] = zs  # > 0: faster rise, the boundary moves up (away from the paper's)
     reference = {k: x for k, x in sweep.items() if k[0] == 2.0}
     c_ref = crossing_of(reference)
     c_gear = crossing_of(gear) if len(points) > 1 else None
@@ -466,7 +470,15 @@ def gear_full_scale(v):
                     line[1], number(shift, 1), se, c_ref[0] + shift, 4 * math.pi * (c_ref[0] + shift)))
     else:
         tail = "; no change of sign between them"
-    v["gear_full"] = "; ".join(cells) + tail
+    # The 6,000-disc controls rate 0.5 s; the full bed's runs are 1.5 s: the same points over their first 0.5 s.
+    early = []
+    for k in points:
+        e = {name: [compare_ensembles.interpolate(times, rise, 0.5) / 0.5 for _, times, rise in
+                    compare_ensembles.load(os.path.join(SCIENCE, directory), D)[k]]
+             for name, directory in (("sweep", "boundary/sweep"), ("gear", "boundary/gear1e-6"))}
+        early.append("%g Hz %s against %s, a shift of %s" % (k[1], ensemble(e["gear"]), ensemble(e["sweep"]),
+                                                            difference(e["sweep"], e["gear"])))
+    v["gear_full"] = "; ".join(cells) + tail + ". Over the first 0.5 s (the controls' window): " + "; ".join(early)
 
 
 def bed_metrics(directory):
@@ -625,27 +637,36 @@ def conclusion(v):
                      "within two combined errors at %d of %d points of the 600-disc bed (largest |z| = %.1f; the "
                      "LAMMPS section has that point at a smaller step)." % (
                          sum(1 for _, x in z if abs(x) < 2.0), len(z), max(abs(x) for _, x in z)))
+    gear_label = "Gear at the paper's 1e-6 s"
+    full_z = v.get("_gear_full_z", [])
+    carried = None  # does the 6,000-disc bed's shift by Gear's step hold on the full bed?
     for label in toward:
         c = crossing_of(data[label])
         if c and ref:
             g_ref, g_new = 4 * math.pi * ref[0], 4 * math.pi * c[0]
-            lines.append("Of the %d controlled changes of the model and the protocol, one moves the boundary towards the "
-                         "paper's: %s lowers A omega0 on the 6,000-disc bed from %.0f ± %.0f to %.0f ± %.0f m/s², %.0f %% "
-                         "of the way to 120; at full scale: %s." % (
-                             len(data) - 1, label, g_ref, 4 * math.pi * ref[1], g_new, 4 * math.pi * c[1],
-                             100 * (g_ref - g_new) / (g_ref - 120.0), v["gear_full"]) if len(toward) == 1 else
-                         "%s moves the boundary towards the paper's: A omega0 %.0f ± %.0f against %.0f ± %.0f m/s²." % (
-                             label, g_new, 4 * math.pi * c[1], g_ref, 4 * math.pi * ref[1]))
+            text = ("%s lowers A omega0 on the 6,000-disc bed from %.0f ± %.0f to %.0f ± %.0f m/s², %.0f %% of the way "
+                    "to 120" % (label, g_ref, 4 * math.pi * ref[1], g_new, 4 * math.pi * c[1],
+                                100 * (g_ref - g_new) / (g_ref - 120.0)))
+            if label == gear_label and full_z:
+                carried = (False if max(full_z) >= 2.0 else True if min(full_z) <= -2.0 else None)
+                text += ("; on the full bed it does %s: %s" % (
+                    "the opposite" if carried is False else "the same" if carried else "nothing beyond the errors",
+                    v["gear_full"]))
+            lines.append(("Of the %d controlled changes of the model and the protocol, one moves the boundary towards "
+                          "the paper's: " % (len(data) - 1) if len(toward) == 1 else "") + text + ".")
     if away:
         text = "; ".join(away)
         lines.append("%s%s move%s it the other way." % (text[0].upper(), text[1:], "s" if len(away) == 1 else ""))
     if neutral:
         lines.append("None of the others (%s) shifts the rates by two combined errors." % "; ".join(neutral))
-    if toward:
+    if toward and not (toward == [gear_label] and carried is False):
         c = crossing_of(data[toward[0]])
         rest = 4 * math.pi * c[0] - 120.0
         lines.append("What remains of the gap, %.0f m/s² (%.0f combined errors), is not explained by any change tried here." % (
             rest, rest / math.hypot(4 * math.pi * c[1], 5.0)))
+    elif toward:
+        lines.append("The paper's step does not move the full bed's boundary towards the paper's, and no change tried "
+                     "here explains the gap at full scale.")
     else:
         lines.append("No change tried here explains the gap.")
     v["conclusion"] = " ".join(lines)
