@@ -473,12 +473,33 @@ def gear_full_scale(v):
     # The 6,000-disc controls rate 0.5 s; the full bed's runs are 1.5 s: the same points over their first 0.5 s.
     early = []
     for k in points:
-        e = {name: [compare_ensembles.interpolate(times, rise, 0.5) / 0.5 for _, times, rise in
-                    compare_ensembles.load(os.path.join(SCIENCE, directory), D)[k]]
-             for name, directory in (("sweep", "boundary/sweep"), ("gear", "boundary/gear1e-6"))}
+        e = {name: early_rates(directory, k, 0.5) for name, directory in (("sweep", "boundary/sweep"),
+                                                                           ("gear", "boundary/gear1e-6"))}
         early.append("%g Hz %s against %s, a shift of %s" % (k[1], ensemble(e["gear"]), ensemble(e["sweep"]),
                                                             difference(e["sweep"], e["gear"])))
     v["gear_full"] = "; ".join(cells) + tail + ". Over the first 0.5 s (the controls' window): " + "; ".join(early)
+
+
+def early_rates(directory, key, window):
+    """The rates of a point's runs over their first `window` seconds (from the trajectories), in d/s."""
+    runs = compare_ensembles.load(os.path.join(SCIENCE, directory), D).get(key)
+    if not runs:
+        fail("%s: no runs at %s" % (directory, point(*key)))
+    return [compare_ensembles.interpolate(times, rise, window) / window for _, times, rise in runs]
+
+
+def gear_long_runs(v):
+    """Gear's step on the 6,000-disc bed over the full bed's 1.5 s: separates the run's length from the bed's size."""
+    if not (has_runs("controls/long-reference") and has_runs("controls/long-gear1e-6")):
+        v["gear_long"] = "not run yet"
+        return
+    k = (2.0, 12.0)
+    ref, gear = one("controls/long-reference", *k), one("controls/long-gear1e-6", *k)
+    ref_early, gear_early = early_rates("controls/long-reference", k, 0.5), early_rates("controls/long-gear1e-6", k, 0.5)
+    v["gear_long"] = ("over 1.5 s, Gear at 1e-6 s gives %s (%d seeds) against verlet-implicit's %s, a shift of %s; over the "
+                      "same runs' first 0.5 s %s against %s, a shift of %s" % (
+                          ensemble(gear), len(gear), ensemble(ref), difference(ref, gear), ensemble(gear_early),
+                          ensemble(ref_early), difference(ref_early, gear_early)))
 
 
 def bed_metrics(directory):
@@ -673,7 +694,8 @@ def conclusion(v):
 
 
 SECTIONS = [one_seed_diagram, cavity_numbers, boundary_section, equivalence_section, lammps_section, controls_section,
-            gear_full_scale, friction_bed, friction_relaxation, mass_section, size_and_stiffness, size_section, conclusion]
+            gear_full_scale, gear_long_runs, friction_bed, friction_relaxation, mass_section, size_and_stiffness,
+            size_section, conclusion]
 
 
 def render(template_path):
