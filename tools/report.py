@@ -236,7 +236,10 @@ def boundary_section(v):
     below = [A for A, f0, se in found if f0 + 2 * se < f_c]
     p = {q: float(p) for q, mean, se, chi2, dof, p in tests[1:]}
     moves = p.get("f0", 1.0) < 0.05
-    amplitudes_text = lambda As: ", ".join("%g" % A for A in As) + " m/s"  # noqa: E731
+
+    def amplitudes_text(As):
+        return ", ".join("%g" % A for A in As) + " m/s"
+
     if len(above) == len(found):
         verdict = "**disagrees**: rising goes on above f_c at every amplitude"
     elif above:
