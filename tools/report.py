@@ -494,11 +494,13 @@ def early_rates(directory, key, window):
 def gear_long_runs(v):
     """Gear's step on the 6,000-disc bed over the full bed's 1.5 s: separates the run's length from the bed's size."""
     if not (has_runs("controls/long-reference") and has_runs("controls/long-gear1e-6")):
-        v["gear_long"] = "not run yet"
+        v["gear_long"], v["_gear_long_z"] = "not run yet", None
         return
     k = (2.0, 12.0)
     ref, gear = one("controls/long-reference", *k), one("controls/long-gear1e-6", *k)
     ref_early, gear_early = early_rates("controls/long-reference", k, 0.5), early_rates("controls/long-gear1e-6", k, 0.5)
+    (mr, sr), (mg, sg) = mean_se(ref), mean_se(gear)
+    v["_gear_long_z"] = (mg - mr) / math.hypot(sr, sg)
     v["gear_long"] = ("over 1.5 s, Gear at 1e-6 s gives %s (%d seeds) against verlet-implicit's %s, a shift of %s; over the "
                       "same runs' first 0.5 s %s against %s, a shift of %s" % (
                           ensemble(gear), len(gear), ensemble(ref), difference(ref, gear), ensemble(gear_early),
@@ -676,6 +678,12 @@ def conclusion(v):
                 text += ("; on the full bed it does %s: %s" % (
                     "the opposite" if carried is False else "the same" if carried else "nothing beyond the errors",
                     v["gear_full"]))
+                z_long = v.get("_gear_long_z")
+                if carried is False and z_long is not None:
+                    text += (". On the 6,000-disc bed it lowers the rate over 1.5 s as well (z = %+.1f), so the beds "
+                             "differ, not the runs' length" % z_long if z_long <= -2.0 else
+                             ". On the 6,000-disc bed over 1.5 s its shift is within two errors (z = %+.1f): the runs' "
+                             "length may account for the difference" % z_long)
             lines.append(("Of the %d controlled changes of the model and the protocol, one moves the boundary towards "
                           "the paper's: " % (len(data) - 1) if len(toward) == 1 else "") + text + ".")
     if away:
