@@ -103,12 +103,18 @@ def ensemble(values, digits=2):
     return "%s ± %.*f" % (number(m, digits), digits, se)
 
 
+def shift_z(a, b):
+    """z of mean(b) - mean(a): the shift over its combined standard error."""
+    (ma, sa), (mb, sb) = mean_se(a), mean_se(b)
+    return (mb - ma) / math.hypot(sa, sb)
+
+
 def difference(a, b, digits=2):
     """b - a with its combined error and z."""
     ma, sa = mean_se(a)
     mb, sb = mean_se(b)
     se = math.hypot(sa, sb)
-    return "%s ± %.*f (z = %+.1f)" % (number(mb - ma, digits), digits, se, (mb - ma) / se)
+    return "%s ± %.*f (z = %+.1f)" % (number(mb - ma, digits), digits, se, shift_z(a, b))
 
 
 def point(A, f):
@@ -408,11 +414,10 @@ def controls_section(v):
     v["controls_reading"] = ("Shifts of f0 against each change's control: " + "; ".join(moves) + ".") if moves else ""
     # Which changes move the rates by two combined errors or more, and in which direction.
     significant, toward = [], []
+    v["_controls"] = (data, {})  # for the conclusion: the runs and each change's z at the control points
     for label, control, _ in shifts:
-        zs = []
-        for k in CONTROL_POINTS:
-            (ma, sa), (mb, sb) = mean_se(data[control][k]), mean_se(data[label][k])
-            zs.append((mb - ma) / math.hypot(sa, sb))
+        zs = [shift_z(data[control][k], data[label][k]) for k in CONTROL_POINTS]
+        v["_controls"][1][label] = zs
         if max(abs(z) for z in zs) >= 2.0:
             significant.append("%s (z = %s at 12 and 20 Hz)" % (label, " and ".join("%+.1f" % z for z in zs)))
         if min(zs) <= -2.0:
@@ -451,9 +456,7 @@ def gear_full_scale(v):
         fail("boundary/gear1e-6: a point the boundary sweep does not have")
     cells = ["%g Hz %s (%d seeds) against %s, a shift of %s" % (k[1], ensemble(gear[k]), len(gear[k]), ensemble(sweep[k]),
                                                                  difference(sweep[k], gear[k])) for k in points]
-    zs = [(mean_se(gear[k])[0] - mean_se(sweep[k])[0]) / math.hypot(mean_se(gear[k])[1], mean_se(sweep[k])[1])
-          for k in points]
-    v["_gear_full_z"] = zs  # > 0: faster rise, the boundary moves up (away from the paper's)
+    v["_gear_full_z"] = [shift_z(sweep[k], gear[k]) for k in points]  # > 0: faster rise, the boundary moves up (away from the paper's)
     reference = {k: x for k, x in sweep.items() if k[0] == 2.0}
     c_ref = crossing_of(reference)
     c_gear = crossing_of(gear) if len(points) > 1 else None
@@ -499,8 +502,7 @@ def gear_long_runs(v):
     k = (2.0, 12.0)
     ref, gear = one("controls/long-reference", *k), one("controls/long-gear1e-6", *k)
     ref_early, gear_early = early_rates("controls/long-reference", k, 0.5), early_rates("controls/long-gear1e-6", k, 0.5)
-    (mr, sr), (mg, sg) = mean_se(ref), mean_se(gear)
-    v["_gear_long_z"] = (mg - mr) / math.hypot(sr, sg)
+    v["_gear_long_z"] = shift_z(ref, gear)
     v["gear_long"] = ("over 1.5 s, Gear at 1e-6 s gives %s (%d seeds) against verlet-implicit's %s, a shift of %s; over the "
                       "same runs' first 0.5 s %s against %s, a shift of %s" % (
                           ensemble(gear), len(gear), ensemble(ref), difference(ref, gear), ensemble(gear_early),
@@ -636,15 +638,10 @@ def conclusion(v):
     g = v["_boundary_g"]
     values = [x for _, x, _ in g]
     distance = [(x - 120.0) / math.hypot(s_, 5.0) for _, x, s_ in g]
-    data = {label: {k: one(directory, *k) for k in CONTROL_POINTS} for label, directory, _ in CHANGES if has_runs(directory)}
-    ref_label = CHANGES[0][0]
-    ref = crossing_of(data[ref_label])
+    data, control_zs = v["_controls"]
+    ref = crossing_of(data[CHANGES[0][0]])
     toward, away, neutral = [], [], []
-    for label, _, control in CHANGES[1:]:
-        if label not in data:
-            continue
-        zs = [(mean_se(data[label][k])[0] - mean_se(data[control][k])[0]) /
-              math.hypot(mean_se(data[label][k])[1], mean_se(data[control][k])[1]) for k in CONTROL_POINTS]
+    for label, zs in control_zs.items():
         if min(zs) <= -2.0:
             toward.append(label)
         elif max(zs) >= 2.0:
