@@ -7795,6 +7795,16 @@ inline intruder_hole cut_hole(const particle_set<space2>& pile, double x_c, doub
 
 }  // namespace detail
 
+namespace detail {
+
+inline void require_finite_energy(double energy_per_particle, std::string_view stage, double time) {
+    if (!std::isfinite(energy_per_particle))
+        throw simulation_failure("bed preparation (" + std::string(stage) + "): non-finite kinetic energy at t = " +
+                                 format_rounded(time) + " s");
+}
+
+}  // namespace detail
+
 /// Runs an undriven simulation until the kinetic energy per particle is below `target` at a check
 /// at or after `min_time`. With `quench`, a check at which the energy has fallen since the last
 /// one (the motion has passed its potential minimum) sets all velocities to zero: quenched
@@ -7817,9 +7827,7 @@ std::uint64_t settle_stage(Undriven& sim, double dt, double target, double min_t
         steps += check;
         const double e = sim.kinetic_energy() / n;
         if (observe) observe({stage, sim.time(), e, target, steps});
-        if (!std::isfinite(e))
-            throw simulation_failure("bed preparation (" + std::string(stage) + "): non-finite kinetic energy at t = " +
-                                     format_rounded(sim.time()) + " s");
+        detail::require_finite_energy(e, stage, sim.time());
         if (e < target && sim.time() >= min_time * (1.0 - 1e-12) &&
             (!quench || sim.time() - last_quench >= quiet_time * (1.0 - 1e-12)))
             return steps;
@@ -7856,9 +7864,7 @@ std::uint64_t timed_stage(Undriven& sim, double dt, double duration, double chec
         steps += chunk;
         const double e = sim.kinetic_energy() / n;
         if (observe) observe({stage, sim.time(), e, 0.0, steps});
-        if (!std::isfinite(e))
-            throw simulation_failure("bed preparation (" + std::string(stage) + "): non-finite kinetic energy at t = " +
-                                     format_rounded(sim.time()) + " s");
+        detail::require_finite_energy(e, stage, sim.time());
     }
     return steps;
 }
