@@ -234,23 +234,13 @@ TEST_CASE("checkpoint: the test can fail: resuming without the contact history g
     CHECK_FALSE(same_bits(a.particles().velocity, b.particles().velocity));
 }
 
-TEST_CASE("checkpoint: velocity Verlet is refused with a clear message, nothing is written") {
-    using Sim = driven_sim<hertz_coulomb, integrate::odeint_velocity_verlet, boundary::box_walls>;
-    scratch_dir dir("verlet");
-    Sim sim = make_sim<Sim>();
-    fill(sim, 1);
-    sim.initialize(2e-6);
-    sim.run(5);
-    try {
-        io::save_checkpoint(sim, dir.path / "c");
-        FAIL("no exception");
-    } catch (const invalid_parameter& e) {
-        CHECK(e.parameter() == "integrator");
-        CHECK(std::string(e.what()).find("velocity_verlet") != std::string::npos);
-    }
-    CHECK(dir.entry_count() == 0);
-    CHECK_THROWS_AS(io::load_checkpoint(sim, dir.path / "c"), invalid_parameter);
-}
+// Checkpoint support is a compile-time fact of the integrator (tests/compile_fail/bad_checkpoint.cpp:
+// save_checkpoint of velocity Verlet does not compile).
+static_assert(io::checkpointable_integrator<integrate::gear<>> && io::checkpointable_integrator<integrate::odeint_rk4> &&
+              io::checkpointable_integrator<integrate::verlet_implicit_friction>);
+static_assert(!io::checkpointable_integrator<integrate::odeint_velocity_verlet>);
+static_assert(io::checkpointable_simulation<driven_sim<hertz_coulomb, integrate::gear<>, boundary::box_walls>>);
+static_assert(!io::checkpointable_simulation<driven_sim<hertz_coulomb, integrate::odeint_velocity_verlet, boundary::box_walls>>);
 
 TEST_CASE("checkpoint: corrupt, truncated, foreign and mismatching files are refused, the simulation is untouched") {
     using Sim = driven_sim<hertz_coulomb, integrate::gear<>, boundary::box_walls>;

@@ -187,8 +187,9 @@ TEST_CASE("gear: measured convergence order on a damped oscillator") {
         MESSAGE("c0=3/20 damped order " << po_damped.order() << "\n" << po_damped.table());
         MESSAGE("c0=3/16 undamped order " << vd_free.order() << "\n" << vd_free.table());
         MESSAGE("c0=3/20 undamped order " << po_free.order() << "\n" << po_free.table());
-        CHECK(vd_damped.order() > 4.7);
-        CHECK(vd_damped.order() < 5.5);
+        constexpr double stated = integrate::gear<>::order_value;  // what the integrator states
+        CHECK(vd_damped.order() > stated - 0.3);
+        CHECK(vd_damped.order() < stated + 0.5);
         CHECK(po_damped.order() > 4.7);
         CHECK(vd_free.order() > 4.7);
         CHECK(po_free.order() > 4.7);
@@ -243,15 +244,13 @@ bool stable_under_damping(double lambda_dt) {
 // only up to lambda dt = 0.164 (both coefficient sets; c0 does not enter), against 2.785 for
 // RK4 and 2.0 for velocity Verlet. In DEM this bounds dt by the viscous tangential force:
 // lambda = gamma_t / m_t with 1/m_t = (1/m_i + 1/m_j)(1 + m r^2 / I) = 3.5 / m_eff for spheres.
-TEST_CASE("gear: stability limit under a velocity-dependent force") {
-    CHECK(stable_under_damping<integrate::gear<>>(0.15));
-    CHECK_FALSE(stable_under_damping<integrate::gear<>>(0.18));
-    CHECK(stable_under_damping<integrate::gear<integrate::gear_position_only>>(0.15));
-    CHECK_FALSE(stable_under_damping<integrate::gear<integrate::gear_position_only>>(0.18));
-    CHECK(stable_under_damping<integrate::odeint_rk4>(2.7));
-    CHECK_FALSE(stable_under_damping<integrate::odeint_rk4>(2.9));
-    CHECK(stable_under_damping<integrate::odeint_velocity_verlet>(1.9));
-    CHECK_FALSE(stable_under_damping<integrate::odeint_velocity_verlet>(2.1));
+// Each integrator states its limit (damping_stability_limit, read by theory::assess_time_step):
+// stable 2 % below it, unstable 2 % above.
+TEST_CASE_TEMPLATE("integrators: the damping stability limit each states is the measured one", I, integrate::gear<>,
+                   integrate::gear<integrate::gear_position_only>, integrate::odeint_rk4, integrate::odeint_velocity_verlet) {
+    const double limit = I::damping_stability_limit;
+    CHECK(stable_under_damping<I>(0.98 * limit));
+    CHECK_FALSE(stable_under_damping<I>(1.02 * limit));
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -836,6 +836,24 @@ TEST_CASE("an interrupted run continues from its checkpoint and ends bit-identic
                     invalid_parameter);
 }
 
+TEST_CASE("a run whose integrator has no checkpoint support runs without one and refuses a checkpoint") {
+    using verlet_simulation = intruder_simulation<paper_contact, integrate::odeint_velocity_verlet>;
+    static_assert(!io::checkpointable_simulation<verlet_simulation>);
+    const auto& b = small_bed();
+    drive_spec spec;
+    spec.amplitude = 0.3;
+    spec.frequency = 20.0;
+    spec.duration = 2e-4;
+    spec.dt = 5e-7;
+    spec.sample_every = 1e-4;
+    CHECK(run_experiment<verlet_simulation>(physics{}, b, spec).samples.size() == 3);
+    const auto dir = scratch("run-checkpoint-verlet");
+    const run_checkpoint cp{dir / "run.checkpoint", 1e-4, "verlet"};
+    CHECK_THROWS_WITH_AS(run_experiment<verlet_simulation>(physics{}, b, spec, null_observer{}, 2.0, cp),
+                         doctest::Contains("no checkpoint support"), invalid_parameter);
+    CHECK_FALSE(fs::exists(cp.file));
+}
+
 TEST_CASE("rise analysis: initial rise rate, final rise, status") {
     drive_spec spec;
     spec.frequency = 2.0;

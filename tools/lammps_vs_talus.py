@@ -118,14 +118,15 @@ def main():
         talus_figures.write_text_atomically(record, json.dumps(inputs, indent=1) + "\n")
 
     talus_dir = os.path.join(a.out, "talus" if a.talus_contact == "paper" else "talus-" + a.talus_contact)
-    talus = subprocess.Popen([tool, "--bed", a.bed, "--amplitudes", repr(a.amplitude), "--frequencies", repr(a.frequency),
-                              "--duration", repr(a.duration), "--initial-window", repr(a.duration), "--seeds", str(a.seeds),
-                              "--kick", repr(a.kick), "--integrator", a.integrator, "--contact", a.talus_contact, "--threads", str(max(1, a.jobs // 2)),
-                              "--quiet", "--out", talus_dir])
-    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, a.jobs - a.jobs // 2)) as pool:
-        lammps_files = list(pool.map(lambda k: run_lammps(a, k, os.path.join(a.out, "lammps")), range(a.seeds)))
-    if talus.wait() != 0:
+    # talus first, then LAMMPS, each on all --jobs (talus's runs are the short ones).
+    talus = subprocess.run([tool, "--bed", a.bed, "--amplitudes", repr(a.amplitude), "--frequencies", repr(a.frequency),
+                            "--duration", repr(a.duration), "--initial-window", repr(a.duration), "--seeds", str(a.seeds),
+                            "--kick", repr(a.kick), "--integrator", a.integrator, "--contact", a.talus_contact, "--threads", str(a.jobs),
+                            "--quiet", "--out", talus_dir])
+    if talus.returncode != 0:
         fail("phase_diagram failed (exit %d)" % talus.returncode)
+    with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
+        lammps_files = list(pool.map(lambda k: run_lammps(a, k, os.path.join(a.out, "lammps")), range(a.seeds)))
 
     lammps_rates = [lammps_rate(f, a.duration) / D for f in lammps_files]
     talus_rates = []

@@ -10,6 +10,7 @@
 #include <talus/contact/model.hpp>
 #include <talus/contact/viscous_coulomb.hpp>
 #include <talus/drive/drivers.hpp>
+#include <talus/drive/impose.hpp>
 #include <talus/integrate/gear.hpp>
 #include <talus/integrate/odeint.hpp>
 #include <talus/integrate/verlet_implicit_friction.hpp>

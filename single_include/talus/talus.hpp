@@ -1179,9 +1179,9 @@ using drag = prescribed_velocity<constant_velocity>;
 }  // namespace talus::drive
 // ---- end talus/drive/drivers.hpp ----
 
-// ---- begin talus/integrate/gear.hpp ----
-// Gear predictor-corrector, 6 values (5th order), for second-order equations of motion.
-// Coefficients and the measured convergence order: docs/model.md.
+// ---- begin talus/drive/impose.hpp ----
+// The one place where a driver's prescribed values are written into the particles: every
+// integrator imposes them after its predictor and corrector (or its drifts) through impose().
 
 // ---- begin talus/core/dof.hpp ----
 // Generalised coordinates: degree of freedom `dof` of particle i is a translation (dof < dim)
@@ -1206,6 +1206,29 @@ inline double acceleration(const particle_set<Space>& p, std::size_t i, int dof)
 
 }  // namespace talus
 // ---- end talus/core/dof.hpp ----
+
+namespace talus::drive {
+
+/// What impose() writes: the prescribed coordinates and their rates, or the rates only.
+enum class imposed { coordinates_and_rates, rates };
+
+/// Sets every degree of freedom `driver` prescribes in `p` to its value at time t.
+template <class Driver, class Space>
+void impose(const Driver& driver, particle_set<Space>& p, double t, imposed what = imposed::coordinates_and_rates) {
+    for (std::size_t k = 0; k < driver.constraint_count(); ++k) {
+        const auto c = driver.constraint(k);
+        const auto x = driver.kinematics(k, t);
+        if (what == imposed::coordinates_and_rates) coordinate(p, c.particle, c.dof) = x[0];
+        rate(p, c.particle, c.dof) = x[1];
+    }
+}
+
+}  // namespace talus::drive
+// ---- end talus/drive/impose.hpp ----
+
+// ---- begin talus/integrate/gear.hpp ----
+// Gear predictor-corrector, 6 values (5th order), for second-order equations of motion.
+// Coefficients and the measured convergence order: docs/model.md.
 
 // ---- begin talus/core/parallel.hpp ----
 // OpenMP without the dependency: loops marked TALUS_PARALLEL_FOR run on `threads` threads when the
@@ -1290,9 +1313,15 @@ inline int thread_count() noexcept {
 /// - `i.step(s, t, dt)`        advances from t to t + dt, ending with `s.end_step(t + dt)` and
 ///                             the particles holding the state at t + dt
 /// - `I::name()` -> `std::string_view`
-/// Optional: `I::template accepts_contact<C>` (a `bool` constant): whether it can step systems with
-/// contact model C (an integrator that solves the tangential force itself needs a law it can
-/// solve); `simulation` requires `integrator_for<I, C>`, so a mismatch is reported at the alias.
+/// Optional facts, each read where it is used (an integrator without one lacks only that use):
+/// - `I::template accepts_contact<C>` (a `bool` constant): whether it can step systems with
+///   contact model C (an integrator that solves the tangential force itself needs a law it can
+///   solve); `simulation` requires `integrator_for<I, C>`, so a mismatch is reported at the alias.
+/// - `I::order_value`: the method's order (Boost.Odeint's name).
+/// - `I::damping_stability_limit` (a `double`): the largest stable lambda dt for x'' = -lambda x'
+///   (theory::assess_time_step warns beyond it; without it the limit is "not known").
+/// - `i.save_checkpoint(writer)`, `i.load_checkpoint(reader, dof_count)`: its state between steps
+///   (io::checkpointable_integrator; save_checkpoint and load_checkpoint compile only with them).
 /// Models: `gear<>` (6-value Gear predictor-corrector), `odeint_first_order<Stepper>`
 /// (`odeint_rk4`), `odeint_second_order<Stepper>` (`odeint_velocity_verlet`),
 /// `verlet_implicit_friction` (position Verlet, tangential force implicit; accepts models whose
@@ -1366,6 +1395,10 @@ class gear {
 public:
     static constexpr std::string_view name() { return "gear6"; }
     static constexpr const gear_coefficients& coefficients() { return Coefficients; }
+    /// The method's order (from an exact start; initialize's zero start gives 2): test_gear.cpp.
+    static constexpr int order_value = 5;
+    /// The largest stable lambda dt for x'' = -lambda x', both coefficient sets: test_gear.cpp.
+    static constexpr double damping_stability_limit = 0.164;
 
     template <class System>
     void initialize(System& s, double t, double dt) {
@@ -1467,6 +1500,21 @@ public:
         std::vector<double>().swap(block_);
         holds_prediction_ = true;
         predicted_ = false;
+    }
+
+    /// Checkpoint state: the held block, the corrected one ("integrator.gear_state") or the
+    /// prediction of the coming step ("integrator.gear_prediction"); either kind loads.
+    template <class Writer>
+    void save_checkpoint(Writer& w) const {
+        w.put(holds_prediction() ? "integrator.gear_prediction" : "integrator.gear_state", state());
+    }
+    /// `dof_count`: particles x dof; called after initialize, whose block it replaces.
+    template <class Reader>
+    void load_checkpoint(const Reader& r, std::size_t dof_count) {
+        if (r.contains("integrator.gear_prediction"))
+            restore_prediction(r.template get_vector<double>("integrator.gear_prediction", dof_count * 6));
+        else
+            state() = r.template get_vector<double>("integrator.gear_state", dof_count * 6);
     }
 
 private:
@@ -1810,13 +1858,12 @@ TALUS_PARALLEL_FOR(threads)
         const auto axes = s.periodicity();
         double factor[6] = {1, dt_, dt_ * dt_ / 2, dt_ * dt_ * dt_ / 6, dt_ * dt_ * dt_ * dt_ / 24,
                             dt_ * dt_ * dt_ * dt_ * dt_ / 120};
+        drive::impose(drv, p, t);
         for (std::size_t k = 0; k < drv.constraint_count(); ++k) {
             const auto c = drv.constraint(k);
             const auto x = drv.kinematics(k, t);
             double exact[6];
             for (int o = 0; o < 6; ++o) exact[o] = x[o] * factor[o];
-            coordinate(p, c.particle, c.dof) = x[0];
-            rate(p, c.particle, c.dof) = x[1];
             double* r = holds_prediction_ ? &predicted_block_[c.particle * 6 * D] : &block_[c.particle * 6 * D];
             if (holds_prediction_) {
                 predict_orders(exact);
@@ -1893,13 +1940,7 @@ void write_state(System& s, const double* q, const double* v, double t) {
             coordinate(p, i, d) = q[i * D + d];
             rate(p, i, d) = v[i * D + d];
         }
-    const auto& drv = s.driver();
-    for (std::size_t k = 0; k < drv.constraint_count(); ++k) {
-        const auto c = drv.constraint(k);
-        const auto x = drv.kinematics(k, t);
-        coordinate(p, c.particle, c.dof) = x[0];
-        rate(p, c.particle, c.dof) = x[1];
-    }
+    drive::impose(s.driver(), p, t);
 }
 
 template <class System>
@@ -1949,10 +1990,45 @@ void wrap_state(System& s, double* q) {
 
 }  // namespace detail
 
+/// What the adaptors know of a Boost.Odeint stepper beyond its own `order_value`: the largest stable
+/// lambda dt for x'' = -lambda x' (`damping_stability_limit`, measured in test_gear.cpp) and
+/// whether it keeps nothing from one step to the next (`stateless`: then a checkpoint needs none
+/// of its state). Specialize for another stepper; without it, the time-step check reports the
+/// limit as not known and the adaptor has no checkpoint support.
+template <class Stepper>
+struct stepper_facts {};
+template <>
+struct stepper_facts<boost::numeric::odeint::runge_kutta4<odeint_state>> {
+    static constexpr double damping_stability_limit = 2.785;
+    static constexpr bool stateless = true;
+};
+/// It keeps the last acceleration (evaluated with the old velocity) inside, out of the adaptor's reach.
+template <>
+struct stepper_facts<boost::numeric::odeint::velocity_verlet<odeint_state>> {
+    static constexpr double damping_stability_limit = 2.0;
+    static constexpr bool stateless = false;
+};
+
+namespace detail {
+/// What both adaptors state of their stepper: its facts, its order and, for a stateless stepper,
+/// a checkpoint state of nothing (initialize reads the state vector from the particles, which is
+/// what the uninterrupted run holds after its step).
+template <class Stepper>
+struct odeint_adaptor_facts : stepper_facts<Stepper> {
+    static constexpr unsigned short order_value = Stepper::order_value;
+    template <class Writer>
+        requires(stepper_facts<Stepper>::stateless)
+    void save_checkpoint(Writer&) const {}
+    template <class Reader>
+        requires(stepper_facts<Stepper>::stateless)
+    void load_checkpoint(const Reader&, std::size_t) {}
+};
+}  // namespace detail
+
 /// Any odeint stepper for first-order systems dx/dt = f(x, t) on `std::vector<double>`:
 /// x = (q, v), f = (v, a(q, v, t)).
 template <class Stepper>
-class odeint_first_order {
+class odeint_first_order : public detail::odeint_adaptor_facts<Stepper> {
 public:
     static constexpr std::string_view name() { return "odeint_first_order"; }
 
@@ -1990,7 +2066,7 @@ private:
 /// `velocity_verlet`. Note that odeint's velocity Verlet evaluates velocity-dependent forces
 /// with the start-of-step velocity, which makes it first order for the dissipative terms.
 template <class Stepper>
-class odeint_second_order {
+class odeint_second_order : public detail::odeint_adaptor_facts<Stepper> {
 public:
     static constexpr std::string_view name() { return "odeint_second_order"; }
 
@@ -2237,14 +2313,7 @@ private:
     /// The prescribed degrees of freedom at time t: velocities, and positions when `positions`.
     template <class System>
     static void impose(System& s, double t, bool positions) {
-        const auto& drv = s.driver();
-        auto& p = s.particles();
-        for (std::size_t k = 0; k < drv.constraint_count(); ++k) {
-            const auto c = drv.constraint(k);
-            const auto x = drv.kinematics(k, t);
-            if (positions) coordinate(p, c.particle, c.dof) = x[0];
-            rate(p, c.particle, c.dof) = x[1];
-        }
+        drive::impose(s.driver(), s.particles(), t, positions ? drive::imposed::coordinates_and_rates : drive::imposed::rates);
     }
 
     /// One particle as the solve sees it (one cache line): velocity and spin, and the inverse
@@ -3324,59 +3393,16 @@ constexpr std::size_t double_count() {
 
 }  // namespace detail
 
-/// How an integrator's internal state goes into a checkpoint. Specialize for your own integrator:
-/// `supported`, `reason` (when not), `save(writer, integrator)` and `load(reader, integrator, dof_count)`
-/// (called after simulation::initialize, which primes the integrator; `load` then overwrites its state).
+/// An integrator whose state between steps goes into a checkpoint: it carries
+/// `i.save_checkpoint(writer)` and `i.load_checkpoint(reader, dof_count)` (called after
+/// simulation::initialize, which primes it; `load_checkpoint` then overwrites its state).
+/// Models: gear<>, odeint_rk4, verlet_implicit_friction; not odeint_velocity_verlet, which keeps
+/// its last acceleration inside Boost's stepper.
 template <class Integrator>
-struct checkpoint_integrator {
-    /// An integrator may carry its own: `i.save_checkpoint(writer)`, `i.load_checkpoint(reader, dof_count)`.
-    static constexpr bool supported = requires(const Integrator& ci, Integrator& i, archive_writer& w,
-                                               const archive_reader& r, std::size_t n) {
-        ci.save_checkpoint(w);
-        i.load_checkpoint(r, n);
-    };
-    static constexpr std::string_view reason =
-        "has no checkpoint support (give it save_checkpoint/load_checkpoint, or specialize "
-        "talus::io::checkpoint_integrator); gear<>, odeint_rk4 and verlet_implicit_friction have";
-    static void save(archive_writer& w, const Integrator& i) { i.save_checkpoint(w); }
-    static void load(const archive_reader& r, Integrator& i, std::size_t dof_count) { i.load_checkpoint(r, dof_count); }
-};
-
-/// Gear: the block of scaled derivatives r_0 .. r_5 of every particle it holds, the corrected
-/// one (`integrator.gear_state`) or the prediction of the coming step (`integrator.gear_prediction`,
-/// the fused 2D pass). Checkpoints of either kind load.
-template <const integrate::gear_coefficients& Coefficients>
-struct checkpoint_integrator<integrate::gear<Coefficients>> {
-    static constexpr bool supported = true;
-    static constexpr std::string_view reason = "";
-    static void save(archive_writer& w, const integrate::gear<Coefficients>& g) {
-        w.put(g.holds_prediction() ? "integrator.gear_prediction" : "integrator.gear_state", g.state());
-    }
-    static void load(const archive_reader& r, integrate::gear<Coefficients>& g, std::size_t values) {
-        if (r.contains("integrator.gear_prediction"))
-            g.restore_prediction(r.get_vector<double>("integrator.gear_prediction", values * 6));
-        else
-            g.state() = r.get_vector<double>("integrator.gear_state", values * 6);
-    }
-};
-
-/// RK4 carries nothing from step to step: its state vector is read from the particles by
-/// initialize(), which equals what the uninterrupted run holds after its step.
-template <>
-struct checkpoint_integrator<integrate::odeint_rk4> {
-    static constexpr bool supported = true;
-    static constexpr std::string_view reason = "";
-    static void save(archive_writer&, const integrate::odeint_rk4&) {}
-    static void load(const archive_reader&, integrate::odeint_rk4&, std::size_t) {}
-};
-
-/// Velocity Verlet keeps the last acceleration (evaluated with the old velocity) inside Boost's stepper.
-template <>
-struct checkpoint_integrator<integrate::odeint_velocity_verlet> {
-    static constexpr bool supported = false;
-    static constexpr std::string_view reason =
-        "keeps its last acceleration inside Boost's velocity_verlet stepper, which cannot be saved: checkpoints "
-        "support gear<> and odeint_rk4";
+concept checkpointable_integrator = requires(const Integrator& ci, Integrator& i, archive_writer& w,
+                                             const archive_reader& r, std::size_t dof_count) {
+    ci.save_checkpoint(w);
+    i.load_checkpoint(r, dof_count);
 };
 
 /// How a driver's state goes into a checkpoint (specialize for your own driver).
@@ -3411,17 +3437,13 @@ struct checkpoint_driver<drive::prescribed_velocity<Profile>> {
     }
 };
 
-namespace detail {
+/// A simulation that save_checkpoint and load_checkpoint accept: its integrator is a
+/// checkpointable_integrator and its driver has checkpoint support (io::checkpoint_driver).
+template <class Simulation>
+concept checkpointable_simulation = checkpointable_integrator<typename Simulation::integrator_type> &&
+                                    checkpoint_driver<typename Simulation::driver_type>::supported;
 
-template <class Sim>
-void require_checkpointable() {
-    using I = typename Sim::integrator_type;
-    if constexpr (!checkpoint_integrator<I>::supported)
-        throw invalid_parameter("integrator", std::string(I::name()) + " " + std::string(checkpoint_integrator<I>::reason));
-    if constexpr (!checkpoint_driver<typename Sim::driver_type>::supported)
-        throw invalid_parameter("driver", type_name<typename Sim::driver_type>() +
-                                              " has no checkpoint support (specialize talus::io::checkpoint_driver)");
-}
+namespace detail {
 
 /// The configuration a checkpoint must match: types, materials, pair parameters, walls, gravity.
 template <class Sim>
@@ -3480,11 +3502,10 @@ struct checkpoint_configuration {
 }  // namespace detail
 
 /// Writes the complete state of `sim` (initialized, between steps) and `extra` to `path`
-/// atomically (temporary file, fsync, rename). Throws talus::invalid_parameter for an integrator
-/// or driver without checkpoint support, std::runtime_error("<path>: ...") on I/O failure.
-template <class Sim>
+/// atomically (temporary file, fsync, rename). Throws std::runtime_error("<path>: ...") on I/O
+/// failure. A simulation whose integrator or driver has no checkpoint support does not compile.
+template <checkpointable_simulation Sim>
 void save_checkpoint(const Sim& sim, const std::filesystem::path& path, const checkpoint_extra& extra = {}) {
-    detail::require_checkpointable<Sim>();
     if (!(sim.dt() > 0.0)) throw invalid_parameter("checkpoint", "the simulation is not initialized");
     archive_writer w(std::string(checkpoint_kind), checkpoint_version);
     detail::checkpoint_configuration<Sim>::of(sim).save(w);
@@ -3505,11 +3526,8 @@ void save_checkpoint(const Sim& sim, const std::filesystem::path& path, const ch
     w.put("history.pair_values", pair_history);
     w.put("history.wall_slot", state.wall_slot);
     w.put("history.wall_values", wall_history);
-    if constexpr (checkpoint_integrator<typename Sim::integrator_type>::supported &&
-                  checkpoint_driver<typename Sim::driver_type>::supported) {
-        checkpoint_integrator<typename Sim::integrator_type>::save(w, sim.integrator());
-        checkpoint_driver<typename Sim::driver_type>::save(w, sim.driver());
-    }
+    sim.integrator().save_checkpoint(w);
+    checkpoint_driver<typename Sim::driver_type>::save(w, sim.driver());
     extra.write_to(w);
     w.write(path);
 }
@@ -3533,9 +3551,8 @@ inline checkpoint_extra read_checkpoint_extra(const std::filesystem::path& path)
 /// step() as the saved one would have. Returns the extra records. A foreign, truncated, corrupt or
 /// mismatching file throws talus::invalid_parameter (one line naming the file) and leaves `sim`
 /// untouched.
-template <class Sim>
+template <checkpointable_simulation Sim>
 checkpoint_extra load_checkpoint(Sim& sim, const std::filesystem::path& path) {
-    detail::require_checkpointable<Sim>();
     using Space = typename Sim::space_type;
     using H = typename Sim::history_type;
     const archive_reader r(path, std::string(checkpoint_kind), checkpoint_version);
@@ -3579,11 +3596,8 @@ checkpoint_extra load_checkpoint(Sim& sim, const std::filesystem::path& path) {
     in_file([&] {
         restored.particles() = particles;
         restored.initialize(state.dt, state.start_time);  // validates, binds the driver, primes the integrator
-        if constexpr (checkpoint_integrator<typename Sim::integrator_type>::supported &&
-                      checkpoint_driver<typename Sim::driver_type>::supported) {
-            checkpoint_integrator<typename Sim::integrator_type>::load(r, restored.integrator(), particles.size() * Space::dof);
-            checkpoint_driver<typename Sim::driver_type>::load(r, restored.driver());
-        }
+        restored.integrator().load_checkpoint(r, particles.size() * Space::dof);
+        checkpoint_driver<typename Sim::driver_type>::load(r, restored.driver());
         restored.particles() = std::move(particles);  // initialize() imposed the driver and evaluated forces
         restored.import_run_state(state);
         return 0;
@@ -7165,20 +7179,18 @@ inline time_step_advice advise_time_step(double effective_mass, const contact::l
 /// 2. Damping stability (warned about): a viscous tangential force gamma_t v_t makes the
 ///    spin of neighbouring particles decay at lambda = 2 z gamma_t r^2 / I (z loaded contacts;
 ///    5 z gamma_t / m for spheres), and an integrator is stable only for lambda dt below its limit
-///    for x'' = -lambda x': 0.164 for the 6-value Gear corrector, 2.785 for RK4, 2.0 for velocity
-///    Verlet (measured in tests/test_gear.cpp). The paper's gamma_t = 10 N s/m at dt = 1e-6 s is
+///    for x'' = -lambda x', which it states as `damping_stability_limit` (0.164 for the 6-value
+///    Gear corrector, 2.785 for RK4, 2.0 for velocity Verlet; tests/test_gear.cpp measures them).
+///    The paper's gamma_t = 10 N s/m at dt = 1e-6 s is
 ///    beyond Gear's limit (5.5e-7 s for its smallest discs): spurious rotation, not a blow-up.
 
 namespace talus::theory {
 
-/// The largest stable lambda dt of `Integrator` for x'' = -lambda x'; 0 when not known. An
-/// integrator may state its own (`Integrator::damping_stability_limit`).
+/// The largest stable lambda dt of `Integrator` for x'' = -lambda x', as the integrator states it
+/// (`Integrator::damping_stability_limit`); 0 when it states none (not known).
 template <class Integrator>
 constexpr double damping_stability_limit() {
     if constexpr (requires { Integrator::damping_stability_limit; }) return Integrator::damping_stability_limit;
-    else if constexpr (std::is_same_v<Integrator, integrate::odeint_rk4>) return 2.785;
-    else if constexpr (std::is_same_v<Integrator, integrate::odeint_velocity_verlet>) return 2.0;
-    else if constexpr (requires { Integrator::coefficients(); }) return 0.164;  // Gear, both coefficient sets
     else return 0.0;
 }
 
@@ -8701,7 +8713,11 @@ run_result run_experiment(const physics& ph, const bed& b, const drive_spec& spe
     const std::uint64_t save_every =
         checkpoint.enabled() ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(checkpoint.every / spec.dt))) : 0;
     double earlier_wall = 0.0;  // wall time of the interrupted part of the run
-    if (checkpoint.enabled()) {
+    if constexpr (!io::checkpointable_simulation<Simulation>) {
+        if (checkpoint.enabled())
+            throw invalid_parameter("checkpoint", "the run's integrator (" + std::string(Simulation::integrator_type::name()) +
+                                                      ") or driver has no checkpoint support (io::checkpointable_simulation)");
+    } else if (checkpoint.enabled()) {
         std::error_code ec;
         if (std::filesystem::exists(checkpoint.file, ec)) {
             try {
@@ -8723,11 +8739,13 @@ run_result run_experiment(const physics& ph, const bed& b, const drive_spec& spe
         return earlier_wall + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     };
     const auto save = [&] {
-        io::checkpoint_extra extra;
-        extra.put("experiment.fingerprint", checkpoint.fingerprint);
-        extra.put("experiment.samples", flatten_samples(result.samples));
-        extra.put("experiment.wall_seconds", wall_so_far());
-        io::save_checkpoint(sim, checkpoint.file, extra);
+        if constexpr (io::checkpointable_simulation<Simulation>) {
+            io::checkpoint_extra extra;
+            extra.put("experiment.fingerprint", checkpoint.fingerprint);
+            extra.put("experiment.samples", flatten_samples(result.samples));
+            extra.put("experiment.wall_seconds", wall_so_far());
+            io::save_checkpoint(sim, checkpoint.file, extra);
+        }
     };
 
     result.samples.reserve(static_cast<std::size_t>(steps / every + 2));

@@ -38,9 +38,15 @@
 /// - `i.step(s, t, dt)`        advances from t to t + dt, ending with `s.end_step(t + dt)` and
 ///                             the particles holding the state at t + dt
 /// - `I::name()` -> `std::string_view`
-/// Optional: `I::template accepts_contact<C>` (a `bool` constant): whether it can step systems with
-/// contact model C (an integrator that solves the tangential force itself needs a law it can
-/// solve); `simulation` requires `integrator_for<I, C>`, so a mismatch is reported at the alias.
+/// Optional facts, each read where it is used (an integrator without one lacks only that use):
+/// - `I::template accepts_contact<C>` (a `bool` constant): whether it can step systems with
+///   contact model C (an integrator that solves the tangential force itself needs a law it can
+///   solve); `simulation` requires `integrator_for<I, C>`, so a mismatch is reported at the alias.
+/// - `I::order_value`: the method's order (Boost.Odeint's name).
+/// - `I::damping_stability_limit` (a `double`): the largest stable lambda dt for x'' = -lambda x'
+///   (theory::assess_time_step warns beyond it; without it the limit is "not known").
+/// - `i.save_checkpoint(writer)`, `i.load_checkpoint(reader, dof_count)`: its state between steps
+///   (io::checkpointable_integrator; save_checkpoint and load_checkpoint compile only with them).
 /// Models: `gear<>` (6-value Gear predictor-corrector), `odeint_first_order<Stepper>`
 /// (`odeint_rk4`), `odeint_second_order<Stepper>` (`odeint_velocity_verlet`),
 /// `verlet_implicit_friction` (position Verlet, tangential force implicit; accepts models whose

@@ -4,6 +4,7 @@
 
 #include <talus/core/dof.hpp>
 #include <talus/core/parallel.hpp>
+#include <talus/drive/impose.hpp>
 #include <talus/integrate/concepts.hpp>
 
 #include <array>
@@ -33,6 +34,10 @@ class gear {
 public:
     static constexpr std::string_view name() { return "gear6"; }
     static constexpr const gear_coefficients& coefficients() { return Coefficients; }
+    /// The method's order (from an exact start; initialize's zero start gives 2): test_gear.cpp.
+    static constexpr int order_value = 5;
+    /// The largest stable lambda dt for x'' = -lambda x', both coefficient sets: test_gear.cpp.
+    static constexpr double damping_stability_limit = 0.164;
 
     template <class System>
     void initialize(System& s, double t, double dt) {
@@ -134,6 +139,21 @@ public:
         std::vector<double>().swap(block_);
         holds_prediction_ = true;
         predicted_ = false;
+    }
+
+    /// Checkpoint state: the held block, the corrected one ("integrator.gear_state") or the
+    /// prediction of the coming step ("integrator.gear_prediction"); either kind loads.
+    template <class Writer>
+    void save_checkpoint(Writer& w) const {
+        w.put(holds_prediction() ? "integrator.gear_prediction" : "integrator.gear_state", state());
+    }
+    /// `dof_count`: particles x dof; called after initialize, whose block it replaces.
+    template <class Reader>
+    void load_checkpoint(const Reader& r, std::size_t dof_count) {
+        if (r.contains("integrator.gear_prediction"))
+            restore_prediction(r.template get_vector<double>("integrator.gear_prediction", dof_count * 6));
+        else
+            state() = r.template get_vector<double>("integrator.gear_state", dof_count * 6);
     }
 
 private:
@@ -477,13 +497,12 @@ TALUS_PARALLEL_FOR(threads)
         const auto axes = s.periodicity();
         double factor[6] = {1, dt_, dt_ * dt_ / 2, dt_ * dt_ * dt_ / 6, dt_ * dt_ * dt_ * dt_ / 24,
                             dt_ * dt_ * dt_ * dt_ * dt_ / 120};
+        drive::impose(drv, p, t);
         for (std::size_t k = 0; k < drv.constraint_count(); ++k) {
             const auto c = drv.constraint(k);
             const auto x = drv.kinematics(k, t);
             double exact[6];
             for (int o = 0; o < 6; ++o) exact[o] = x[o] * factor[o];
-            coordinate(p, c.particle, c.dof) = x[0];
-            rate(p, c.particle, c.dof) = x[1];
             double* r = holds_prediction_ ? &predicted_block_[c.particle * 6 * D] : &block_[c.particle * 6 * D];
             if (holds_prediction_) {
                 predict_orders(exact);

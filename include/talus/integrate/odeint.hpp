@@ -3,6 +3,7 @@
 // argument. The state is flat: coordinates q (N x dof) then rates (N x dof).
 
 #include <talus/core/dof.hpp>
+#include <talus/drive/impose.hpp>
 #include <talus/integrate/concepts.hpp>
 
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
@@ -27,13 +28,7 @@ void write_state(System& s, const double* q, const double* v, double t) {
             coordinate(p, i, d) = q[i * D + d];
             rate(p, i, d) = v[i * D + d];
         }
-    const auto& drv = s.driver();
-    for (std::size_t k = 0; k < drv.constraint_count(); ++k) {
-        const auto c = drv.constraint(k);
-        const auto x = drv.kinematics(k, t);
-        coordinate(p, c.particle, c.dof) = x[0];
-        rate(p, c.particle, c.dof) = x[1];
-    }
+    drive::impose(s.driver(), p, t);
 }
 
 template <class System>
@@ -83,10 +78,45 @@ void wrap_state(System& s, double* q) {
 
 }  // namespace detail
 
+/// What the adaptors know of a Boost.Odeint stepper beyond its own `order_value`: the largest stable
+/// lambda dt for x'' = -lambda x' (`damping_stability_limit`, measured in test_gear.cpp) and
+/// whether it keeps nothing from one step to the next (`stateless`: then a checkpoint needs none
+/// of its state). Specialize for another stepper; without it, the time-step check reports the
+/// limit as not known and the adaptor has no checkpoint support.
+template <class Stepper>
+struct stepper_facts {};
+template <>
+struct stepper_facts<boost::numeric::odeint::runge_kutta4<odeint_state>> {
+    static constexpr double damping_stability_limit = 2.785;
+    static constexpr bool stateless = true;
+};
+/// It keeps the last acceleration (evaluated with the old velocity) inside, out of the adaptor's reach.
+template <>
+struct stepper_facts<boost::numeric::odeint::velocity_verlet<odeint_state>> {
+    static constexpr double damping_stability_limit = 2.0;
+    static constexpr bool stateless = false;
+};
+
+namespace detail {
+/// What both adaptors state of their stepper: its facts, its order and, for a stateless stepper,
+/// a checkpoint state of nothing (initialize reads the state vector from the particles, which is
+/// what the uninterrupted run holds after its step).
+template <class Stepper>
+struct odeint_adaptor_facts : stepper_facts<Stepper> {
+    static constexpr unsigned short order_value = Stepper::order_value;
+    template <class Writer>
+        requires(stepper_facts<Stepper>::stateless)
+    void save_checkpoint(Writer&) const {}
+    template <class Reader>
+        requires(stepper_facts<Stepper>::stateless)
+    void load_checkpoint(const Reader&, std::size_t) {}
+};
+}  // namespace detail
+
 /// Any odeint stepper for first-order systems dx/dt = f(x, t) on `std::vector<double>`:
 /// x = (q, v), f = (v, a(q, v, t)).
 template <class Stepper>
-class odeint_first_order {
+class odeint_first_order : public detail::odeint_adaptor_facts<Stepper> {
 public:
     static constexpr std::string_view name() { return "odeint_first_order"; }
 
@@ -124,7 +154,7 @@ private:
 /// `velocity_verlet`. Note that odeint's velocity Verlet evaluates velocity-dependent forces
 /// with the start-of-step velocity, which makes it first order for the dissipative terms.
 template <class Stepper>
-class odeint_second_order {
+class odeint_second_order : public detail::odeint_adaptor_facts<Stepper> {
 public:
     static constexpr std::string_view name() { return "odeint_second_order"; }
 

@@ -8,6 +8,7 @@
 #include <talus/core/dof.hpp>
 #include <talus/core/exponential.hpp>
 #include <talus/core/error.hpp>
+#include <talus/drive/impose.hpp>
 #include <talus/integrate/concepts.hpp>
 
 #include <algorithm>
@@ -214,14 +215,7 @@ private:
     /// The prescribed degrees of freedom at time t: velocities, and positions when `positions`.
     template <class System>
     static void impose(System& s, double t, bool positions) {
-        const auto& drv = s.driver();
-        auto& p = s.particles();
-        for (std::size_t k = 0; k < drv.constraint_count(); ++k) {
-            const auto c = drv.constraint(k);
-            const auto x = drv.kinematics(k, t);
-            if (positions) coordinate(p, c.particle, c.dof) = x[0];
-            rate(p, c.particle, c.dof) = x[1];
-        }
+        drive::impose(s.driver(), s.particles(), t, positions ? drive::imposed::coordinates_and_rates : drive::imposed::rates);
     }
 
     /// One particle as the solve sees it (one cache line): velocity and spin, and the inverse

@@ -20,8 +20,6 @@
 #include <talus/boundary/box.hpp>
 #include <talus/core/error.hpp>
 #include <talus/drive/drivers.hpp>
-#include <talus/integrate/gear.hpp>
-#include <talus/integrate/odeint.hpp>
 #include <talus/io/archive.hpp>
 
 #include <cmath>
@@ -183,59 +181,16 @@ constexpr std::size_t double_count() {
 
 }  // namespace detail
 
-/// How an integrator's internal state goes into a checkpoint. Specialize for your own integrator:
-/// `supported`, `reason` (when not), `save(writer, integrator)` and `load(reader, integrator, dof_count)`
-/// (called after simulation::initialize, which primes the integrator; `load` then overwrites its state).
+/// An integrator whose state between steps goes into a checkpoint: it carries
+/// `i.save_checkpoint(writer)` and `i.load_checkpoint(reader, dof_count)` (called after
+/// simulation::initialize, which primes it; `load_checkpoint` then overwrites its state).
+/// Models: gear<>, odeint_rk4, verlet_implicit_friction; not odeint_velocity_verlet, which keeps
+/// its last acceleration inside Boost's stepper.
 template <class Integrator>
-struct checkpoint_integrator {
-    /// An integrator may carry its own: `i.save_checkpoint(writer)`, `i.load_checkpoint(reader, dof_count)`.
-    static constexpr bool supported = requires(const Integrator& ci, Integrator& i, archive_writer& w,
-                                               const archive_reader& r, std::size_t n) {
-        ci.save_checkpoint(w);
-        i.load_checkpoint(r, n);
-    };
-    static constexpr std::string_view reason =
-        "has no checkpoint support (give it save_checkpoint/load_checkpoint, or specialize "
-        "talus::io::checkpoint_integrator); gear<>, odeint_rk4 and verlet_implicit_friction have";
-    static void save(archive_writer& w, const Integrator& i) { i.save_checkpoint(w); }
-    static void load(const archive_reader& r, Integrator& i, std::size_t dof_count) { i.load_checkpoint(r, dof_count); }
-};
-
-/// Gear: the block of scaled derivatives r_0 .. r_5 of every particle it holds, the corrected
-/// one (`integrator.gear_state`) or the prediction of the coming step (`integrator.gear_prediction`,
-/// the fused 2D pass). Checkpoints of either kind load.
-template <const integrate::gear_coefficients& Coefficients>
-struct checkpoint_integrator<integrate::gear<Coefficients>> {
-    static constexpr bool supported = true;
-    static constexpr std::string_view reason = "";
-    static void save(archive_writer& w, const integrate::gear<Coefficients>& g) {
-        w.put(g.holds_prediction() ? "integrator.gear_prediction" : "integrator.gear_state", g.state());
-    }
-    static void load(const archive_reader& r, integrate::gear<Coefficients>& g, std::size_t values) {
-        if (r.contains("integrator.gear_prediction"))
-            g.restore_prediction(r.get_vector<double>("integrator.gear_prediction", values * 6));
-        else
-            g.state() = r.get_vector<double>("integrator.gear_state", values * 6);
-    }
-};
-
-/// RK4 carries nothing from step to step: its state vector is read from the particles by
-/// initialize(), which equals what the uninterrupted run holds after its step.
-template <>
-struct checkpoint_integrator<integrate::odeint_rk4> {
-    static constexpr bool supported = true;
-    static constexpr std::string_view reason = "";
-    static void save(archive_writer&, const integrate::odeint_rk4&) {}
-    static void load(const archive_reader&, integrate::odeint_rk4&, std::size_t) {}
-};
-
-/// Velocity Verlet keeps the last acceleration (evaluated with the old velocity) inside Boost's stepper.
-template <>
-struct checkpoint_integrator<integrate::odeint_velocity_verlet> {
-    static constexpr bool supported = false;
-    static constexpr std::string_view reason =
-        "keeps its last acceleration inside Boost's velocity_verlet stepper, which cannot be saved: checkpoints "
-        "support gear<> and odeint_rk4";
+concept checkpointable_integrator = requires(const Integrator& ci, Integrator& i, archive_writer& w,
+                                             const archive_reader& r, std::size_t dof_count) {
+    ci.save_checkpoint(w);
+    i.load_checkpoint(r, dof_count);
 };
 
 /// How a driver's state goes into a checkpoint (specialize for your own driver).
@@ -270,17 +225,13 @@ struct checkpoint_driver<drive::prescribed_velocity<Profile>> {
     }
 };
 
-namespace detail {
+/// A simulation that save_checkpoint and load_checkpoint accept: its integrator is a
+/// checkpointable_integrator and its driver has checkpoint support (io::checkpoint_driver).
+template <class Simulation>
+concept checkpointable_simulation = checkpointable_integrator<typename Simulation::integrator_type> &&
+                                    checkpoint_driver<typename Simulation::driver_type>::supported;
 
-template <class Sim>
-void require_checkpointable() {
-    using I = typename Sim::integrator_type;
-    if constexpr (!checkpoint_integrator<I>::supported)
-        throw invalid_parameter("integrator", std::string(I::name()) + " " + std::string(checkpoint_integrator<I>::reason));
-    if constexpr (!checkpoint_driver<typename Sim::driver_type>::supported)
-        throw invalid_parameter("driver", type_name<typename Sim::driver_type>() +
-                                              " has no checkpoint support (specialize talus::io::checkpoint_driver)");
-}
+namespace detail {
 
 /// The configuration a checkpoint must match: types, materials, pair parameters, walls, gravity.
 template <class Sim>
@@ -339,11 +290,10 @@ struct checkpoint_configuration {
 }  // namespace detail
 
 /// Writes the complete state of `sim` (initialized, between steps) and `extra` to `path`
-/// atomically (temporary file, fsync, rename). Throws talus::invalid_parameter for an integrator
-/// or driver without checkpoint support, std::runtime_error("<path>: ...") on I/O failure.
-template <class Sim>
+/// atomically (temporary file, fsync, rename). Throws std::runtime_error("<path>: ...") on I/O
+/// failure. A simulation whose integrator or driver has no checkpoint support does not compile.
+template <checkpointable_simulation Sim>
 void save_checkpoint(const Sim& sim, const std::filesystem::path& path, const checkpoint_extra& extra = {}) {
-    detail::require_checkpointable<Sim>();
     if (!(sim.dt() > 0.0)) throw invalid_parameter("checkpoint", "the simulation is not initialized");
     archive_writer w(std::string(checkpoint_kind), checkpoint_version);
     detail::checkpoint_configuration<Sim>::of(sim).save(w);
@@ -364,11 +314,8 @@ void save_checkpoint(const Sim& sim, const std::filesystem::path& path, const ch
     w.put("history.pair_values", pair_history);
     w.put("history.wall_slot", state.wall_slot);
     w.put("history.wall_values", wall_history);
-    if constexpr (checkpoint_integrator<typename Sim::integrator_type>::supported &&
-                  checkpoint_driver<typename Sim::driver_type>::supported) {
-        checkpoint_integrator<typename Sim::integrator_type>::save(w, sim.integrator());
-        checkpoint_driver<typename Sim::driver_type>::save(w, sim.driver());
-    }
+    sim.integrator().save_checkpoint(w);
+    checkpoint_driver<typename Sim::driver_type>::save(w, sim.driver());
     extra.write_to(w);
     w.write(path);
 }
@@ -392,9 +339,8 @@ inline checkpoint_extra read_checkpoint_extra(const std::filesystem::path& path)
 /// step() as the saved one would have. Returns the extra records. A foreign, truncated, corrupt or
 /// mismatching file throws talus::invalid_parameter (one line naming the file) and leaves `sim`
 /// untouched.
-template <class Sim>
+template <checkpointable_simulation Sim>
 checkpoint_extra load_checkpoint(Sim& sim, const std::filesystem::path& path) {
-    detail::require_checkpointable<Sim>();
     using Space = typename Sim::space_type;
     using H = typename Sim::history_type;
     const archive_reader r(path, std::string(checkpoint_kind), checkpoint_version);
@@ -438,11 +384,8 @@ checkpoint_extra load_checkpoint(Sim& sim, const std::filesystem::path& path) {
     in_file([&] {
         restored.particles() = particles;
         restored.initialize(state.dt, state.start_time);  // validates, binds the driver, primes the integrator
-        if constexpr (checkpoint_integrator<typename Sim::integrator_type>::supported &&
-                      checkpoint_driver<typename Sim::driver_type>::supported) {
-            checkpoint_integrator<typename Sim::integrator_type>::load(r, restored.integrator(), particles.size() * Space::dof);
-            checkpoint_driver<typename Sim::driver_type>::load(r, restored.driver());
-        }
+        restored.integrator().load_checkpoint(r, particles.size() * Space::dof);
+        checkpoint_driver<typename Sim::driver_type>::load(r, restored.driver());
         restored.particles() = std::move(particles);  // initialize() imposed the driver and evaluated forces
         restored.import_run_state(state);
         return 0;

@@ -381,7 +381,11 @@ run_result run_experiment(const physics& ph, const bed& b, const drive_spec& spe
     const std::uint64_t save_every =
         checkpoint.enabled() ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(checkpoint.every / spec.dt))) : 0;
     double earlier_wall = 0.0;  // wall time of the interrupted part of the run
-    if (checkpoint.enabled()) {
+    if constexpr (!io::checkpointable_simulation<Simulation>) {
+        if (checkpoint.enabled())
+            throw invalid_parameter("checkpoint", "the run's integrator (" + std::string(Simulation::integrator_type::name()) +
+                                                      ") or driver has no checkpoint support (io::checkpointable_simulation)");
+    } else if (checkpoint.enabled()) {
         std::error_code ec;
         if (std::filesystem::exists(checkpoint.file, ec)) {
             try {
@@ -403,11 +407,13 @@ run_result run_experiment(const physics& ph, const bed& b, const drive_spec& spe
         return earlier_wall + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     };
     const auto save = [&] {
-        io::checkpoint_extra extra;
-        extra.put("experiment.fingerprint", checkpoint.fingerprint);
-        extra.put("experiment.samples", flatten_samples(result.samples));
-        extra.put("experiment.wall_seconds", wall_so_far());
-        io::save_checkpoint(sim, checkpoint.file, extra);
+        if constexpr (io::checkpointable_simulation<Simulation>) {
+            io::checkpoint_extra extra;
+            extra.put("experiment.fingerprint", checkpoint.fingerprint);
+            extra.put("experiment.samples", flatten_samples(result.samples));
+            extra.put("experiment.wall_seconds", wall_so_far());
+            io::save_checkpoint(sim, checkpoint.file, extra);
+        }
     };
 
     result.samples.reserve(static_cast<std::size_t>(steps / every + 2));

@@ -8,15 +8,14 @@
 /// 2. Damping stability (warned about): a viscous tangential force gamma_t v_t makes the
 ///    spin of neighbouring particles decay at lambda = 2 z gamma_t r^2 / I (z loaded contacts;
 ///    5 z gamma_t / m for spheres), and an integrator is stable only for lambda dt below its limit
-///    for x'' = -lambda x': 0.164 for the 6-value Gear corrector, 2.785 for RK4, 2.0 for velocity
-///    Verlet (measured in tests/test_gear.cpp). The paper's gamma_t = 10 N s/m at dt = 1e-6 s is
+///    for x'' = -lambda x', which it states as `damping_stability_limit` (0.164 for the 6-value
+///    Gear corrector, 2.785 for RK4, 2.0 for velocity Verlet; tests/test_gear.cpp measures them).
+///    The paper's gamma_t = 10 N s/m at dt = 1e-6 s is
 ///    beyond Gear's limit (5.5e-7 s for its smallest discs): spurious rotation, not a blow-up.
 
 #include <talus/contact/hertz_viscoelastic.hpp>
 #include <talus/contact/linear_spring_dashpot.hpp>
 #include <talus/core/error.hpp>
-#include <talus/integrate/gear.hpp>
-#include <talus/integrate/odeint.hpp>
 #include <talus/theory/hertz.hpp>
 
 #include <cmath>
@@ -28,14 +27,11 @@
 
 namespace talus::theory {
 
-/// The largest stable lambda dt of `Integrator` for x'' = -lambda x'; 0 when not known. An
-/// integrator may state its own (`Integrator::damping_stability_limit`).
+/// The largest stable lambda dt of `Integrator` for x'' = -lambda x', as the integrator states it
+/// (`Integrator::damping_stability_limit`); 0 when it states none (not known).
 template <class Integrator>
 constexpr double damping_stability_limit() {
     if constexpr (requires { Integrator::damping_stability_limit; }) return Integrator::damping_stability_limit;
-    else if constexpr (std::is_same_v<Integrator, integrate::odeint_rk4>) return 2.785;
-    else if constexpr (std::is_same_v<Integrator, integrate::odeint_velocity_verlet>) return 2.0;
-    else if constexpr (requires { Integrator::coefficients(); }) return 0.164;  // Gear, both coefficient sets
     else return 0.0;
 }
 
