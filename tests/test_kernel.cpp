@@ -60,6 +60,15 @@ std::uint64_t hash_state(const particle_set<space2>& p) {
 using hertz_coulomb = contact::model<contact::hertz_viscoelastic, contact::viscous_coulomb>;
 using linear_strack = contact::model<contact::linear_spring_dashpot, contact::cundall_strack>;
 
+// Each model names its kernel (contact::kernel_of); the engine packs only a packed_2d_kernel.
+static_assert(std::same_as<contact::kernel_of<hertz_coulomb>, contact::kernels::hertz_coulomb_2d>);
+static_assert(std::same_as<contact::kernel_of<linear_strack>, contact::kernels::generic>);
+static_assert(std::same_as<contact::kernel_of<struct model_naming_no_kernel>, contact::kernels::generic>);
+static_assert(!contact::kernels::packed_2d_kernel<contact::kernels::generic>);
+#if defined(__SSE2__)
+static_assert(contact::kernels::packed_2d_kernel<contact::kernels::hertz_coulomb_2d>);
+#endif
+
 TEST_CASE_TEMPLATE("2D kernel equals the generic pair_force summed over all pairs", Contact, hertz_coulomb, linear_strack) {
     const std::vector<material> mats{{"bed", 5e6, 0.45, 2500}, {"intruder", 5e6, 0.45, 1000}};
     typename Contact::pair_parameters params{};

@@ -7,6 +7,8 @@
 #include <talus/contact/hertz_dashpot.hpp>
 #include <talus/contact/hertz_viscoelastic.hpp>
 #include <talus/contact/linear_spring_dashpot.hpp>
+#include <talus/contact/kernels/hertz_coulomb_2d.hpp>
+#include <talus/contact/kernels/kernel.hpp>
 #include <talus/contact/model.hpp>
 #include <talus/contact/viscous_coulomb.hpp>
 #include <talus/drive/drivers.hpp>

@@ -2,6 +2,8 @@
 // contact::model<Normal, Tangential>: any normal law composed with any tangential law.
 
 #include <talus/contact/concepts.hpp>
+#include <talus/contact/kernels/hertz_coulomb_2d.hpp>  // the kernel_for of the paper's pair of laws
+#include <talus/contact/kernels/kernel.hpp>
 
 namespace talus::contact {
 
@@ -23,6 +25,8 @@ struct model {
     template <class Vector>
     using history = typename Tangential::template history<Vector>;
     static constexpr bool has_history = Tangential::has_history;
+    /// How the engine evaluates the pair forces (contact/kernels/kernel.hpp).
+    using kernel = typename kernel_for<Normal, Tangential>::type;
 
     static pair_cache make_cache(const pair_info& info, const pair_parameters& p) {
         return {Normal::make_cache(info, p.normal), Tangential::make_cache(info, p.tangential)};
