@@ -384,4 +384,14 @@ inline time_step_advice advise_time_step(double effective_mass, const contact::l
     return {tc, steps_per_contact, tc / steps_per_contact};
 }
 
+/// The same for a head-on contact (its effective mass; the speed does not enter), the form
+/// assess_time_step asks every normal law for. (A template, as the dashpot's.)
+template <class Parameters>
+    requires std::same_as<Parameters, contact::linear_spring_dashpot::parameters>
+time_step_advice advise_time_step(const head_on_contact& c, const Parameters& p, double max_impact_speed,
+                                  double steps_per_contact = default_steps_per_contact) {
+    require_positive("max impact speed", max_impact_speed);
+    return advise_time_step(c.effective_mass, p, steps_per_contact);
+}
+
 }  // namespace talus::theory

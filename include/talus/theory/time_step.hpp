@@ -13,8 +13,6 @@
 ///    The paper's gamma_t = 10 N s/m at dt = 1e-6 s is
 ///    beyond Gear's limit (5.5e-7 s for its smallest discs): spurious rotation, not a blow-up.
 
-#include <talus/contact/hertz_viscoelastic.hpp>
-#include <talus/contact/linear_spring_dashpot.hpp>
 #include <talus/core/error.hpp>
 #include <talus/theory/hertz.hpp>
 
@@ -84,9 +82,11 @@ template <class Sim>
 time_step_report assess_time_step(const Sim& sim, double dt, double max_impact_speed,
                                   double steps_per_contact = default_steps_per_contact, int loaded_contacts = 4) {
     using Normal = typename Sim::contact_type::normal;
-    static_assert(std::is_same_v<Normal, contact::hertz_viscoelastic> || std::is_same_v<Normal, contact::hertz_dashpot> ||
-                      std::is_same_v<Normal, contact::linear_spring_dashpot>,
-                  "assess_time_step knows the contact time of hertz_viscoelastic, hertz_dashpot and linear_spring_dashpot only");
+    static_assert(requires(const head_on_contact& c, const typename Normal::parameters& p, double v) {
+                      { advise_time_step(c, p, v, v) } -> std::same_as<time_step_advice>;
+                  }, "assess_time_step: the normal law has no advise_time_step(head_on_contact, parameters, impact speed, "
+                     "steps per contact) (theory/hertz.hpp has those of hertz_viscoelastic, hertz_dashpot and "
+                     "linear_spring_dashpot): write one for it");
     require_positive("dt", dt);
     require_positive("max impact speed", max_impact_speed);
     require_positive("steps per contact", steps_per_contact);
@@ -111,11 +111,7 @@ time_step_report assess_time_step(const Sim& sim, double dt, double max_impact_s
     r.loaded_contacts = loaded_contacts;
     r.integrator = std::string(Sim::integrator_type::name());
     const auto contact_time = [&](const head_on_contact& c, std::size_t a, std::size_t b) {
-        const auto& params = table(a, b).normal;
-        if constexpr (std::is_same_v<Normal, contact::hertz_viscoelastic> || std::is_same_v<Normal, contact::hertz_dashpot>)
-            return advise_time_step(c, params, max_impact_speed, steps_per_contact).contact_time;
-        else
-            return advise_time_step(c.effective_mass, params, steps_per_contact).contact_time;
+        return advise_time_step(c, table(a, b).normal, max_impact_speed, steps_per_contact).contact_time;
     };
     r.contact_time = std::numeric_limits<double>::infinity();
     const std::size_t wall = sim.boundary().wall_material();
