@@ -39,11 +39,7 @@ inline sc::bed planned_bed(const sc::physics& ph, const sc::bed_spec& spec) {
     return b;
 }
 
-inline std::string short_number(double v) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.3g", v);
-    return text;
-}
+inline std::string short_number(double v) { return talus::format_significant(v, 3); }
 
 /// Checks `dt` on bed `b` at impact speed max(1 m/s, `max_amplitude`) (the intruder hits discs at
 /// up to its peak speed; discs hit each other more slowly). Throws talus::invalid_parameter("--dt", ...);

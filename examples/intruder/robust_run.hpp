@@ -57,11 +57,7 @@ struct options {
 };
 
 /// A number for a message: 6 significant digits.
-inline std::string short_number(double v) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.6g", v);
-    return text;
-}
+inline std::string short_number(double v) { return talus::format_rounded(v); }
 
 /// Registers the flags on the program's CLI::App.
 inline void add_options(CLI::App& app, options& o) {

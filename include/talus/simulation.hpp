@@ -7,10 +7,12 @@
 #include <talus/contact/concepts.hpp>
 #include <talus/contact/kernels/kernel.hpp>
 #include <talus/core/error.hpp>
+#include <talus/core/format_number.hpp>
 #include <talus/core/material.hpp>
 #include <talus/core/parallel.hpp>
 #include <talus/core/particles.hpp>
 #include <talus/drive/concepts.hpp>
+#include <talus/engine/health.hpp>
 #include <talus/integrate/concepts.hpp>
 #include <talus/neighbor/concepts.hpp>
 #include <talus/neighbor/verlet_list.hpp>
@@ -159,55 +161,8 @@ public:
     /// The first problem found, as one line naming the step, the time, the particle (id and
     /// index) and what is wrong; empty when the state is finite and no overlap exceeds the bound.
     std::string health_problem() const {
-        const auto& p = particles_;
-        const auto where = [&](std::size_t i) {
-            return "step " + std::to_string(steps_) + " (t = " + format_double(time_) + " s): particle id " +
-                   std::to_string(p.id[i]) + " (index " + std::to_string(i) + ") ";
-        };
-        const auto finite_vector = [](const vector& v) { return v.allFinite(); };
-        const auto finite_angular = [](const angular& a) {
-            if constexpr (std::is_same_v<angular, double>) return std::isfinite(a);
-            else return a.allFinite();
-        };
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            const char* bad = !finite_vector(p.position[i])           ? "position"
-                              : !finite_vector(p.velocity[i])         ? "velocity"
-                              : !finite_angular(p.angle[i])           ? "angle"
-                              : !finite_angular(p.angular_velocity[i]) ? "angular velocity"
-                              : !finite_vector(p.force[i])            ? "force"
-                              : !finite_angular(p.torque[i])          ? "torque"
-                                                                      : nullptr;
-            if (bad) return where(i) + "has a non-finite " + bad;
-            // A particle that moves a good part of its radius per step can pass through contacts.
-            const double per_step = p.velocity[i].norm() * dt_;
-            if (per_step > max_overlap_fraction_ * p.radius[i])
-                return where(i) + "moves " + format_double(per_step) + " m per step (speed " +
-                       format_double(p.velocity[i].norm()) + " m/s), more than " + format_double(max_overlap_fraction_) +
-                       " of its radius " + format_double(p.radius[i]) + " m";
-        }
-        for (const auto& c : contacts_) {
-            vector d = p.position[c.j] - p.position[c.i];
-            axes_.minimum_image(d);
-            const double overlap = p.radius[c.i] + p.radius[c.j] - d.norm();
-            const double smaller = std::min(p.radius[c.i], p.radius[c.j]);
-            if (overlap > max_overlap_fraction_ * smaller) {
-                const std::size_t i = p.radius[c.i] <= p.radius[c.j] ? c.i : c.j, j = c.i + c.j - i;
-                return where(i) + "overlaps particle id " + std::to_string(p.id[j]) + " (index " + std::to_string(j) +
-                       ") by " + format_double(overlap) + " m, more than " + format_double(max_overlap_fraction_) +
-                       " of its radius " + format_double(smaller) + " m";
-            }
-        }
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            std::string problem;
-            boundary_.for_each_wall_contact(p.position[i], p.radius[i], [&](std::size_t w, double overlap, const vector&) {
-                if (problem.empty() && overlap > max_overlap_fraction_ * p.radius[i])
-                    problem = where(i) + "overlaps wall " + std::to_string(w) + " by " + format_double(overlap) +
-                              " m, more than " + format_double(max_overlap_fraction_) + " of its radius " +
-                              format_double(p.radius[i]) + " m";
-            });
-            if (!problem.empty()) return problem;
-        }
-        return {};
+        return engine::health_problem(particles_, std::span<const contact_entry>(contacts_), axes_, boundary_, dt_, steps_,
+                                      time_, max_overlap_fraction_);
     }
     /// Throws talus::simulation_failure with health_problem() when there is one.
     void check_health() const {
@@ -1008,11 +963,6 @@ TALUS_PARALLEL(threads_)
     static bool is_fresh(const history_type& h) {
         const history_type fresh{};
         return std::memcmp(&h, &fresh, sizeof h) == 0;
-    }
-    static std::string format_double(double v) {
-        char text[32];
-        std::snprintf(text, sizeof text, "%.9g", v);
-        return text;
     }
 
     particle_set<Space> particles_;

@@ -13,6 +13,7 @@
 #include <talus/contact/viscous_coulomb.hpp>
 #include <talus/drive/drivers.hpp>
 #include <talus/drive/impose.hpp>
+#include <talus/engine/health.hpp>
 #include <talus/integrate/gear.hpp>
 #include <talus/integrate/odeint.hpp>
 #include <talus/integrate/verlet_implicit_friction.hpp>

@@ -97,6 +97,7 @@ concept boundary = requires(const B& b, const Eigen::Vector2d& x, double r, wall
 // Exact, locale-independent text for one number (messages, output files).
 
 #include <charconv>
+#include <cstdio>
 #include <string>
 
 namespace talus {
@@ -109,6 +110,18 @@ inline std::string format_number(double value) {
     const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
     return std::string(buffer, result.ptr);
 }
+
+/// A computed number for a message: `digits` significant digits, an exponent when needed
+/// (printf's %g; the programs keep the C locale).
+inline std::string format_significant(double value, int digits) {
+    char buffer[40];
+    std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+    return buffer;
+}
+
+/// The messages' usual rounding: 6 significant digits (format_number gives every digit, for
+/// values the user typed).
+inline std::string format_rounded(double value) { return format_significant(value, 6); }
 
 }  // namespace talus
 // ---- end talus/core/format_number.hpp ----
@@ -1657,6 +1670,78 @@ void impose(const Driver& driver, particle_set<Space>& p, double t, imposed what
 }  // namespace talus::drive
 // ---- end talus/drive/impose.hpp ----
 
+// ---- begin talus/engine/health.hpp ----
+// Blow-up detection: what simulation::check_health looks for, on the state alone (docs/robustness.md).
+
+#include <span>
+
+namespace talus::engine {
+
+/// The first problem of the state, as one line naming the step, the time, the particle (id and
+/// index) and what is wrong; empty when none. Problems: a non-finite position, velocity, angle,
+/// angular velocity, force or torque; a particle moving more than `max_overlap_fraction` of its
+/// radius per step (it can pass through contacts); a pair overlapping by more than that fraction
+/// of the smaller radius, a wall contact by more than that fraction of the radius. `contacts`:
+/// the candidate pairs (members i, j); `boundary` a boundary::boundary.
+template <class Space, class Contact, class Boundary>
+std::string health_problem(const particle_set<Space>& p, std::span<const Contact> contacts, const periodic_axes& axes,
+                           const Boundary& boundary, double dt, std::uint64_t step, double time, double max_overlap_fraction) {
+    using vector = typename Space::vector;
+    using angular = typename Space::angular;
+    const auto number = [](double v) { return format_significant(v, 9); };
+    const auto where = [&](std::size_t i) {
+        return "step " + std::to_string(step) + " (t = " + number(time) + " s): particle id " +
+               std::to_string(p.id[i]) + " (index " + std::to_string(i) + ") ";
+    };
+    const auto finite_vector = [](const vector& v) { return v.allFinite(); };
+    const auto finite_angular = [](const angular& a) {
+        if constexpr (std::is_same_v<angular, double>) return std::isfinite(a);
+        else return a.allFinite();
+    };
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const char* bad = !finite_vector(p.position[i])           ? "position"
+                          : !finite_vector(p.velocity[i])         ? "velocity"
+                          : !finite_angular(p.angle[i])           ? "angle"
+                          : !finite_angular(p.angular_velocity[i]) ? "angular velocity"
+                          : !finite_vector(p.force[i])            ? "force"
+                          : !finite_angular(p.torque[i])          ? "torque"
+                                                                  : nullptr;
+        if (bad) return where(i) + "has a non-finite " + bad;
+        // A particle that moves a good part of its radius per step can pass through contacts.
+        const double per_step = p.velocity[i].norm() * dt;
+        if (per_step > max_overlap_fraction * p.radius[i])
+            return where(i) + "moves " + number(per_step) + " m per step (speed " +
+                   number(p.velocity[i].norm()) + " m/s), more than " + number(max_overlap_fraction) +
+                   " of its radius " + number(p.radius[i]) + " m";
+    }
+    for (const auto& c : contacts) {
+        vector d = p.position[c.j] - p.position[c.i];
+        axes.minimum_image(d);
+        const double overlap = p.radius[c.i] + p.radius[c.j] - d.norm();
+        const double smaller = std::min(p.radius[c.i], p.radius[c.j]);
+        if (overlap > max_overlap_fraction * smaller) {
+            const std::size_t i = p.radius[c.i] <= p.radius[c.j] ? c.i : c.j, j = c.i + c.j - i;
+            return where(i) + "overlaps particle id " + std::to_string(p.id[j]) + " (index " + std::to_string(j) +
+                   ") by " + number(overlap) + " m, more than " + number(max_overlap_fraction) +
+                   " of its radius " + number(smaller) + " m";
+        }
+    }
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        std::string problem;
+        boundary.for_each_wall_contact(p.position[i], p.radius[i], [&](std::size_t w, double overlap, const vector&) {
+            if (problem.empty() && overlap > max_overlap_fraction * p.radius[i])
+                problem = where(i) + "overlaps wall " + std::to_string(w) + " by " + number(overlap) +
+                          " m, more than " + number(max_overlap_fraction) + " of its radius " +
+                          number(p.radius[i]) + " m";
+        });
+        if (!problem.empty()) return problem;
+    }
+    return {};
+}
+
+}  // namespace talus::engine
+// ---- end talus/engine/health.hpp ----
+
 // ---- begin talus/integrate/gear.hpp ----
 // Gear predictor-corrector, 6 values (5th order), for second-order equations of motion.
 // Coefficients and the measured convergence order: docs/model.md.
@@ -2964,8 +3049,6 @@ private:
 // The one checksum of talus: FNV-1a, 64 bit (bed-file footers, archives, run keys, state hashes).
 // Cheap, and it catches truncation and flipped digits; not a cryptographic hash.
 
-#include <cstdio>
-
 namespace talus {
 
 inline constexpr std::uint64_t fnv1a64_offset_basis = 14695981039346656037ull;
@@ -3346,7 +3429,6 @@ inline void write_file_atomically(const std::filesystem::path& path, const std::
 #include <fstream>
 #include <iterator>
 #include <map>
-#include <span>
 
 namespace talus::io {
 
@@ -5760,55 +5842,8 @@ public:
     /// The first problem found, as one line naming the step, the time, the particle (id and
     /// index) and what is wrong; empty when the state is finite and no overlap exceeds the bound.
     std::string health_problem() const {
-        const auto& p = particles_;
-        const auto where = [&](std::size_t i) {
-            return "step " + std::to_string(steps_) + " (t = " + format_double(time_) + " s): particle id " +
-                   std::to_string(p.id[i]) + " (index " + std::to_string(i) + ") ";
-        };
-        const auto finite_vector = [](const vector& v) { return v.allFinite(); };
-        const auto finite_angular = [](const angular& a) {
-            if constexpr (std::is_same_v<angular, double>) return std::isfinite(a);
-            else return a.allFinite();
-        };
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            const char* bad = !finite_vector(p.position[i])           ? "position"
-                              : !finite_vector(p.velocity[i])         ? "velocity"
-                              : !finite_angular(p.angle[i])           ? "angle"
-                              : !finite_angular(p.angular_velocity[i]) ? "angular velocity"
-                              : !finite_vector(p.force[i])            ? "force"
-                              : !finite_angular(p.torque[i])          ? "torque"
-                                                                      : nullptr;
-            if (bad) return where(i) + "has a non-finite " + bad;
-            // A particle that moves a good part of its radius per step can pass through contacts.
-            const double per_step = p.velocity[i].norm() * dt_;
-            if (per_step > max_overlap_fraction_ * p.radius[i])
-                return where(i) + "moves " + format_double(per_step) + " m per step (speed " +
-                       format_double(p.velocity[i].norm()) + " m/s), more than " + format_double(max_overlap_fraction_) +
-                       " of its radius " + format_double(p.radius[i]) + " m";
-        }
-        for (const auto& c : contacts_) {
-            vector d = p.position[c.j] - p.position[c.i];
-            axes_.minimum_image(d);
-            const double overlap = p.radius[c.i] + p.radius[c.j] - d.norm();
-            const double smaller = std::min(p.radius[c.i], p.radius[c.j]);
-            if (overlap > max_overlap_fraction_ * smaller) {
-                const std::size_t i = p.radius[c.i] <= p.radius[c.j] ? c.i : c.j, j = c.i + c.j - i;
-                return where(i) + "overlaps particle id " + std::to_string(p.id[j]) + " (index " + std::to_string(j) +
-                       ") by " + format_double(overlap) + " m, more than " + format_double(max_overlap_fraction_) +
-                       " of its radius " + format_double(smaller) + " m";
-            }
-        }
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            std::string problem;
-            boundary_.for_each_wall_contact(p.position[i], p.radius[i], [&](std::size_t w, double overlap, const vector&) {
-                if (problem.empty() && overlap > max_overlap_fraction_ * p.radius[i])
-                    problem = where(i) + "overlaps wall " + std::to_string(w) + " by " + format_double(overlap) +
-                              " m, more than " + format_double(max_overlap_fraction_) + " of its radius " +
-                              format_double(p.radius[i]) + " m";
-            });
-            if (!problem.empty()) return problem;
-        }
-        return {};
+        return engine::health_problem(particles_, std::span<const contact_entry>(contacts_), axes_, boundary_, dt_, steps_,
+                                      time_, max_overlap_fraction_);
     }
     /// Throws talus::simulation_failure with health_problem() when there is one.
     void check_health() const {
@@ -6610,11 +6645,6 @@ TALUS_PARALLEL(threads_)
         const history_type fresh{};
         return std::memcmp(&h, &fresh, sizeof h) == 0;
     }
-    static std::string format_double(double v) {
-        char text[32];
-        std::snprintf(text, sizeof text, "%.9g", v);
-        return text;
-    }
 
     particle_set<Space> particles_;
     std::vector<material> materials_;
@@ -7269,6 +7299,16 @@ inline time_step_advice advise_time_step(double effective_mass, const contact::l
     return {tc, steps_per_contact, tc / steps_per_contact};
 }
 
+/// The same for a head-on contact (its effective mass; the speed does not enter), the form
+/// assess_time_step asks every normal law for. (A template, as the dashpot's.)
+template <class Parameters>
+    requires std::same_as<Parameters, contact::linear_spring_dashpot::parameters>
+time_step_advice advise_time_step(const head_on_contact& c, const Parameters& p, double max_impact_speed,
+                                  double steps_per_contact = default_steps_per_contact) {
+    require_positive("max impact speed", max_impact_speed);
+    return advise_time_step(c.effective_mass, p, steps_per_contact);
+}
+
 }  // namespace talus::theory
 // ---- end talus/theory/hertz.hpp ----
 
@@ -7333,11 +7373,7 @@ struct time_step_report {
     }
 
 private:
-    static std::string number(double v) {
-        char text[32];
-        std::snprintf(text, sizeof text, "%.3g", v);
-        return text;
-    }
+    static std::string number(double v) { return format_significant(v, 3); }
 };
 
 /// Assesses `dt` for `sim` (particles added, materials and pair parameters set): see the file
@@ -7346,9 +7382,11 @@ template <class Sim>
 time_step_report assess_time_step(const Sim& sim, double dt, double max_impact_speed,
                                   double steps_per_contact = default_steps_per_contact, int loaded_contacts = 4) {
     using Normal = typename Sim::contact_type::normal;
-    static_assert(std::is_same_v<Normal, contact::hertz_viscoelastic> || std::is_same_v<Normal, contact::hertz_dashpot> ||
-                      std::is_same_v<Normal, contact::linear_spring_dashpot>,
-                  "assess_time_step knows the contact time of hertz_viscoelastic, hertz_dashpot and linear_spring_dashpot only");
+    static_assert(requires(const head_on_contact& c, const typename Normal::parameters& p, double v) {
+                      { advise_time_step(c, p, v, v) } -> std::same_as<time_step_advice>;
+                  }, "assess_time_step: the normal law has no advise_time_step(head_on_contact, parameters, impact speed, "
+                     "steps per contact) (theory/hertz.hpp has those of hertz_viscoelastic, hertz_dashpot and "
+                     "linear_spring_dashpot): write one for it");
     require_positive("dt", dt);
     require_positive("max impact speed", max_impact_speed);
     require_positive("steps per contact", steps_per_contact);
@@ -7373,11 +7411,7 @@ time_step_report assess_time_step(const Sim& sim, double dt, double max_impact_s
     r.loaded_contacts = loaded_contacts;
     r.integrator = std::string(Sim::integrator_type::name());
     const auto contact_time = [&](const head_on_contact& c, std::size_t a, std::size_t b) {
-        const auto& params = table(a, b).normal;
-        if constexpr (std::is_same_v<Normal, contact::hertz_viscoelastic> || std::is_same_v<Normal, contact::hertz_dashpot>)
-            return advise_time_step(c, params, max_impact_speed, steps_per_contact).contact_time;
-        else
-            return advise_time_step(c.effective_mass, params, steps_per_contact).contact_time;
+        return advise_time_step(c, table(a, b).normal, max_impact_speed, steps_per_contact).contact_time;
     };
     r.contact_time = std::numeric_limits<double>::infinity();
     const std::size_t wall = sim.boundary().wall_material();
@@ -7828,14 +7862,6 @@ struct preparation_report {
     std::vector<double> depth_errors;  ///< depth - target after each placement attempt's relaxation [m]
     double wall_seconds = 0.0;
 };
-
-/// A computed number for a message: 6 significant digits, exponent when needed (format_number
-/// gives every digit, for values the user typed).
-inline std::string format_rounded(double v) {
-    char buffer[32];
-    std::snprintf(buffer, sizeof buffer, "%.6g", v);
-    return buffer;
-}
 
 namespace detail {
 
@@ -8441,12 +8467,11 @@ inline bed load_bed(const std::filesystem::path& path) {
     const overlap_summary o = disc_overlaps(b.particles, max_bed_overlap);
     if (o.above > 0) {
         const std::uint32_t i = b.particles.id[o.first] + 1, j = b.particles.id[o.second] + 1;
-        char amount[64];
-        std::snprintf(amount, sizeof amount, "%.3g %%", 100.0 * o.worst);
+        const std::string amount = format_significant(100.0 * o.worst, 3) + " %";
         const bool same = b.particles.position[o.first] == b.particles.position[o.second];
         throw invalid_parameter(
             where, "atoms " + std::to_string(i) + " and " + std::to_string(j) +
-                       (same ? " have the same centre" : std::string(" overlap by ") + amount + " of the smaller radius") +
+                       (same ? " have the same centre" : " overlap by " + amount + " of the smaller radius") +
                        ": not a settled bed (" + std::to_string(o.above) + (o.above == 1 ? " pair overlaps" : " pairs overlap") +
                        " by more than the " + std::to_string(static_cast<int>(100.0 * max_bed_overlap)) +
                        " % a run allows)");

@@ -4,6 +4,7 @@
 // check rest at the paper's parameters. The protocol and its reasons: docs/scenario.md.
 
 #include <talus/core/error.hpp>
+#include <talus/core/format_number.hpp>
 #include <talus/core/particles.hpp>
 #include <talus/scenario/model.hpp>
 #include <talus/scenario/random.hpp>
@@ -196,14 +197,6 @@ struct preparation_report {
     std::vector<double> depth_errors;  ///< depth - target after each placement attempt's relaxation [m]
     double wall_seconds = 0.0;
 };
-
-/// A computed number for a message: 6 significant digits, exponent when needed (format_number
-/// gives every digit, for values the user typed).
-inline std::string format_rounded(double v) {
-    char buffer[32];
-    std::snprintf(buffer, sizeof buffer, "%.6g", v);
-    return buffer;
-}
 
 namespace detail {
 

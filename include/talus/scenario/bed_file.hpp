@@ -4,6 +4,7 @@
 // same particles bit for bit (talus::io guarantees exact numbers and masses).
 
 #include <talus/core/error.hpp>
+#include <talus/core/format_number.hpp>
 #include <talus/io/lammps_data.hpp>
 #include <talus/scenario/bed.hpp>
 #include <talus/scenario/model.hpp>
@@ -161,12 +162,11 @@ inline bed load_bed(const std::filesystem::path& path) {
     const overlap_summary o = disc_overlaps(b.particles, max_bed_overlap);
     if (o.above > 0) {
         const std::uint32_t i = b.particles.id[o.first] + 1, j = b.particles.id[o.second] + 1;
-        char amount[64];
-        std::snprintf(amount, sizeof amount, "%.3g %%", 100.0 * o.worst);
+        const std::string amount = format_significant(100.0 * o.worst, 3) + " %";
         const bool same = b.particles.position[o.first] == b.particles.position[o.second];
         throw invalid_parameter(
             where, "atoms " + std::to_string(i) + " and " + std::to_string(j) +
-                       (same ? " have the same centre" : std::string(" overlap by ") + amount + " of the smaller radius") +
+                       (same ? " have the same centre" : " overlap by " + amount + " of the smaller radius") +
                        ": not a settled bed (" + std::to_string(o.above) + (o.above == 1 ? " pair overlaps" : " pairs overlap") +
                        " by more than the " + std::to_string(static_cast<int>(100.0 * max_bed_overlap)) +
                        " % a run allows)");

@@ -14,6 +14,7 @@
 ///    beyond Gear's limit (5.5e-7 s for its smallest discs): spurious rotation, not a blow-up.
 
 #include <talus/core/error.hpp>
+#include <talus/core/format_number.hpp>
 #include <talus/theory/hertz.hpp>
 
 #include <cmath>
@@ -69,11 +70,7 @@ struct time_step_report {
     }
 
 private:
-    static std::string number(double v) {
-        char text[32];
-        std::snprintf(text, sizeof text, "%.3g", v);
-        return text;
-    }
+    static std::string number(double v) { return format_significant(v, 3); }
 };
 
 /// Assesses `dt` for `sim` (particles added, materials and pair parameters set): see the file
