@@ -13,6 +13,7 @@
 #include <talus/core/particles.hpp>
 #include <talus/drive/concepts.hpp>
 #include <talus/engine/health.hpp>
+#include <talus/engine/thread_partition.hpp>
 #include <talus/integrate/concepts.hpp>
 #include <talus/neighbor/concepts.hpp>
 #include <talus/neighbor/verlet_list.hpp>
@@ -491,8 +492,11 @@ private:
         }
         find_wall_candidates();
         if (threads_ > 1) {
-            if constexpr (packed_kernel) build_ranges();
-            else build_incidence();
+            if constexpr (packed_kernel)
+                partition_.build(std::span<const contact_entry>(contacts_), particles_.size(),
+                                 std::span<const std::uint32_t>(wall_candidates_), static_cast<std::size_t>(threads_));
+            else
+                incidence_.build(std::span<const contact_entry>(contacts_), particles_.size());
         }
         built_ = true;
     }
@@ -732,8 +736,8 @@ TALUS_PARALLEL_FOR(threads_)
     /// increasing contact index (the order of the serial scatter). `touching` null: all count.
     void gather_pairs(const flat_2d& a, const double* buffer, const std::uint8_t* touching) {
         const auto n = static_cast<std::ptrdiff_t>(particles_.size());
-        const std::uint32_t* start = incidence_start_.data();
-        const std::uint32_t* incident = incidence_.data();
+        const std::uint32_t* start = incidence_.start.data();
+        const std::uint32_t* incident = incidence_.incident.data();
 TALUS_PARALLEL_FOR(threads_)
         for (std::ptrdiff_t i = 0; i < n; ++i) {
             double fx = a.f[2 * i], fy = a.f[2 * i + 1], tq = a.tq[i];
@@ -773,19 +777,19 @@ TALUS_PARALLEL_FOR(threads_)
         const double history_dt = t - history_time_;
         const kinematics_view kin{predicted_.position, predicted_.velocity, predicted_.angular_velocity};
         const flat_2d a = view_2d(kin);  // the loan swaps buffers and back: the pointers stay valid
-        const std::size_t ranges = range_particle_.size() - 1;
-        range_moved_.assign(ranges, 0);
+        const std::size_t ranges = partition_.ranges();
+        partition_.moved.assign(ranges, 0);
         std::exception_ptr failure;
 TALUS_PARALLEL(threads_)
         {
             const auto stride = static_cast<std::size_t>(thread_count());
             const auto own = static_cast<std::size_t>(thread_index());
             for (std::size_t r = own; r < ranges; r += stride)
-                range_moved_[r] = *neighbors_.needs_rebuild_in(predicted_.position, axes_, range_particle_[r],
-                                                               range_particle_[r + 1]);
+                partition_.moved[r] = *neighbors_.needs_rebuild_in(predicted_.position, axes_, partition_.particle[r],
+                                                               partition_.particle[r + 1]);
             TALUS_BARRIER
             bool moved = false;
-            for (const std::uint8_t m : range_moved_) moved = moved || m;
+            for (const std::uint8_t m : partition_.moved) moved = moved || m;
             if (moved) {
                 TALUS_SINGLE
                 {
@@ -806,7 +810,7 @@ TALUS_PARALLEL(threads_)
                         TALUS_BARRIER
                     }
                     for (std::size_t r = own; r < ranges; r += stride)
-                        update(range_particle_[r], range_particle_[r + 1], 1);
+                        update(partition_.particle[r], partition_.particle[r + 1], 1);
                 }
             }
         }
@@ -817,7 +821,7 @@ TALUS_PARALLEL(threads_)
     template <bool Periodic, class Update>
     void owned_range_forces(double history_dt, const kinematics_view& kin, const Update& update) {
         const flat_2d a = view_2d(kin);
-        const std::size_t ranges = range_particle_.size() - 1;
+        const std::size_t ranges = partition_.ranges();
 TALUS_PARALLEL(threads_)
         {
             const auto stride = static_cast<std::size_t>(thread_count());
@@ -827,7 +831,7 @@ TALUS_PARALLEL(threads_)
                 if (!double_buffered()) {
                     TALUS_BARRIER
                 }
-                for (std::size_t r = own; r < ranges; r += stride) update(range_particle_[r], range_particle_[r + 1], 1);
+                for (std::size_t r = own; r < ranges; r += stride) update(partition_.particle[r], partition_.particle[r + 1], 1);
             }
         }
     }
@@ -835,16 +839,16 @@ TALUS_PARALLEL(threads_)
     template <bool Periodic>
     void range_forces(const flat_2d& a, double history_dt, const kinematics_view& kin, std::size_t r) {
         auto& p = particles_;
-        const std::size_t first = range_particle_[r], last = range_particle_[r + 1];
+        const std::size_t first = partition_.particle[r], last = partition_.particle[r + 1];
         for (std::size_t i = first; i < last; ++i) {
             p.force[i] = p.mass[i] * gravity_;
             p.torque[i] = angular_zero<angular>();
         }
-        packed_contacts<Periodic, packed_output::scatter_second>(a, incoming_start_[r], incoming_start_[r + 1],
-                                                                  incoming_.data());
-        const std::size_t begin = range_contact_[r], end = range_contact_[r + 1];
+        packed_contacts<Periodic, packed_output::scatter_second>(a, partition_.incoming_start[r], partition_.incoming_start[r + 1],
+                                                                  partition_.incoming.data());
+        const std::size_t begin = partition_.contact[r], end = partition_.contact[r + 1];
         std::size_t touched = 0;
-        if (range_touching_[r] > 0.85) {  // as add_pair_forces_2d: filter only when many do not touch
+        if (partition_.touching[r] > 0.85) {  // as add_pair_forces_2d: filter only when many do not touch
             touched = packed_contacts<Periodic, packed_output::scatter_own>(a, begin, end, nullptr, last);
         } else {
             std::uint32_t touching[packed_chunk];
@@ -855,75 +859,10 @@ TALUS_PARALLEL(threads_)
                 touched += m;
             }
         }
-        range_touching_[r] = end > begin ? static_cast<double>(touched) / static_cast<double>(end - begin) : 1.0;
-        add_wall_forces(history_dt, kin, range_wall_[r], range_wall_[r + 1]);
+        partition_.touching[r] = end > begin ? static_cast<double>(touched) / static_cast<double>(end - begin) : 1.0;
+        add_wall_forces(history_dt, kin, partition_.wall[r], partition_.wall[r + 1]);
     }
 #endif
-
-    /// The ranges of owned_range_forces: particle, contact and wall-candidate bounds per range, and
-    /// per range the contacts whose j is in it and whose i is in an earlier one, in increasing index.
-    void build_ranges() {
-        const std::size_t n = particles_.size(), count = contacts_.size();
-        const auto ranges = static_cast<std::size_t>(threads_);
-        // Work per particle: its contacts as first body (the kernel), plus a share for the reset,
-        // the walls and the Gear pass.
-        std::vector<std::uint32_t> run_start(n + 1, 0);
-        for (const auto& c : contacts_) ++run_start[c.i + 1];
-        for (std::size_t i = 0; i < n; ++i) run_start[i + 1] += run_start[i];
-        const double total = 2.0 * static_cast<double>(count) + static_cast<double>(n);
-        range_particle_.assign(ranges + 1, static_cast<std::uint32_t>(n));
-        range_particle_[0] = 0;
-        std::size_t i = 0;
-        for (std::size_t r = 1; r < ranges; ++r) {
-            const double target = total * static_cast<double>(r) / static_cast<double>(ranges);
-            while (i < n && 2.0 * run_start[i] + static_cast<double>(i) < target) ++i;
-            range_particle_[r] = static_cast<std::uint32_t>(i);
-        }
-        range_contact_.resize(ranges + 1);
-        range_wall_.resize(ranges + 1);
-        for (std::size_t r = 0; r <= ranges; ++r) {
-            range_contact_[r] = run_start[range_particle_[r]];
-            range_wall_[r] = static_cast<std::uint32_t>(
-                std::lower_bound(wall_candidates_.begin(), wall_candidates_.end(), range_particle_[r]) -
-                wall_candidates_.begin());
-        }
-        const auto range_of = [&](std::uint32_t particle) {
-            return static_cast<std::size_t>(
-                std::upper_bound(range_particle_.begin(), range_particle_.end(), particle) - range_particle_.begin() - 1);
-        };
-        incoming_start_.assign(ranges + 1, 0);
-        std::vector<std::uint32_t> crossing;  // (contact, range of j) of contacts that cross
-        for (std::size_t r = 0; r < ranges; ++r)
-            for (std::size_t k = range_contact_[r]; k < range_contact_[r + 1]; ++k)
-                if (contacts_[k].j >= range_particle_[r + 1]) {
-                    const std::size_t to = range_of(contacts_[k].j);
-                    crossing.push_back(static_cast<std::uint32_t>(k));
-                    crossing.push_back(static_cast<std::uint32_t>(to));
-                    ++incoming_start_[to + 1];
-                }
-        for (std::size_t r = 0; r < ranges; ++r) incoming_start_[r + 1] += incoming_start_[r];
-        incoming_.resize(incoming_start_[ranges]);
-        std::vector<std::uint32_t> fill(incoming_start_.begin(), incoming_start_.end() - 1);
-        for (std::size_t m = 0; m < crossing.size(); m += 2) incoming_[fill[crossing[m + 1]]++] = crossing[m];
-        range_touching_.assign(ranges, 0.0);
-    }
-
-    /// For each particle, its contacts in increasing index (bit 0: it is the second body).
-    void build_incidence() {
-        const std::size_t n = particles_.size();
-        incidence_start_.assign(n + 1, 0);
-        for (const auto& c : contacts_) {
-            ++incidence_start_[c.i + 1];
-            ++incidence_start_[c.j + 1];
-        }
-        for (std::size_t i = 0; i < n; ++i) incidence_start_[i + 1] += incidence_start_[i];
-        incidence_.resize(2 * contacts_.size());
-        std::vector<std::uint32_t> fill(incidence_start_.begin(), incidence_start_.end() - 1);
-        for (std::size_t k = 0; k < contacts_.size(); ++k) {
-            incidence_[fill[contacts_[k].i]++] = static_cast<std::uint32_t>(k << 1);
-            incidence_[fill[contacts_[k].j]++] = static_cast<std::uint32_t>((k << 1) | 1u);
-        }
-    }
 
     void add_wall_forces(double history_dt, const kinematics_view& kin) {
         if constexpr (has_history) wall_pending_.assign(particles_.size() * boundary_.wall_count(), history_type{});
@@ -986,11 +925,8 @@ TALUS_PARALLEL(threads_)
     std::vector<double> pair_buffer_;
     double touching_fraction_ = 0.0;  ///< touching / candidate pairs at the last 1-thread evaluation
     std::vector<std::uint8_t> touching_;
-    std::vector<std::uint32_t> incidence_start_, incidence_;
-    // owned_range_forces: bounds per range (size threads + 1), contacts reaching into each range.
-    std::vector<std::uint32_t> range_particle_, range_contact_, range_wall_, incoming_start_, incoming_;
-    std::vector<double> range_touching_;
-    std::vector<std::uint8_t> range_moved_;  ///< step_region: range moved beyond half the skin  ///< touching / candidate pairs per range, last evaluation
+    engine::contact_incidence incidence_;  ///< the buffered gather (kernels other than packed)
+    engine::thread_partition partition_;   ///< owned_range_forces (the packed kernel on several threads)
     int threads_ = 1;
     periodic_axes axes_{};
     double dt_ = 0.0, start_time_ = 0.0, time_ = 0.0, history_time_ = 0.0;

@@ -14,6 +14,7 @@
 #include <talus/drive/drivers.hpp>
 #include <talus/drive/impose.hpp>
 #include <talus/engine/health.hpp>
+#include <talus/engine/thread_partition.hpp>
 #include <talus/integrate/gear.hpp>
 #include <talus/integrate/odeint.hpp>
 #include <talus/integrate/verlet_implicit_friction.hpp>

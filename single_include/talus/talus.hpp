@@ -1742,6 +1742,103 @@ std::string health_problem(const particle_set<Space>& p, std::span<const Contact
 }  // namespace talus::engine
 // ---- end talus/engine/health.hpp ----
 
+// ---- begin talus/engine/thread_partition.hpp ----
+// How several threads share the pair forces without changing a bit: contiguous particle ranges
+// with the contacts that cross them (the packed kernel), or each particle's contacts in
+// increasing index (the buffered gather of the other kernels). docs/architecture.md,
+// "Determinism and threads".
+
+namespace talus::engine {
+
+/// The particles cut into contiguous ranges, one per thread, with about equal work. A range's
+/// thread resets its particles' forces, adds the shares of the contacts that reach into it from
+/// earlier ranges (`incoming`: j here, i before, in increasing index), scatters its own contacts
+/// (i here) and adds its wall candidates; so every particle sums its terms in increasing contact
+/// index, the order of the one-thread scatter. Bounds per range r are [x[r], x[r + 1]).
+struct thread_partition {
+    std::vector<std::uint32_t> particle;        ///< particle bounds (ranges + 1)
+    std::vector<std::uint32_t> contact;         ///< bounds of the contacts whose i is in the range
+    std::vector<std::uint32_t> wall;            ///< bounds in the wall candidates
+    std::vector<std::uint32_t> incoming_start;  ///< bounds in `incoming` of the contacts reaching in
+    std::vector<std::uint32_t> incoming;        ///< contacts with j in the range and i before it
+    std::vector<double> touching;               ///< touching / candidate pairs per range, last evaluation
+    std::vector<std::uint8_t> moved;            ///< a range moved beyond half the skin (one step's check)
+
+    std::size_t ranges() const noexcept { return particle.empty() ? 0 : particle.size() - 1; }
+
+    /// `contacts` sorted by (i, j) (members i, j); `wall_candidates` sorted particle indices.
+    /// Work per particle: its contacts as first body, plus a share for the reset, the walls and
+    /// the integrator's pass.
+    template <class Contact>
+    void build(std::span<const Contact> contacts, std::size_t particle_count, std::span<const std::uint32_t> wall_candidates,
+               std::size_t range_count) {
+        const std::size_t n = particle_count, count = contacts.size();
+        std::vector<std::uint32_t> run_start(n + 1, 0);
+        for (const auto& c : contacts) ++run_start[c.i + 1];
+        for (std::size_t i = 0; i < n; ++i) run_start[i + 1] += run_start[i];
+        const double total = 2.0 * static_cast<double>(count) + static_cast<double>(n);
+        particle.assign(range_count + 1, static_cast<std::uint32_t>(n));
+        particle[0] = 0;
+        std::size_t i = 0;
+        for (std::size_t r = 1; r < range_count; ++r) {
+            const double target = total * static_cast<double>(r) / static_cast<double>(range_count);
+            while (i < n && 2.0 * run_start[i] + static_cast<double>(i) < target) ++i;
+            particle[r] = static_cast<std::uint32_t>(i);
+        }
+        contact.resize(range_count + 1);
+        wall.resize(range_count + 1);
+        for (std::size_t r = 0; r <= range_count; ++r) {
+            contact[r] = run_start[particle[r]];
+            wall[r] = static_cast<std::uint32_t>(std::lower_bound(wall_candidates.begin(), wall_candidates.end(), particle[r]) -
+                                                 wall_candidates.begin());
+        }
+        const auto range_of = [&](std::uint32_t p) {
+            return static_cast<std::size_t>(std::upper_bound(particle.begin(), particle.end(), p) - particle.begin() - 1);
+        };
+        incoming_start.assign(range_count + 1, 0);
+        std::vector<std::uint32_t> crossing;  // (contact, range of j) of contacts that cross
+        for (std::size_t r = 0; r < range_count; ++r)
+            for (std::size_t k = contact[r]; k < contact[r + 1]; ++k)
+                if (contacts[k].j >= particle[r + 1]) {
+                    const std::size_t to = range_of(contacts[k].j);
+                    crossing.push_back(static_cast<std::uint32_t>(k));
+                    crossing.push_back(static_cast<std::uint32_t>(to));
+                    ++incoming_start[to + 1];
+                }
+        for (std::size_t r = 0; r < range_count; ++r) incoming_start[r + 1] += incoming_start[r];
+        incoming.resize(incoming_start[range_count]);
+        std::vector<std::uint32_t> fill(incoming_start.begin(), incoming_start.end() - 1);
+        for (std::size_t m = 0; m < crossing.size(); m += 2) incoming[fill[crossing[m + 1]]++] = crossing[m];
+        touching.assign(range_count, 0.0);
+    }
+};
+
+/// For each particle, its contacts in increasing index (bit 0 of an entry: it is the second body):
+/// the gather of buffered pair results sums them in the order of the one-thread scatter.
+struct contact_incidence {
+    std::vector<std::uint32_t> start;     ///< bounds per particle (particles + 1)
+    std::vector<std::uint32_t> incident;  ///< (contact << 1) | second
+
+    template <class Contact>
+    void build(std::span<const Contact> contacts, std::size_t particle_count) {
+        start.assign(particle_count + 1, 0);
+        for (const auto& c : contacts) {
+            ++start[c.i + 1];
+            ++start[c.j + 1];
+        }
+        for (std::size_t i = 0; i < particle_count; ++i) start[i + 1] += start[i];
+        incident.resize(2 * contacts.size());
+        std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+        for (std::size_t k = 0; k < contacts.size(); ++k) {
+            incident[fill[contacts[k].i]++] = static_cast<std::uint32_t>(k << 1);
+            incident[fill[contacts[k].j]++] = static_cast<std::uint32_t>((k << 1) | 1u);
+        }
+    }
+};
+
+}  // namespace talus::engine
+// ---- end talus/engine/thread_partition.hpp ----
+
 // ---- begin talus/integrate/gear.hpp ----
 // Gear predictor-corrector, 6 values (5th order), for second-order equations of motion.
 // Coefficients and the measured convergence order: docs/model.md.
@@ -6172,8 +6269,11 @@ private:
         }
         find_wall_candidates();
         if (threads_ > 1) {
-            if constexpr (packed_kernel) build_ranges();
-            else build_incidence();
+            if constexpr (packed_kernel)
+                partition_.build(std::span<const contact_entry>(contacts_), particles_.size(),
+                                 std::span<const std::uint32_t>(wall_candidates_), static_cast<std::size_t>(threads_));
+            else
+                incidence_.build(std::span<const contact_entry>(contacts_), particles_.size());
         }
         built_ = true;
     }
@@ -6413,8 +6513,8 @@ TALUS_PARALLEL_FOR(threads_)
     /// increasing contact index (the order of the serial scatter). `touching` null: all count.
     void gather_pairs(const flat_2d& a, const double* buffer, const std::uint8_t* touching) {
         const auto n = static_cast<std::ptrdiff_t>(particles_.size());
-        const std::uint32_t* start = incidence_start_.data();
-        const std::uint32_t* incident = incidence_.data();
+        const std::uint32_t* start = incidence_.start.data();
+        const std::uint32_t* incident = incidence_.incident.data();
 TALUS_PARALLEL_FOR(threads_)
         for (std::ptrdiff_t i = 0; i < n; ++i) {
             double fx = a.f[2 * i], fy = a.f[2 * i + 1], tq = a.tq[i];
@@ -6454,19 +6554,19 @@ TALUS_PARALLEL_FOR(threads_)
         const double history_dt = t - history_time_;
         const kinematics_view kin{predicted_.position, predicted_.velocity, predicted_.angular_velocity};
         const flat_2d a = view_2d(kin);  // the loan swaps buffers and back: the pointers stay valid
-        const std::size_t ranges = range_particle_.size() - 1;
-        range_moved_.assign(ranges, 0);
+        const std::size_t ranges = partition_.ranges();
+        partition_.moved.assign(ranges, 0);
         std::exception_ptr failure;
 TALUS_PARALLEL(threads_)
         {
             const auto stride = static_cast<std::size_t>(thread_count());
             const auto own = static_cast<std::size_t>(thread_index());
             for (std::size_t r = own; r < ranges; r += stride)
-                range_moved_[r] = *neighbors_.needs_rebuild_in(predicted_.position, axes_, range_particle_[r],
-                                                               range_particle_[r + 1]);
+                partition_.moved[r] = *neighbors_.needs_rebuild_in(predicted_.position, axes_, partition_.particle[r],
+                                                               partition_.particle[r + 1]);
             TALUS_BARRIER
             bool moved = false;
-            for (const std::uint8_t m : range_moved_) moved = moved || m;
+            for (const std::uint8_t m : partition_.moved) moved = moved || m;
             if (moved) {
                 TALUS_SINGLE
                 {
@@ -6487,7 +6587,7 @@ TALUS_PARALLEL(threads_)
                         TALUS_BARRIER
                     }
                     for (std::size_t r = own; r < ranges; r += stride)
-                        update(range_particle_[r], range_particle_[r + 1], 1);
+                        update(partition_.particle[r], partition_.particle[r + 1], 1);
                 }
             }
         }
@@ -6498,7 +6598,7 @@ TALUS_PARALLEL(threads_)
     template <bool Periodic, class Update>
     void owned_range_forces(double history_dt, const kinematics_view& kin, const Update& update) {
         const flat_2d a = view_2d(kin);
-        const std::size_t ranges = range_particle_.size() - 1;
+        const std::size_t ranges = partition_.ranges();
 TALUS_PARALLEL(threads_)
         {
             const auto stride = static_cast<std::size_t>(thread_count());
@@ -6508,7 +6608,7 @@ TALUS_PARALLEL(threads_)
                 if (!double_buffered()) {
                     TALUS_BARRIER
                 }
-                for (std::size_t r = own; r < ranges; r += stride) update(range_particle_[r], range_particle_[r + 1], 1);
+                for (std::size_t r = own; r < ranges; r += stride) update(partition_.particle[r], partition_.particle[r + 1], 1);
             }
         }
     }
@@ -6516,16 +6616,16 @@ TALUS_PARALLEL(threads_)
     template <bool Periodic>
     void range_forces(const flat_2d& a, double history_dt, const kinematics_view& kin, std::size_t r) {
         auto& p = particles_;
-        const std::size_t first = range_particle_[r], last = range_particle_[r + 1];
+        const std::size_t first = partition_.particle[r], last = partition_.particle[r + 1];
         for (std::size_t i = first; i < last; ++i) {
             p.force[i] = p.mass[i] * gravity_;
             p.torque[i] = angular_zero<angular>();
         }
-        packed_contacts<Periodic, packed_output::scatter_second>(a, incoming_start_[r], incoming_start_[r + 1],
-                                                                  incoming_.data());
-        const std::size_t begin = range_contact_[r], end = range_contact_[r + 1];
+        packed_contacts<Periodic, packed_output::scatter_second>(a, partition_.incoming_start[r], partition_.incoming_start[r + 1],
+                                                                  partition_.incoming.data());
+        const std::size_t begin = partition_.contact[r], end = partition_.contact[r + 1];
         std::size_t touched = 0;
-        if (range_touching_[r] > 0.85) {  // as add_pair_forces_2d: filter only when many do not touch
+        if (partition_.touching[r] > 0.85) {  // as add_pair_forces_2d: filter only when many do not touch
             touched = packed_contacts<Periodic, packed_output::scatter_own>(a, begin, end, nullptr, last);
         } else {
             std::uint32_t touching[packed_chunk];
@@ -6536,75 +6636,10 @@ TALUS_PARALLEL(threads_)
                 touched += m;
             }
         }
-        range_touching_[r] = end > begin ? static_cast<double>(touched) / static_cast<double>(end - begin) : 1.0;
-        add_wall_forces(history_dt, kin, range_wall_[r], range_wall_[r + 1]);
+        partition_.touching[r] = end > begin ? static_cast<double>(touched) / static_cast<double>(end - begin) : 1.0;
+        add_wall_forces(history_dt, kin, partition_.wall[r], partition_.wall[r + 1]);
     }
 #endif
-
-    /// The ranges of owned_range_forces: particle, contact and wall-candidate bounds per range, and
-    /// per range the contacts whose j is in it and whose i is in an earlier one, in increasing index.
-    void build_ranges() {
-        const std::size_t n = particles_.size(), count = contacts_.size();
-        const auto ranges = static_cast<std::size_t>(threads_);
-        // Work per particle: its contacts as first body (the kernel), plus a share for the reset,
-        // the walls and the Gear pass.
-        std::vector<std::uint32_t> run_start(n + 1, 0);
-        for (const auto& c : contacts_) ++run_start[c.i + 1];
-        for (std::size_t i = 0; i < n; ++i) run_start[i + 1] += run_start[i];
-        const double total = 2.0 * static_cast<double>(count) + static_cast<double>(n);
-        range_particle_.assign(ranges + 1, static_cast<std::uint32_t>(n));
-        range_particle_[0] = 0;
-        std::size_t i = 0;
-        for (std::size_t r = 1; r < ranges; ++r) {
-            const double target = total * static_cast<double>(r) / static_cast<double>(ranges);
-            while (i < n && 2.0 * run_start[i] + static_cast<double>(i) < target) ++i;
-            range_particle_[r] = static_cast<std::uint32_t>(i);
-        }
-        range_contact_.resize(ranges + 1);
-        range_wall_.resize(ranges + 1);
-        for (std::size_t r = 0; r <= ranges; ++r) {
-            range_contact_[r] = run_start[range_particle_[r]];
-            range_wall_[r] = static_cast<std::uint32_t>(
-                std::lower_bound(wall_candidates_.begin(), wall_candidates_.end(), range_particle_[r]) -
-                wall_candidates_.begin());
-        }
-        const auto range_of = [&](std::uint32_t particle) {
-            return static_cast<std::size_t>(
-                std::upper_bound(range_particle_.begin(), range_particle_.end(), particle) - range_particle_.begin() - 1);
-        };
-        incoming_start_.assign(ranges + 1, 0);
-        std::vector<std::uint32_t> crossing;  // (contact, range of j) of contacts that cross
-        for (std::size_t r = 0; r < ranges; ++r)
-            for (std::size_t k = range_contact_[r]; k < range_contact_[r + 1]; ++k)
-                if (contacts_[k].j >= range_particle_[r + 1]) {
-                    const std::size_t to = range_of(contacts_[k].j);
-                    crossing.push_back(static_cast<std::uint32_t>(k));
-                    crossing.push_back(static_cast<std::uint32_t>(to));
-                    ++incoming_start_[to + 1];
-                }
-        for (std::size_t r = 0; r < ranges; ++r) incoming_start_[r + 1] += incoming_start_[r];
-        incoming_.resize(incoming_start_[ranges]);
-        std::vector<std::uint32_t> fill(incoming_start_.begin(), incoming_start_.end() - 1);
-        for (std::size_t m = 0; m < crossing.size(); m += 2) incoming_[fill[crossing[m + 1]]++] = crossing[m];
-        range_touching_.assign(ranges, 0.0);
-    }
-
-    /// For each particle, its contacts in increasing index (bit 0: it is the second body).
-    void build_incidence() {
-        const std::size_t n = particles_.size();
-        incidence_start_.assign(n + 1, 0);
-        for (const auto& c : contacts_) {
-            ++incidence_start_[c.i + 1];
-            ++incidence_start_[c.j + 1];
-        }
-        for (std::size_t i = 0; i < n; ++i) incidence_start_[i + 1] += incidence_start_[i];
-        incidence_.resize(2 * contacts_.size());
-        std::vector<std::uint32_t> fill(incidence_start_.begin(), incidence_start_.end() - 1);
-        for (std::size_t k = 0; k < contacts_.size(); ++k) {
-            incidence_[fill[contacts_[k].i]++] = static_cast<std::uint32_t>(k << 1);
-            incidence_[fill[contacts_[k].j]++] = static_cast<std::uint32_t>((k << 1) | 1u);
-        }
-    }
 
     void add_wall_forces(double history_dt, const kinematics_view& kin) {
         if constexpr (has_history) wall_pending_.assign(particles_.size() * boundary_.wall_count(), history_type{});
@@ -6667,11 +6702,8 @@ TALUS_PARALLEL(threads_)
     std::vector<double> pair_buffer_;
     double touching_fraction_ = 0.0;  ///< touching / candidate pairs at the last 1-thread evaluation
     std::vector<std::uint8_t> touching_;
-    std::vector<std::uint32_t> incidence_start_, incidence_;
-    // owned_range_forces: bounds per range (size threads + 1), contacts reaching into each range.
-    std::vector<std::uint32_t> range_particle_, range_contact_, range_wall_, incoming_start_, incoming_;
-    std::vector<double> range_touching_;
-    std::vector<std::uint8_t> range_moved_;  ///< step_region: range moved beyond half the skin  ///< touching / candidate pairs per range, last evaluation
+    engine::contact_incidence incidence_;  ///< the buffered gather (kernels other than packed)
+    engine::thread_partition partition_;   ///< owned_range_forces (the packed kernel on several threads)
     int threads_ = 1;
     periodic_axes axes_{};
     double dt_ = 0.0, start_time_ = 0.0, time_ = 0.0, history_time_ = 0.0;
