@@ -1,28 +1,9 @@
-find_package(CLI11 REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
-find_package(OpenMP)
-# One program (intruder_app.hpp) for two motions: each main names its simulation type. intruder is
-# the paper's oscillation (main.cpp here); drag drags the intruder one way (examples/drag/main.cpp).
-foreach(program IN ITEMS intruder drag)
-  if(program STREQUAL "intruder")
-    add_executable(${program} main.cpp)
-  else()
-    add_executable(${program} ${PROJECT_SOURCE_DIR}/examples/drag/main.cpp)
-  endif()
-  target_link_libraries(${program} PRIVATE talus::talus CLI11::CLI11 nlohmann_json::nlohmann_json)
-  if(OpenMP_CXX_FOUND)
-    target_link_libraries(${program} PRIVATE OpenMP::OpenMP_CXX)
-  endif()
-  # The program finds its plotting script relative to itself (override with INTRUDER_PLOT_SCRIPT):
-  # bin/../share/talus, in the build tree as installed.
-  file(RELATIVE_PATH script_dir ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/talus)
-  target_compile_definitions(${program} PRIVATE INTRUDER_SCRIPT_DIR="${script_dir}")
-  set_target_properties(${program} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR})
-endforeach()
+# The paper's oscillating intruder (main.cpp); examples/drag is the same program dragging it.
+talus_intruder_program(intruder main.cpp)
+# The plotting scripts both programs call, in share/talus (build tree and install).
 set(intruder_scripts ${PROJECT_SOURCE_DIR}/tools/plot_intruder.py ${PROJECT_SOURCE_DIR}/tools/talus_figures.py)
 foreach(script IN LISTS intruder_scripts)
   get_filename_component(name ${script} NAME)
   configure_file(${script} ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/talus/${name} COPYONLY)
 endforeach()
-install(TARGETS intruder drag RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${intruder_scripts} DESTINATION ${CMAKE_INSTALL_DATADIR}/talus)
