@@ -345,6 +345,35 @@ def lammps_section(v):
                 difference(small, lammps_rates("lammps600/A4_f20/lammps-dt2.5e-7"))))
     else:
         v["lammps_talus_dt"] = ""
+    lammps_3000(v)
+
+
+def lammps_3000(v):
+    """Item 5 on a bed of a few thousand discs: 3,000 discs, LAMMPS at its converged 2.5e-7 s."""
+    lines = ["| point (A, f) | talus, paper's law | talus, LAMMPS's law | LAMMPS 2.5e-7 s | LAMMPS - talus, same law | "
+             "law's effect in talus |", "|---|---|---|---|---|---|"]
+    zs = []
+    for A, f in ((1, 2.5), (2, 10), (4, 20)):
+        base = "lammps3000/A%g_f%g" % (A, f)
+        if not os.path.isdir(os.path.join(SCIENCE, base)):
+            continue
+        tp, tl = one(base + "/talus", A, f), one(base + "/talus-lammps-granular", A, f)
+        lm = lammps_rates(base + "/lammps-dt2.5e-7")
+        (ml, sl), (mt, st) = mean_se(lm), mean_se(tl)
+        zs.append((point(A, f), (ml - mt) / math.hypot(sl, st)))
+        lines.append("| %s | %s (%d) | %s (%d) | %s (%d) | %s | %s |" % (
+            point(A, f), ensemble(tp), len(tp), ensemble(tl), len(tl), ensemble(lm), len(lm), difference(tl, lm),
+            difference(tp, tl)))
+    v["_lammps3000_z"] = zs
+    if not zs:
+        v["lammps3000_table"] = ""
+        v["lammps3000_verdict"] = "The 3,000-disc comparison is not in yet."
+        return
+    v["lammps3000_table"] = "\n".join(lines)
+    agree = sum(1 for _, z in zs if abs(z) < 2.0)
+    v["lammps3000_verdict"] = (
+        "On the same law the codes agree within two combined errors at %d of %d points (z = %s)." % (
+            agree, len(zs), ", ".join("%+.1f at %s" % (z, pt) for pt, z in zs)))
 
 
 def crossing_of(points):
@@ -655,11 +684,16 @@ def conclusion(v):
                  "none of f0, A omega0 and A omega0² is constant along it" if not kept else
                  "of f0, A omega0 and A omega0² only %s is consistent with constant along it" % " and ".join(kept))]
     z = v.get("_lammps_z", [])
+    z3 = v.get("_lammps3000_z", [])
     if z:
-        lines.append("The code is not the cause as far as an established code can tell: on the same law LAMMPS agrees "
-                     "within two combined errors at %d of %d points of the 600-disc bed (largest |z| = %.1f; the "
-                     "LAMMPS section has that point at a smaller step)." % (
-                         sum(1 for _, x in z if abs(x) < 2.0), len(z), max(abs(x) for _, x in z)))
+        beds = [(z3, "3,000-disc")] if z3 else []
+        beds.append((z, "600-disc"))
+        agreement = ["%d of %d points of the %s bed (largest |z| = %.1f)" % (
+            sum(1 for _, x in zs if abs(x) < 2.0), len(zs), name, max(abs(x) for _, x in zs)) for zs, name in beds]
+        deciding = z3 or z  # the larger bed when it is in
+        lines.append("%s: on the same law LAMMPS agrees within two combined errors at %s." % (
+            "The code is not the cause as far as an established code can tell" if all(abs(x) < 2.0 for _, x in deciding)
+            else "An established code does not clear the code of a part in it", " and at ".join(agreement)))
     gear_label = "Gear at the paper's 1e-6 s"
     full_z = v.get("_gear_full_z", [])
     carried = None  # does the 6,000-disc bed's shift by Gear's step hold on the full bed?
