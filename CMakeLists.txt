@@ -62,6 +62,14 @@ if(PROJECT_IS_TOP_LEVEL)
     target_link_libraries(talus_headers INTERFACE talus::talus)
   endif()
 
+  # The API reference: `cmake --build build --target docs` (doxygen; the tests build it too).
+  configure_file(docs/Doxyfile.in ${PROJECT_BINARY_DIR}/docs/Doxyfile @ONLY)
+  find_package(Doxygen QUIET)
+  if(DOXYGEN_FOUND)
+    add_custom_target(docs COMMAND Doxygen::doxygen ${PROJECT_BINARY_DIR}/docs/Doxyfile
+                      COMMENT "API reference: ${PROJECT_BINARY_DIR}/docs/api/html/index.html" VERBATIM)
+  endif()
+
   if(TALUS_BUILD_TESTS)
     enable_testing()
     add_subdirectory(tests)

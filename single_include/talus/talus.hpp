@@ -15,7 +15,8 @@
 // Axis-aligned containers: flat walls on chosen faces, optionally periodic axes.
 
 // ---- begin talus/boundary/concepts.hpp ----
-/// \file Boundary concept.
+/// \file
+/// Boundary concept.
 ///
 /// ## Boundary
 /// Walls are planes that touch particles through the same contact law as particle pairs, the
@@ -283,7 +284,8 @@ public:
 // Cundall-Strack tangential spring with viscous damping and a Coulomb cap (contact history).
 
 // ---- begin talus/contact/concepts.hpp ----
-/// \file Contact-law concepts.
+/// \file
+/// Contact-law concepts.
 ///
 /// A contact force is split into a *normal law* and a *tangential law*; `contact::model<N, T>`
 /// composes any normal law with any tangential law. Geometry (overlap, normal, relative
@@ -674,7 +676,8 @@ struct linear_spring_dashpot {
 // whether its model's kernel is a kernels::packed_2d_kernel.
 
 // ---- begin talus/contact/kernels/kernel.hpp ----
-/// \file Contact kernels: how the engine evaluates a contact model's pair forces.
+/// \file
+/// Contact kernels: how the engine evaluates a contact model's pair forces.
 ///
 /// A contact model names its kernel (`Model::kernel`; `contact::model<N, T>` takes
 /// `kernel_for<N, T>::type`); `kernel_of<Model>` is it, or `kernels::generic` for a model that
@@ -1242,7 +1245,8 @@ struct model {
 // Drivers: none, fixed particles, prescribed velocity on chosen degrees of freedom.
 
 // ---- begin talus/drive/concepts.hpp ----
-/// \file Driver concept.
+/// \file
+/// Driver concept.
 ///
 /// ## Driver
 /// A driver prescribes the motion of chosen degrees of freedom; every other degree of freedom is
@@ -1276,7 +1280,8 @@ struct model {
 // Spatial dimension as a type: vector types and the 2D/3D cross products used by contact laws.
 
 // ---- begin talus/core/concepts.hpp ----
-/// \file Space concept.
+/// \file
+/// Space concept.
 ///
 /// ## Space
 /// The space particles live in: its dimension and the types of positions and rotations. Every
@@ -1887,7 +1892,8 @@ inline int thread_count() noexcept {
 // ---- end talus/core/parallel.hpp ----
 
 // ---- begin talus/integrate/concepts.hpp ----
-/// \file Integrator concept and the system interface integrators drive.
+/// \file
+/// Integrator concept and the system interface integrators drive.
 ///
 /// ## DemSystem (what an integrator may call; `simulation` models it)
 /// - `s.particles()` -> `particle_set<Space>&`      state read and written by the integrator
@@ -5169,7 +5175,7 @@ inline void write_base64(std::ostream& out, const unsigned char* data, std::size
     }
 }
 
-/// Writes one <DataArray>: `values` holds components * tuples numbers of type T.
+/// Writes one `<DataArray>`: `values` holds components * tuples numbers of type T.
 template <class T>
 void write_vtk_array(std::ostream& out, const char* vtk_type, const char* name, int components, const std::vector<T>& values,
                      const vtk_options& options, const char* indent = "        ") {
@@ -5358,7 +5364,8 @@ private:
 // O(N^2) neighbour search: the reference every other search is tested against.
 
 // ---- begin talus/neighbor/concepts.hpp ----
-/// \file Neighbour-search concept.
+/// \file
+/// Neighbour-search concept.
 ///
 /// ## NeighborSearch
 /// Produces the candidate contact pairs: every (i, j), i < j, whose surfaces are closer than
@@ -6960,7 +6967,8 @@ inline std::vector<amplitude_threshold> estimate_rise_frequency_by_amplitude(con
 // ---- end talus/theory/cavity.hpp ----
 
 // ---- begin talus/theory/hertz.hpp ----
-/// \file Closed-form and reference results for one head-on contact: Hertz duration and overlap,
+/// \file
+/// Closed-form and reference results for one head-on contact: Hertz duration and overlap,
 /// the restitution coefficient of the viscoelastic (Brilliantov) law, the Rayleigh time and a
 /// time-step advisor. Derivations, sources and measured numbers: docs/model.md.
 ///
@@ -7345,7 +7353,8 @@ time_step_advice advise_time_step(const head_on_contact& c, const Parameters& p,
 // ---- end talus/theory/hertz.hpp ----
 
 // ---- begin talus/theory/time_step.hpp ----
-/// \file Is a time step safe for a simulation? Two criteria (docs/model.md, "Time step"):
+/// \file
+/// Is a time step safe for a simulation? Two criteria (docs/model.md, "Time step"):
 ///
 /// 1. Contact resolution (refused when violated): the shortest expected contact, the head-on
 ///    collision of the smallest particles of each pair of materials present (and of each against
@@ -8541,7 +8550,7 @@ struct drive_spec {
     double max_overlap_fraction = 0.9;
     int threads = 1;
 
-    /// The fields every motion uses; intruder_motion<P>::validate checks the motion's own.
+    /// The fields every motion uses; `intruder_motion<P>::validate` checks the motion's own.
     void validate() const {
         require_non_negative("duration", duration);
         require_positive("dt", dt);

@@ -1,5 +1,6 @@
 #pragma once
-/// \file Boundary concept.
+/// \file
+/// Boundary concept.
 ///
 /// ## Boundary
 /// Walls are planes that touch particles through the same contact law as particle pairs, the

@@ -1,5 +1,6 @@
 #pragma once
-/// \file Contact-law concepts.
+/// \file
+/// Contact-law concepts.
 ///
 /// A contact force is split into a *normal law* and a *tangential law*; `contact::model<N, T>`
 /// composes any normal law with any tangential law. Geometry (overlap, normal, relative

@@ -1,5 +1,6 @@
 #pragma once
-/// \file Space concept.
+/// \file
+/// Space concept.
 ///
 /// ## Space
 /// The space particles live in: its dimension and the types of positions and rotations. Every

@@ -1,5 +1,6 @@
 #pragma once
-/// \file Driver concept.
+/// \file
+/// Driver concept.
 ///
 /// ## Driver
 /// A driver prescribes the motion of chosen degrees of freedom; every other degree of freedom is

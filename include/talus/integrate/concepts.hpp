@@ -1,5 +1,6 @@
 #pragma once
-/// \file Integrator concept and the system interface integrators drive.
+/// \file
+/// Integrator concept and the system interface integrators drive.
 ///
 /// ## DemSystem (what an integrator may call; `simulation` models it)
 /// - `s.particles()` -> `particle_set<Space>&`      state read and written by the integrator

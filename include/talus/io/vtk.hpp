@@ -53,7 +53,7 @@ inline void write_base64(std::ostream& out, const unsigned char* data, std::size
     }
 }
 
-/// Writes one <DataArray>: `values` holds components * tuples numbers of type T.
+/// Writes one `<DataArray>`: `values` holds components * tuples numbers of type T.
 template <class T>
 void write_vtk_array(std::ostream& out, const char* vtk_type, const char* name, int components, const std::vector<T>& values,
                      const vtk_options& options, const char* indent = "        ") {

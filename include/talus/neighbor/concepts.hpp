@@ -1,5 +1,6 @@
 #pragma once
-/// \file Neighbour-search concept.
+/// \file
+/// Neighbour-search concept.
 ///
 /// ## NeighborSearch
 /// Produces the candidate contact pairs: every (i, j), i < j, whose surfaces are closer than

@@ -49,7 +49,7 @@ struct drive_spec {
     double max_overlap_fraction = 0.9;
     int threads = 1;
 
-    /// The fields every motion uses; intruder_motion<P>::validate checks the motion's own.
+    /// The fields every motion uses; `intruder_motion<P>::validate` checks the motion's own.
     void validate() const {
         require_non_negative("duration", duration);
         require_positive("dt", dt);

@@ -1,5 +1,6 @@
 #pragma once
-/// \file Closed-form and reference results for one head-on contact: Hertz duration and overlap,
+/// \file
+/// Closed-form and reference results for one head-on contact: Hertz duration and overlap,
 /// the restitution coefficient of the viscoelastic (Brilliantov) law, the Rayleigh time and a
 /// time-step advisor. Derivations, sources and measured numbers: docs/model.md.
 ///

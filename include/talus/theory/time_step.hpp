@@ -1,5 +1,6 @@
 #pragma once
-/// \file Is a time step safe for a simulation? Two criteria (docs/model.md, "Time step"):
+/// \file
+/// Is a time step safe for a simulation? Two criteria (docs/model.md, "Time step"):
 ///
 /// 1. Contact resolution (refused when violated): the shortest expected contact, the head-on
 ///    collision of the smallest particles of each pair of materials present (and of each against

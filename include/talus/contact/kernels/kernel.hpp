@@ -1,5 +1,6 @@
 #pragma once
-/// \file Contact kernels: how the engine evaluates a contact model's pair forces.
+/// \file
+/// Contact kernels: how the engine evaluates a contact model's pair forces.
 ///
 /// A contact model names its kernel (`Model::kernel`; `contact::model<N, T>` takes
 /// `kernel_for<N, T>::type`); `kernel_of<Model>` is it, or `kernels::generic` for a model that
