@@ -7985,6 +7985,28 @@ inline void require_finite_energy(double energy_per_particle, std::string_view s
                                  format_rounded(time) + " s");
 }
 
+/// The loop every bed stage runs: `check_every` of simulated time at a time (the last chunk cut
+/// at `total` steps), the kinetic energy per particle reported (`target` beside it) and checked
+/// finite after each chunk; `keep_going(energy)` false ends it. Returns the steps taken.
+template <class Undriven, class KeepGoing>
+std::uint64_t chunked_stage(Undriven& sim, double dt, double check_every, std::uint64_t total, double target,
+                            std::string_view stage, const settle_observer& observe, KeepGoing&& keep_going) {
+    sim.initialize(dt);
+    const auto check = static_cast<std::uint64_t>(std::max(1.0, std::round(check_every / dt)));
+    const double n = static_cast<double>(sim.particles().size());
+    std::uint64_t steps = 0;
+    while (steps < total) {
+        const std::uint64_t chunk = std::min(check, total - steps);
+        sim.run(chunk);
+        steps += chunk;
+        const double e = sim.kinetic_energy() / n;
+        if (observe) observe({stage, sim.time(), e, target, steps});
+        require_finite_energy(e, stage, sim.time());
+        if (!keep_going(e)) break;
+    }
+    return steps;
+}
+
 }  // namespace detail
 
 /// Runs an undriven simulation until the kinetic energy per particle is below `target` at a check
@@ -7998,21 +8020,13 @@ template <class Undriven>
 std::uint64_t settle_stage(Undriven& sim, double dt, double target, double min_time, double max_time,
                            double check_every, bool quench, std::string_view stage, const settle_observer& observe,
                            double quiet_time = 0.0) {
-    sim.initialize(dt);
-    const auto check = static_cast<std::uint64_t>(std::max(1.0, std::round(check_every / dt)));
-    const double n = static_cast<double>(sim.particles().size());
-    std::uint64_t steps = 0;
     double previous = 0.0;
     double last_quench = 0.0;
-    for (;;) {
-        sim.run(check);
-        steps += check;
-        const double e = sim.kinetic_energy() / n;
-        if (observe) observe({stage, sim.time(), e, target, steps});
-        detail::require_finite_energy(e, stage, sim.time());
+    return detail::chunked_stage(sim, dt, check_every, std::numeric_limits<std::uint64_t>::max(), target, stage, observe,
+                                 [&](double e) {
         if (e < target && sim.time() >= min_time * (1.0 - 1e-12) &&
             (!quench || sim.time() - last_quench >= quiet_time * (1.0 - 1e-12)))
-            return steps;
+            return false;
         if (sim.time() > max_time)
             throw simulation_failure("bed preparation (" + std::string(stage) + "): kinetic energy per particle still " +
                                      format_rounded(e) + " J after " + format_rounded(sim.time()) +
@@ -8026,7 +8040,8 @@ std::uint64_t settle_stage(Undriven& sim, double dt, double target, double min_t
         } else {
             previous = e;
         }
-    }
+        return true;
+    });
 }
 
 /// Runs an undriven simulation for `duration` of simulated time at `dt`, whatever its energy
@@ -8035,20 +8050,8 @@ std::uint64_t settle_stage(Undriven& sim, double dt, double target, double min_t
 template <class Undriven>
 std::uint64_t timed_stage(Undriven& sim, double dt, double duration, double check_every, std::string_view stage,
                           const settle_observer& observe) {
-    sim.initialize(dt);
-    const auto check = static_cast<std::uint64_t>(std::max(1.0, std::round(check_every / dt)));
     const auto total = static_cast<std::uint64_t>(std::max(1.0, std::round(duration / dt)));
-    const double n = static_cast<double>(sim.particles().size());
-    std::uint64_t steps = 0;
-    while (steps < total) {
-        const std::uint64_t chunk = std::min(check, total - steps);
-        sim.run(chunk);
-        steps += chunk;
-        const double e = sim.kinetic_energy() / n;
-        if (observe) observe({stage, sim.time(), e, 0.0, steps});
-        detail::require_finite_energy(e, stage, sim.time());
-    }
-    return steps;
+    return detail::chunked_stage(sim, dt, check_every, total, 0.0, stage, observe, [](double) { return true; });
 }
 
 namespace detail {
