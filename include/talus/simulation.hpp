@@ -31,7 +31,6 @@
 #include <type_traits>
 #include <vector>
 
-
 namespace talus {
 
 template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
@@ -641,7 +640,7 @@ TALUS_PARALLEL_FOR(threads_)
     /// contacts per instruction; every other model goes through contact_2d, one at a time.
     using kernel = contact::kernel_of<Contact>;
 #if defined(__SSE2__)
-    static constexpr bool packed_kernel = Space::dim == 2 && contact::kernels::packed_2d_kernel<kernel>;
+    static constexpr bool packed_kernel = Space::dim == 2 && !has_history && contact::kernels::packed_2d_kernel<kernel>;
 #else
     static constexpr bool packed_kernel = false;
 #endif

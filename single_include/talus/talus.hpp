@@ -682,7 +682,8 @@ struct linear_spring_dashpot {
 /// A contact model names its kernel (`Model::kernel`; `contact::model<N, T>` takes
 /// `kernel_for<N, T>::type`); `kernel_of<Model>` is it, or `kernels::generic` for a model that
 /// names none. The engine special-cases no law: it runs a packed_2d_kernel in 2D when the model's
-/// kernel is one, and otherwise the laws' own force functions, one contact at a time.
+/// kernel is one and its laws keep no contact history (a packed kernel carries none), and
+/// otherwise the laws' own force functions, one contact at a time.
 ///
 /// ## Packed2DKernel
 /// Associated types: none.
@@ -6425,7 +6426,7 @@ TALUS_PARALLEL_FOR(threads_)
     /// contacts per instruction; every other model goes through contact_2d, one at a time.
     using kernel = contact::kernel_of<Contact>;
 #if defined(__SSE2__)
-    static constexpr bool packed_kernel = Space::dim == 2 && contact::kernels::packed_2d_kernel<kernel>;
+    static constexpr bool packed_kernel = Space::dim == 2 && !has_history && contact::kernels::packed_2d_kernel<kernel>;
 #else
     static constexpr bool packed_kernel = false;
 #endif

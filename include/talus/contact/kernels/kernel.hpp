@@ -5,7 +5,8 @@
 /// A contact model names its kernel (`Model::kernel`; `contact::model<N, T>` takes
 /// `kernel_for<N, T>::type`); `kernel_of<Model>` is it, or `kernels::generic` for a model that
 /// names none. The engine special-cases no law: it runs a packed_2d_kernel in 2D when the model's
-/// kernel is one, and otherwise the laws' own force functions, one contact at a time.
+/// kernel is one and its laws keep no contact history (a packed kernel carries none), and
+/// otherwise the laws' own force functions, one contact at a time.
 ///
 /// ## Packed2DKernel
 /// Associated types: none.
