@@ -5,7 +5,7 @@ endif()
 
 find_program(INTRUDER_TEST_PYTHON NAMES python3 HINTS /usr/bin)
 set(tool $<TARGET_FILE:intruder>)
-set(run_case ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake)
+set(run_case ${CMAKE_CURRENT_SOURCE_DIR}/../cli_case.cmake)
 set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
 
 # intruder_case(NAME ARGS EXPECT_RC [STDOUT regex] [STDERR regex] [STDERR_ABSENT regex]

@@ -27,7 +27,7 @@ function(pd_case name arguments expect_rc)
   if(DEFINED opt_STDERR)
     list(APPEND defines "-DSTDERR_REGEX=${opt_STDERR}")
   endif()
-  add_test(NAME "phase_diagram cli: ${name}" COMMAND ${CMAKE_COMMAND} ${defines} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake)
+  add_test(NAME "phase_diagram cli: ${name}" COMMAND ${CMAKE_COMMAND} ${defines} -P ${CMAKE_CURRENT_SOURCE_DIR}/../cli_case.cmake)
 endfunction()
 
 pd_case("--help exits 0" "--help" 0 STDOUT "--amplitudes")

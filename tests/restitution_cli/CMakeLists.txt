@@ -4,7 +4,7 @@ if(NOT TALUS_BUILD_EXAMPLES)
 endif()
 
 set(tool $<TARGET_FILE:talus_example_restitution>)
-set(run_case ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake)
+set(run_case ${CMAKE_CURRENT_SOURCE_DIR}/../cli_case.cmake)
 
 # restitution_case(NAME ARGS EXPECT_RC [STDOUT regex] [STDERR regex] [ONE_ERROR_LINE])
 # ARGS: the tool's arguments separated by '|'.

@@ -4,7 +4,7 @@ if(NOT TALUS_BUILD_EXAMPLES)
   return()
 endif()
 set(tool $<TARGET_FILE:variants>)
-set(run_case ${CMAKE_CURRENT_SOURCE_DIR}/../phase_diagram_cli/run_case.cmake)
+set(run_case ${CMAKE_CURRENT_SOURCE_DIR}/../cli_case.cmake)
 set(bed ${CMAKE_CURRENT_SOURCE_DIR}/../phase_diagram_cli/tiny_bed.data)
 
 # A library parameter of two words is named as the flag ("initial window" as --initial-window).

@@ -3,7 +3,7 @@
 if(NOT TALUS_BUILD_EXAMPLES)
   return()
 endif()
-set(run_case ${CMAKE_CURRENT_SOURCE_DIR}/../phase_diagram_cli/run_case.cmake)
+set(run_case ${CMAKE_CURRENT_SOURCE_DIR}/../cli_case.cmake)
 set(bed ${CMAKE_CURRENT_SOURCE_DIR}/../phase_diagram_cli/tiny_bed.data)
 foreach(case IN ITEMS "--duration|0;--duration" "--resolution|-1;--resolution" "--frequency|0;--frequency"
                       "--samples-per-period|0.5;--samples-per-period" "--damping-time|-1;--damping-time")
