@@ -374,6 +374,15 @@ def lammps_3000(v):
     v["lammps3000_verdict"] = (
         "On the same law the codes agree within two combined errors at %d of %d points (z = %s)." % (
             agree, len(zs), ", ".join("%+.1f at %s" % (z, pt) for pt, z in zs)))
+    control = "lammps3000/A1_f2.5/talus-lammps-granular-dt5e-6"
+    if has_runs(control):
+        small = one(control, 1, 2.5)
+        base = "lammps3000/A1_f2.5"
+        v["lammps3000_verdict"] += (
+            " talus's own step at the rising point: on LAMMPS's law at 5e-6 s instead of its 2e-5 s, %s d/s (%d seeds; "
+            "minus 2e-5 s: %s; LAMMPS minus it: %s)." % (
+                ensemble(small), len(small), difference(one(base + "/talus-lammps-granular", 1, 2.5), small),
+                difference(small, lammps_rates(base + "/lammps-dt2.5e-7"))))
 
 
 def crossing_of(points):
