@@ -700,9 +700,18 @@ def conclusion(v):
         agreement = ["%d of %d points of the %s bed (largest |z| = %.1f)" % (
             sum(1 for _, x in zs if abs(x) < 2.0), len(zs), name, max(abs(x) for _, x in zs)) for zs, name in beds]
         deciding = z3 or z  # the larger bed when it is in
-        lines.append("%s: on the same law LAMMPS agrees within two combined errors at %s." % (
-            "The code is not the cause as far as an established code can tell" if all(abs(x) < 2.0 for _, x in deciding)
-            else "An established code does not clear the code of a part in it", " and at ".join(agreement)))
+        at_boundary = dict(deciding).get(point(2, 10))
+        if all(abs(x) < 2.0 for _, x in deciding):
+            lead = "The code is not the cause as far as an established code can tell"
+        elif at_boundary is not None and abs(at_boundary) < 2.0:
+            lead = ("At the boundary point %s LAMMPS agrees with talus on the same law (z = %+.1f on the %s bed), so "
+                    "as far as an established code can tell the code does not move the boundary; over all points LAMMPS"
+                    % (point(2, 10), at_boundary, "3,000-disc" if z3 else "600-disc"))
+        else:
+            lead = "An established code does not clear the code: on the same law LAMMPS"
+        if lead.endswith("tell"):
+            lead += ": on the same law LAMMPS"
+        lines.append("%s agrees within two combined errors at %s." % (lead, " and at ".join(agreement)))
     gear_label = "Gear at the paper's 1e-6 s"
     full_z = v.get("_gear_full_z", [])
     carried = None  # does the 6,000-disc bed's shift by Gear's step hold on the full bed?
