@@ -313,8 +313,7 @@ def lammps_section(v):
         if fine and len(fine) < len(tl):
             fine = None  # the step study's first seeds only: not the comparison
         if fine:
-            (mf, sf), (ml, sl) = mean_se(fine), mean_se(tl)
-            fine_z.append((point(A, f), (mf - ml) / math.hypot(sf, sl)))
+            fine_z.append((point(A, f), shift_z(tl, fine)))
         lines.append("| %s | %s (%d) | %s (%d) | %s | %s | %s | %s |" % (
             point(A, f), ensemble(tp), len(tp), ensemble(tl), len(tl), "%s (%d)" % (ensemble(lm), len(lm)) if lm else "-",
             "%s (%d)" % (ensemble(fine), len(fine)) if fine else "-", difference(tl, fine) if fine else "-", difference(tp, tl)))
@@ -359,8 +358,7 @@ def lammps_3000(v):
             continue
         tp, tl = one(base + "/talus", A, f), one(base + "/talus-lammps-granular", A, f)
         lm = lammps_rates(base + "/lammps-dt2.5e-7")
-        (ml, sl), (mt, st) = mean_se(lm), mean_se(tl)
-        zs.append((point(A, f), (ml - mt) / math.hypot(sl, st)))
+        zs.append((point(A, f), shift_z(tl, lm)))
         lines.append("| %s | %s (%d) | %s (%d) | %s (%d) | %s | %s |" % (
             point(A, f), ensemble(tp), len(tp), ensemble(tl), len(tl), ensemble(lm), len(lm), difference(tl, lm),
             difference(tp, tl)))
@@ -702,15 +700,13 @@ def conclusion(v):
         deciding = z3 or z  # the larger bed when it is in
         at_boundary = dict(deciding).get(point(2, 10))
         if all(abs(x) < 2.0 for _, x in deciding):
-            lead = "The code is not the cause as far as an established code can tell"
+            lead = "The code is not the cause as far as an established code can tell: on the same law LAMMPS"
         elif at_boundary is not None and abs(at_boundary) < 2.0:
             lead = ("At the boundary point %s LAMMPS agrees with talus on the same law (z = %+.1f on the %s bed), so "
                     "as far as an established code can tell the code does not move the boundary; over all points LAMMPS"
                     % (point(2, 10), at_boundary, "3,000-disc" if z3 else "600-disc"))
         else:
             lead = "An established code does not clear the code: on the same law LAMMPS"
-        if lead.endswith("tell"):
-            lead += ": on the same law LAMMPS"
         lines.append("%s agrees within two combined errors at %s." % (lead, " and at ".join(agreement)))
     gear_label = "Gear at the paper's 1e-6 s"
     full_z = v.get("_gear_full_z", [])
