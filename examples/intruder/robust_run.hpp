@@ -56,9 +56,6 @@ struct options {
     bool force = false;             ///< run a dt the time-step check refuses
 };
 
-/// A number for a message: 6 significant digits.
-inline std::string short_number(double v) { return talus::format_rounded(v); }
-
 /// Registers the flags on the program's CLI::App.
 inline void add_options(CLI::App& app, options& o) {
     app.add_option_function<std::string>("--checkpoint", [&o](const std::string& v) { o.checkpoint = fs::path(v); },
@@ -331,7 +328,7 @@ sc::run_result run(const sc::physics& ph, const sc::bed& b, const sc::drive_spec
             if (const int number = talus_programs::pending_signal()) {
                 save(*o.checkpoint, sim);
                 throw talus_programs::interrupted(number, o.checkpoint->string(),
-                                                  "at t = " + short_number(sim.time()) + " s (step " +
+                                                  "at t = " + talus::format_rounded(sim.time()) + " s (step " +
                                                       std::to_string(sim.step_count()) + " of " + std::to_string(steps) + ")");
             }
             if (!checkpoint_every && std::chrono::duration<double>(now - last_checkpoint).count() >= o.checkpoint_wall_seconds) {

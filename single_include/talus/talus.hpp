@@ -7366,8 +7366,8 @@ time_step_advice advise_time_step(const head_on_contact& c, const Parameters& p,
 ///    5 z gamma_t / m for spheres), and an integrator is stable only for lambda dt below its limit
 ///    for x'' = -lambda x', which it states as `damping_stability_limit` (0.164 for the 6-value
 ///    Gear corrector, 2.785 for RK4, 2.0 for velocity Verlet; tests/test_gear.cpp measures them).
-///    The paper's gamma_t = 10 N s/m at dt = 1e-6 s is
-///    beyond Gear's limit (5.5e-7 s for its smallest discs): spurious rotation, not a blow-up.
+///    The paper's gamma_t = 10 N s/m at dt = 1e-6 s is beyond Gear's limit (5.5e-7 s for its
+///    smallest discs): spurious rotation, not a blow-up.
 
 namespace talus::theory {
 
@@ -7975,10 +7975,6 @@ inline intruder_hole cut_hole(const particle_set<space2>& pile, double x_c, doub
         hole.y = pass < damped_after ? next : 0.5 * (hole.y + next);
     }
 }
-
-}  // namespace detail
-
-namespace detail {
 
 inline void require_finite_energy(double energy_per_particle, std::string_view stage, double time) {
     if (!std::isfinite(energy_per_particle))

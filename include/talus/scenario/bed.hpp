@@ -269,10 +269,6 @@ inline intruder_hole cut_hole(const particle_set<space2>& pile, double x_c, doub
     }
 }
 
-}  // namespace detail
-
-namespace detail {
-
 inline void require_finite_energy(double energy_per_particle, std::string_view stage, double time) {
     if (!std::isfinite(energy_per_particle))
         throw simulation_failure("bed preparation (" + std::string(stage) + "): non-finite kinetic energy at t = " +
