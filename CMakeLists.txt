@@ -22,6 +22,13 @@ target_include_directories(talus INTERFACE
 target_link_libraries(talus INTERFACE Eigen3::Eigen Boost::headers)
 target_compile_features(talus INTERFACE cxx_std_20)
 
+# The paper's experiment (include/talus/intruder/, <talus/intruder.hpp>), a module over the
+# framework: the same include tree, a target of its own so a code says which part it uses.
+add_library(talus_intruder INTERFACE)
+add_library(talus::intruder ALIAS talus_intruder)
+set_target_properties(talus_intruder PROPERTIES EXPORT_NAME intruder)
+target_link_libraries(talus_intruder INTERFACE talus::talus)
+
 option(TALUS_INSTALL "Generate install rules for talus (headers + CMake package)" ${PROJECT_IS_TOP_LEVEL})
 if(TALUS_INSTALL)
   include(cmake/install.cmake)

@@ -7,14 +7,19 @@ include(doctest)
 # file (six small files: 85 s of CPU apart, 27 s together, measured). The generated source
 # includes each file inside its own namespace (talus_test_<file>), so the files' helpers cannot
 # collide; every #include of the group's files comes first, so the wrapped includes are no-ops.
-# CTest names a case "<group>: <case>"; `<group> --source-file='*test_io.cpp'` runs one file.
-set(talus_test_groups_physics test_cavity test_collision test_composition test_energy test_gear test_implicit_friction
-    test_tangential test_time_step test_validation test_wake)
-set(talus_test_groups_engine test_bed_file test_checkpoint test_determinism test_fast_paths test_health test_io
-    test_kernel test_neighbor test_scenario test_smoke)
+# CTest names a case "<group>: <case>"; `<group> --source-file='*io/test_io.cpp'` runs one file.
+# The test files mirror include/talus/ (core, contact, integrate, theory, engine, neighbor, io, and
+# the paper's module in intruder/); the program tests are in programs/, the must-not-compile cases
+# in compile_fail/, the consumer projects in consumers/.
+set(talus_test_groups_physics core/test_validation contact/test_collision contact/test_tangential
+    integrate/test_gear integrate/test_implicit_friction theory/test_time_step engine/test_composition
+    engine/test_energy intruder/test_cavity intruder/test_constants intruder/test_wake)
+set(talus_test_groups_engine core/test_smoke contact/test_kernel engine/test_determinism engine/test_fast_paths
+    engine/test_health neighbor/test_neighbor io/test_io io/test_checkpoint intruder/test_bed_file
+    intruder/test_experiment)
 
-# talus_add_test_group(NAME FILES... [OPTIONS COMPILE-OPTION...]): FILES (tests/<file>.cpp) as
-# the doctest executable NAME, registered with CTest.
+# talus_add_test_group(NAME FILES... [OPTIONS COMPILE-OPTION...]): FILES (tests/<dir>/<file>.cpp)
+# as the doctest executable NAME, registered with CTest.
 function(talus_add_test_group name)
   cmake_parse_arguments(PARSE_ARGV 1 group "" "" "OPTIONS")
   set(includes "")
@@ -24,7 +29,8 @@ function(talus_add_test_group name)
     file(STRINGS ${source} lines REGEX "^#include")
     list(TRANSFORM lines REPLACE "[ \t]*//.*$" "")
     list(APPEND includes ${lines})
-    string(APPEND bodies "namespace talus_${file} {\n#include \"${source}\"\n}  // namespace talus_${file}\n")
+    string(MAKE_C_IDENTIFIER ${file} space)
+    string(APPEND bodies "namespace talus_${space} {\n#include \"${source}\"\n}  // namespace talus_${space}\n")
     set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${source})  # a new #include
   endforeach()
   list(REMOVE_DUPLICATES includes)
@@ -45,10 +51,10 @@ function(talus_add_test_group name)
   doctest_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endfunction()
 
-# Every tests/test_*.cpp is in exactly one group.
-file(GLOB talus_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# Every tests/<dir>/test_*.cpp is in exactly one group.
+file(GLOB_RECURSE talus_test_sources CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source IN LISTS talus_test_sources)
-  get_filename_component(file ${source} NAME_WE)
+  string(REGEX REPLACE "[.]cpp$" "" file ${source})
   set(groups 0)
   foreach(group IN ITEMS physics engine)
     if(file IN_LIST talus_test_groups_${group})
@@ -56,7 +62,7 @@ foreach(source IN LISTS talus_test_sources)
     endif()
   endforeach()
   if(NOT groups EQUAL 1)
-    message(FATAL_ERROR "tests/${file}.cpp is in ${groups} test groups: list it in exactly one in tests/CMakeLists.txt")
+    message(FATAL_ERROR "tests/${source} is in ${groups} test groups: list it in exactly one in tests/CMakeLists.txt")
   endif()
 endforeach()
 talus_add_test_group(test_physics ${talus_test_groups_physics})
@@ -74,15 +80,15 @@ if(NOT TALUS_NATIVE AND NOT TALUS_SANITIZE)
                  return _mm256_cvtsd_f64(a) > 1.4 ? 0 : 1; }]] TALUS_CAN_RUN_AVX2)
   unset(CMAKE_REQUIRED_FLAGS)
   if(TALUS_CAN_RUN_AVX2)
-    talus_add_test_group(test_kernels_avx2 test_fast_paths test_kernel OPTIONS -mavx2 -mfma -ffp-contract=off)
+    talus_add_test_group(test_kernels_avx2 engine/test_fast_paths contact/test_kernel OPTIONS -mavx2 -mfma -ffp-contract=off)
   else()
     message(STATUS "talus: this machine cannot run AVX2 code; the four-lane kernel's tests are not built")
   endif()
 endif()
 
-# Further test groups (must-not-compile, CLI, consumers) live in tests/<group>/CMakeLists.txt.
-file(GLOB talus_test_groups CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
-foreach(group IN LISTS talus_test_groups)
-  get_filename_component(dir ${group} DIRECTORY)
+# The tests with a CMakeLists.txt of their own: a VTK reader's round trip, the API reference, the
+# must-not-compile cases, the consumer projects and the programs' command lines.
+foreach(dir IN ITEMS io/vtk docs compile_fail consumers programs/bench programs/intruder
+        programs/intruder_robust programs/phase_diagram programs/restitution programs/variants programs/wake)
   add_subdirectory(${dir})
 endforeach()

@@ -1,5 +1,9 @@
 #!/usr/bin/env python3
-"""Amalgamate include/talus/talus.hpp into one self-contained header.
+"""Amalgamate talus into two self-contained headers: the framework and the paper's module.
+
+single_include/talus/talus.hpp is include/talus/talus.hpp with everything it includes;
+single_include/talus/intruder.hpp is include/talus/intruder.hpp without what the framework header
+already has, which it includes instead (`#include <talus/talus.hpp>`), as include/ is split.
 
 Every `#include <talus/...>` (or a quoted include that resolves inside include/) is inlined
 recursively, the first time it is met; later includes of the same file are dropped. `#pragma once`
@@ -7,9 +11,9 @@ lines of the inlined files are removed (the result has its own). System includes
 once. The output is deterministic: it depends only on the contents of include/.
 
 Usage:
-  tools/amalgamate.py                    # writes single_include/talus/talus.hpp
-  tools/amalgamate.py --output FILE      # writes FILE ('-' for stdout)
-  tools/amalgamate.py --check            # exit 1 if single_include/talus/talus.hpp is stale
+  tools/amalgamate.py                    # writes single_include/talus/{talus,intruder}.hpp
+  tools/amalgamate.py --output-dir DIR   # writes DIR/talus/{talus,intruder}.hpp
+  tools/amalgamate.py --check            # exit 1 if single_include/ is stale
 
 Standard library only; runs with any python3 >= 3.6.
 """
@@ -22,8 +26,9 @@ import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 INCLUDE_DIR = os.path.join(ROOT, "include")
-ENTRY = "talus/talus.hpp"
-DEFAULT_OUTPUT = os.path.join(ROOT, "single_include", "talus", "talus.hpp")
+FRAMEWORK = "talus/talus.hpp"
+MODULE = "talus/intruder.hpp"  # the paper's experiment, over the framework
+DEFAULT_OUTPUT_DIR = os.path.join(ROOT, "single_include")
 
 BANNER = """\
 // talus: header-only C++20 discrete element method (DEM) framework for granular media.
@@ -114,8 +119,15 @@ class Amalgamator:
         self.out.append("// ---- end %s ----" % rel)
         self.out.append("")
 
-    def run(self, entry):
-        self.out = [BANNER, "#pragma once", "#define TALUS_AMALGAMATED 1", ""]
+    def run(self, entry, over=None):
+        """The amalgamation of `entry`; `over`: an Amalgamator whose header this one includes."""
+        self.out = [BANNER, "#pragma once"]
+        if over is None:
+            self.out += ["#define TALUS_AMALGAMATED 1", ""]
+        else:
+            self.inlined = set(over.inlined)
+            self.system_includes = set(over.system_includes)
+            self.out += ["#include <%s>" % FRAMEWORK, ""]
         self.inline(entry, [])
         text = "\n".join(self.out)
         text = re.sub(r"\n{3,}", "\n\n", text)  # blank-line runs left by removed lines
@@ -148,40 +160,50 @@ def write_atomically(path, text):
         raise
 
 
+def amalgamations():
+    """[(path under the output directory, text)] for both headers; the notes of headers left out."""
+    framework = Amalgamator(INCLUDE_DIR)
+    framework_text = framework.run(FRAMEWORK)
+    module = Amalgamator(INCLUDE_DIR)
+    module_text = module.run(MODULE, over=framework)
+    left_out = unreachable_headers(INCLUDE_DIR, module.inlined)
+    return [(FRAMEWORK, framework_text), (MODULE, module_text)], left_out
+
+
 def main():
-    parser = argparse.ArgumentParser(description="Amalgamate talus into a single header.")
-    parser.add_argument("--output", default=DEFAULT_OUTPUT, help="output file, '-' for stdout")
+    parser = argparse.ArgumentParser(description="Amalgamate talus into single headers.")
+    parser.add_argument("--output-dir", default=DEFAULT_OUTPUT_DIR,
+                        help="directory to write talus/talus.hpp and talus/intruder.hpp into")
     parser.add_argument("--check", action="store_true",
-                        help="do not write; exit 1 if the output file differs from a fresh amalgamation")
+                        help="do not write; exit 1 if the output files differ from a fresh amalgamation")
     parser.add_argument("--quiet", action="store_true", help="no notes about headers left out")
     args = parser.parse_args()
 
-    amalgamator = Amalgamator(INCLUDE_DIR)
     try:
-        text = amalgamator.run(ENTRY)
+        headers, left_out = amalgamations()
     except (AmalgamationError, OSError) as error:
         print("amalgamate.py: error: %s" % error, file=sys.stderr)
         return 2
-    for rel in [] if args.quiet else unreachable_headers(INCLUDE_DIR, amalgamator.inlined):
-        print("amalgamate.py: note: include/%s is not reachable from include/%s, so it is not in the "
-              "single header" % (rel, ENTRY), file=sys.stderr)
+    for rel in [] if args.quiet else left_out:
+        print("amalgamate.py: note: include/%s is not reachable from include/%s or include/%s, so it "
+              "is not in the single headers" % (rel, FRAMEWORK, MODULE), file=sys.stderr)
 
-    if args.check:
+    stale = 0
+    for rel, text in headers:
+        path = os.path.join(args.output_dir, rel)
+        if not args.check:
+            write_atomically(path, text)
+            continue
         try:
-            with open(args.output, encoding="utf-8") as f:
+            with open(path, encoding="utf-8") as f:
                 current = f.read()
         except OSError:
             current = None
         if current != text:
             print("amalgamate.py: %s is stale: run python3 tools/amalgamate.py and commit the result"
-                  % os.path.relpath(args.output, ROOT), file=sys.stderr)
-            return 1
-        return 0
-    if args.output == "-":
-        sys.stdout.write(text)
-    else:
-        write_atomically(args.output, text)
-    return 0
+                  % os.path.relpath(path, ROOT), file=sys.stderr)
+            stale = 1
+    return stale
 
 
 if __name__ == "__main__":

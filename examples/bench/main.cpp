@@ -11,7 +11,7 @@
 #include <talus/integrate/odeint.hpp>
 #include <talus/integrate/verlet_implicit_friction.hpp>
 #include <talus/io/lammps_data.hpp>
-#include <talus/simulation.hpp>
+#include <talus/engine/simulation.hpp>
 
 #include "../common/command_line.hpp"  // one-line refusals
 #include "../common/openmp_waits.hpp"  // several threads: bounded spinning, passive waits on a busy machine

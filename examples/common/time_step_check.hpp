@@ -10,7 +10,7 @@
 
 #include <talus/core/error.hpp>
 #include <talus/drive/drivers.hpp>
-#include <talus/scenario/scenario.hpp>
+#include <talus/intruder.hpp>
 #include <talus/theory/time_step.hpp>
 
 #include <Eigen/Core>
@@ -23,19 +23,19 @@
 
 namespace talus_programs {
 
-namespace sc = talus::scenario;
+namespace intruder = talus::intruder;
 
 /// The bed `spec` will prepare, reduced to what the contact times depend on: its smallest
 /// possible disc (diameter d (1 - spread)), the intruder, the materials and the walls. Checking
 /// it before preparing refuses a bad dt in milliseconds instead of after minutes of settling;
 /// the prepared bed's discs are no smaller, so its contacts are no shorter.
-inline sc::bed planned_bed(const sc::physics& ph, const sc::bed_spec& spec) {
-    sc::bed b;
+inline intruder::bed planned_bed(const intruder::constants& ph, const intruder::bed_spec& spec) {
+    intruder::bed b;
     b.width = spec.width * ph.mean_diameter;
     const double disc = 0.5 * ph.mean_diameter * (1.0 - ph.diameter_spread);
     b.intruder = b.particles.add(Eigen::Vector2d(0.5 * b.width, ph.intruder_radius()), ph.intruder_radius(), ph.intruder_density,
-                                 sc::intruder_material, ph.body);
-    b.particles.add(Eigen::Vector2d(disc, disc), disc, ph.bed_density, sc::bed_material, ph.body);
+                                 intruder::intruder_material, ph.body);
+    b.particles.add(Eigen::Vector2d(disc, disc), disc, ph.bed_density, intruder::bed_material, ph.body);
     return b;
 }
 
@@ -45,8 +45,8 @@ inline std::string short_number(double v) { return talus::format_significant(v, 
 /// up to its peak speed; discs hit each other more slowly). Throws talus::invalid_parameter("--dt", ...);
 /// returns the warning lines.
 template <class Simulation>
-std::vector<std::string> check_time_step(const sc::physics& ph, const sc::bed& b, double dt, double max_amplitude, bool force) {
-    auto sim = sc::make_simulation<Simulation>(ph, b.width);  // the contacts are what is checked, not the drive
+std::vector<std::string> check_time_step(const intruder::constants& ph, const intruder::bed& b, double dt, double max_amplitude, bool force) {
+    auto sim = intruder::make_simulation<Simulation>(ph, b.width);  // the contacts are what is checked, not the drive
     sim.particles() = b.particles;
     const auto report = talus::theory::assess_time_step(sim, dt, std::max(1.0, std::abs(max_amplitude)));
     if (!(dt < report.contact_time))

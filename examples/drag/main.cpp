@@ -4,20 +4,20 @@
 //
 // The same program as `intruder` (examples/intruder/intruder_app.hpp; examples/intruder/CMakeLists.txt
 // builds this file too): only the motion differs, and with it the drive's flags (--speed,
-// --ramp-time). See docs/scenario.md.
+// --ramp-time). See docs/intruder.md.
 
 #include "../intruder/intruder_app.hpp"
 
 #include <talus/drive/drivers.hpp>
-#include <talus/scenario/model.hpp>
+#include <talus/intruder/system.hpp>
 
 // paper_simulation with drive::drag in place of drive::oscillating.
-using drag_model = talus::scenario::intruder_simulation<talus::scenario::paper_contact, talus::integrate::gear<>,
+using drag_model = talus::intruder::intruder_simulation<talus::intruder::paper_contact, talus::integrate::gear<>,
                                                         talus::neighbor::verlet_list, talus::drive::drag>;
-static_assert(std::is_same_v<drag_model, talus::scenario::drag_simulation>);
+static_assert(std::is_same_v<drag_model, talus::intruder::drag_simulation>);
 
 // The same with the tangential force integrated implicitly (--integrator verlet-implicit).
-using implicit_drag_model = talus::scenario::intruder_simulation<talus::scenario::paper_contact,
+using implicit_drag_model = talus::intruder::intruder_simulation<talus::intruder::paper_contact,
                                                                  talus::integrate::verlet_implicit_friction,
                                                                  talus::neighbor::verlet_list, talus::drive::drag>;
 

@@ -1,13 +1,13 @@
 #pragma once
 // The `intruder` program (and `drag`, the same program for a dragged intruder): command line,
 // presets, bed preparation or loading, the run, and its outputs (trajectory.csv, summary.json,
-// snapshots, PNG pictures). The physics is the library's (talus/scenario); main.cpp names the
-// simulation type, whose intruder motion decides the drive's flags. Flags and outputs: docs/scenario.md.
+// snapshots, PNG pictures). The physics is the library's (talus/intruder); main.cpp names the
+// simulation type, whose intruder motion decides the drive's flags. Flags and outputs: docs/intruder.md.
 
 #include <talus/io/atomic_file.hpp>
 #include <talus/io/csv.hpp>
 #include <talus/io/number_format.hpp>
-#include <talus/scenario/scenario.hpp>
+#include <talus/intruder.hpp>
 
 #include "../common/command_line.hpp"  // one-line refusals
 #include "../common/openmp_waits.hpp"  // bounded OpenMP spinning for several threads
@@ -52,7 +52,7 @@
 namespace intruder_app {
 
 namespace fs = std::filesystem;
-namespace sc = talus::scenario;
+namespace intruder = talus::intruder;
 using talus_programs::clock_text;
 using talus_programs::progress_line;
 
@@ -80,7 +80,7 @@ struct preset {
 /// demo: a reduced bed with the paper's physics, the paper's rise case (A = 1 m/s, f = 2.5 Hz) for
 /// 1 s, the intruder placed so its stroke (12.7 d) is centred, at dt = 5e-7 s: the production step
 /// of the science runs, below Gear's ~5.55e-7 s limit with the paper's gamma_t (docs/figures/science/time_step/README.md;
-/// under 3 minutes on two busy cores, docs/scenario.md);
+/// under 3 minutes on two busy cores, docs/intruder.md);
 /// paper: the paper's bed and run (20,000 discs, W = 200 d, h0 = 37 d, dt = 1e-6 s, 10 s).
 /// intruder_x < 0: the middle.
 /// A drag (`drag = true`): the same beds, dragged at 0.2 m/s for 1 s (demo) or 0.5 m/s for 1.5 s
@@ -103,9 +103,9 @@ struct settings {
     bool drag = false;  ///< the motion: a one-way drag, not the paper's oscillation
     std::string integrator = "gear";  ///< --integrator (main picks the simulation type with it)
     std::string preset = "demo";
-    sc::physics physics;
-    sc::bed_spec bed;
-    sc::drive_spec drive;
+    intruder::constants physics;
+    intruder::bed_spec bed;
+    intruder::run_settings drive;
     std::optional<fs::path> bed_file, save_bed;
     fs::path out = "intruder-out";
     int snapshots = 6;
@@ -279,8 +279,8 @@ inline std::optional<settings> parse_arguments(std::vector<std::string> args, bo
                                                      : p.dt;
     s.drive.sample_every = given(o_sample) ? sample_every : p.sample_every;
     // The motion's own checks (run() names the flag of the field they name).
-    if (drag) sc::intruder_motion<talus::drive::constant_velocity>::validate(s.drive);
-    else sc::intruder_motion<talus::drive::sinusoid>::validate(s.drive);
+    if (drag) intruder::intruder_motion<talus::drive::constant_velocity>::validate(s.drive);
+    else intruder::intruder_motion<talus::drive::sinusoid>::validate(s.drive);
     talus::require_non_negative("--duration", s.drive.duration);
     talus::require_positive("--dt", s.drive.dt);
     // No fixed upper bound: the time-step check against the bed's contact time decides (run()).
@@ -461,7 +461,7 @@ inline std::optional<settings> parse(int argc, char** argv, bool drag = false) {
 // --- the bed ----------------------------------------------------------------------------
 
 /// A fingerprint of everything that determines a prepared bed (a cached bed is reused only if it matches).
-inline std::string bed_key(const sc::physics& ph, const sc::bed_spec& b) {
+inline std::string bed_key(const intruder::constants& ph, const intruder::bed_spec& b) {
     std::ostringstream o;
     auto put = [&](double v) { o << talus::io::format_number(v) << ' '; };
     o << "v2 " << b.particles << ' ' << b.seed << ' ' << b.max_placement_attempts << ' ';
@@ -477,7 +477,7 @@ inline std::string bed_key(const sc::physics& ph, const sc::bed_spec& b) {
     return talus::hex16(talus::fnv1a64(o.str()));
 }
 
-inline std::string bed_title(const std::string& key, const sc::bed_spec& b) {
+inline std::string bed_title(const std::string& key, const intruder::bed_spec& b) {
     return "talus intruder bed key=" + key + " particles=" + std::to_string(b.particles) +
            " width_d=" + talus::io::format_number(b.width) + " depth_d=" + talus::io::format_number(b.depth) +
            " seed=" + std::to_string(b.seed);
@@ -494,7 +494,7 @@ inline std::string first_line(const fs::path& path) {
 struct bed_origin {
     std::string source;  ///< prepared, cached, loaded
     fs::path file;
-    std::optional<sc::preparation_report> preparation;
+    std::optional<intruder::preparation_report> preparation;
 };
 
 // --- output -------------------------------------------------------------------------------
@@ -519,7 +519,7 @@ private:
     talus_programs::step_rate rate_;
 };
 
-inline nlohmann::json physics_json(const sc::physics& ph) {
+inline nlohmann::json physics_json(const intruder::constants& ph) {
     return {{"mean_diameter", ph.mean_diameter},       {"diameter_range", {ph.mean_diameter * (1 - ph.diameter_spread), ph.mean_diameter * (1 + ph.diameter_spread)}},
             {"bed_density", ph.bed_density},           {"intruder_diameter", ph.intruder_diameter},
             {"intruder_density", ph.intruder_density}, {"intruder_mass", ph.intruder_mass()},
@@ -531,7 +531,7 @@ inline nlohmann::json physics_json(const sc::physics& ph) {
             {"intruder_inertia", "2/5 M R^2 (sphere), rotation free"}};
 }
 
-inline nlohmann::json bed_json(const sc::bed_metrics& m, const sc::physics& ph, const bed_origin& origin) {
+inline nlohmann::json bed_json(const intruder::bed_metrics& m, const intruder::constants& ph, const bed_origin& origin) {
     const double d = ph.mean_diameter;
     nlohmann::json j{{"source", origin.source},
                      {"file", origin.file.string()},
@@ -609,9 +609,9 @@ inline bool make_plots(const fs::path& out, bool quiet) {
 /// The whole program for the simulation type `Simulation`; returns the exit status. Its intruder
 /// motion picks the drive's flags: a `drive::drag` gives --speed and --ramp-time. `program`: the name
 /// in messages and in summary.json.
-template <sc::intruder_system Simulation>
+template <intruder::intruder_system Simulation>
 int run(int argc, char** argv, const std::string& model_name, const std::string& program = "intruder") {
-    using profile = sc::motion_profile_t<Simulation>;
+    using profile = intruder::motion_profile_t<Simulation>;
     constexpr bool drag = std::is_same_v<profile, talus::drive::constant_velocity>;
     static_assert(drag || std::is_same_v<profile, talus::drive::sinusoid>, "the intruder program knows the oscillation and the drag");
     program_name() = program;
@@ -638,7 +638,7 @@ int run(int argc, char** argv, const std::string& model_name, const std::string&
         const auto program_start = std::chrono::steady_clock::now();
 
         // The bed: loaded, cached in the output directory, or prepared.
-        sc::bed b;
+        intruder::bed b;
         bed_origin origin;
         const std::string key = bed_key(s.physics, s.bed);
         // The time-step check, on the planned bed before a bed is prepared (or reused: a cached bed
@@ -650,7 +650,7 @@ int run(int argc, char** argv, const std::string& model_name, const std::string&
         const fs::path cached = s.out / "bed.data";
         if (s.bed_file) {
             try {
-                b = sc::load_bed(*s.bed_file);
+                b = intruder::load_bed(*s.bed_file);
             } catch (const talus::invalid_parameter& e) {
                 throw usage_error("--bed", e.what());
             }
@@ -659,37 +659,37 @@ int run(int argc, char** argv, const std::string& model_name, const std::string&
             std::error_code ec;
             if (!fs::equivalent(*s.bed_file, cached, ec)) {
                 if (!fs::exists(cached, ec)) bed_copy = cached;
-                sc::save_bed(cached, b, first_line(*s.bed_file));
+                intruder::save_bed(cached, b, first_line(*s.bed_file));
             }
         } else if (first_line(cached).find("key=" + key + " ") != std::string::npos) {
-            b = sc::load_bed(cached);
+            b = intruder::load_bed(cached);
             origin = {"cached", cached, std::nullopt};
             progress.note(said("reusing the bed in ") + cached.string() + " (same parameters; delete it to prepare anew)");
         } else {
             // Refuse a bed or a stroke that cannot work before spending time on the bed.
-            sc::check_bed_spec(s.physics, s.bed);
+            intruder::check_bed_spec(s.physics, s.bed);
             if (s.drive.duration > 0.0) {
-                sc::bed planned;
+                intruder::bed planned;
                 planned.width = s.bed.width * s.physics.mean_diameter;
                 const double x0 = (s.bed.intruder_x < 0.0 ? 0.5 * s.bed.width : s.bed.intruder_x) * s.physics.mean_diameter;
                 planned.intruder = planned.particles.add(Eigen::Vector2d(x0, 0.0), s.physics.intruder_radius(),
-                                                         s.physics.intruder_density, sc::intruder_material, s.physics.body);
-                sc::check_stroke<profile>(planned, s.physics, s.drive);
+                                                         s.physics.intruder_density, intruder::intruder_material, s.physics.body);
+                intruder::check_stroke<profile>(planned, s.physics, s.drive);
             }
             progress.note(said("preparing a bed of ") + std::to_string(s.bed.particles) + " discs, width " +
                           talus::io::format_number(s.bed.width) + " d, intruder at depth " +
                           talus::io::format_number(s.bed.depth) + " d (seed " + std::to_string(s.bed.seed) + ")");
             const auto start = std::chrono::steady_clock::now();
-            auto observe = [&](const sc::settle_progress& p) {
+            auto observe = [&](const intruder::settle_progress& p) {
                 talus_programs::throw_if_interrupted("while preparing the bed");
                 const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
                 progress.show(talus_programs::settle_text(program_name(), p.stage, p.time, p.kinetic_energy_per_particle,
                                                           p.target, wall));
             };
-            auto [prepared, report] = sc::prepare_bed<Simulation>(s.physics, s.bed, observe);
+            auto [prepared, report] = intruder::prepare_bed<Simulation>(s.physics, s.bed, observe);
             b = std::move(prepared);
             talus::io::remove_stale_temporaries(cached);
-            sc::save_bed(cached, b, bed_title(key, s.bed));
+            intruder::save_bed(cached, b, bed_title(key, s.bed));
             origin = {"prepared", cached, report};
             char line[200];
             std::snprintf(line, sizeof line, "%s: bed ready in %s: height %.2f d, intruder depth %.2f d", program_name().c_str(),
@@ -697,8 +697,8 @@ int run(int argc, char** argv, const std::string& model_name, const std::string&
                           report.metrics.depth / s.physics.mean_diameter);
             progress.note(line);
         }
-        if (s.save_bed) sc::save_bed(*s.save_bed, b, bed_title(key, s.bed));
-        const auto metrics = sc::measure(b, s.bed.surface_column * s.physics.mean_diameter);
+        if (s.save_bed) intruder::save_bed(*s.save_bed, b, bed_title(key, s.bed));
+        const auto metrics = intruder::measure(b, s.bed.surface_column * s.physics.mean_diameter);
 
         const nlohmann::json motion = drag ? nlohmann::json{{"motion", "drag"}, {"speed", s.drive.speed}, {"ramp_time", s.drive.ramp_time}}
                                            : nlohmann::json{{"motion", "oscillating"}, {"amplitude", s.drive.amplitude},
@@ -726,8 +726,8 @@ int run(int argc, char** argv, const std::string& model_name, const std::string&
         if (s.save_bed) summary["saved_bed"] = s.save_bed->string();
 
         if (s.drive.duration > 0.0) {
-            sc::check_stroke<profile>(b, s.physics, s.drive);
-            sc::run_result result;
+            intruder::check_stroke<profile>(b, s.physics, s.drive);
+            intruder::run_result result;
             if (s.bed_file) time_step_notes = intruder_robust::check_time_step<Simulation>(s.physics, b, s.drive, s.robust.force);
             for (const auto& line : time_step_notes) {
                 progress.done();
@@ -744,7 +744,7 @@ int run(int argc, char** argv, const std::string& model_name, const std::string&
             summary["final_rate"] = a.final_rate;
             summary["max_rise"] = a.max_rise;
             summary["min_rise"] = a.min_rise;
-            summary["status"] = std::string(sc::to_string(a.status));
+            summary["status"] = std::string(intruder::to_string(a.status));
             summary["surface_time"] = std::isnan(a.surface_time) ? nlohmann::json(nullptr) : nlohmann::json(a.surface_time);
             summary["steps"] = result.steps;
             summary["run_wall_time"] = result.wall_seconds;

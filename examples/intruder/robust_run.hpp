@@ -1,7 +1,7 @@
 #pragma once
 // The intruder run with checkpoints, resume, VTK and LAMMPS dump output, the time-step check and
 // blow-up handling (docs/robustness.md, "The intruder program"). intruder_app.hpp hooks it in:
-// add_options() in parse(), then run() in place of scenario::run_experiment.
+// add_options() in parse(), then run() in place of intruder::run_experiment.
 //
 // Every output is written at step counts fixed by the flags (samples, snapshots, VTK and dump
 // frames, checkpoints), so an interrupted run resumed from a checkpoint writes the same bytes:
@@ -13,7 +13,7 @@
 #include <talus/io/lammps_dump.hpp>
 #include <talus/io/number_format.hpp>
 #include <talus/io/vtk.hpp>
-#include <talus/scenario/scenario.hpp>
+#include <talus/intruder.hpp>
 #include <talus/theory/time_step.hpp>
 
 #include "../common/interrupt.hpp"        // checkpoint and stop on SIGINT, SIGTERM, SIGHUP
@@ -40,7 +40,7 @@
 namespace intruder_robust {
 
 namespace fs = std::filesystem;
-namespace sc = talus::scenario;
+namespace intruder = talus::intruder;
 
 struct options {
     std::optional<fs::path> checkpoint, resume;
@@ -109,14 +109,14 @@ inline talus::invalid_parameter resume_refusal(const fs::path& file, const talus
 /// dt not shorter than the shortest contact, and one with fewer than 50 steps per contact unless
 /// --force; warns about the integrator's damping stability limit. Returns the warning lines.
 template <class Simulation>
-std::vector<std::string> check_time_step(const sc::physics& ph, const sc::bed& b, const sc::drive_spec& spec, bool force) {
-    return talus_programs::check_time_step<Simulation>(ph, b, spec.dt, sc::intruder_motion<sc::motion_profile_t<Simulation>>::peak_speed(spec),
+std::vector<std::string> check_time_step(const intruder::constants& ph, const intruder::bed& b, const intruder::run_settings& spec, bool force) {
+    return talus_programs::check_time_step<Simulation>(ph, b, spec.dt, intruder::intruder_motion<intruder::motion_profile_t<Simulation>>::peak_speed(spec),
                                                        force);
 }
 
 /// FNV-1a of the bed's position and radius bytes: a resume against another bed is refused even
 /// when its size, width and intruder index agree.
-inline std::uint64_t bed_checksum(const sc::bed& b) {
+inline std::uint64_t bed_checksum(const intruder::bed& b) {
     const auto& p = b.particles;
     std::string bytes(reinterpret_cast<const char*>(p.position.data()), p.position.size() * sizeof(p.position[0]));
     bytes.append(reinterpret_cast<const char*>(p.radius.data()), p.radius.size() * sizeof(double));
@@ -124,7 +124,7 @@ inline std::uint64_t bed_checksum(const sc::bed& b) {
 }
 
 /// What identifies a run's outputs: a checkpoint is resumed only by the same run (of the same motion).
-inline std::string fingerprint(const char* motion, const sc::drive_spec& spec, const sc::bed& b, const options& o, int snapshots) {
+inline std::string fingerprint(const char* motion, const intruder::run_settings& spec, const intruder::bed& b, const options& o, int snapshots) {
     char bed[24];
     std::snprintf(bed, sizeof bed, " bed=%016llx", static_cast<unsigned long long>(bed_checksum(b)));
     std::string f = std::string("v3 ") + motion + bed;
@@ -138,7 +138,7 @@ inline std::string fingerprint(const char* motion, const sc::drive_spec& spec, c
 }
 
 /// Steps of the bed snapshots for the pictures: `count`, evenly spaced over the run, on samples.
-inline std::vector<std::uint64_t> snapshot_steps(const sc::drive_spec& drive, int count) {
+inline std::vector<std::uint64_t> snapshot_steps(const intruder::run_settings& drive, int count) {
     std::vector<std::uint64_t> out;
     const std::uint64_t steps = drive.steps(), every = drive.sample_steps();
     for (int k = 0; k < count; ++k) {
@@ -152,7 +152,7 @@ inline std::vector<std::uint64_t> snapshot_steps(const sc::drive_spec& drive, in
 
 /// Writes OUT/snapshots/snapshot_KK.csv: the discs around the intruder's path `reach` (the range of
 /// x(t) - x(0)).
-inline void write_snapshot(const fs::path& out, const sc::bed& b, const sc::physics& ph, std::pair<double, double> reach,
+inline void write_snapshot(const fs::path& out, const intruder::bed& b, const intruder::constants& ph, std::pair<double, double> reach,
                            const talus::particle_set<talus::space2>& p, std::size_t k) {
     const double d = ph.mean_diameter, R = b.particles.radius[b.intruder];
     const auto [lo, hi] = reach;
@@ -162,7 +162,7 @@ inline void write_snapshot(const fs::path& out, const sc::bed& b, const sc::phys
     for (std::size_t i = 0; i < p.size(); ++i) {
         const auto& x = p.position[i];
         if (x.x() < window[0] || x.x() > window[1] || x.y() < window[2]) continue;
-        rows.push_back({static_cast<double>(p.id[i]), x.x(), x.y(), p.radius[i], p.material[i] == sc::intruder_material ? 1.0 : 0.0,
+        rows.push_back({static_cast<double>(p.id[i]), x.x(), x.y(), p.radius[i], p.material[i] == intruder::intruder_material ? 1.0 : 0.0,
                         p.velocity[i].x(), p.velocity[i].y()});
     }
     char name[48];
@@ -171,20 +171,20 @@ inline void write_snapshot(const fs::path& out, const sc::bed& b, const sc::phys
     talus::io::write_csv(out / "snapshots" / name, {"id", "x", "y", "radius", "intruder", "vx", "vy"}, rows);
 }
 
-/// Runs the experiment like scenario::run_experiment, with the outputs above. Returns the result;
+/// Runs the experiment like intruder::run_experiment, with the outputs above. Returns the result;
 /// throws talus::simulation_failure after writing OUT/last_good.checkpoint and OUT/last_good.vtp.
-template <sc::intruder_system Simulation>
-sc::run_result run(const sc::physics& ph, const sc::bed& b, const sc::drive_spec& spec, const options& o, const fs::path& out,
+template <intruder::intruder_system Simulation>
+intruder::run_result run(const intruder::constants& ph, const intruder::bed& b, const intruder::run_settings& spec, const options& o, const fs::path& out,
                    int snapshots, double surface_column, const std::function<void(double, std::uint64_t, std::uint64_t)>& progress) {
-    using profile = sc::motion_profile_t<Simulation>;
-    using motion = sc::intruder_motion<profile>;
+    using profile = intruder::motion_profile_t<Simulation>;
+    using motion = intruder::intruder_motion<profile>;
     ph.validate();
     spec.validate();
-    sc::check_stroke<profile>(b, ph, spec);
+    intruder::check_stroke<profile>(b, ph, spec);
     const double column = surface_column * ph.mean_diameter;
     const std::size_t k = b.intruder;
     const auto reach = motion::reach(spec);
-    auto sim = sc::make_driven_simulation<Simulation>(ph, b, spec);
+    auto sim = intruder::make_driven_simulation<Simulation>(ph, b, spec);
     const double y0 = b.particles.position[k].y();
 
     const std::uint64_t steps = spec.steps(), sample_every = spec.sample_steps();
@@ -204,7 +204,7 @@ sc::run_result run(const sc::physics& ph, const sc::bed& b, const sc::drive_spec
     const std::array<double, 3> lower{0.0, 0.0, -0.5 * ph.mean_diameter}, upper{b.width, 2.0 * top, 0.5 * ph.mean_diameter};
     const std::vector<int> types{1, 2, 3};
 
-    sc::run_result result;
+    intruder::run_result result;
     std::optional<talus::io::csv_writer> trajectory;
     std::optional<talus::io::lammps_dump_writer> dump;
     std::vector<talus::io::vtk_frame> vtk_frames;
@@ -218,7 +218,7 @@ sc::run_result run(const sc::physics& ph, const sc::bed& b, const sc::drive_spec
             if (extra.get_string("intruder.fingerprint") != print)
                 throw talus::invalid_parameter(o.resume->string(), "checkpoint of another run (saved: " + extra.get_string("intruder.fingerprint") +
                                                                        "; this run: " + print + "): give the flags and the bed of the interrupted run");
-            result.samples = sc::unflatten_samples(extra.get_vector<double>("intruder.samples"));
+            result.samples = intruder::unflatten_samples(extra.get_vector<double>("intruder.samples"));
             trajectory_bytes = extra.get<std::uint64_t>("intruder.trajectory_bytes");
             dump_bytes = extra.get<std::uint64_t>("intruder.dump_bytes");
             dump_frames = extra.get<std::uint64_t>("intruder.dump_frames");
@@ -237,7 +237,7 @@ sc::run_result run(const sc::physics& ph, const sc::bed& b, const sc::drive_spec
         } catch (const talus::invalid_parameter& e) {
             throw resume_refusal(*o.resume, e);
         }
-        trajectory.emplace(talus::io::csv_writer::resume(out / "trajectory.csv", sc::sample_columns(), trajectory_bytes, result.samples.size()));
+        trajectory.emplace(talus::io::csv_writer::resume(out / "trajectory.csv", intruder::sample_columns(), trajectory_bytes, result.samples.size()));
         if (dump_every)
             dump.emplace(talus::io::lammps_dump_writer::resume(out / "particles.dump", types, lower, upper, dump_bytes, dump_frames));
         for (double t : vtk_times) {
@@ -248,7 +248,7 @@ sc::run_result run(const sc::physics& ph, const sc::bed& b, const sc::drive_spec
         for (std::size_t r = 0; r + 3 <= index.size(); r += 3) snapshot_index.push_back({index[r], index[r + 1], index[r + 2]});
     } else {
         talus::io::remove_stale_temporaries(out / "trajectory.csv");
-        trajectory.emplace(talus::io::csv_writer::resumable(out / "trajectory.csv", sc::sample_columns()));
+        trajectory.emplace(talus::io::csv_writer::resumable(out / "trajectory.csv", intruder::sample_columns()));
         if (dump_every) dump.emplace(talus::io::lammps_dump_writer::resumable(out / "particles.dump", types, lower, upper));
     }
     std::optional<talus::io::vtk_series> vtk;
@@ -260,7 +260,7 @@ sc::run_result run(const sc::physics& ph, const sc::bed& b, const sc::drive_spec
         extra.put("intruder.fingerprint", print);
         extra.put("intruder.program", o.program);
         extra.put("intruder.arguments", o.arguments);
-        extra.put("intruder.samples", sc::flatten_samples(result.samples));
+        extra.put("intruder.samples", intruder::flatten_samples(result.samples));
         extra.put("intruder.trajectory_bytes", trajectory->durable_size());
         extra.put("intruder.dump_bytes", dump ? dump->durable_size() : std::uint64_t{0});
         extra.put("intruder.dump_frames", static_cast<std::uint64_t>(dump ? dump->frames() : 0));
@@ -279,8 +279,8 @@ sc::run_result run(const sc::physics& ph, const sc::bed& b, const sc::drive_spec
     const auto events = [&](bool first) {
         const std::uint64_t done = sim.step_count();
         if (done % sample_every == 0 || done == steps) {
-            result.samples.push_back(sc::sample_intruder(p, k, sim.time(), y0, b.width, column));
-            trajectory->row(sc::sample_values(result.samples.back()));
+            result.samples.push_back(intruder::sample_intruder(p, k, sim.time(), y0, b.width, column));
+            trajectory->row(intruder::sample_values(result.samples.back()));
         }
         while (next_snapshot < snapshot_steps.size() && done >= snapshot_steps[next_snapshot]) {
             write_snapshot(out, b, ph, reach, p, next_snapshot);
@@ -358,7 +358,7 @@ sc::run_result run(const sc::physics& ph, const sc::bed& b, const sc::drive_spec
     }
     result.stroke_lower = b.particles.position[k].x() + reach.first;
     result.stroke_upper = b.particles.position[k].x() + reach.second;
-    result.analysis = sc::analyse_rise<profile>(result.samples, spec, b.particles.radius[k] + ph.mean_diameter, spec.settled_rate * ph.mean_diameter);
+    result.analysis = intruder::analyse_rise<profile>(result.samples, spec, b.particles.radius[k] + ph.mean_diameter, spec.settled_rate * ph.mean_diameter);
     return result;
 }
 

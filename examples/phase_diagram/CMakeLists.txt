@@ -2,7 +2,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(MPI COMPONENTS CXX)
 add_executable(phase_diagram main.cpp)
-target_link_libraries(phase_diagram PRIVATE talus::talus CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(phase_diagram PRIVATE talus::intruder CLI11::CLI11 nlohmann_json::nlohmann_json)
 find_package(Threads REQUIRED)
 target_link_libraries(phase_diagram PRIVATE Threads::Threads)
 # --threads-per-run: the library's loops run on OpenMP when it is found (one run otherwise).

@@ -5,8 +5,8 @@
 #include <talus/io/atomic_file.hpp>
 #include <talus/io/csv.hpp>
 #include <talus/io/number_format.hpp>
-#include <talus/scenario/scenario.hpp>
-#include <talus/theory/cavity.hpp>
+#include <talus/intruder.hpp>
+#include <talus/intruder/cavity.hpp>
 
 #include "../common/command_line.hpp"  // one-line refusals
 #include "../common/interrupt.hpp"     // SIGINT, SIGTERM, SIGHUP: runs in flight checkpoint, then exit
@@ -50,13 +50,13 @@
 namespace {
 
 namespace fs = std::filesystem;
-namespace sc = talus::scenario;
+namespace intruder = talus::intruder;
 using talus::io::format_number;
-using simulation_type = sc::paper_simulation;
-using implicit_simulation_type = sc::implicit_friction_simulation;
+using simulation_type = intruder::paper_simulation;
+using implicit_simulation_type = intruder::implicit_friction_simulation;
 // --contact lammps-granular: LAMMPS's form of the law (tools/lammps-intruder.in), verlet-implicit only.
 using lammps_law_simulation_type =
-    sc::intruder_simulation<talus::contact::model<talus::contact::hertz_dashpot, talus::contact::viscous_coulomb>,
+    intruder::intruder_simulation<talus::contact::model<talus::contact::hertz_dashpot, talus::contact::viscous_coulomb>,
                             talus::integrate::verlet_implicit_friction>;
 
 
@@ -114,9 +114,9 @@ struct settings {
     std::string contact = "paper";    ///< paper or lammps-granular (the normal law)
     std::string ensemble = "kick";  ///< kick: velocity kick on one bed; beds: one settled bed per seed
     double kick = 0.01;             ///< [m/s]
-    sc::physics physics;
-    sc::bed_spec bed;
-    sc::drive_spec drive;
+    intruder::constants physics;
+    intruder::bed_spec bed;
+    intruder::run_settings drive;
     std::optional<fs::path> bed_file;
     std::optional<double> resize_diameter;  ///< --resize-intruder: the --bed's intruder at this D, same mass [m]
     double mass_factor = 1.0;
@@ -135,7 +135,7 @@ struct settings {
     // --theory
     bool theory = false;
     std::optional<fs::path> theory_results;
-    talus::theory::cavity_parameters cavity;
+    talus::intruder::cavity_parameters cavity;
     double sink_tolerance = 0.0;
     double rise_tolerance = 0.0;
     std::optional<fs::path> theory_out;  ///< --theory with --out: DIR/theory.json
@@ -157,7 +157,7 @@ std::vector<double> parse_list(const std::string& flag, const std::string& text,
 }
 
 /// --mass-factor: the intruder's mass and moment of inertia times `factor`, its radius kept.
-void scale_intruder_mass(sc::bed& b, double factor) {
+void scale_intruder_mass(intruder::bed& b, double factor) {
     if (factor == 1.0) return;
     auto& p = b.particles;
     const std::size_t k = b.intruder;
@@ -167,40 +167,40 @@ void scale_intruder_mass(sc::bed& b, double factor) {
 }
 
 /// A bed file the sweep was given (--bed, or a bed made from it), its problems reported as --bed's.
-sc::bed load_given_bed(const fs::path& path) {
+intruder::bed load_given_bed(const fs::path& path) {
     try {
-        return sc::load_bed(path);
+        return intruder::load_bed(path);
     } catch (const talus::invalid_parameter& e) {
         throw usage_error(std::string("--bed: ") + e.what());
     }
 }
 
 /// --disc-masses: the disc thickness 2d/3, so that a disc of the mean diameter d keeps its mass.
-double disc_thickness(const sc::physics& ph) { return 2.0 / 3.0 * ph.mean_diameter; }
+double disc_thickness(const intruder::constants& ph) { return 2.0 / 3.0 * ph.mean_diameter; }
 
 /// The runs' masses put into a bed settled with the paper's: the mass factor and the disc bodies
 /// (what --resettle settles).
-void change_masses(sc::bed& b, const settings& s) {
+void change_masses(intruder::bed& b, const settings& s) {
     scale_intruder_mass(b, s.mass_factor);
-    if (s.disc_masses) sc::use_disc_bodies(b, disc_thickness(s.physics));
+    if (s.disc_masses) intruder::use_disc_bodies(b, disc_thickness(s.physics));
 }
 
 /// --lock-rotation: the intruder does not turn.
-void lock_rotation(sc::bed& b, const settings& s) {
+void lock_rotation(intruder::bed& b, const settings& s) {
     if (s.lock_rotation) b.particles.inverse_inertia[b.intruder] = 0.0, b.particles.angular_velocity[b.intruder] = 0.0;
 }
 
 /// The runs' bodies in a bed settled with the paper's (the time-step check's bed).
-void change_bodies(sc::bed& b, const settings& s) {
+void change_bodies(intruder::bed& b, const settings& s) {
     change_masses(b, s);
     lock_rotation(b, s);
 }
 
 /// A run's bodies from its bed file: a resettled bed already has its masses (a file stores masses,
 /// not the disc bodies' inertia); any other gets change_bodies.
-void bodies_of_run(sc::bed& b, const settings& s) {
+void bodies_of_run(intruder::bed& b, const settings& s) {
     if (!s.resettle) return change_bodies(b, s);
-    if (s.disc_masses) sc::use_disc_inertias(b);
+    if (s.disc_masses) intruder::use_disc_inertias(b);
     lock_rotation(b, s);
 }
 
@@ -411,7 +411,7 @@ std::optional<settings> parse(int argc, char** argv) {
         double largest_amplitude = 0.0;
         for (double a : s.amplitudes) largest_amplitude = std::max(largest_amplitude, std::abs(a));
         {
-            sc::bed checked;
+            intruder::bed checked;
             if (s.bed_file) {
                 checked = load_given_bed(*s.bed_file);
             } else {
@@ -428,10 +428,10 @@ std::optional<settings> parse(int argc, char** argv) {
                     : talus_programs::check_time_step<simulation_type>(s.physics, checked, s.drive.dt, largest_amplitude, s.force);
         }
         for (const double f : s.frequencies) {  // every drive the sweep runs must be one the step resolves
-            sc::drive_spec probe = s.drive;
+            intruder::run_settings probe = s.drive;
             probe.frequency = f;
             try {
-                sc::intruder_motion<talus::drive::sinusoid>::validate(probe);
+                intruder::intruder_motion<talus::drive::sinusoid>::validate(probe);
             } catch (const talus::invalid_parameter& e) {
                 throw usage_error("--frequencies" + std::string(e.what()).substr(e.parameter().size()));
             }
@@ -451,7 +451,7 @@ std::optional<settings> parse(int argc, char** argv) {
 // --- theory ---------------------------------------------------------------------------------
 
 /// Reads (A, f, initial rise rate) of every run that has a rate from a results.csv.
-std::vector<talus::theory::sweep_sample> read_sweep_samples(const fs::path& results) {
+std::vector<talus::intruder::sweep_sample> read_sweep_samples(const fs::path& results) {
     std::ifstream in(results);
     if (!in) throw usage_error("--theory-results: cannot read '" + results.string() + "'");
     std::string line;
@@ -469,7 +469,7 @@ std::vector<talus::theory::sweep_sample> read_sweep_samples(const fs::path& resu
     };
     const std::size_t c_amp = column("amplitude"), c_freq = column("frequency"), c_rate = column("initial_rise_rate");
     const std::size_t needed = std::max({c_amp, c_freq, c_rate});
-    std::vector<talus::theory::sweep_sample> samples;
+    std::vector<talus::intruder::sweep_sample> samples;
     while (std::getline(in, line)) {
         std::vector<std::string> fields;
         std::stringstream f(line);
@@ -483,8 +483,8 @@ std::vector<talus::theory::sweep_sample> read_sweep_samples(const fs::path& resu
     return samples;
 }
 
-nlohmann::json theory_json(const settings& s, const std::vector<talus::theory::sweep_sample>* samples) {
-    namespace th = talus::theory;
+nlohmann::json theory_json(const settings& s, const std::vector<talus::intruder::sweep_sample>* samples) {
+    namespace cavity = talus::intruder;
     const auto& p = s.cavity;
     nlohmann::json j{{"D", p.intruder_diameter},
                      {"g", p.gravity},
@@ -492,26 +492,26 @@ nlohmann::json theory_json(const settings& s, const std::vector<talus::theory::s
                      {"alpha", p.alpha},
                      {"epsilon", p.epsilon},
                      {"phi", p.mobilising_force},
-                     {"f_c", th::critical_frequency(p)},
-                     {"A_min", th::minimal_amplitude(p)},
-                     {"g_c_from_phi_epsilon", th::critical_acceleration(p)}};
+                     {"f_c", cavity::critical_frequency(p)},
+                     {"A_min", cavity::minimal_amplitude(p)},
+                     {"g_c_from_phi_epsilon", cavity::critical_acceleration(p)}};
     if (samples) {
         j["runs_with_a_rate"] = samples->size();
         j["sink_tolerance"] = s.sink_tolerance;
         j["rise_tolerance"] = s.rise_tolerance;
-        std::vector<th::rise_sample> pooled;
+        std::vector<cavity::rise_sample> pooled;
         for (const auto& r : *samples) pooled.push_back({r.acceleration(), r.rise_rate});
         try {
-            const auto est = th::estimate_critical_acceleration(pooled, s.sink_tolerance);
+            const auto est = cavity::estimate_critical_acceleration(pooled, s.sink_tolerance);
             j["g_c_from_sweep"] = est.value;
             j["g_c_from_sweep_uncertainty"] = est.uncertainty;
             j["g_c_misclassified_runs"] = est.misclassified;
-            j["phi_from_sweep_g_c"] = th::mobilising_force_from(est.value, p);
+            j["phi_from_sweep_g_c"] = cavity::mobilising_force_from(est.value, p);
         } catch (const talus::invalid_parameter& e) {
             j["g_c_from_sweep"] = nullptr;
             j["g_c_from_sweep_note"] = e.what();
         }
-        auto by_amplitude = [](const std::vector<th::amplitude_threshold>& estimates, const char* key) {
+        auto by_amplitude = [](const std::vector<cavity::amplitude_threshold>& estimates, const char* key) {
             auto rows = nlohmann::json::array();
             for (const auto& t : estimates) {
                 nlohmann::json row{{"A", t.amplitude}, {"runs", t.runs}};
@@ -527,8 +527,8 @@ nlohmann::json theory_json(const settings& s, const std::vector<talus::theory::s
             }
             return rows;
         };
-        j["g_c_by_amplitude"] = by_amplitude(th::estimate_critical_acceleration_by_amplitude(*samples, s.sink_tolerance), "g_c");
-        j["rise_frequency_by_amplitude"] = by_amplitude(th::estimate_rise_frequency_by_amplitude(*samples, s.rise_tolerance), "f_rise");
+        j["g_c_by_amplitude"] = by_amplitude(cavity::estimate_critical_acceleration_by_amplitude(*samples, s.sink_tolerance), "g_c");
+        j["rise_frequency_by_amplitude"] = by_amplitude(cavity::estimate_rise_frequency_by_amplitude(*samples, s.rise_tolerance), "f_rise");
     }
     return j;
 }
@@ -626,9 +626,9 @@ std::string run_key(const settings& s, const std::string& bed_fingerprint, int s
 
 /// The ensemble's perturbation of seed k >= 1: every bed disc gets a velocity uniform in a disc of
 /// radius `kick`, drawn in particle order from random_source(k) (portable, docs/phase_diagram.md).
-void perturb(sc::bed& b, int seed, double kick) {
+void perturb(intruder::bed& b, int seed, double kick) {
     if (seed == 0 || kick == 0.0) return;
-    sc::random_source random(static_cast<std::uint64_t>(seed));
+    intruder::random_source random(static_cast<std::uint64_t>(seed));
     auto& p = b.particles;
     for (std::size_t i = 0; i < p.size(); ++i) {
         const Eigen::Vector2d dv = random.in_disc<Eigen::Vector2d>(kick);
@@ -660,7 +660,7 @@ struct run_progress {
     talus_programs::step_rate rate{};
     bool started = false;
     template <class Simulation>
-    void sample(const sc::intruder_sample&, const Simulation&) {}
+    void sample(const intruder::intruder_sample&, const Simulation&) {}
     void progress(double t, std::uint64_t step, std::uint64_t steps) {
         rate.update(step);
         if (!started) {
@@ -678,9 +678,9 @@ struct run_progress {
 };
 
 /// One run: perturb, drive, write trajectory.csv then summary.json (the completion mark), atomically.
-nlohmann::json do_run(const settings& s, const run_point& pt, const sc::bed& base, const std::string& key, double column) {
+nlohmann::json do_run(const settings& s, const run_point& pt, const intruder::bed& base, const std::string& key, double column) {
     const fs::path dir = s.out / "runs" / pt.id;  // made by the caller, which holds its run.lock
-    sc::drive_spec spec = s.drive;
+    intruder::run_settings spec = s.drive;
     spec.amplitude = pt.amplitude;
     spec.frequency = pt.frequency;
     const double a_omega = pt.amplitude * 2.0 * std::numbers::pi * pt.frequency;
@@ -689,12 +689,12 @@ nlohmann::json do_run(const settings& s, const run_point& pt, const sc::bed& bas
                      {"integrator", s.integrator},
                      {"contact", s.contact}};
     if (s.drive.centred_strokes) j["centred_strokes"] = true;
-    sc::bed b = base;
-    const auto metrics = sc::measure(b, column);
+    intruder::bed b = base;
+    const auto metrics = intruder::measure(b, column);
     j["initial_depth"] = metrics.depth;
     j["particles"] = metrics.bed_particles;
     try {
-        sc::check_stroke(b, s.physics, spec);
+        intruder::check_stroke(b, s.physics, spec);
     } catch (const talus::invalid_parameter& e) {
         j["status"] = "stroke_too_wide";
         j["note"] = e.what();
@@ -709,24 +709,24 @@ nlohmann::json do_run(const settings& s, const run_point& pt, const sc::bed& bas
         j["bodies"] = {{"resettled", s.resettle}, {"disc_masses", s.disc_masses}, {"lock_rotation", s.lock_rotation},
                        {"intruder_mass", b.particles.mass[b.intruder]}};
     try {
-        sc::run_checkpoint checkpoint;
+        intruder::run_checkpoint checkpoint;
         if (s.checkpoint_every > 0.0)
             checkpoint = {dir / "run.checkpoint", s.checkpoint_every, key, [] { return talus_programs::pending_signal() != 0; }};
         const auto r =
             s.contact == "lammps-granular"
-                ? sc::run_experiment<lammps_law_simulation_type>(s.physics, b, spec, run_progress{s, pt}, s.bed.surface_column, checkpoint)
+                ? intruder::run_experiment<lammps_law_simulation_type>(s.physics, b, spec, run_progress{s, pt}, s.bed.surface_column, checkpoint)
             : s.integrator == "verlet-implicit"
-                ? sc::run_experiment<implicit_simulation_type>(s.physics, b, spec, run_progress{s, pt}, s.bed.surface_column, checkpoint)
-                : sc::run_experiment<simulation_type>(s.physics, b, spec, run_progress{s, pt}, s.bed.surface_column, checkpoint);
+                ? intruder::run_experiment<implicit_simulation_type>(s.physics, b, spec, run_progress{s, pt}, s.bed.surface_column, checkpoint)
+                : intruder::run_experiment<simulation_type>(s.physics, b, spec, run_progress{s, pt}, s.bed.surface_column, checkpoint);
         std::vector<std::vector<double>> rows;
         rows.reserve(r.samples.size());
         for (const auto& x : r.samples) {
-            const auto values = sc::sample_values(x);
+            const auto values = intruder::sample_values(x);
             rows.emplace_back(values.begin(), values.end());
         }
-        talus::io::write_csv(dir / "trajectory.csv", sc::sample_columns(), rows);
+        talus::io::write_csv(dir / "trajectory.csv", intruder::sample_columns(), rows);
         const auto& a = r.analysis;
-        j["status"] = std::string(sc::to_string(a.status));
+        j["status"] = std::string(intruder::to_string(a.status));
         j["initial_rise_rate"] = a.initial_rise_rate;
         j["initial_rise_rate_fit"] = a.initial_rise_rate_fit;
         j["final_rise"] = a.final_rise;
@@ -901,10 +901,10 @@ std::string first_line(const fs::path& path) {
 }
 
 /// A progress line every --progress-every wall seconds while a bed settles (a stiff bed can take an hour).
-sc::settle_observer settle_progress_lines(const settings& s, bool quiet) {
+intruder::settle_observer settle_progress_lines(const settings& s, bool quiet) {
     if (quiet) return {};
     const auto start = std::chrono::steady_clock::now();
-    return [&s, start, last = start](const sc::settle_progress& p) mutable {
+    return [&s, start, last = start](const intruder::settle_progress& p) mutable {
         const auto now = std::chrono::steady_clock::now();
         if (std::chrono::duration<double>(now - last).count() < s.progress_every) return;
         last = now;
@@ -921,18 +921,18 @@ void resize_bed(const settings& s, bool quiet) {
     const std::string title = "talus phase_diagram resized bed source=" + fingerprint(file_text(*s.bed_file)) +
                               " D=" + format_number(*s.resize_diameter);
     if (first_line(path) == title) return;
-    sc::bed source = load_given_bed(*s.bed_file);
+    intruder::bed source = load_given_bed(*s.bed_file);
     if (!quiet) std::cerr << "phase_diagram: resizing the intruder of " << s.bed_file->string() << " to D = "
                           << format_number(*s.resize_diameter) << " m -> " << path.string() << "\n";
     const Eigen::Vector2d before = source.particles.position[source.intruder];
     auto [b, report] =
-        sc::resize_intruder<simulation_type>(s.physics, source, 0.5 * *s.resize_diameter, s.bed, settle_progress_lines(s, quiet));
+        intruder::resize_intruder<simulation_type>(s.physics, source, 0.5 * *s.resize_diameter, s.bed, settle_progress_lines(s, quiet));
     if (!quiet)
         std::cerr << "phase_diagram: resized in " << format_number(report.wall_seconds) << " s: " << report.moved_discs
                   << " discs removed, the intruder moved "
                   << format_number((b.particles.position[b.intruder] - before).norm() / s.physics.mean_diameter)
                   << " d while settling, depth " << format_number(report.metrics.depth / s.physics.mean_diameter) << " d\n";
-    sc::save_bed(path, b, title);
+    intruder::save_bed(path, b, title);
 }
 
 /// DIR/bed-resettled.data: the --bed with the runs' bodies (--mass-factor, --disc-masses), settled
@@ -942,16 +942,16 @@ void resettle_bed(const settings& s, bool quiet) {
     const std::string title = "talus phase_diagram resettled bed source=" + fingerprint(file_text(*s.bed_file)) +
                               " mass_factor=" + format_number(s.mass_factor) + " disc_masses=" + (s.disc_masses ? "1" : "0");
     if (first_line(path) == title) return;
-    sc::bed b = load_given_bed(*s.bed_file);
+    intruder::bed b = load_given_bed(*s.bed_file);
     if (!quiet) std::cerr << "phase_diagram: settling " << s.bed_file->string() << " again with the runs' bodies -> " << path.string() << "\n";
     const Eigen::Vector2d before = b.particles.position[b.intruder];
     change_masses(b, s);
-    const auto report = sc::resettle<simulation_type>(s.physics, b, s.bed, settle_progress_lines(s, quiet));
+    const auto report = intruder::resettle<simulation_type>(s.physics, b, s.bed, settle_progress_lines(s, quiet));
     if (!quiet)
         std::cerr << "phase_diagram: settled in " << format_number(report.wall_seconds) << " s: the intruder moved "
                   << format_number((b.particles.position[b.intruder] - before).norm() / s.physics.mean_diameter)
                   << " d, depth " << format_number(report.metrics.depth / s.physics.mean_diameter) << " d\n";
-    sc::save_bed(path, b, title);
+    intruder::save_bed(path, b, title);
 }
 
 void prepare_beds(const settings& s, bool quiet) {
@@ -962,28 +962,28 @@ void prepare_beds(const settings& s, bool quiet) {
     }
     const int beds = s.ensemble == "beds" ? s.seeds : 1;
     for (int k = 0; k < beds; ++k) {
-        sc::bed_spec spec = s.bed;
+        intruder::bed_spec spec = s.bed;
         spec.seed = s.bed.seed + static_cast<std::uint64_t>(k);
         const fs::path path = bed_path(s, k);
         const std::string title = bed_title(s, spec.seed);
         if (first_line(path) == title) continue;
         if (!quiet) std::cerr << "phase_diagram: preparing " << path.string() << " (" << spec.particles << " discs)\n";
         auto [b, report] = s.bed.paper_law_throughout  // Gear is unstable at the paper's gamma_t and the pour's step
-                               ? sc::prepare_bed<implicit_simulation_type>(s.physics, spec, settle_progress_lines(s, quiet))
-                               : sc::prepare_bed<simulation_type>(s.physics, spec, settle_progress_lines(s, quiet));
+                               ? intruder::prepare_bed<implicit_simulation_type>(s.physics, spec, settle_progress_lines(s, quiet))
+                               : intruder::prepare_bed<simulation_type>(s.physics, spec, settle_progress_lines(s, quiet));
         if (!quiet)
             std::cerr << "phase_diagram: bed ready in " << format_number(report.wall_seconds) << " s: height "
                       << format_number(report.metrics.bed_height / s.physics.mean_diameter) << " d, depth "
                       << format_number(report.metrics.depth / s.physics.mean_diameter) << " d, packing "
                       << format_number(report.metrics.packing_fraction) << ", E/particle "
                       << format_number(report.metrics.kinetic_energy_per_particle) << " J\n";
-        sc::save_bed(path, b, title);
+        intruder::save_bed(path, b, title);
     }
 }
 
 /// DIR/theory.json: the cavity model for the paper's D, g and the intruder's actual mass, with
 /// g_c estimated from DIR/results.csv.
-nlohmann::json write_theory(const settings& s, const sc::bed& bed) {
+nlohmann::json write_theory(const settings& s, const intruder::bed& bed) {
     settings t = s;
     t.cavity.intruder_diameter = 2.0 * bed.particles.radius[bed.intruder];
     t.cavity.gravity = s.physics.gravity;
@@ -1015,7 +1015,7 @@ int sweep(const settings& s, const ranks& world) {
 
     const auto points = make_points(s);
     std::vector<std::string> keys(points.size());
-    std::vector<sc::bed> beds;
+    std::vector<intruder::bed> beds;
     std::vector<std::string> bed_prints;
     for (int k = 0; k < (s.ensemble == "beds" ? s.seeds : 1); ++k) {
         const fs::path path = bed_path(s, k);
@@ -1084,7 +1084,7 @@ int sweep(const settings& s, const ranks& world) {
                                  j.value("wall_time", 0.0),
                                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
                 }
-            } catch (const sc::run_stopped& e) {
+            } catch (const intruder::run_stopped& e) {
                 std::lock_guard lock(output);
                 stopped.push_back(pt.id + " at t = " + format_number(e.time) + " s");
             } catch (const std::exception& e) {
@@ -1160,7 +1160,7 @@ int main(int argc, char** argv) {
             const settings& s = *parsed;
             if (s.theory) {
                 if (world.rank == 0) {
-                    std::vector<talus::theory::sweep_sample> samples;
+                    std::vector<talus::intruder::sweep_sample> samples;
                     if (s.theory_results) samples = read_sweep_samples(*s.theory_results);
                     const auto j = theory_json(s, s.theory_results ? &samples : nullptr);
                     print_theory(j, std::cout);

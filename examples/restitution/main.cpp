@@ -14,7 +14,7 @@
 #include <talus/contact/viscous_coulomb.hpp>
 #include <talus/drive/drivers.hpp>
 #include <talus/integrate/gear.hpp>
-#include <talus/simulation.hpp>
+#include <talus/engine/simulation.hpp>
 #include <talus/theory/hertz.hpp>
 
 #include "../common/command_line.hpp"  // one-line refusals

@@ -13,7 +13,7 @@
 #include <talus/drive/drivers.hpp>
 #include <talus/integrate/verlet_implicit_friction.hpp>
 #include <talus/io/vtk.hpp>
-#include <talus/simulation.hpp>
+#include <talus/engine/simulation.hpp>
 #include <talus/theory/time_step.hpp>
 
 #include <cstdio>

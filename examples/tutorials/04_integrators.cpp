@@ -14,7 +14,7 @@
 #include <talus/integrate/gear.hpp>
 #include <talus/integrate/odeint.hpp>
 #include <talus/integrate/verlet_implicit_friction.hpp>
-#include <talus/simulation.hpp>
+#include <talus/engine/simulation.hpp>
 #include <talus/theory/time_step.hpp>
 
 #include <algorithm>

@@ -14,7 +14,7 @@
 #include <talus/drive/drivers.hpp>
 #include <talus/integrate/gear.hpp>
 #include <talus/io/checkpoint.hpp>
-#include <talus/simulation.hpp>
+#include <talus/engine/simulation.hpp>
 
 #include <cstdint>
 #include <cstdio>

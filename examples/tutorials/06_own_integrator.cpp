@@ -16,7 +16,7 @@
 #include <talus/drive/impose.hpp>
 #include <talus/integrate/gear.hpp>
 #include <talus/io/checkpoint.hpp>
-#include <talus/simulation.hpp>
+#include <talus/engine/simulation.hpp>
 #include <talus/theory/time_step.hpp>
 
 #include <algorithm>

@@ -1,7 +1,7 @@
 find_package(CLI11 REQUIRED)
 find_package(OpenMP)
 add_executable(variants main.cpp)
-target_link_libraries(variants PRIVATE talus::talus CLI11::CLI11)
+target_link_libraries(variants PRIVATE talus::intruder CLI11::CLI11)
 if(OpenMP_CXX_FOUND)  # --threads
   target_link_libraries(variants PRIVATE OpenMP::OpenMP_CXX)
 endif()

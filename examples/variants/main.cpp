@@ -1,12 +1,12 @@
 // variants: the paper's experiment with the integrator and the tangential law swapped at compile
 // time (Gear vs odeint's RK4 vs verlet-implicit-friction; viscous-Coulomb vs Cundall-Strack), one
 // table of initial rise rates.
-// Each variant is one alias of talus::scenario::intruder_simulation; docs/figures/science/README.md, "Variants".
+// Each variant is one alias of talus::intruder::intruder_simulation; docs/figures/science/README.md, "Variants".
 
 #include <talus/integrate/odeint.hpp>
 #include <talus/io/atomic_file.hpp>
 #include <talus/io/number_format.hpp>
-#include <talus/scenario/scenario.hpp>
+#include <talus/intruder.hpp>
 
 #include "../common/command_line.hpp"  // one-line refusals
 #include "../common/openmp_waits.hpp"
@@ -21,43 +21,43 @@
 #include <sstream>
 #include <string>
 
-namespace sc = talus::scenario;
+namespace intruder = talus::intruder;
 namespace tc = talus::contact;
 namespace ti = talus::integrate;
 using talus::io::format_number;
 
 using cundall_contact = tc::model<tc::hertz_viscoelastic, tc::cundall_strack>;
-using gear_viscous = sc::intruder_simulation<sc::paper_contact, ti::gear<>>;  // the paper's
-using rk4_viscous = sc::intruder_simulation<sc::paper_contact, ti::odeint_rk4>;
-using gear_cundall = sc::intruder_simulation<cundall_contact, ti::gear<>>;
-using rk4_cundall = sc::intruder_simulation<cundall_contact, ti::odeint_rk4>;
-using implicit_viscous = sc::implicit_friction_simulation;  // viscous-Coulomb only (a law it can solve)
-static_assert(std::is_same_v<gear_viscous, sc::paper_simulation>);
+using gear_viscous = intruder::intruder_simulation<intruder::paper_contact, ti::gear<>>;  // the paper's
+using rk4_viscous = intruder::intruder_simulation<intruder::paper_contact, ti::odeint_rk4>;
+using gear_cundall = intruder::intruder_simulation<cundall_contact, ti::gear<>>;
+using rk4_cundall = intruder::intruder_simulation<cundall_contact, ti::odeint_rk4>;
+using implicit_viscous = intruder::implicit_friction_simulation;  // viscous-Coulomb only (a law it can solve)
+static_assert(std::is_same_v<gear_viscous, intruder::paper_simulation>);
 
 struct row {
     std::string integrator, tangential;
     double dt;
-    sc::run_result result;
+    intruder::run_result result;
 };
 
 template <class Simulation>
-row run_variant(const char* integrator, const char* tangential, const sc::physics& ph, const sc::bed& b,
-                const sc::drive_spec& spec, bool quiet) {
+row run_variant(const char* integrator, const char* tangential, const intruder::constants& ph, const intruder::bed& b,
+                const intruder::run_settings& spec, bool quiet) {
     if (!quiet) std::fprintf(stderr, "variants: running %s + %s at dt = %g s ...\n", integrator, tangential, spec.dt);
-    return {integrator, tangential, spec.dt, sc::run_experiment<Simulation>(ph, b, spec)};
+    return {integrator, tangential, spec.dt, intruder::run_experiment<Simulation>(ph, b, spec)};
 }
 
 int main(int argc, char** argv) {
     CLI::App app{"The oscillating intruder with Gear vs odeint RK4 and viscous-Coulomb vs Cundall-Strack tangential "
                  "forces (compile-time variants); prints the initial rise rate of each.",
                  "variants"};
-    sc::physics ph;
-    sc::bed_spec bed_spec;
+    intruder::constants ph;
+    intruder::bed_spec bed_spec;
     bed_spec.particles = 400;
     bed_spec.width = 30;
     bed_spec.depth = 7;
     bed_spec.intruder_x = 6;
-    sc::drive_spec spec;
+    intruder::run_settings spec;
     spec.amplitude = 2.0;
     spec.frequency = 5.0;
     spec.duration = 0.3;
@@ -91,18 +91,18 @@ int main(int argc, char** argv) {
         bed_spec.check_dt = std::min(bed_spec.check_dt, spec.dt);
         spec.validate();
         ph.validate();
-        sc::bed b;
+        intruder::bed b;
         if (!bed_file.empty()) talus_programs::check_input_file("bed", bed_file);
         if (!out.empty()) talus_programs::check_output_file("out", out);
         talus_programs::prefer_bounded_spinning(spec.threads, argv);  // before any work
         if (!bed_file.empty()) {
-            b = sc::load_bed(bed_file);
+            b = intruder::load_bed(bed_file);
         } else {
             if (!quiet) std::fprintf(stderr, "variants: preparing a bed of %zu discs ...\n", bed_spec.particles);
-            b = sc::prepare_bed<sc::paper_simulation>(ph, bed_spec).first;
+            b = intruder::prepare_bed<intruder::paper_simulation>(ph, bed_spec).first;
         }
-        sc::check_stroke(b, ph, spec);
-        sc::drive_spec implicit_spec = spec;
+        intruder::check_stroke(b, ph, spec);
+        intruder::run_settings implicit_spec = spec;
         implicit_spec.dt = o_implicit_dt->count() ? implicit_dt : talus_programs::implicit_friction_dt(spec.amplitude);
         implicit_spec.validate();
         // Every variant's step is checked on the bed (Gear and RK4 share --dt; the Cundall-Strack
@@ -131,12 +131,12 @@ int main(int argc, char** argv) {
         for (const auto& r : rows) {
             const auto& a = r.result.analysis;
             std::printf("%-15s %-16s %8.2g %18.4f %14.4f %-16s %8.1f\n", r.integrator.c_str(), r.tangential.c_str(), r.dt,
-                        a.initial_rise_rate / d, a.final_rise / d, std::string(sc::to_string(a.status)).c_str(),
+                        a.initial_rise_rate / d, a.final_rise / d, std::string(intruder::to_string(a.status)).c_str(),
                         r.result.wall_seconds);
             csv << r.integrator << ',' << r.tangential << ',' << format_number(spec.amplitude) << ','
                 << format_number(spec.frequency) << ',' << format_number(r.dt) << ',' << format_number(spec.duration) << ','
                 << b.particles.size() - 1 << ',' << format_number(a.initial_rise_rate) << ',' << format_number(a.final_rise)
-                << ',' << sc::to_string(a.status) << ',' << format_number(r.result.wall_seconds) << "\n";
+                << ',' << intruder::to_string(a.status) << ',' << format_number(r.result.wall_seconds) << "\n";
         }
         if (!out.empty()) talus::io::write_file_atomically(out, csv.str());
         return 0;

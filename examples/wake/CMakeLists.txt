@@ -1,5 +1,5 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 add_executable(wake main.cpp)
-target_link_libraries(wake PRIVATE talus::talus CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(wake PRIVATE talus::intruder CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(wake PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,13 +1,13 @@
 // wake: the paper's claim (iii) measured. Drives the intruder on a settled bed for a few periods
 // and records, at every sample, the empty area in its wake and the speed of the discs under it
-// (scenario::measure_wake): a rising and a sinking case side by side show whether sinking comes
+// (intruder::measure_wake): a rising and a sinking case side by side show whether sinking comes
 // with a large cavity within the first period. docs/figures/science/full20k/wake/README.md.
 
 #include <talus/io/atomic_file.hpp>
 #include <talus/io/csv.hpp>
 #include <talus/io/number_format.hpp>
-#include <talus/scenario/scenario.hpp>
-#include <talus/scenario/wake.hpp>
+#include <talus/intruder.hpp>
+#include <talus/intruder/wake.hpp>
 
 #include "../common/command_line.hpp"  // one-line refusals
 #include "../common/openmp_waits.hpp"
@@ -31,22 +31,22 @@
 #include <vector>
 
 namespace fs = std::filesystem;
-namespace sc = talus::scenario;
+namespace intruder = talus::intruder;
 using talus::io::format_number;
 
 namespace {
 
 /// Measures the wake at every sample; prints progress with an ETA every ~10 s.
 struct wake_observer {
-    const sc::wake_spec& spec;
+    const intruder::wake_spec& spec;
     std::size_t intruder;
     bool quiet;
     std::vector<std::vector<double>> rows;
     std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
     talus_programs::step_rate rate{};
     template <class Simulation>
-    void sample(const sc::intruder_sample& s, const Simulation& sim) {
-        const auto m = sc::measure_wake(sim.particles(), intruder, s.vx, spec);
+    void sample(const intruder::intruder_sample& s, const Simulation& sim) {
+        const auto m = intruder::measure_wake(sim.particles(), intruder, s.vx, spec);
         rows.push_back({s.t, s.x, s.y, s.rise, s.vx, s.depth, m.region_area, m.void_area, m.void_fraction, m.base_speed,
                         static_cast<double>(m.base_discs)});
     }
@@ -67,12 +67,12 @@ int main(int argc, char** argv) {
     CLI::App app{"The oscillating intruder's wake: empty area behind it and the speed of the discs under it, at every "
                  "sample (the seed paper's claim iii). Writes DIR/wake.csv and DIR/summary.json.",
                  "wake"};
-    sc::physics ph;
-    sc::drive_spec spec;
+    intruder::constants ph;
+    intruder::run_settings spec;
     spec.amplitude = 4.0;
     spec.frequency = 20.0;
     spec.dt = 5e-7;
-    sc::wake_spec wake;
+    intruder::wake_spec wake;
     std::string bed_file, out = "wake-out";
     double samples_per_period = 100.0;
     bool quiet = false, force = false;
@@ -117,16 +117,16 @@ int main(int argc, char** argv) {
         ph.validate();
         talus_programs::prefer_bounded_spinning(spec.threads, argv);  // before anything is written
         talus_programs::check_input_file("bed", bed_file);
-        sc::bed b;
+        intruder::bed b;
         try {
-            b = sc::load_bed(bed_file);
+            b = intruder::load_bed(bed_file);
         } catch (const talus::invalid_parameter& e) {
             throw talus::invalid_parameter("bed", e.what());
         }
-        sc::check_stroke(b, ph, spec);
+        intruder::check_stroke(b, ph, spec);
         const auto notes = integrator == "verlet-implicit"
-                               ? talus_programs::check_time_step<sc::implicit_friction_simulation>(ph, b, spec.dt, spec.amplitude, force)
-                               : talus_programs::check_time_step<sc::paper_simulation>(ph, b, spec.dt, spec.amplitude, force);
+                               ? talus_programs::check_time_step<intruder::implicit_friction_simulation>(ph, b, spec.dt, spec.amplitude, force)
+                               : talus_programs::check_time_step<intruder::paper_simulation>(ph, b, spec.dt, spec.amplitude, force);
         for (const auto& note : notes) std::fprintf(stderr, "wake: %s\n", note.c_str());
         if (o_length->count() == 0)
             wake.length = std::min(2.0 * b.particles.radius[b.intruder], 2.0 * std::abs(spec.amplitude) / spec.angular_frequency());
@@ -148,8 +148,8 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "wake: A = %s m/s, f = %s Hz, %s periods on %zu discs (%s)\n", format_number(spec.amplitude).c_str(),
                          format_number(spec.frequency).c_str(), format_number(periods).c_str(), b.particles.size() - 1, bed_file.c_str());
         wake_observer observe{wake, b.intruder, quiet, {}};
-        const auto r = integrator == "verlet-implicit" ? sc::run_experiment<sc::implicit_friction_simulation>(ph, b, spec, observe)
-                                                       : sc::run_experiment<sc::paper_simulation>(ph, b, spec, observe);
+        const auto r = integrator == "verlet-implicit" ? intruder::run_experiment<intruder::implicit_friction_simulation>(ph, b, spec, observe)
+                                                       : intruder::run_experiment<intruder::paper_simulation>(ph, b, spec, observe);
         talus::io::write_csv(fs::path(out) / "wake.csv",
                              {"t", "x", "y", "rise", "vx", "depth", "region_area", "void_area", "void_fraction", "base_speed", "base_discs"},
                              observe.rows);

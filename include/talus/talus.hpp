@@ -1,6 +1,7 @@
 #pragma once
-// Umbrella header: everything in talus. Research codes that care about compile time should
-// include the specific headers they use instead.
+// Umbrella header: the framework (policies, engine, integrators, I/O, contact theory). The paper's
+// experiment is a module over it: <talus/intruder.hpp>. Research codes that care about compile
+// time should include the specific headers they use instead.
 
 #include <talus/boundary/box.hpp>
 #include <talus/contact/cundall_strack.hpp>
@@ -29,9 +30,7 @@
 #include <talus/neighbor/verlet_list.hpp>
 #include <talus/core/hash.hpp>
 #include <talus/core/spatial_sort.hpp>
-#include <talus/simulation.hpp>
-#include <talus/theory/cavity.hpp>
+#include <talus/engine/simulation.hpp>
 #include <talus/theory/hertz.hpp>
 #include <talus/theory/time_step.hpp>
 #include <talus/version.hpp>
-#include <talus/scenario/scenario.hpp>

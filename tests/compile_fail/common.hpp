@@ -11,7 +11,7 @@
 #include <talus/drive/drivers.hpp>
 #include <talus/integrate/gear.hpp>
 #include <talus/neighbor/verlet_list.hpp>
-#include <talus/simulation.hpp>
+#include <talus/engine/simulation.hpp>
 #endif
 
 namespace compile_test {

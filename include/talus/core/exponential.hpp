@@ -1,7 +1,7 @@
 #pragma once
 // exp(-a) for a >= 0 in plain double arithmetic: the same bits on every machine and build (libm's
 // exp dispatches on the CPU), and a loop of it vectorises. Error below 2 ulp (tested against
-// std::exp in tests/test_implicit_friction.cpp).
+// std::exp in tests/integrate/test_implicit_friction.cpp).
 
 #include <bit>
 #include <cstdint>

@@ -34,9 +34,9 @@ class gear {
 public:
     static constexpr std::string_view name() { return "gear6"; }
     static constexpr const gear_coefficients& coefficients() { return Coefficients; }
-    /// The method's order (from an exact start; initialize's zero start gives 2): test_gear.cpp.
+    /// The method's order (from an exact start; initialize's zero start gives 2): integrate/test_gear.cpp.
     static constexpr int order_value = 5;
-    /// The largest stable lambda dt for x'' = -lambda x', both coefficient sets: test_gear.cpp.
+    /// The largest stable lambda dt for x'' = -lambda x', both coefficient sets: integrate/test_gear.cpp.
     static constexpr double damping_stability_limit = 0.164;
 
     template <class System>

@@ -79,7 +79,7 @@ void wrap_state(System& s, double* q) {
 }  // namespace detail
 
 /// What the adaptors know of a Boost.Odeint stepper beyond its own `order_value`: the largest stable
-/// lambda dt for x'' = -lambda x' (`damping_stability_limit`, measured in test_gear.cpp) and
+/// lambda dt for x'' = -lambda x' (`damping_stability_limit`, measured in integrate/test_gear.cpp) and
 /// whether it keeps nothing from one step to the next (`stateless`: then a checkpoint needs none
 /// of its state). Specialize for another stepper; without it, the time-step check reports the
 /// limit as not known and the adaptor has no checkpoint support.

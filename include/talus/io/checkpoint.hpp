@@ -1,6 +1,6 @@
 #pragma once
 // Checkpoints of a simulation<>: the complete state, so that a run loaded from one continues
-// bit-identically to the run that wrote it (tests/test_checkpoint.cpp proves it).
+// bit-identically to the run that wrote it (tests/io/test_checkpoint.cpp proves it).
 //
 // Stored (in an io::archive: format version, checksum, atomic write):
 //   the particles (every array, exact bytes); time, step count, dt, start time and the time the

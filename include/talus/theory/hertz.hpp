@@ -335,7 +335,7 @@ inline time_step_advice advise_time_step(const head_on_contact& c, const contact
 /// m x'' = -max(0, k x^{3/2} + eta x'), x(0) = 0, x'(0) = v. Fixed-step RK4 with `steps` steps per
 /// elastic contact time, to where the force returns to zero (linear interpolation);
 /// e = -x'/v there, the peak overlap from the step where x' changes sign (parabola). Its error,
-/// halving the step, is below 1e-7 in e and t_c at the default (tests/test_collision.cpp).
+/// halving the step, is below 1e-7 in e and t_c at the default (tests/contact/test_collision.cpp).
 inline collision_outcome hertz_dashpot_collision(const head_on_contact& c, double eta, double impact_speed, int steps = 20000) {
     require_positive("impact speed", impact_speed);
     require_non_negative("dashpot damping", eta);

@@ -10,7 +10,7 @@
 ///    spin of neighbouring particles decay at lambda = 2 z gamma_t r^2 / I (z loaded contacts;
 ///    5 z gamma_t / m for spheres), and an integrator is stable only for lambda dt below its limit
 ///    for x'' = -lambda x', which it states as `damping_stability_limit` (0.164 for the 6-value
-///    Gear corrector, 2.785 for RK4, 2.0 for velocity Verlet; tests/test_gear.cpp measures them).
+///    Gear corrector, 2.785 for RK4, 2.0 for velocity Verlet; tests/integrate/test_gear.cpp measures them).
 ///    The paper's gamma_t = 10 N s/m at dt = 1e-6 s is beyond Gear's limit (5.5e-7 s for its
 ///    smallest discs): spurious rotation, not a blow-up.
 

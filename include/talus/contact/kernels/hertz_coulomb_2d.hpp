@@ -2,7 +2,7 @@
 // The packed kernel of the paper's law in 2D: contact::model<hertz_viscoelastic, viscous_coulomb>
 // evaluated two (SSE2) or four (AVX) contacts per instruction, with per lane the very operations
 // of the laws' force functions in their order, so the same bits as the generic kernel
-// (tests/test_kernel.cpp). The model names it (contact::kernel_for below); the engine only asks
+// (tests/contact/test_kernel.cpp). The model names it (contact::kernel_for below); the engine only asks
 // whether its model's kernel is a kernels::packed_2d_kernel.
 
 #include <talus/contact/hertz_viscoelastic.hpp>
