@@ -9,7 +9,7 @@ set -euo pipefail
 work=$1
 py=/usr/bin/python3
 [[ -x $py ]] || { echo "SKIP: no /usr/bin/python3"; exit 77; }
-root=$(cd "$(dirname "$0")/../.." && pwd)
+root=$(cd "$(dirname "$0")/../../.." && pwd)
 rm -rf "$work"
 mkdir -p "$work"
 "$py" - "$work/sweep" <<'PY'

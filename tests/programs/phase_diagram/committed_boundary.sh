@@ -4,7 +4,7 @@
 # byte, so the numbers quoted from them cannot drift from the data.
 set -uo pipefail
 work=$1
-root=$(cd "$(dirname "$0")/../.." && pwd)
+root=$(cd "$(dirname "$0")/../../.." && pwd)
 data=$root/docs/figures/science/boundary
 [[ -x /usr/bin/python3 ]] || { echo "SKIP: no /usr/bin/python3"; exit 77; }
 rm -rf "$work"

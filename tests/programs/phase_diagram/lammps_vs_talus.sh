@@ -7,7 +7,7 @@
 # except where CI=true (CI installs it).
 set -uo pipefail
 build=$1 bed=$(realpath "$2") work=$3
-root=$(cd "$(dirname "$0")/../.." && pwd)
+root=$(cd "$(dirname "$0")/../../.." && pwd)
 if ! command -v lmp > /dev/null; then
   [[ ${CI:-} == true ]] && { echo "FAIL: no lmp (tools/install-deps installs it)" >&2; exit 1; }
   echo "SKIP: no lmp"; exit 77

@@ -4,7 +4,7 @@
 # not computed, fails the check.
 set -uo pipefail
 work=$1
-root=$(cd "$(dirname "$0")/../.." && pwd)
+root=$(cd "$(dirname "$0")/../../.." && pwd)
 [[ -x /usr/bin/python3 ]] || { echo "SKIP: no /usr/bin/python3"; exit 77; }
 rm -rf "$work"
 mkdir -p "$work"
