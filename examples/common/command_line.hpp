@@ -3,6 +3,8 @@
 #include <talus/core/error.hpp>
 #include <talus/version.hpp>
 
+#include "parameter_flags.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <exception>
@@ -36,11 +38,10 @@ inline std::string flag_spelling(std::string parameter) {
 }
 
 /// The library's refusal ("initial window: must be ...") with its parameter spelled as `app`'s
-/// flag when the app has that flag; otherwise as the library wrote it (a bed file's line, say).
+/// flag (parameter_flags.hpp's table) when the app has that flag; otherwise as written (a bed
+/// file's line, say, or the program's own check, which names its flag).
 inline std::string with_flag(const CLI::App& app, const talus::invalid_parameter& e) {
-    const std::string flag = flag_spelling(e.parameter());
-    if (app.get_option_no_throw(flag) == nullptr) return e.what();
-    return flag + std::string(e.what()).substr(e.parameter().size());
+    return with_flag(e, [&](const std::string& flag) { return app.get_option_no_throw(flag) != nullptr; });
 }
 
 /// A check for options that must be positive and finite, with a message that says so (CLI11's

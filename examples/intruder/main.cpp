@@ -5,7 +5,8 @@
 //   talus::intruder::intruder_simulation<talus::intruder::paper_contact, talus::integrate::odeint_rk4>
 //   talus::intruder::intruder_simulation<
 //       talus::contact::model<talus::contact::hertz_viscoelastic, talus::contact::cundall_strack>>
-// Everything else (flags, bed, outputs, pictures) is in intruder_app.hpp; see docs/intruder.md.
+// Everything else (flags, bed, outputs, pictures) is in the headers intruder_app.hpp lists; see
+// docs/intruder.md.
 
 #include "intruder_app.hpp"
 

@@ -84,16 +84,16 @@ int main(int argc, char** argv) {
     talus_programs::add_version_flag(app, "variants");
     if (const auto code = talus_programs::parse_or_exit_code(app, argc, argv, "variants")) return *code;
     try {
-        talus::require_integer_in_range("particles", particles, 1, 1'000'000);
-        talus::require_integer_in_range("threads", threads, 1, 1024);
+        talus::require_integer_in_range("--particles", particles, 1, 1'000'000);
+        talus::require_integer_in_range("--threads", threads, 1, 1024);
         bed_spec.particles = static_cast<std::size_t>(particles);
         spec.threads = bed_spec.threads = static_cast<int>(threads);
         bed_spec.check_dt = std::min(bed_spec.check_dt, spec.dt);
         spec.validate();
         ph.validate();
         intruder::bed b;
-        if (!bed_file.empty()) talus_programs::check_input_file("bed", bed_file);
-        if (!out.empty()) talus_programs::check_output_file("out", out);
+        if (!bed_file.empty()) talus_programs::check_input_file("--bed", bed_file);
+        if (!out.empty()) talus_programs::check_output_file("--out", out);
         talus_programs::prefer_bounded_spinning(spec.threads, argv);  // before any work
         if (!bed_file.empty()) {
             b = intruder::load_bed(bed_file);

@@ -100,28 +100,28 @@ int main(int argc, char** argv) {
     try {
         if (integrator == "verlet-implicit" && o_dt->count() == 0) spec.dt = talus_programs::implicit_friction_dt(spec.amplitude);
         if (!(samples_per_period >= 1.0) || !std::isfinite(samples_per_period))
-            throw talus::invalid_parameter("samples-per-period", "must be at least 1");
-        talus::require_positive("length", wake.length);
-        talus::require_positive("resolution", wake.resolution);
-        talus::require_positive("base-depth", wake.base_depth);
-        talus::require_positive("frequency", spec.frequency);
+            throw talus::invalid_parameter("--samples-per-period", "must be at least 1");
+        talus::require_positive("--length", wake.length);
+        talus::require_positive("--resolution", wake.resolution);
+        talus::require_positive("--base-depth", wake.base_depth);
+        talus::require_positive("--frequency", spec.frequency);
         if (o_duration->count() == 0) spec.duration = 2.0 / spec.frequency;
-        talus::require_positive("duration", spec.duration);
+        talus::require_positive("--duration", spec.duration);
         const double periods = spec.duration * spec.frequency;
         if (periods > 1e4)  // every sample is kept in memory
-            throw talus::invalid_parameter("duration", format_number(spec.duration) + " s is " + format_number(periods) +
+            throw talus::invalid_parameter("--duration", format_number(spec.duration) + " s is " + format_number(periods) +
                                                            " drive periods, more than 10000");
         spec.sample_every = std::max(spec.dt, 1.0 / (spec.frequency * samples_per_period));
         spec.initial_window = spec.duration;
         spec.validate();
         ph.validate();
         talus_programs::prefer_bounded_spinning(spec.threads, argv);  // before anything is written
-        talus_programs::check_input_file("bed", bed_file);
+        talus_programs::check_input_file("--bed", bed_file);
         intruder::bed b;
         try {
             b = intruder::load_bed(bed_file);
         } catch (const talus::invalid_parameter& e) {
-            throw talus::invalid_parameter("bed", e.what());
+            throw talus::invalid_parameter("--bed", e.what());
         }
         intruder::check_stroke(b, ph, spec);
         const auto notes = integrator == "verlet-implicit"
@@ -136,14 +136,14 @@ int main(int argc, char** argv) {
             const double radius = b.particles.radius[b.intruder];
             const double cells = std::ceil((radius + wake.length) / wake.resolution) * std::ceil(2.0 * radius / wake.resolution);
             if (!(cells <= 5e7))
-                throw talus::invalid_parameter("resolution", format_number(wake.resolution) + " m is too fine: the wake region (" +
+                throw talus::invalid_parameter("--resolution", format_number(wake.resolution) + " m is too fine: the wake region (" +
                                                                  format_number(radius + wake.length) + " m by " +
                                                                  format_number(2.0 * radius) + " m) would have more than 5e+07 cells");
         }
-        talus_programs::prepare_output_directory("out", out);
+        talus_programs::prepare_output_directory("--out", out);
         std::string holder;
         const auto lock = talus_programs::directory_lock::try_acquire(out, holder);
-        if (!lock) throw talus::invalid_parameter("out", talus_programs::locked_message(out, holder));
+        if (!lock) throw talus::invalid_parameter("--out", talus_programs::locked_message(out, holder));
         if (!quiet)
             std::fprintf(stderr, "wake: A = %s m/s, f = %s Hz, %s periods on %zu discs (%s)\n", format_number(spec.amplitude).c_str(),
                          format_number(spec.frequency).c_str(), format_number(periods).c_str(), b.particles.size() - 1, bed_file.c_str());

@@ -161,6 +161,17 @@ intruder_case("--quiet: no progress line"
 set_tests_properties("intruder cli: progress line on stderr" "intruder cli: --quiet: no progress line" PROPERTIES
   FIXTURES_REQUIRED intruder_tiny_bed)
 
+# The figure step says the command it runs (one line on stderr, not with --quiet); --no-plots
+# skips the step.
+intruder_case("the figure step names its command"
+  "--bed|${work}/tiny.data|--amplitude|0.2|--frequency|5|--duration|0.002|--snapshots|1|--out|${work}/figures" 0
+  STDERR "\nintruder: pictures: '[^'\n]*python[^'\n]*' '[^'\n]*plot_intruder[.]py' '${work}/figures' [(]--no-plots skips them[)]\n")
+intruder_case("--no-plots: no figure step"
+  "--bed|${work}/tiny.data|--amplitude|0.2|--frequency|5|--duration|0.002|--snapshots|1|--no-plots|--out|${work}/no-figures" 0
+  STDERR_ABSENT "pictures|plot_intruder")
+set_tests_properties("intruder cli: the figure step names its command" "intruder cli: --no-plots: no figure step" PROPERTIES
+  FIXTURES_REQUIRED intruder_tiny_bed)
+
 # The real LAMMPS reads the saved bed: same diameters, masses, positions, velocities, types; and the
 # project's LAMMPS reference input (walls at xlo/xhi, floor at ylo) runs on it. Skipped (exit 77)
 # without lmp, except where CI=true: CI installs it (tools/install-deps), so there a missing lmp
