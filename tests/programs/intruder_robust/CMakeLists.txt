@@ -67,7 +67,7 @@ add_test(NAME "intruder robust: several threads restart with bounded OpenMP spin
          COMMAND ${here}/wait_policy.sh ${tool})
 
 add_test(NAME "intruder robust: a bed with coincident or overlapping discs is refused at load, exit 2, one line, no trajectory"
-         COMMAND ${here}/overlapping_bed.sh ${tool} ${PROJECT_SOURCE_DIR}/tests/phase_diagram_cli/tiny_bed.data
+         COMMAND ${here}/overlapping_bed.sh ${tool} ${PROJECT_SOURCE_DIR}/tests/programs/phase_diagram/tiny_bed.data
                  ${CMAKE_CURRENT_BINARY_DIR}/overlapping-bed)
 
 # Busy loops on every core for a fraction of a second: run alone, so that no other case shares them.
