@@ -1,13 +1,12 @@
 #pragma once
 // Bad input: one line naming the flag, exit code 2; the library's refusals spelled as the flags.
 #include "../common/command_line.hpp"
+#include "../common/parameter_flags.hpp"
 
 #include <talus/core/error.hpp>
 
 #include <stdexcept>
 #include <string>
-#include <utility>
-#include <vector>
 
 namespace phase_diagram {
 
@@ -15,20 +14,14 @@ struct usage_error : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-/// The library's "parameter: problem" with the parameter spelled as this program's flag:
-/// "young modulus" -> --young-modulus, "intruder x" -> --intruder-x; the cavity model's
-/// parameters -> --theory-D, -g, -M, -alpha, -epsilon, -phi.
+/// The library's "parameter: problem" with the parameter spelled as this program's flag, from the
+/// one table (common/parameter_flags.hpp): "young modulus" -> --young-modulus; the cavity model's
+/// parameters -> --theory-D, -g, -M, -alpha, -epsilon, -phi. A parameter the table does not list
+/// is one of this program's own, already named as its flag less the dashes.
 inline usage_error flag_error(const talus::invalid_parameter& e, bool theory = false) {
-    std::string flag = e.parameter();
-    if (theory) {
-        static const std::vector<std::pair<std::string, std::string>> names{
-            {"intruder_diameter", "D"}, {"gravity", "g"}, {"intruder_mass", "M"}, {"mobilising_force", "phi"}};
-        for (const auto& [parameter, name] : names)
-            if (flag == parameter) flag = name;
-        flag = "--theory-" + flag;
-    } else {
-        flag = talus_programs::flag_spelling(flag);
-    }
+    const std::string flag =
+        theory ? talus_programs::flag_for(e.parameter(), talus_programs::cavity_parameter_flags).value_or("--theory-" + e.parameter())
+               : talus_programs::flag_for(e.parameter()).value_or(talus_programs::flag_spelling(e.parameter()));
     return usage_error(flag + std::string(e.what()).substr(e.parameter().size()));
 }
 
