@@ -7,6 +7,7 @@
 #include "program.hpp"
 #include "settings.hpp"
 
+#include "../common/analysis_json.hpp"
 #include "../common/openmp_waits.hpp"
 
 #include <talus/io/atomic_file.hpp>
@@ -88,16 +89,8 @@ nlohmann::json summary_json(const settings& s, const std::string& model_name, co
 
 /// The run's analysis and speed.
 inline void add_run(nlohmann::json& summary, const intruder::run_result& result) {
-    const auto& a = result.analysis;
-    summary["initial_rise_rate"] = a.initial_rise_rate;
-    summary["initial_rise_rate_fit"] = a.initial_rise_rate_fit;
-    summary["initial_window"] = a.initial_window;
-    summary["final_rise"] = a.final_rise;
-    summary["final_rate"] = a.final_rate;
-    summary["max_rise"] = a.max_rise;
-    summary["min_rise"] = a.min_rise;
-    summary["status"] = std::string(intruder::to_string(a.status));
-    summary["surface_time"] = std::isnan(a.surface_time) ? nlohmann::json(nullptr) : nlohmann::json(a.surface_time);
+    talus_programs::add_analysis(summary, result.analysis);
+    summary["initial_window"] = result.analysis.initial_window;
     summary["steps"] = result.steps;
     summary["run_wall_time"] = result.wall_seconds;
     summary["steps_per_s"] = result.steps_per_second;

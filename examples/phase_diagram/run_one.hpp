@@ -1,5 +1,6 @@
 #pragma once
 // One run of the sweep: the bed perturbed for its seed, driven at (A, f), written to runs/<run>/.
+#include "../common/analysis_json.hpp"
 #include "../common/interrupt.hpp"
 #include "../common/progress.hpp"
 #include "bodies.hpp"
@@ -85,16 +86,8 @@ inline void write_trajectory(const fs::path& file, const intruder::run_result& r
 
 /// The run's analysis and cost into its summary; `initial_depth` is the bed's before the run.
 inline void add_result(nlohmann::json& j, const settings& s, const intruder::run_result& r, double initial_depth) {
-    const auto& a = r.analysis;
-    j["status"] = std::string(intruder::to_string(a.status));
-    j["initial_rise_rate"] = a.initial_rise_rate;
-    j["initial_rise_rate_fit"] = a.initial_rise_rate_fit;
-    j["final_rise"] = a.final_rise;
-    j["final_rate"] = a.final_rate;
-    j["max_rise"] = a.max_rise;
-    j["min_rise"] = a.min_rise;
-    j["surface_time"] = std::isnan(a.surface_time) ? nlohmann::json(nullptr) : nlohmann::json(a.surface_time);
-    j["final_depth"] = initial_depth - a.final_rise;
+    talus_programs::add_analysis(j, r.analysis);
+    j["final_depth"] = initial_depth - r.analysis.final_rise;
     j["steps"] = r.steps;
     j["wall_time"] = r.wall_seconds;
     j["particle_steps_per_s"] = r.particle_steps_per_second;

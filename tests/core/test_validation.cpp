@@ -4,6 +4,7 @@
 // ratios outside (-1, 0.5), with one message naming the parameter and the value as given; the
 // boundaries' neighbours pass. The paper's constants: intruder/test_constants.cpp.
 #include "talus_include.hpp"
+#include "refusal.hpp"
 
 #include <doctest/doctest.h>
 
@@ -12,25 +13,14 @@
 #include <vector>
 
 using namespace talus;
+using talus_test::inf;
+using talus_test::not_a_number;
+using talus_test::refusal;
 
 namespace {
 
 using paper_contact = contact::model<contact::hertz_viscoelastic, contact::viscous_coulomb>;
 using small_sim = simulation<space2, paper_contact, integrate::gear<>, boundary::box_walls, drive::none>;
-
-/// The parameter an invalid_parameter names, and its message ("" when nothing is thrown).
-template <class F>
-std::pair<std::string, std::string> refusal(F&& f) {
-    try {
-        f();
-    } catch (const invalid_parameter& e) {
-        return {e.parameter(), e.what()};
-    }
-    return {};
-}
-
-const double not_a_number = std::numeric_limits<double>::quiet_NaN();
-const double inf = std::numeric_limits<double>::infinity();
 
 }  // namespace
 

@@ -3,32 +3,17 @@
 // friction and Poisson ratios outside (-1, 0.5), with one message naming the parameter and the
 // value as given; the boundaries' neighbours pass.
 #include "intruder_include.hpp"
+#include "refusal.hpp"
 
 #include <doctest/doctest.h>
 
-#include <limits>
 #include <string>
 #include <vector>
 
 using namespace talus;
-
-namespace {
-
-/// The parameter an invalid_parameter names, and its message ("" when nothing is thrown).
-template <class F>
-std::pair<std::string, std::string> refusal(F&& f) {
-    try {
-        f();
-    } catch (const invalid_parameter& e) {
-        return {e.parameter(), e.what()};
-    }
-    return {};
-}
-
-const double not_a_number = std::numeric_limits<double>::quiet_NaN();
-const double inf = std::numeric_limits<double>::infinity();
-
-}  // namespace
+using talus_test::inf;
+using talus_test::not_a_number;
+using talus_test::refusal;
 
 TEST_CASE("intruder::constants::validate: moduli, densities, friction, gravity and the Poisson ratio, each refusal naming the value") {
     const intruder::constants paper;

@@ -1,6 +1,7 @@
 // io/checkpoint.hpp: N steps, checkpoint, load into a fresh simulation, M steps equals N + M
 // uninterrupted steps bit for bit (Gear and RK4; memoryless and history-carrying contact laws;
 // a driver; walls and a periodic seam; 1 and 2 threads), and refusal of bad files.
+#include "scratch.hpp"
 #include "talus_include.hpp"
 
 #include <doctest/doctest.h>
@@ -16,34 +17,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct scratch_dir {
-    fs::path path;
-    explicit scratch_dir(const std::string& name) {
-        path = fs::path(TALUS_BINARY_DIR) / "test_checkpoint_scratch" / name;
-        fs::remove_all(path);
-        fs::create_directories(path);
-    }
-    ~scratch_dir() {
-        std::error_code ignored;
-        fs::remove_all(path, ignored);
-    }
-    std::size_t entry_count() const {
-        std::size_t n = 0;
-        for ([[maybe_unused]] const auto& e : fs::directory_iterator(path)) ++n;
-        return n;
-    }
+/// This file's scratch directories, under TALUS_BINARY_DIR/test_checkpoint_scratch.
+struct scratch_dir : talus_test::scratch_dir {
+    explicit scratch_dir(const std::string& name) : talus_test::scratch_dir("test_checkpoint_scratch", name) {}
 };
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-void spit(const fs::path& p, const std::string& bytes) {
-    std::ofstream out(p, std::ios::binary);
-    out << bytes;
-}
+using talus_test::slurp;
+using talus_test::spit;
 
 using hertz_coulomb = contact::model<contact::hertz_viscoelastic, contact::viscous_coulomb>;
 using linear_strack = contact::model<contact::linear_spring_dashpot, contact::cundall_strack>;

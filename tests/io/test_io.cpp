@@ -1,4 +1,5 @@
 // talus::io: atomic writes, LAMMPS data files, CSV, VTK and LAMMPS dumps.
+#include "scratch.hpp"
 #include "talus_include.hpp"  // talus.hpp includes talus/io/*
 
 #include <doctest/doctest.h>
@@ -16,38 +17,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// A fresh, empty scratch directory per test case under the build tree, removed afterwards.
-struct scratch_dir {
-    fs::path path;
-    explicit scratch_dir(const std::string& name) {
-        path = fs::path(TALUS_BINARY_DIR) / "test_io_scratch" / name;
-        fs::remove_all(path);
-        fs::create_directories(path);
-    }
-    ~scratch_dir() {
-        std::error_code ignored;
-        fs::remove_all(path, ignored);
-    }
-    /// Names of all entries (to detect stray temporary files).
-    std::vector<std::string> entries() const {
-        std::vector<std::string> names;
-        for (const auto& e : fs::directory_iterator(path)) names.push_back(e.path().filename().string());
-        std::sort(names.begin(), names.end());
-        return names;
-    }
+/// This file's scratch directories, under TALUS_BINARY_DIR/test_io_scratch.
+struct scratch_dir : talus_test::scratch_dir {
+    explicit scratch_dir(const std::string& name) : talus_test::scratch_dir("test_io_scratch", name) {}
 };
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-void spit(const fs::path& p, const std::string& text) {
-    std::ofstream out(p, std::ios::binary);
-    out << text;
-}
+using talus_test::slurp;
+using talus_test::spit;
 
 /// A small 2D polydisperse bed with an intruder (material 1), random velocities and spins.
 particle_set<space2> sample_bed(std::size_t n, unsigned seed = 7) {

@@ -16,11 +16,4 @@ if(TALUS_INSTALL)
   message(FATAL_ERROR "talus as a subproject enabled its install rules by default")
 endif()
 
-add_executable(consumer ${CMAKE_CURRENT_SOURCE_DIR}/../consumer.cpp)
-target_link_libraries(consumer PRIVATE talus::talus)
-enable_testing()
-add_test(NAME consumer COMMAND consumer)
-# The paper's module, its own target over the framework.
-add_executable(intruder_consumer ${CMAKE_CURRENT_SOURCE_DIR}/../intruder_consumer.cpp)
-target_link_libraries(intruder_consumer PRIVATE talus::intruder)
-add_test(NAME intruder_consumer COMMAND intruder_consumer)
+include(${CMAKE_CURRENT_SOURCE_DIR}/../programs.cmake)
