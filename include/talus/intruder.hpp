@@ -6,8 +6,11 @@
 
 #include <talus/intruder/bed.hpp>
 #include <talus/intruder/bed_file.hpp>
+#include <talus/intruder/bed_metrics.hpp>
+#include <talus/intruder/bed_spec.hpp>
 #include <talus/intruder/cavity.hpp>
 #include <talus/intruder/experiment.hpp>
 #include <talus/intruder/random.hpp>
+#include <talus/intruder/settle.hpp>
 #include <talus/intruder/system.hpp>
 #include <talus/intruder/wake.hpp>

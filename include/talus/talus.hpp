@@ -17,6 +17,7 @@
 #include <talus/engine/health.hpp>
 #include <talus/engine/thread_partition.hpp>
 #include <talus/integrate/gear.hpp>
+#include <talus/integrate/gear_block.hpp>
 #include <talus/integrate/odeint.hpp>
 #include <talus/integrate/verlet_implicit_friction.hpp>
 #include <talus/io/archive.hpp>
@@ -24,6 +25,8 @@
 #include <talus/io/checkpoint.hpp>
 #include <talus/io/csv.hpp>
 #include <talus/io/lammps_data.hpp>
+#include <talus/io/lammps_data_format.hpp>
+#include <talus/io/lammps_data_read.hpp>
 #include <talus/io/lammps_dump.hpp>
 #include <talus/io/vtk.hpp>
 #include <talus/neighbor/brute_force.hpp>
@@ -31,6 +34,11 @@
 #include <talus/core/hash.hpp>
 #include <talus/core/spatial_sort.hpp>
 #include <talus/engine/simulation.hpp>
+#include <talus/engine/contact_list.hpp>
+#include <talus/engine/contact_pass.hpp>
+#include <talus/engine/diagnostics.hpp>
+#include <talus/engine/range_pass.hpp>
+#include <talus/engine/run_state.hpp>
 #include <talus/theory/hertz.hpp>
 #include <talus/theory/time_step.hpp>
 #include <talus/version.hpp>

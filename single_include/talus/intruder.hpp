@@ -17,6 +17,87 @@
 // Bed preparation: deposit polydisperse discs on a jittered lattice, settle them under gravity,
 // cut a hole at the target depth below the free surface for the intruder, settle again, and
 // check rest at the paper's parameters. The protocol and its reasons: docs/intruder.md.
+// The parts: bed_spec.hpp (what to build), bed_metrics.hpp (what describes a bed), settle.hpp
+// (the settling stages).
+
+// ---- begin talus/intruder/bed_metrics.hpp ----
+// A bed (the particles, the intruder among them, in a box of a given width) and what describes it:
+// the free surface, the intruder's depth, the packing fraction, the kinetic energy.
+
+namespace talus::intruder {
+
+/// A bed: the particles (the intruder among them) in the container [0, width] x [0, inf).
+struct bed {
+    particle_set<space2> particles;
+    std::size_t intruder = std::numeric_limits<std::size_t>::max();  ///< index, or max() for none
+    double width = 0.0;                                                ///< [m]
+
+    bool has_intruder() const noexcept { return intruder < particles.size(); }
+};
+
+/// Free surface: split the width into columns of about `column` metres; in each, take the top
+/// (y + r) of the highest particle whose centre lies in it; average over the columns that hold
+/// one. The intruder (index `skip`) is left out. Returns the height above the floor [m].
+inline double free_surface(const particle_set<space2>& p, double width, double column,
+                           std::size_t skip = std::numeric_limits<std::size_t>::max()) {
+    require_positive("width", width);
+    require_positive("surface column", column);
+    const auto columns = static_cast<std::size_t>(std::max(1.0, std::round(width / column)));
+    const double w = width / static_cast<double>(columns);
+    std::vector<double> top(columns, -std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (i == skip) continue;
+        const double x = p.position[i].x();
+        auto c = static_cast<std::ptrdiff_t>(std::floor(x / w));
+        c = std::clamp<std::ptrdiff_t>(c, 0, static_cast<std::ptrdiff_t>(columns) - 1);
+        top[static_cast<std::size_t>(c)] = std::max(top[static_cast<std::size_t>(c)], p.position[i].y() + p.radius[i]);
+    }
+    double sum = 0.0;
+    std::size_t used = 0;
+    for (double t : top)
+        if (std::isfinite(t)) sum += t, ++used;
+    return used ? sum / static_cast<double>(used) : 0.0;
+}
+
+/// Heights and energies that describe a bed.
+struct bed_metrics {
+    std::size_t bed_particles = 0;        ///< discs, intruder excluded
+    double width = 0.0;                   ///< [m]
+    double free_surface = 0.0;            ///< free-surface height above the floor [m]
+    double bed_height = 0.0;              ///< = free_surface (the floor is at y = 0) [m]
+    double intruder_x = 0.0, intruder_y = 0.0;  ///< intruder centre [m]
+    double depth = 0.0;                   ///< free_surface - intruder_y [m]
+    double kinetic_energy_per_particle = 0.0;  ///< translation + rotation, intruder included [J]
+    double packing_fraction = 0.0;        ///< disc area / (width x bed height), intruder included
+};
+
+inline bed_metrics measure(const bed& b, double column) {
+    bed_metrics m;
+    const auto& p = b.particles;
+    m.width = b.width;
+    m.bed_particles = p.size() - (b.has_intruder() ? 1 : 0);
+    m.free_surface = free_surface(p, b.width, column, b.intruder);
+    m.bed_height = m.free_surface;
+    double area = 0.0, energy = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        area += std::numbers::pi * p.radius[i] * p.radius[i];
+        energy += p.kinetic_energy(i);
+    }
+    m.kinetic_energy_per_particle = p.size() ? energy / static_cast<double>(p.size()) : 0.0;
+    m.packing_fraction = m.bed_height > 0.0 ? area / (b.width * m.bed_height) : 0.0;
+    if (b.has_intruder()) {
+        m.intruder_x = p.position[b.intruder].x();
+        m.intruder_y = p.position[b.intruder].y();
+        m.depth = m.free_surface - m.intruder_y;
+    }
+    return m;
+}
+
+}  // namespace talus::intruder
+// ---- end talus/intruder/bed_metrics.hpp ----
+
+// ---- begin talus/intruder/bed_spec.hpp ----
+// What bed to build and how (bed_spec), and the checks that refuse a spec before any time is spent.
 
 // ---- begin talus/intruder/system.hpp ----
 // The paper's model composed from talus policies, its physical constants, and how those constants
@@ -187,43 +268,6 @@ Simulation make_simulation(const constants& ph, double width, typename Simulatio
 }  // namespace talus::intruder
 // ---- end talus/intruder/system.hpp ----
 
-// ---- begin talus/intruder/random.hpp ----
-// Portable random numbers for bed preparation: std::mt19937_64 is specified bit for bit by the
-// standard, the std::*_distribution classes are not, so the mappings to [0, 1) are our own.
-
-#include <random>
-
-namespace talus::intruder {
-
-/// A seeded generator with uniform mappings that give the same numbers with every library.
-class random_source {
-public:
-    explicit random_source(std::uint64_t seed) : engine_(seed) {}
-
-    /// Uniform in [0, 1): the top 53 bits of one draw.
-    double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
-    /// Uniform in [lo, hi).
-    double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-    /// A point uniform in the disc of the given radius (by rejection, so no trigonometry).
-    template <class Vector>
-    Vector in_disc(double radius) {
-        for (;;) {
-            const double x = uniform(-1.0, 1.0), y = uniform(-1.0, 1.0);
-            if (x * x + y * y < 1.0) return Vector(radius * x, radius * y);
-        }
-    }
-    std::mt19937_64& engine() noexcept { return engine_; }
-
-private:
-    std::mt19937_64 engine_;
-};
-
-}  // namespace talus::intruder
-// ---- end talus/intruder/random.hpp ----
-
-#include <chrono>
-#include <functional>
-
 namespace talus::intruder {
 
 /// What bed to build and how. Lengths marked "in d" are multiples of the mean diameter.
@@ -312,72 +356,81 @@ struct bed_spec {
     }
 };
 
-/// A bed: the particles (the intruder among them) in the container [0, width] x [0, inf).
-struct bed {
-    particle_set<space2> particles;
-    std::size_t intruder = std::numeric_limits<std::size_t>::max();  ///< index, or max() for none
-    double width = 0.0;                                                ///< [m]
-
-    bool has_intruder() const noexcept { return intruder < particles.size(); }
-};
-
-/// Free surface: split the width into columns of about `column` metres; in each, take the top
-/// (y + r) of the highest particle whose centre lies in it; average over the columns that hold
-/// one. The intruder (index `skip`) is left out. Returns the height above the floor [m].
-inline double free_surface(const particle_set<space2>& p, double width, double column,
-                           std::size_t skip = std::numeric_limits<std::size_t>::max()) {
-    require_positive("width", width);
-    require_positive("surface column", column);
-    const auto columns = static_cast<std::size_t>(std::max(1.0, std::round(width / column)));
-    const double w = width / static_cast<double>(columns);
-    std::vector<double> top(columns, -std::numeric_limits<double>::infinity());
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        if (i == skip) continue;
-        const double x = p.position[i].x();
-        auto c = static_cast<std::ptrdiff_t>(std::floor(x / w));
-        c = std::clamp<std::ptrdiff_t>(c, 0, static_cast<std::ptrdiff_t>(columns) - 1);
-        top[static_cast<std::size_t>(c)] = std::max(top[static_cast<std::size_t>(c)], p.position[i].y() + p.radius[i]);
+/// Refuses a bed spec that cannot work before any time is spent: bad values, an intruder within
+/// 1 d of a wall, a depth outside the expected bed (packing fraction about 0.82).
+inline void check_bed_spec(const constants& ph, const bed_spec& spec) {
+    ph.validate();
+    spec.validate();
+    const double d = ph.mean_diameter;
+    const double width = spec.width * d;
+    const double R = ph.intruder_radius();
+    const double x_c = spec.intruder_x < 0.0 ? 0.5 * width : spec.intruder_x * d;
+    if (x_c - R < d || x_c + R > width - d)
+        throw invalid_parameter("intruder x", "the intruder must sit at least 1 d from both walls (width " +
+                                                   format_rounded(spec.width) + " d)");
+    const double disc_area = std::numbers::pi / 4.0 * d * d * (1.0 + ph.diameter_spread * ph.diameter_spread / 3.0);
+    const double expected_height = static_cast<double>(spec.particles) * disc_area / (0.82 * width);
+    if (expected_height - R - 2.0 * d < R + d) {
+        // No depth fits (the range below would be empty): too few discs for the width.
+        const double needed_height = std::max(spec.depth * d, R + d) + R + 2.0 * d;
+        const double needed = std::ceil(needed_height * 0.82 * width / disc_area);
+        throw invalid_parameter("particles", std::to_string(spec.particles) + " discs fill a " + format_rounded(spec.width) +
+                                                 " d wide box only about " + format_rounded(expected_height / d) +
+                                                 " d high, no depth fits the intruder: at least " +
+                                                 format_rounded(needed) + " discs (a bed about " +
+                                                 format_rounded(needed_height / d) + " d high)");
     }
-    double sum = 0.0;
-    std::size_t used = 0;
-    for (double t : top)
-        if (std::isfinite(t)) sum += t, ++used;
-    return used ? sum / static_cast<double>(used) : 0.0;
+    if (spec.depth * d < R + d || spec.depth * d > expected_height - R - 2.0 * d)
+        throw invalid_parameter("depth", "target " + format_rounded(spec.depth) + " d does not fit a bed about " +
+                                              format_rounded(expected_height / d) + " d high: it must lie in [" +
+                                              format_rounded((R + d) / d) + ", " +
+                                              format_rounded((expected_height - R - 2.0 * d) / d) + "] d");
 }
 
-/// Heights and energies that describe a bed.
-struct bed_metrics {
-    std::size_t bed_particles = 0;        ///< discs, intruder excluded
-    double width = 0.0;                   ///< [m]
-    double free_surface = 0.0;            ///< free-surface height above the floor [m]
-    double bed_height = 0.0;              ///< = free_surface (the floor is at y = 0) [m]
-    double intruder_x = 0.0, intruder_y = 0.0;  ///< intruder centre [m]
-    double depth = 0.0;                   ///< free_surface - intruder_y [m]
-    double kinetic_energy_per_particle = 0.0;  ///< translation + rotation, intruder included [J]
-    double packing_fraction = 0.0;        ///< disc area / (width x bed height), intruder included
+}  // namespace talus::intruder
+// ---- end talus/intruder/bed_spec.hpp ----
+
+// ---- begin talus/intruder/random.hpp ----
+// Portable random numbers for bed preparation: std::mt19937_64 is specified bit for bit by the
+// standard, the std::*_distribution classes are not, so the mappings to [0, 1) are our own.
+
+#include <random>
+
+namespace talus::intruder {
+
+/// A seeded generator with uniform mappings that give the same numbers with every library.
+class random_source {
+public:
+    explicit random_source(std::uint64_t seed) : engine_(seed) {}
+
+    /// Uniform in [0, 1): the top 53 bits of one draw.
+    double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+    /// Uniform in [lo, hi).
+    double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+    /// A point uniform in the disc of the given radius (by rejection, so no trigonometry).
+    template <class Vector>
+    Vector in_disc(double radius) {
+        for (;;) {
+            const double x = uniform(-1.0, 1.0), y = uniform(-1.0, 1.0);
+            if (x * x + y * y < 1.0) return Vector(radius * x, radius * y);
+        }
+    }
+    std::mt19937_64& engine() noexcept { return engine_; }
+
+private:
+    std::mt19937_64 engine_;
 };
 
-inline bed_metrics measure(const bed& b, double column) {
-    bed_metrics m;
-    const auto& p = b.particles;
-    m.width = b.width;
-    m.bed_particles = p.size() - (b.has_intruder() ? 1 : 0);
-    m.free_surface = free_surface(p, b.width, column, b.intruder);
-    m.bed_height = m.free_surface;
-    double area = 0.0, energy = 0.0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        area += std::numbers::pi * p.radius[i] * p.radius[i];
-        energy += p.kinetic_energy(i);
-    }
-    m.kinetic_energy_per_particle = p.size() ? energy / static_cast<double>(p.size()) : 0.0;
-    m.packing_fraction = m.bed_height > 0.0 ? area / (b.width * m.bed_height) : 0.0;
-    if (b.has_intruder()) {
-        m.intruder_x = p.position[b.intruder].x();
-        m.intruder_y = p.position[b.intruder].y();
-        m.depth = m.free_surface - m.intruder_y;
-    }
-    return m;
-}
+}  // namespace talus::intruder
+// ---- end talus/intruder/random.hpp ----
+
+// ---- begin talus/intruder/settle.hpp ----
+// The settling stages of bed preparation: an undriven simulation run in chunks of simulated time,
+// its kinetic energy checked after each, until it is at rest (optionally quenched) or for a set time.
+
+#include <functional>
+
+namespace talus::intruder {
 
 /// Progress of a settling stage, for a progress line.
 struct settle_progress {
@@ -389,87 +442,7 @@ struct settle_progress {
 };
 using settle_observer = std::function<void(const settle_progress&)>;
 
-/// Summary of a preparation.
-struct preparation_report {
-    bed_metrics metrics;
-    double settle_time = 0.0;       ///< simulated time of all stages [s]
-    std::uint64_t settle_steps = 0;
-    int placement_attempts = 0;
-    std::size_t moved_discs = 0;    ///< discs cut out for the intruder and poured back on top
-    std::vector<double> depth_errors;  ///< depth - target after each placement attempt's relaxation [m]
-    double wall_seconds = 0.0;
-};
-
 namespace detail {
-
-/// Nearest-neighbour spacing s of a triangular lattice: rows s sqrt(3)/2 apart, odd rows shifted
-/// by s/2. Disc i is jittered by up to (s - d_i)/2, so no two discs overlap and none crosses a wall.
-inline void deposit_lattice(particle_set<space2>& p, const std::vector<double>& diameters, const constants& ph,
-                            double width, double bottom, double spacing, double speed, random_source& rng) {
-    const double s = spacing;
-    const double row_height = s * std::sqrt(3.0) / 2.0;
-    const auto even = static_cast<std::size_t>(std::floor(width / s));
-    const auto odd = static_cast<std::size_t>(std::floor((width - 0.5 * s) / s));
-    if (even == 0 || odd == 0) throw invalid_parameter("width", "narrower than two lattice spacings");
-    std::size_t row = 0, column = 0;
-    for (double d : diameters) {
-        const std::size_t per_row = row % 2 ? odd : even;
-        if (column == per_row) column = 0, ++row;
-        const double x0 = (row % 2 ? s : 0.5 * s) + static_cast<double>(column) * s;
-        const double y0 = bottom + 0.5 * s + static_cast<double>(row) * row_height;
-        const Eigen::Vector2d jitter = rng.in_disc<Eigen::Vector2d>(0.5 * (s - d));
-        const Eigen::Vector2d v = rng.in_disc<Eigen::Vector2d>(speed);
-        p.add(Eigen::Vector2d(x0, y0) + jitter, 0.5 * d, ph.bed_density, bed_material, ph.body, v);
-        ++column;
-    }
-}
-
-inline double highest_top(const particle_set<space2>& p) {
-    double top = 0.0;
-    for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.position[i].y() + p.radius[i]);
-    return top;
-}
-
-/// The particles whose `keep` flag is set, in order, with ids renumbered 0, 1, ...
-inline particle_set<space2> kept(const particle_set<space2>& from, const std::vector<char>& keep) {
-    particle_set<space2> p = from;
-    p.for_each_array([&](auto& a) {
-        std::size_t w = 0;
-        for (std::size_t i = 0; i < a.size(); ++i)
-            if (keep[i]) a[w++] = a[i];
-        a.resize(w);
-    });
-    for (std::size_t i = 0; i < p.size(); ++i) p.id[i] = static_cast<std::uint32_t>(i);
-    return p;
-}
-
-/// The intruder's hole: its centre y at x_c and the discs cut out for it (those overlapping the
-/// intruder's disc there). The cut discs go back on top and raise the surface by their area /
-/// (packing x width) = `cover_area`, so y = base + cut area(y) / cover_area, and the cut area
-/// depends on y: iterated until y moves less than 1e-3 d (damped after 8 passes, which breaks a
-/// cycle between two cuts; at most 32). The cut is always the one at the returned y, so the
-/// intruder there overlaps no kept disc: in a narrow bed the raise is several d and successive
-/// guesses differ by more than R (docs/intruder.md).
-struct intruder_hole {
-    double y = 0.0;
-    std::vector<char> cut;  ///< per disc of the pile
-};
-inline intruder_hole cut_hole(const particle_set<space2>& pile, double x_c, double base, double R, double cover_area,
-                              double d) {
-    constexpr int max_passes = 32, damped_after = 8;
-    intruder_hole hole{base, std::vector<char>(pile.size(), 0)};
-    for (int pass = 0;; ++pass) {
-        double cut_area = 0.0;
-        for (std::size_t i = 0; i < pile.size(); ++i) {
-            const double reach = R + pile.radius[i];
-            hole.cut[i] = (pile.position[i] - Eigen::Vector2d(x_c, hole.y)).squaredNorm() < reach * reach;
-            if (hole.cut[i]) cut_area += std::numbers::pi * pile.radius[i] * pile.radius[i];
-        }
-        const double next = base + cut_area / cover_area;
-        if (std::abs(next - hole.y) <= 1e-3 * d || pass + 1 == max_passes) return hole;  // the offset corrects the rest
-        hole.y = pass < damped_after ? next : 0.5 * (hole.y + next);
-    }
-}
 
 inline void require_finite_energy(double energy_per_particle, std::string_view stage, double time) {
     if (!std::isfinite(energy_per_particle))
@@ -559,18 +532,6 @@ inline constants relaxation_law(const constants& ph, const bed_spec& spec) {
     return spec.paper_law_throughout ? ph : without_friction(ph);
 }
 
-/// One settling stage of `b` in an undriven `Simulation` with contact law `law` and damping time
-/// `damping_time`: `stage(sim)` runs it and returns its steps; steps and simulated time go to `report`.
-template <class Simulation, class Stage>
-void settle_in(bed& b, const constants& law, double damping_time, int threads, preparation_report& report, Stage&& stage) {
-    auto sim = make_simulation<undriven_t<Simulation>>(law, b.width, drive::none{}, damping_time);
-    sim.particles() = std::move(b.particles);
-    sim.set_threads(threads);
-    report.settle_steps += stage(sim);
-    report.settle_time += sim.time();
-    b.particles = std::move(sim.particles());
-}
-
 /// The quenched relaxation (relax_dt, relax_energy, relax_quiet_time); the spins are dropped
 /// first, since without friction nothing can change them (and with it they would only be damped).
 /// With a friction settle time: that long of the paper's law, unquenched, spins kept.
@@ -596,36 +557,108 @@ std::uint64_t rest_check(Undriven& sim, const bed_spec& spec, const settle_obser
 
 }  // namespace detail
 
-/// Refuses a bed spec that cannot work before any time is spent: bad values, an intruder within
-/// 1 d of a wall, a depth outside the expected bed (packing fraction about 0.82).
-inline void check_bed_spec(const constants& ph, const bed_spec& spec) {
-    ph.validate();
-    spec.validate();
-    const double d = ph.mean_diameter;
-    const double width = spec.width * d;
-    const double R = ph.intruder_radius();
-    const double x_c = spec.intruder_x < 0.0 ? 0.5 * width : spec.intruder_x * d;
-    if (x_c - R < d || x_c + R > width - d)
-        throw invalid_parameter("intruder x", "the intruder must sit at least 1 d from both walls (width " +
-                                                   format_rounded(spec.width) + " d)");
-    const double disc_area = std::numbers::pi / 4.0 * d * d * (1.0 + ph.diameter_spread * ph.diameter_spread / 3.0);
-    const double expected_height = static_cast<double>(spec.particles) * disc_area / (0.82 * width);
-    if (expected_height - R - 2.0 * d < R + d) {
-        // No depth fits (the range below would be empty): too few discs for the width.
-        const double needed_height = std::max(spec.depth * d, R + d) + R + 2.0 * d;
-        const double needed = std::ceil(needed_height * 0.82 * width / disc_area);
-        throw invalid_parameter("particles", std::to_string(spec.particles) + " discs fill a " + format_rounded(spec.width) +
-                                                 " d wide box only about " + format_rounded(expected_height / d) +
-                                                 " d high, no depth fits the intruder: at least " +
-                                                 format_rounded(needed) + " discs (a bed about " +
-                                                 format_rounded(needed_height / d) + " d high)");
+}  // namespace talus::intruder
+// ---- end talus/intruder/settle.hpp ----
+
+#include <chrono>
+
+namespace talus::intruder {
+
+/// Summary of a preparation.
+struct preparation_report {
+    bed_metrics metrics;
+    double settle_time = 0.0;       ///< simulated time of all stages [s]
+    std::uint64_t settle_steps = 0;
+    int placement_attempts = 0;
+    std::size_t moved_discs = 0;    ///< discs cut out for the intruder and poured back on top
+    std::vector<double> depth_errors;  ///< depth - target after each placement attempt's relaxation [m]
+    double wall_seconds = 0.0;
+};
+
+namespace detail {
+
+/// Nearest-neighbour spacing s of a triangular lattice: rows s sqrt(3)/2 apart, odd rows shifted
+/// by s/2. Disc i is jittered by up to (s - d_i)/2, so no two discs overlap and none crosses a wall.
+inline void deposit_lattice(particle_set<space2>& p, const std::vector<double>& diameters, const constants& ph,
+                            double width, double bottom, double spacing, double speed, random_source& rng) {
+    const double s = spacing;
+    const double row_height = s * std::sqrt(3.0) / 2.0;
+    const auto even = static_cast<std::size_t>(std::floor(width / s));
+    const auto odd = static_cast<std::size_t>(std::floor((width - 0.5 * s) / s));
+    if (even == 0 || odd == 0) throw invalid_parameter("width", "narrower than two lattice spacings");
+    std::size_t row = 0, column = 0;
+    for (double d : diameters) {
+        const std::size_t per_row = row % 2 ? odd : even;
+        if (column == per_row) column = 0, ++row;
+        const double x0 = (row % 2 ? s : 0.5 * s) + static_cast<double>(column) * s;
+        const double y0 = bottom + 0.5 * s + static_cast<double>(row) * row_height;
+        const Eigen::Vector2d jitter = rng.in_disc<Eigen::Vector2d>(0.5 * (s - d));
+        const Eigen::Vector2d v = rng.in_disc<Eigen::Vector2d>(speed);
+        p.add(Eigen::Vector2d(x0, y0) + jitter, 0.5 * d, ph.bed_density, bed_material, ph.body, v);
+        ++column;
     }
-    if (spec.depth * d < R + d || spec.depth * d > expected_height - R - 2.0 * d)
-        throw invalid_parameter("depth", "target " + format_rounded(spec.depth) + " d does not fit a bed about " +
-                                              format_rounded(expected_height / d) + " d high: it must lie in [" +
-                                              format_rounded((R + d) / d) + ", " +
-                                              format_rounded((expected_height - R - 2.0 * d) / d) + "] d");
 }
+
+inline double highest_top(const particle_set<space2>& p) {
+    double top = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.position[i].y() + p.radius[i]);
+    return top;
+}
+
+/// The particles whose `keep` flag is set, in order, with ids renumbered 0, 1, ...
+inline particle_set<space2> kept(const particle_set<space2>& from, const std::vector<char>& keep) {
+    particle_set<space2> p = from;
+    p.for_each_array([&](auto& a) {
+        std::size_t w = 0;
+        for (std::size_t i = 0; i < a.size(); ++i)
+            if (keep[i]) a[w++] = a[i];
+        a.resize(w);
+    });
+    for (std::size_t i = 0; i < p.size(); ++i) p.id[i] = static_cast<std::uint32_t>(i);
+    return p;
+}
+
+/// The intruder's hole: its centre y at x_c and the discs cut out for it (those overlapping the
+/// intruder's disc there). The cut discs go back on top and raise the surface by their area /
+/// (packing x width) = `cover_area`, so y = base + cut area(y) / cover_area, and the cut area
+/// depends on y: iterated until y moves less than 1e-3 d (damped after 8 passes, which breaks a
+/// cycle between two cuts; at most 32). The cut is always the one at the returned y, so the
+/// intruder there overlaps no kept disc: in a narrow bed the raise is several d and successive
+/// guesses differ by more than R (docs/intruder.md).
+struct intruder_hole {
+    double y = 0.0;
+    std::vector<char> cut;  ///< per disc of the pile
+};
+inline intruder_hole cut_hole(const particle_set<space2>& pile, double x_c, double base, double R, double cover_area,
+                              double d) {
+    constexpr int max_passes = 32, damped_after = 8;
+    intruder_hole hole{base, std::vector<char>(pile.size(), 0)};
+    for (int pass = 0;; ++pass) {
+        double cut_area = 0.0;
+        for (std::size_t i = 0; i < pile.size(); ++i) {
+            const double reach = R + pile.radius[i];
+            hole.cut[i] = (pile.position[i] - Eigen::Vector2d(x_c, hole.y)).squaredNorm() < reach * reach;
+            if (hole.cut[i]) cut_area += std::numbers::pi * pile.radius[i] * pile.radius[i];
+        }
+        const double next = base + cut_area / cover_area;
+        if (std::abs(next - hole.y) <= 1e-3 * d || pass + 1 == max_passes) return hole;  // the offset corrects the rest
+        hole.y = pass < damped_after ? next : 0.5 * (hole.y + next);
+    }
+}
+
+/// One settling stage of `b` in an undriven `Simulation` with contact law `law` and damping time
+/// `damping_time`: `stage(sim)` runs it and returns its steps; steps and simulated time go to `report`.
+template <class Simulation, class Stage>
+void settle_in(bed& b, const constants& law, double damping_time, int threads, preparation_report& report, Stage&& stage) {
+    auto sim = make_simulation<undriven_t<Simulation>>(law, b.width, drive::none{}, damping_time);
+    sim.particles() = std::move(b.particles);
+    sim.set_threads(threads);
+    report.settle_steps += stage(sim);
+    report.settle_time += sim.time();
+    b.particles = std::move(sim.particles());
+}
+
+}  // namespace detail
 
 /// Prepares a bed by the protocol of docs/intruder.md with the simulation type `Simulation`
 /// (its contact law and integrator; the drive is off while settling).

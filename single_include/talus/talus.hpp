@@ -1848,7 +1848,8 @@ struct contact_incidence {
 
 // ---- begin talus/integrate/gear.hpp ----
 // Gear predictor-corrector, 6 values (5th order), for second-order equations of motion.
-// Coefficients and the measured convergence order: docs/model.md.
+// Coefficients and the measured convergence order: docs/model.md. The arithmetic on one particle's
+// block (predictor, corrector, the packed 2D pass): gear_block.hpp.
 
 // ---- begin talus/core/parallel.hpp ----
 // OpenMP without the dependency: loops marked TALUS_PARALLEL_FOR run on `threads` threads when the
@@ -1995,8 +1996,13 @@ concept integrator_for = integrator<I> && (!requires { I::template accepts_conta
 }  // namespace talus::integrate
 // ---- end talus/integrate/concepts.hpp ----
 
+// ---- begin talus/integrate/gear_block.hpp ----
+// The arithmetic of integrate::gear on one particle's block of scaled derivatives: the predictor
+// (Pascal's triangle), the corrector, the stores into the particles and the predicted arrays, and
+// the fused 2D pass with x and y of each order in one SSE2 register. Stateless: gear.hpp holds the
+// blocks and decides which pass runs.
+
 #include <cstring>
-#include <utility>
 
 namespace talus::integrate {
 
@@ -2008,6 +2014,205 @@ struct gear_coefficients {
 inline constexpr gear_coefficients gear_velocity_dependent{{3.0 / 16.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0}};
 /// Gear's values for position-only forces (c0 = 3/20).
 inline constexpr gear_coefficients gear_position_only{{3.0 / 20.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0}};
+
+namespace detail {
+
+/// gear's per-particle operations; one block is 6 x dof doubles, order-major.
+struct gear_ops {
+    // Flat views of the particle arrays: dof d < dim lives in position/velocity, the rest in
+    // angle/angular_velocity; the compile-time loops below unroll fully.
+    template <class Space>
+    struct flat_view {
+        static constexpr int dim = Space::dim;
+        static constexpr int rot = Space::rotation_dim;
+        double* x;
+        double* v;
+        double* th;
+        double* w;
+        const double* f;
+        const double* tq;
+        explicit flat_view(particle_set<Space>& p)
+            : x(p.position.empty() ? nullptr : p.position[0].data()),
+              v(p.velocity.empty() ? nullptr : p.velocity[0].data()),
+              th(p.angle.empty() ? nullptr : &angular_component(p.angle[0], 0)),
+              w(p.angular_velocity.empty() ? nullptr : &angular_component(p.angular_velocity[0], 0)),
+              f(p.force.empty() ? nullptr : p.force[0].data()),
+              tq(p.torque.empty() ? nullptr : &angular_component(p.torque[0], 0)) {}
+    };
+
+    /// The corrector on one particle's block r: its acceleration from force and torque, then
+    /// every order moved by c_k times the mismatch of the predicted second order.
+    template <const gear_coefficients& C, class Space>
+    [[gnu::always_inline]] static inline void correct(double* r, const flat_view<Space>& fv, std::ptrdiff_t i,
+                                                      const double* inv_m, const double* inv_i, double half_dt2) {
+        constexpr int D = Space::dof, dim = Space::dim, rot = Space::rotation_dim;
+        const auto& c = C.c;
+        double a[D];
+#pragma GCC unroll 3
+        for (int d = 0; d < dim; ++d) a[d] = fv.f[i * dim + d] * inv_m[i];
+#pragma GCC unroll 3
+        for (int d = 0; d < rot; ++d) a[dim + d] = fv.tq[i * rot + d] * inv_i[i];
+#pragma GCC unroll 6
+        for (int d = 0; d < D; ++d) {
+            const double delta = a[d] * half_dt2 - r[2 * D + d];
+#pragma GCC unroll 6
+            for (int k = 0; k < 6; ++k) r[k * D + d] += c[k] * delta;
+        }
+    }
+
+    /// The predictor on one particle's block: r <- P r (Pascal's triangle).
+    template <int D>
+    [[gnu::always_inline]] static inline void predict(double* r) {
+#pragma GCC unroll 6
+        for (int d = 0; d < D; ++d) {
+            double* q = r + d;
+            q[0] += q[D] + q[2 * D] + q[3 * D] + q[4 * D] + q[5 * D];
+            q[D] += 2 * q[2 * D] + 3 * q[3 * D] + 4 * q[4 * D] + 5 * q[5 * D];
+            q[2 * D] += 3 * q[3 * D] + 6 * q[4 * D] + 10 * q[5 * D];
+            q[3 * D] += 4 * q[4 * D] + 10 * q[5 * D];
+            q[4 * D] += 5 * q[5 * D];
+        }
+    }
+
+    /// axes.wrap on the position values r[0..dim) (same formula, so the same bits).
+    template <int dim>
+    [[gnu::always_inline]] static inline void wrap(double* r, const periodic_axes& axes) {
+        for (int a = 0; a < dim; ++a)
+            if (axes.periodic[a]) r[a] = axes.wrapped(a, r[a]);
+    }
+
+    /// Position, velocity and angular velocity of a (predicted) block into the predicted arrays.
+    template <class Space, class Predicted>
+    [[gnu::always_inline]] static inline void store_predicted(Predicted& q, std::size_t i, const double* r, double inv_dt) {
+        constexpr int D = Space::dof, dim = Space::dim, rot = Space::rotation_dim;
+        double* x = q.position[0].data() + i * dim;
+        double* v = q.velocity[0].data() + i * dim;
+        double* w = &angular_component(q.angular_velocity[0], 0) + i * rot;
+#pragma GCC unroll 3
+        for (int d = 0; d < dim; ++d) {
+            x[d] = r[d];
+            v[d] = r[D + d] * inv_dt;
+        }
+#pragma GCC unroll 3
+        for (int d = 0; d < rot; ++d) w[d] = r[D + dim + d] * inv_dt;
+    }
+
+    /// Two doubles in one SSE2 register (GCC vector extension): the x and y values of one order.
+    typedef double pair2 __attribute__((vector_size(16)));
+    static pair2 load2(const double* a) {
+        pair2 v;
+        std::memcpy(&v, a, sizeof v);
+        return v;
+    }
+    static void store2(double* a, pair2 v) { std::memcpy(a, &v, sizeof v); }
+    /// predict on the six orders of one degree of freedom (T = double) or two (T = pair2);
+    /// the same operations per value, so the same bits.
+    template <class T>
+    [[gnu::always_inline]] static inline void predict_orders(T* q) {
+        q[0] += q[1] + q[2] + q[3] + q[4] + q[5];
+        q[1] += 2.0 * q[2] + 3.0 * q[3] + 4.0 * q[4] + 5.0 * q[5];
+        q[2] += 3.0 * q[3] + 6.0 * q[4] + 10.0 * q[5];
+        q[3] += 4.0 * q[4] + 10.0 * q[5];
+        q[4] += 5.0 * q[5];
+    }
+    template <const gear_coefficients& C, class T>
+    [[gnu::always_inline]] static inline void correct_orders(T* q, T delta) {
+        const auto& c = C.c;
+#pragma GCC unroll 6
+        for (int k = 0; k < 6; ++k) q[k] += c[k] * delta;
+    }
+    /// wrap on a packed pair, in registers (going through memory stalls store forwarding).
+    [[gnu::always_inline]] static inline void wrap_pair(pair2& x, const periodic_axes& axes) {
+        double x0 = x[0], x1 = x[1];
+        if (axes.periodic[0]) x0 = axes.wrapped(0, x0);
+        if (axes.periodic[1]) x1 = axes.wrapped(1, x1);
+        x = pair2{x0, x1};
+    }
+
+    /// Spaces whose fused pass is correct_and_predict_2d (gear then holds the prediction only).
+    template <class Space>
+    static constexpr bool uses_2d_pass =
+        Space::dim == 2 && Space::rotation_dim == 1 && std::is_same_v<typename Space::angular, double>;
+
+    /// correct_and_predict for 2D (x, y, angle): x and y packed in one register per order.
+    /// `next_block`: the held prediction, 18 doubles per particle, read and replaced by the next one.
+    template <const gear_coefficients& C, class Space, class Predicted>
+    static void correct_and_predict_2d(particle_set<Space>& p, Predicted& q, double* next_block, double inv_dt,
+                                       double half_dt2, const periodic_axes& axes, [[maybe_unused]] int threads,
+                                       std::size_t first_particle, std::size_t last_particle) {
+        const auto first = static_cast<std::ptrdiff_t>(first_particle), n = static_cast<std::ptrdiff_t>(last_particle);
+        const double* f = p.force[0].data();
+        const double* tq = p.torque.data();
+        const double* inv_m = p.inverse_mass.data();
+        const double* inv_i = p.inverse_inertia.data();
+        double* x = p.position[0].data();
+        double* v = p.velocity[0].data();
+        double* th = p.angle.data();
+        double* w = p.angular_velocity.data();
+        double* qx = q.position[0].data();
+        double* qv = q.velocity[0].data();
+        double* qw = q.angular_velocity.data();
+        const bool periodic = axes.any();
+TALUS_PARALLEL_FOR(threads)
+        for (std::ptrdiff_t i = first; i < n; ++i) {
+            double* pr = next_block + 18 * i;
+            pair2 xy[6];
+            double a[6];
+            // This step's prediction, as the forces saw it: stored by the last pass (the same
+            // values the predictor would derive from the block again).
+#pragma GCC unroll 6
+            for (int k = 0; k < 6; ++k) {
+                xy[k] = load2(pr + 3 * k);
+                a[k] = pr[3 * k + 2];
+            }
+            const pair2 delta_xy = load2(f + 2 * i) * inv_m[i] * half_dt2 - xy[2];
+            const double delta_a = tq[i] * inv_i[i] * half_dt2 - a[2];
+            correct_orders<C>(xy, delta_xy);
+            correct_orders<C>(a, delta_a);
+            if (periodic) wrap_pair(xy[0], axes);
+            store2(x + 2 * i, xy[0]);
+            store2(v + 2 * i, xy[1] * inv_dt);
+            th[i] = a[0];
+            w[i] = a[1] * inv_dt;
+            predict_orders(xy);  // the next step's prediction
+            predict_orders(a);
+            if (periodic) wrap_pair(xy[0], axes);
+            store2(qx + 2 * i, xy[0]);
+            store2(qv + 2 * i, xy[1] * inv_dt);
+            qw[i] = a[1] * inv_dt;
+#pragma GCC unroll 6
+            for (int k = 0; k < 6; ++k) {
+                store2(pr + 3 * k, xy[k]);
+                pr[3 * k + 2] = a[k];
+            }
+        }
+    }
+
+    /// Position, velocity, angle and angular velocity of a block into the particles.
+    template <class Space>
+    static void store(const flat_view<Space>& fv, std::size_t i, const double* r, double inv_dt) {
+        constexpr int D = Space::dof, dim = Space::dim, rot = Space::rotation_dim;
+#pragma GCC unroll 3
+        for (int d = 0; d < dim; ++d) {
+            fv.x[i * dim + d] = r[d];
+            fv.v[i * dim + d] = r[D + d] * inv_dt;
+        }
+#pragma GCC unroll 3
+        for (int d = 0; d < rot; ++d) {
+            fv.th[i * rot + d] = r[dim + d];
+            fv.w[i * rot + d] = r[D + dim + d] * inv_dt;
+        }
+    }
+};
+
+}  // namespace detail
+
+}  // namespace talus::integrate
+// ---- end talus/integrate/gear_block.hpp ----
+
+#include <utility>
+
+namespace talus::integrate {
 
 /// The Gear state of each particle is one contiguous block of 6 x dof doubles
 /// (order-major: r0[dof], r1[dof], ...), so one pass touches one cache-friendly block.
@@ -2102,8 +2307,8 @@ public:
     /// What the integrator carries from one step to the next: the corrected scaled derivatives
     /// r_k = dt^k/k! x^(k) of every particle, or, once the fused 2D pass has run, the prediction
     /// P r for the coming step (holds_prediction()). That pass uses the corrected values once and
-    /// does not store them (that store was 4-7 % of a step); the prediction continues the run
-    /// bit for bit, which is why checkpoints save whichever is held.
+    /// does not store them (nothing reads them again: memory traffic saved, docs/performance.md);
+    /// the prediction continues the run bit for bit, which is why checkpoints save whichever is held.
     bool holds_prediction() const noexcept { return holds_prediction_; }
     /// The scaled derivative r_k of particle i, dof d, of the held block (see holds_prediction()).
     double scaled_derivative(std::size_t i, int order, int d, int dof_count) const {
@@ -2139,46 +2344,19 @@ public:
     }
 
 private:
-    // Flat views of the particle arrays: dof d < dim lives in position/velocity, the rest in
-    // angle/angular_velocity; the compile-time loops below unroll fully.
-    template <class Space>
-    struct flat_view {
-        static constexpr int dim = Space::dim;
-        static constexpr int rot = Space::rotation_dim;
-        double* x;
-        double* v;
-        double* th;
-        double* w;
-        const double* f;
-        const double* tq;
-        explicit flat_view(particle_set<Space>& p)
-            : x(p.position.empty() ? nullptr : p.position[0].data()),
-              v(p.velocity.empty() ? nullptr : p.velocity[0].data()),
-              th(p.angle.empty() ? nullptr : &angular_component(p.angle[0], 0)),
-              w(p.angular_velocity.empty() ? nullptr : &angular_component(p.angular_velocity[0], 0)),
-              f(p.force.empty() ? nullptr : p.force[0].data()),
-              tq(p.torque.empty() ? nullptr : &angular_component(p.torque[0], 0)) {}
-    };
+    using ops = detail::gear_ops;  // the per-particle arithmetic (gear_block.hpp)
 
     template <class Space>
     void predict(particle_set<Space>& p, double inv_dt, const periodic_axes& axes, [[maybe_unused]] int threads) {
         constexpr int D = Space::dof;
-        const flat_view<Space> fv(p);
+        const ops::flat_view<Space> fv(p);
         const auto n = static_cast<std::ptrdiff_t>(p.size());
         double* block = block_.data();
 TALUS_PARALLEL_FOR(threads)
         for (std::ptrdiff_t i = 0; i < n; ++i) {
             double* r = block + i * 6 * D;
-#pragma GCC unroll 6
-            for (int d = 0; d < D; ++d) {
-                double* q = r + d;
-                q[0] += q[D] + q[2 * D] + q[3 * D] + q[4 * D] + q[5 * D];
-                q[D] += 2 * q[2 * D] + 3 * q[3 * D] + 4 * q[4 * D] + 5 * q[5 * D];
-                q[2 * D] += 3 * q[3 * D] + 6 * q[4 * D] + 10 * q[5 * D];
-                q[3 * D] += 4 * q[4 * D] + 10 * q[5 * D];
-                q[4 * D] += 5 * q[5 * D];
-            }
-            store<Space>(fv, i, r, inv_dt);
+            ops::predict<D>(r);
+            ops::store<Space>(fv, i, r, inv_dt);
         }
         if (axes.any()) wrap_all(p, axes);
     }
@@ -2187,7 +2365,7 @@ TALUS_PARALLEL_FOR(threads)
     void correct(particle_set<Space>& p, double inv_dt, double half_dt2, const periodic_axes& axes,
                  [[maybe_unused]] int threads) {
         constexpr int D = Space::dof;
-        const flat_view<Space> fv(p);
+        const ops::flat_view<Space> fv(p);
         const auto n = static_cast<std::ptrdiff_t>(p.size());
         double* block = block_.data();
         const double* inv_m = p.inverse_mass.data();
@@ -2195,72 +2373,18 @@ TALUS_PARALLEL_FOR(threads)
 TALUS_PARALLEL_FOR(threads)
         for (std::ptrdiff_t i = 0; i < n; ++i) {
             double* r = block + i * 6 * D;
-            correct_block<Space>(r, fv, i, inv_m, inv_i, half_dt2);
-            store<Space>(fv, i, r, inv_dt);
+            ops::correct<Coefficients, Space>(r, fv, i, inv_m, inv_i, half_dt2);
+            ops::store<Space>(fv, i, r, inv_dt);
         }
         if (axes.any()) wrap_all(p, axes);
     }
 
-    /// The corrector on one particle's block r: its acceleration from force and torque, then
-    /// every order moved by c_k times the mismatch of the predicted second order.
-    template <class Space>
-    [[gnu::always_inline]] static inline void correct_block(double* r, const flat_view<Space>& fv, std::ptrdiff_t i,
-                                                            const double* inv_m, const double* inv_i, double half_dt2) {
-        constexpr int D = Space::dof, dim = Space::dim, rot = Space::rotation_dim;
-        const auto& c = Coefficients.c;
-        double a[D];
-#pragma GCC unroll 3
-        for (int d = 0; d < dim; ++d) a[d] = fv.f[i * dim + d] * inv_m[i];
-#pragma GCC unroll 3
-        for (int d = 0; d < rot; ++d) a[dim + d] = fv.tq[i * rot + d] * inv_i[i];
-#pragma GCC unroll 6
-        for (int d = 0; d < D; ++d) {
-            const double delta = a[d] * half_dt2 - r[2 * D + d];
-#pragma GCC unroll 6
-            for (int k = 0; k < 6; ++k) r[k * D + d] += c[k] * delta;
-        }
-    }
-
-    /// The predictor on one particle's block: r <- P r (Pascal's triangle).
-    template <int D>
-    [[gnu::always_inline]] static inline void predict_block(double* r) {
-#pragma GCC unroll 6
-        for (int d = 0; d < D; ++d) {
-            double* q = r + d;
-            q[0] += q[D] + q[2 * D] + q[3 * D] + q[4 * D] + q[5 * D];
-            q[D] += 2 * q[2 * D] + 3 * q[3 * D] + 4 * q[4 * D] + 5 * q[5 * D];
-            q[2 * D] += 3 * q[3 * D] + 6 * q[4 * D] + 10 * q[5 * D];
-            q[3 * D] += 4 * q[4 * D] + 10 * q[5 * D];
-            q[4 * D] += 5 * q[5 * D];
-        }
-    }
-    /// axes.wrap on the position values r[0..dim) (same formula, so the same bits).
-    template <int dim>
-    [[gnu::always_inline]] static inline void wrap_block(double* r, const periodic_axes& axes) {
-        for (int a = 0; a < dim; ++a)
-            if (axes.periodic[a]) r[a] = axes.wrapped(a, r[a]);
-    }
     /// Particle i's prediction from its stored block into r (6 D values): P r, positions wrapped.
     template <int D, int dim>
     void predict_row(std::size_t i, const periodic_axes& axes, double* r) const {
         for (int k = 0; k < 6 * D; ++k) r[k] = block_[i * 6 * D + k];
-        predict_block<D>(r);
-        if (axes.any()) wrap_block<dim>(r, axes);
-    }
-    /// Position, velocity and angular velocity of a (predicted) block into the predicted arrays.
-    template <class Space, class Predicted>
-    [[gnu::always_inline]] static inline void store_predicted(Predicted& q, std::size_t i, const double* r, double inv_dt) {
-        constexpr int D = Space::dof, dim = Space::dim, rot = Space::rotation_dim;
-        double* x = q.position[0].data() + i * dim;
-        double* v = q.velocity[0].data() + i * dim;
-        double* w = &angular_component(q.angular_velocity[0], 0) + i * rot;
-#pragma GCC unroll 3
-        for (int d = 0; d < dim; ++d) {
-            x[d] = r[d];
-            v[d] = r[D + d] * inv_dt;
-        }
-#pragma GCC unroll 3
-        for (int d = 0; d < rot; ++d) w[d] = r[D + dim + d] * inv_dt;
+        ops::predict<D>(r);
+        if (axes.any()) ops::wrap<dim>(r, axes);
     }
 
     /// The prediction from the corrected block (first step, or after it was edited). The 2D
@@ -2275,11 +2399,11 @@ TALUS_PARALLEL_FOR(threads)
         for (std::ptrdiff_t i = 0; i < n; ++i) {
             double r[6 * D];
             predict_row<D, Space::dim>(static_cast<std::size_t>(i), axes, r);
-            store_predicted<Space>(q, static_cast<std::size_t>(i), r, inv_dt);
-            if constexpr (uses_2d_pass<Space>)
+            ops::store_predicted<Space>(q, static_cast<std::size_t>(i), r, inv_dt);
+            if constexpr (ops::uses_2d_pass<Space>)
                 for (int k = 0; k < 6 * D; ++k) block_[i * 6 * D + k] = r[k];
         }
-        if constexpr (uses_2d_pass<Space>) {
+        if constexpr (ops::uses_2d_pass<Space>) {
             predicted_block_.swap(block_);
             std::vector<double>().swap(block_);
             holds_prediction_ = true;
@@ -2294,98 +2418,8 @@ TALUS_PARALLEL_FOR(threads)
         q.resize(static_cast<std::size_t>(n));
         const double* pr = predicted_block_.data();
 TALUS_PARALLEL_FOR(threads)
-        for (std::ptrdiff_t i = 0; i < n; ++i) store_predicted<Space>(q, static_cast<std::size_t>(i), pr + i * 6 * D, inv_dt);
-    }
-
-    /// Two doubles in one SSE2 register (GCC vector extension): the x and y values of one order.
-    typedef double pair2 __attribute__((vector_size(16)));
-    static pair2 load2(const double* a) {
-        pair2 v;
-        std::memcpy(&v, a, sizeof v);
-        return v;
-    }
-    static void store2(double* a, pair2 v) { std::memcpy(a, &v, sizeof v); }
-    /// predict_block on the six orders of one degree of freedom (T = double) or two (T = pair2);
-    /// the same operations per value, so the same bits.
-    template <class T>
-    [[gnu::always_inline]] static inline void predict_orders(T* q) {
-        q[0] += q[1] + q[2] + q[3] + q[4] + q[5];
-        q[1] += 2.0 * q[2] + 3.0 * q[3] + 4.0 * q[4] + 5.0 * q[5];
-        q[2] += 3.0 * q[3] + 6.0 * q[4] + 10.0 * q[5];
-        q[3] += 4.0 * q[4] + 10.0 * q[5];
-        q[4] += 5.0 * q[5];
-    }
-    template <class T>
-    [[gnu::always_inline]] static inline void correct_orders(T* q, T delta) {
-        const auto& c = Coefficients.c;
-#pragma GCC unroll 6
-        for (int k = 0; k < 6; ++k) q[k] += c[k] * delta;
-    }
-    /// wrap_block on a packed pair, in registers (going through memory stalls store forwarding).
-    [[gnu::always_inline]] static inline void wrap_pair(pair2& x, const periodic_axes& axes) {
-        double x0 = x[0], x1 = x[1];
-        if (axes.periodic[0]) x0 = axes.wrapped(0, x0);
-        if (axes.periodic[1]) x1 = axes.wrapped(1, x1);
-        x = pair2{x0, x1};
-    }
-
-    /// Spaces whose fused pass is correct_and_predict_2d (and keeps predicted_block_).
-    template <class Space>
-    static constexpr bool uses_2d_pass =
-        Space::dim == 2 && Space::rotation_dim == 1 && std::is_same_v<typename Space::angular, double>;
-
-    /// correct_and_predict for 2D (x, y, angle): x and y packed in one register per order.
-    template <class Space, class Predicted>
-    void correct_and_predict_2d(particle_set<Space>& p, Predicted& q, double inv_dt, double half_dt2,
-                                const periodic_axes& axes, [[maybe_unused]] int threads, std::size_t first_particle,
-                                std::size_t last_particle) {
-        const auto first = static_cast<std::ptrdiff_t>(first_particle), n = static_cast<std::ptrdiff_t>(last_particle);
-        const double* f = p.force[0].data();
-        const double* tq = p.torque.data();
-        const double* inv_m = p.inverse_mass.data();
-        const double* inv_i = p.inverse_inertia.data();
-        double* x = p.position[0].data();
-        double* v = p.velocity[0].data();
-        double* th = p.angle.data();
-        double* w = p.angular_velocity.data();
-        double* qx = q.position[0].data();
-        double* qv = q.velocity[0].data();
-        double* qw = q.angular_velocity.data();
-        double* next_block = predicted_block_.data();
-        const bool periodic = axes.any();
-TALUS_PARALLEL_FOR(threads)
-        for (std::ptrdiff_t i = first; i < n; ++i) {
-            double* pr = next_block + 18 * i;
-            pair2 xy[6];
-            double a[6];
-            // This step's prediction, as the forces saw it: stored by the last pass (the same
-            // values the predictor would derive from the block again).
-#pragma GCC unroll 6
-            for (int k = 0; k < 6; ++k) {
-                xy[k] = load2(pr + 3 * k);
-                a[k] = pr[3 * k + 2];
-            }
-            const pair2 delta_xy = load2(f + 2 * i) * inv_m[i] * half_dt2 - xy[2];
-            const double delta_a = tq[i] * inv_i[i] * half_dt2 - a[2];
-            correct_orders(xy, delta_xy);
-            correct_orders(a, delta_a);
-            if (periodic) wrap_pair(xy[0], axes);
-            store2(x + 2 * i, xy[0]);
-            store2(v + 2 * i, xy[1] * inv_dt);
-            th[i] = a[0];
-            w[i] = a[1] * inv_dt;
-            predict_orders(xy);  // the next step's prediction
-            predict_orders(a);
-            if (periodic) wrap_pair(xy[0], axes);
-            store2(qx + 2 * i, xy[0]);
-            store2(qv + 2 * i, xy[1] * inv_dt);
-            qw[i] = a[1] * inv_dt;
-#pragma GCC unroll 6
-            for (int k = 0; k < 6; ++k) {
-                store2(pr + 3 * k, xy[k]);
-                pr[3 * k + 2] = a[k];
-            }
-        }
+        for (std::ptrdiff_t i = 0; i < n; ++i)
+            ops::store_predicted<Space>(q, static_cast<std::size_t>(i), pr + i * 6 * D, inv_dt);
     }
 
     /// Corrector of this step (forces at the prediction), stored in the block and the particles,
@@ -2397,10 +2431,11 @@ TALUS_PARALLEL_FOR(threads)
                              std::size_t last_particle) {
         constexpr int D = Space::dof, dim = Space::dim;
         if (first_particle >= last_particle) return;
-        if constexpr (uses_2d_pass<Space>) {
-            return correct_and_predict_2d(p, q, inv_dt, half_dt2, axes, threads, first_particle, last_particle);
+        if constexpr (ops::uses_2d_pass<Space>) {
+            return ops::correct_and_predict_2d<Coefficients>(p, q, predicted_block_.data(), inv_dt, half_dt2, axes,
+                                                               threads, first_particle, last_particle);
         }
-        const flat_view<Space> fv(p);
+        const ops::flat_view<Space> fv(p);
         const auto first = static_cast<std::ptrdiff_t>(first_particle), n = static_cast<std::ptrdiff_t>(last_particle);
         double* block = block_.data();
         const double* inv_m = p.inverse_mass.data();
@@ -2412,16 +2447,16 @@ TALUS_PARALLEL_FOR(threads)
             double r[6 * D];
 #pragma GCC unroll 18
             for (int k = 0; k < 6 * D; ++k) r[k] = stored[k];
-            predict_block<D>(r);  // this step's prediction, as the forces saw it
-            if (periodic) wrap_block<dim>(r, axes);
-            correct_block<Space>(r, fv, i, inv_m, inv_i, half_dt2);
-            if (periodic) wrap_block<dim>(r, axes);
+            ops::predict<D>(r);  // this step's prediction, as the forces saw it
+            if (periodic) ops::wrap<dim>(r, axes);
+            ops::correct<Coefficients, Space>(r, fv, i, inv_m, inv_i, half_dt2);
+            if (periodic) ops::wrap<dim>(r, axes);
 #pragma GCC unroll 18
             for (int k = 0; k < 6 * D; ++k) stored[k] = r[k];
-            store<Space>(fv, static_cast<std::size_t>(i), r, inv_dt);
-            predict_block<D>(r);  // the next step's prediction
-            if (periodic) wrap_block<dim>(r, axes);
-            store_predicted<Space>(q, static_cast<std::size_t>(i), r, inv_dt);
+            ops::store<Space>(fv, static_cast<std::size_t>(i), r, inv_dt);
+            ops::predict<D>(r);  // the next step's prediction
+            if (periodic) ops::wrap<dim>(r, axes);
+            ops::store_predicted<Space>(q, static_cast<std::size_t>(i), r, inv_dt);
         }
     }
 
@@ -2439,21 +2474,6 @@ TALUS_PARALLEL_FOR(threads)
             } else {
                 angular_component(q.angular_velocity[c.particle], c.dof - dim) = x[1];
             }
-        }
-    }
-
-    template <class Space>
-    static void store(const flat_view<Space>& fv, std::size_t i, const double* r, double inv_dt) {
-        constexpr int D = Space::dof, dim = Space::dim, rot = Space::rotation_dim;
-#pragma GCC unroll 3
-        for (int d = 0; d < dim; ++d) {
-            fv.x[i * dim + d] = r[d];
-            fv.v[i * dim + d] = r[D + d] * inv_dt;
-        }
-#pragma GCC unroll 3
-        for (int d = 0; d < rot; ++d) {
-            fv.th[i * rot + d] = r[dim + d];
-            fv.w[i * rot + d] = r[D + dim + d] * inv_dt;
         }
     }
 
@@ -2487,7 +2507,7 @@ TALUS_PARALLEL_FOR(threads)
             for (int o = 0; o < 6; ++o) exact[o] = x[o] * factor[o];
             double* r = holds_prediction_ ? &predicted_block_[c.particle * 6 * D] : &block_[c.particle * 6 * D];
             if (holds_prediction_) {
-                predict_orders(exact);
+                ops::predict_orders(exact);
                 if (c.dof < dim && axes.periodic[c.dof]) exact[0] = axes.wrapped(c.dof, exact[0]);
             }
             for (int o = 0; o < 6; ++o) r[o * D + c.dof] = exact[o];
@@ -2732,6 +2752,7 @@ using odeint_velocity_verlet = odeint_second_order<boost::numeric::odeint::veloc
 // ---- end talus/integrate/odeint.hpp ----
 
 // ---- begin talus/integrate/verlet_implicit_friction.hpp ----
+// One header on purpose (over 400 lines): the step and its friction solve share buffers and invariants.
 // Position Verlet for the smooth forces (gravity, normal contact forces) with the viscous-Coulomb
 // tangential force taken implicitly: per contact the exact exponential relaxation of its slip,
 // the contacts coupled by projected Gauss-Seidel. Stable at any tangential damping; why and how
@@ -4419,6 +4440,11 @@ inline csv_table read_csv(const std::filesystem::path& path) {
 
 // ---- begin talus/io/lammps_data.hpp ----
 // LAMMPS data files (atom_style sphere): how a settled bed is saved, reloaded, and handed to LAMMPS.
+// The layout and the mass convention: lammps_data_format.hpp; reading: lammps_data_read.hpp; here
+// writing, and the conversions to and from particles.
+
+// ---- begin talus/io/lammps_data_format.hpp ----
+// LAMMPS data files (atom_style sphere): how a settled bed is saved, reloaded, and handed to LAMMPS.
 //
 // Layout written (read by LAMMPS `read_data` with `atom_style sphere`):
 //
@@ -4445,10 +4471,10 @@ inline csv_table read_csv(const std::filesystem::path& path) {
 // sphere) sets mass = density * 4/3 pi r^3 from a data file, also in 2D: a 2D simulation does not
 // switch to the disc area. talus's body::sphere uses the same m = 4/3 pi r^3 rho and I = 2/5 m r^2,
 // so the density column is a real density and LAMMPS computes the same masses.
+//
+// Reading: lammps_data_read.hpp; writing and the conversions to and from particles: lammps_data.hpp.
 
 #include <limits>
-#include <sstream>
-#include <unordered_map>
 
 namespace talus::io {
 
@@ -4508,12 +4534,38 @@ inline double density_for_mass(double radius, double mass) {
     return best;
 }
 
-inline void write_vector(std::ostream& out, const Eigen::Vector3d& v) {
+inline void check_box(const lammps_data& d, const std::string& where) {
     for (int c = 0; c < 3; ++c) {
-        out << ' ';
-        write_number(out, v[c]);
+        if (!std::isfinite(d.lower[c]) || !std::isfinite(d.upper[c]) || !(d.lower[c] < d.upper[c])) {
+            throw invalid_parameter(where, std::string("box bounds ") + "xyz"[c] + "lo < " + "xyz"[c] +
+                                               "hi must be finite and increasing, got " + format_number(d.lower[c]) +
+                                               " " + format_number(d.upper[c]));
+        }
     }
 }
+
+inline bool inside_box(const lammps_data& d, const Eigen::Vector3d& x) {
+    for (int c = 0; c < 3; ++c) {
+        if (!(x[c] >= d.lower[c] && x[c] <= d.upper[c])) return false;
+    }
+    return true;
+}
+
+}  // namespace detail
+
+}  // namespace talus::io
+// ---- end talus/io/lammps_data_format.hpp ----
+
+// ---- begin talus/io/lammps_data_read.hpp ----
+// Reading LAMMPS data files (atom_style sphere; the layout: lammps_data_format.hpp), strictly: every
+// problem is reported with its file and line.
+
+#include <sstream>
+#include <unordered_map>
+
+namespace talus::io {
+
+namespace detail {
 
 /// Reader state: the file's lines and where we are, for messages "<file>:<line>: <problem>".
 class line_reader {
@@ -4610,95 +4662,7 @@ inline bool is_section_keyword(std::string_view content) {
     return std::find(std::begin(sections), std::end(sections), words.front()) != std::end(sections);
 }
 
-inline void check_box(const lammps_data& d, const std::string& where) {
-    for (int c = 0; c < 3; ++c) {
-        if (!std::isfinite(d.lower[c]) || !std::isfinite(d.upper[c]) || !(d.lower[c] < d.upper[c])) {
-            throw invalid_parameter(where, std::string("box bounds ") + "xyz"[c] + "lo < " + "xyz"[c] +
-                                               "hi must be finite and increasing, got " + format_number(d.lower[c]) +
-                                               " " + format_number(d.upper[c]));
-        }
-    }
-}
-
-inline bool inside_box(const lammps_data& d, const Eigen::Vector3d& x) {
-    for (int c = 0; c < 3; ++c) {
-        if (!(x[c] >= d.lower[c] && x[c] <= d.upper[c])) return false;
-    }
-    return true;
-}
-
 }  // namespace detail
-
-/// Writes `data` to `path` atomically (temporary file, fsync, rename) in the layout above, with a
-/// Velocities section and the talus checksum. Throws talus::invalid_parameter naming the file for
-/// data LAMMPS would refuse (bad box, atom outside it, duplicate id, bad type, non-positive
-/// diameter or density, non-finite values) and std::runtime_error for I/O failures.
-inline void write_lammps_data(const std::filesystem::path& path, const lammps_data& data) {
-    const std::string where = path.string();
-    detail::check_box(data, where + ": box");
-    if (data.atom_types < 1) throw invalid_parameter(where + ": atom_types", "must be at least 1");
-    if (data.title.find('\n') != std::string::npos || data.title.find('\r') != std::string::npos) {
-        throw invalid_parameter(where + ": title", "must be one line");
-    }
-    {
-        std::vector<std::uint32_t> ids;
-        ids.reserve(data.atoms.size());
-        for (const auto& a : data.atoms) {
-            const std::string atom = where + ": atom " + std::to_string(a.id);
-            if (a.id == 0) throw invalid_parameter(where + ": atom id", "LAMMPS atom ids start at 1, got 0");
-            require_integer_in_range(atom + " type", a.type, 1, static_cast<long long>(data.atom_types));
-            require_positive(atom + " diameter", a.diameter);
-            require_positive(atom + " density", a.density);
-            if (!a.position.allFinite() || !a.velocity.allFinite() || !a.angular_velocity.allFinite()) {
-                throw invalid_parameter(atom, "position, velocity and angular velocity must be finite");
-            }
-            if (!detail::inside_box(data, a.position)) {
-                throw invalid_parameter(atom + " position", "lies outside the box (LAMMPS would lose the atom)");
-            }
-            ids.push_back(a.id);
-        }
-        std::sort(ids.begin(), ids.end());
-        const auto duplicate = std::adjacent_find(ids.begin(), ids.end());
-        if (duplicate != ids.end()) throw invalid_parameter(where + ": atom id", "duplicate id " + std::to_string(*duplicate));
-    }
-
-    std::ostringstream body;
-    body << (data.title.empty() ? std::string("LAMMPS data file written by talus") : data.title) << '\n'
-         << detail::lammps_data_marker << ": atom_style sphere, units si\n\n"
-         << data.atoms.size() << " atoms\n"
-         << data.atom_types << " atom types\n\n";
-    const char* axis_names[] = {"xlo xhi", "ylo yhi", "zlo zhi"};
-    for (int c = 0; c < 3; ++c) {
-        write_number(body, data.lower[c]);
-        body << ' ';
-        write_number(body, data.upper[c]);
-        body << ' ' << axis_names[c] << '\n';
-    }
-    body << "\nAtoms # sphere\n\n";
-    for (const auto& a : data.atoms) {
-        body << a.id << ' ' << a.type << ' ';
-        write_number(body, a.diameter);
-        body << ' ';
-        write_number(body, a.density);
-        detail::write_vector(body, a.position);
-        body << ' ' << a.image[0] << ' ' << a.image[1] << ' ' << a.image[2] << '\n';
-    }
-    body << "\nVelocities\n\n";
-    for (const auto& a : data.atoms) {
-        body << a.id;
-        detail::write_vector(body, a.velocity);
-        detail::write_vector(body, a.angular_velocity);
-        body << '\n';
-    }
-    body << '\n';
-    const std::string text = std::move(body).str();
-    const std::string footer = std::string(detail::lammps_data_footer) + hex16(fnv1a64(text)) +
-                               std::string(detail::lammps_data_footer_tail) + '\n';
-    write_atomically(path, [&](std::ostream& out) {
-        out.write(text.data(), static_cast<std::streamsize>(text.size()));
-        out.write(footer.data(), static_cast<std::streamsize>(footer.size()));
-    });
-}
 
 /// Reads a LAMMPS atom_style sphere data file (orthogonal box; header keywords `atoms`,
 /// `atom types`, `xlo xhi`, `ylo yhi`, `zlo zhi`; sections Atoms and optional Velocities).
@@ -4884,6 +4848,94 @@ inline lammps_data read_lammps_data(const std::filesystem::path& path) {
     }
     if (!have_atoms && atom_count > 0) in.fail_file("truncated: no Atoms section");
     return data;
+}
+
+}  // namespace talus::io
+// ---- end talus/io/lammps_data_read.hpp ----
+
+namespace talus::io {
+
+namespace detail {
+
+inline void write_vector(std::ostream& out, const Eigen::Vector3d& v) {
+    for (int c = 0; c < 3; ++c) {
+        out << ' ';
+        write_number(out, v[c]);
+    }
+}
+
+}  // namespace detail
+
+/// Writes `data` to `path` atomically (temporary file, fsync, rename) in the layout of
+/// lammps_data_format.hpp, with a Velocities section and the talus checksum. Throws
+/// talus::invalid_parameter naming the file for data LAMMPS would refuse (bad box, atom outside
+/// it, duplicate id, bad type, non-positive diameter or density, non-finite values) and
+/// std::runtime_error for I/O failures.
+inline void write_lammps_data(const std::filesystem::path& path, const lammps_data& data) {
+    const std::string where = path.string();
+    detail::check_box(data, where + ": box");
+    if (data.atom_types < 1) throw invalid_parameter(where + ": atom_types", "must be at least 1");
+    if (data.title.find('\n') != std::string::npos || data.title.find('\r') != std::string::npos) {
+        throw invalid_parameter(where + ": title", "must be one line");
+    }
+    {
+        std::vector<std::uint32_t> ids;
+        ids.reserve(data.atoms.size());
+        for (const auto& a : data.atoms) {
+            const std::string atom = where + ": atom " + std::to_string(a.id);
+            if (a.id == 0) throw invalid_parameter(where + ": atom id", "LAMMPS atom ids start at 1, got 0");
+            require_integer_in_range(atom + " type", a.type, 1, static_cast<long long>(data.atom_types));
+            require_positive(atom + " diameter", a.diameter);
+            require_positive(atom + " density", a.density);
+            if (!a.position.allFinite() || !a.velocity.allFinite() || !a.angular_velocity.allFinite()) {
+                throw invalid_parameter(atom, "position, velocity and angular velocity must be finite");
+            }
+            if (!detail::inside_box(data, a.position)) {
+                throw invalid_parameter(atom + " position", "lies outside the box (LAMMPS would lose the atom)");
+            }
+            ids.push_back(a.id);
+        }
+        std::sort(ids.begin(), ids.end());
+        const auto duplicate = std::adjacent_find(ids.begin(), ids.end());
+        if (duplicate != ids.end()) throw invalid_parameter(where + ": atom id", "duplicate id " + std::to_string(*duplicate));
+    }
+
+    std::ostringstream body;
+    body << (data.title.empty() ? std::string("LAMMPS data file written by talus") : data.title) << '\n'
+         << detail::lammps_data_marker << ": atom_style sphere, units si\n\n"
+         << data.atoms.size() << " atoms\n"
+         << data.atom_types << " atom types\n\n";
+    const char* axis_names[] = {"xlo xhi", "ylo yhi", "zlo zhi"};
+    for (int c = 0; c < 3; ++c) {
+        write_number(body, data.lower[c]);
+        body << ' ';
+        write_number(body, data.upper[c]);
+        body << ' ' << axis_names[c] << '\n';
+    }
+    body << "\nAtoms # sphere\n\n";
+    for (const auto& a : data.atoms) {
+        body << a.id << ' ' << a.type << ' ';
+        write_number(body, a.diameter);
+        body << ' ';
+        write_number(body, a.density);
+        detail::write_vector(body, a.position);
+        body << ' ' << a.image[0] << ' ' << a.image[1] << ' ' << a.image[2] << '\n';
+    }
+    body << "\nVelocities\n\n";
+    for (const auto& a : data.atoms) {
+        body << a.id;
+        detail::write_vector(body, a.velocity);
+        detail::write_vector(body, a.angular_velocity);
+        body << '\n';
+    }
+    body << '\n';
+    const std::string text = std::move(body).str();
+    const std::string footer = std::string(detail::lammps_data_footer) + hex16(fnv1a64(text)) +
+                               std::string(detail::lammps_data_footer_tail) + '\n';
+    write_atomically(path, [&](std::ostream& out) {
+        out.write(text.data(), static_cast<std::streamsize>(text.size()));
+        out.write(footer.data(), static_cast<std::streamsize>(footer.size()));
+    });
 }
 
 /// Converts particles to a data file: atom id = particle id + 1, type = type_of_material[material]
@@ -5817,6 +5869,9 @@ std::vector<std::uint32_t> sort_spatially(particle_set<Space>& p, double row) {
 // simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>: a DEM system composed from
 // compile-time policies. Each template parameter is constrained by its area's concept, so a wrong
 // policy is reported at the user's alias, naming the concept it does not model.
+// Here: configuration, state, stepping and the interface integrators drive. The work is defined
+// by concern in the headers included at the end: contact_list.hpp (candidate contacts),
+// contact_pass.hpp and range_pass.hpp (force passes), diagnostics.hpp, run_state.hpp.
 
 namespace talus {
 
@@ -5936,7 +5991,7 @@ public:
     /// step() calls check_health() every `interval` steps (0: only on demand). Failures: a
     /// non-finite state; an overlap beyond `max_overlap_fraction` of the smaller radius (pairs) or
     /// of the radius (walls); a particle moving more than that fraction of its radius per step.
-    /// Default: every 100 steps, 0.5. One check costs about 0.2 of a step (20,000 discs), so 0.2 %.
+    /// Default: every 100 steps (a small share of the run time: docs/performance.md), 0.5.
     void set_health_check(std::uint64_t interval, double max_overlap_fraction = 0.5) {
         require_positive("max overlap fraction", max_overlap_fraction);
         health_interval_ = interval;
@@ -5969,58 +6024,10 @@ public:
         std::vector<std::uint64_t> wall_slot;  ///< particle index * wall_count() + wall
         std::vector<history_type> wall_history;
     };
-    run_state export_run_state() const {
-        run_state s{dt_, start_time_, history_time_, steps_, {}, {}, {}, {}, {}};
-        if constexpr (has_history) {
-            for (std::size_t k = 0; k < contacts_.size(); ++k)
-                if (!is_fresh(history_[k])) {
-                    s.pair_first.push_back(contacts_[k].i);
-                    s.pair_second.push_back(contacts_[k].j);
-                    s.pair_history.push_back(history_[k]);
-                }
-            for (std::size_t k = 0; k < wall_history_.size(); ++k)
-                if (!is_fresh(wall_history_[k])) {
-                    s.wall_slot.push_back(k);
-                    s.wall_history.push_back(wall_history_[k]);
-                }
-        }
-        return s;
-    }
+    run_state export_run_state() const;
     /// Continues a run: call after initialize(s.dt, s.start_time) with the saved particles (the
     /// integrator and driver state are restored by the caller). Checks sizes, ranges and order.
-    void import_run_state(const run_state& s) {
-        if (!initialized_) throw invalid_parameter("run state", "initialize(dt) must be called first");
-        if (s.dt != dt_ || s.start_time != start_time_) throw invalid_parameter("run state", "dt or start time differs from initialize()");
-        const std::size_t n = particles_.size(), slots = n * boundary_.wall_count();
-        if (s.pair_first.size() != s.pair_history.size() || s.pair_second.size() != s.pair_history.size() ||
-            s.wall_slot.size() != s.wall_history.size())
-            throw invalid_parameter("run state", "history keys and values differ in length");
-        if (!has_history && (!s.pair_history.empty() || !s.wall_history.empty()))
-            throw invalid_parameter("run state", "contact history given for a memoryless contact law");
-        for (std::size_t k = 0; k < s.pair_first.size(); ++k) {
-            if (s.pair_first[k] >= s.pair_second[k] || s.pair_second[k] >= n)
-                throw invalid_parameter("run state", "pair (" + std::to_string(s.pair_first[k]) + ", " +
-                                                         std::to_string(s.pair_second[k]) + ") out of range");
-            if (k && (s.pair_first[k - 1] > s.pair_first[k] ||
-                      (s.pair_first[k - 1] == s.pair_first[k] && s.pair_second[k - 1] >= s.pair_second[k])))
-                throw invalid_parameter("run state", "pairs not sorted by (i, j)");
-        }
-        for (std::size_t k = 0; k < s.wall_slot.size(); ++k)
-            if (s.wall_slot[k] >= slots || (k && s.wall_slot[k - 1] >= s.wall_slot[k]))
-                throw invalid_parameter("run state", "wall history slot out of range or unsorted");
-        steps_ = s.steps;
-        time_ = start_time_ + static_cast<double>(steps_) * dt_;
-        history_time_ = s.history_time;
-        contacts_.clear();
-        for (std::size_t k = 0; k < s.pair_first.size(); ++k)  // keys only: the next build merges them
-            contacts_.push_back({s.pair_first[k], s.pair_second[k], pair_cache{}});
-        if constexpr (has_history) {
-            history_ = s.pair_history;
-            wall_history_.assign(slots, history_type{});
-            for (std::size_t k = 0; k < s.wall_slot.size(); ++k) wall_history_[s.wall_slot[k]] = s.wall_history[k];
-        }
-        built_ = false;
-    }
+    void import_run_state(const run_state& s);
 
     // --- DemSystem interface (used by integrators) -----------------------------------------
     void evaluate_forces(double t) {
@@ -6048,31 +6055,7 @@ public:
     /// update may read and write only its particles' state and the predicted arrays at them; it
     /// runs after every thread has finished reading the predicted arrays.
     template <class Update>
-    void evaluate_predicted_forces(double t, Update&& update) {
-        if (wall_cache_.size() != particles_.size() || predicted_.position.size() != particles_.size() ||
-            predicted_.velocity.size() != particles_.size() || predicted_.angular_velocity.size() != particles_.size())
-            throw invalid_parameter("particles", "count changed since initialize(); call initialize() again");
-#if defined(__SSE2__)
-        const bool swap_after = double_buffered() && !std::is_same_v<std::decay_t<Update>, no_update>;
-        if constexpr (packed_kernel && requires {
-                          neighbors_.needs_rebuild_in(predicted_.position, axes_, std::size_t{}, std::size_t{});
-                      }) {
-            if (threads_ > 1 && built_ && !particles_.empty() &&
-                neighbors_.needs_rebuild_in(predicted_.position, axes_, 0, 0).has_value()) {
-                if (axes_.any()) step_region<true>(t, update);
-                else step_region<false>(t, update);
-                if (swap_after) swap_predicted();
-                return;
-            }
-        }
-#endif
-        {
-            position_loan lent(particles_.position, predicted_.position);
-            if (!built_ || needs_rebuild()) rebuild_contacts();
-        }
-        compute_forces(t, {predicted_.position, predicted_.velocity, predicted_.angular_velocity}, update);
-        if (swap_after) swap_predicted();
-    }
+    void evaluate_predicted_forces(double t, Update&& update);
 
     void end_step(double t) {
         if constexpr (has_history) {
@@ -6102,102 +6085,20 @@ public:
     /// pairs and walls (no torque: normal forces are central), at the particles' state. The
     /// touching contacts go to contact_frames(): pairs in (i, j) order, then walls in (i, slot)
     /// order. One thread (the integrator's solve that follows is serial too).
-    void evaluate_normal_forces(double t) {
-        static_assert(Space::dim == 2 && std::is_same_v<angular, double>,
-                      "evaluate_normal_forces: implemented for 2D spaces");
-        if (wall_cache_.size() != particles_.size())
-            throw invalid_parameter("particles", "count changed since initialize(); call initialize() again");
-        if (!built_ || needs_rebuild()) rebuild_contacts();
-        (void)t;
-        auto& p = particles_;
-        const std::size_t n = p.size();
-        for (std::size_t i = 0; i < n; ++i) {
-            p.force[i] = p.mass[i] * gravity_;
-            p.torque[i] = 0.0;
-        }
-        // Room for every candidate (the buffer only grows: no per-step allocation or zeroing).
-        const std::size_t bound = contacts_.size() + wall_candidates_.size() * boundary_.wall_count();
-        if (frames_.size() < bound) frames_.resize(bound);
-        contact_frame* out = frames_.data();
-        std::size_t count = 0;
-        const double* x = p.position[0].data();
-        const double* v = p.velocity[0].data();
-        const double* rad = p.radius.data();
-        double* f = p.force[0].data();
-        const double period = axes_.length[0];
-        const bool periodic = axes_.any();
-        for (const contact_entry& c : contacts_) {
-            const std::size_t i = c.i, j = c.j;
-            double dx = x[2 * j] - x[2 * i];
-            const double dy = x[2 * j + 1] - x[2 * i + 1];
-            if (periodic) dx -= period * std::nearbyint(dx / period);
-            const double reach = rad[i] + rad[j], dist2 = dx * dx + dy * dy;
-            if (!(dist2 < reach * reach)) continue;
-            const double dist = std::sqrt(dist2), inv = 1.0 / dist;
-            const double nx = dx * inv, ny = dy * inv, overlap = reach - dist;
-            const double vn = (v[2 * i] - v[2 * j]) * nx + (v[2 * i + 1] - v[2 * j + 1]) * ny;
-            const double fn = Contact::normal::force(c.cache.normal, overlap, vn);
-            f[2 * i] -= fn * nx, f[2 * i + 1] -= fn * ny;
-            f[2 * j] += fn * nx, f[2 * j + 1] += fn * ny;
-            out[count++] = {c.i, c.j, (std::uint64_t{c.i} << 32) | c.j, -ny, nx, rad[i] - 0.5 * overlap,
-                            rad[j] - 0.5 * overlap, fn, c.cache.tangential};
-        }
-        pair_frames_ = count;
-        for (const std::uint32_t i : wall_candidates_) {
-            boundary_.for_each_wall_contact(p.position[i], p.radius[i], [&](std::size_t w, double overlap, const vector& nw) {
-                const double vn = p.velocity[i].dot(nw);
-                const double fn = Contact::normal::force(wall_cache_[i].normal, overlap, vn);
-                p.force[i] -= fn * nw;
-                out[count++] = {i, wall_body, (std::uint64_t{i} << 32) | w, -nw.y(), nw.x(), p.radius[i] - 0.5 * overlap,
-                                0.0, fn, wall_cache_[i].tangential};
-            });
-        }
-        frame_count_ = count;
-    }
+    void evaluate_normal_forces(double t);
     /// The touching contacts of the last evaluate_normal_forces(); the first pair_frame_count()
     /// are pairs, the rest walls.
     std::span<const contact_frame> contact_frames() const noexcept { return {frames_.data(), frame_count_}; }
     std::size_t pair_frame_count() const noexcept { return pair_frames_; }
 
     // --- diagnostics ---------------------------------------------------------------------
-    double kinetic_energy() const {
-        double e = 0.0;
-        for (std::size_t i = 0; i < particles_.size(); ++i) e += particles_.kinetic_energy(i);
-        return e;
-    }
+    double kinetic_energy() const;
     /// -sum m g . x (zero at the origin).
-    double gravitational_energy() const {
-        double e = 0.0;
-        for (std::size_t i = 0; i < particles_.size(); ++i) e -= particles_.mass[i] * gravity_.dot(particles_.position[i]);
-        return e;
-    }
+    double gravitational_energy() const;
     /// Elastic energy stored in all pair and wall contacts.
-    double elastic_energy() const {
-        double e = 0.0;
-        const auto& p = particles_;
-        for (const auto& c : contacts_) {
-            vector d = p.position[c.j] - p.position[c.i];
-            axes_.minimum_image(d);
-            const double overlap = p.radius[c.i] + p.radius[c.j] - d.norm();
-            if (overlap > 0.0) e += Contact::normal::elastic_energy(c.cache.normal, overlap);
-        }
-        for (std::size_t i = 0; i < p.size(); ++i)
-            boundary_.for_each_wall_contact(p.position[i], p.radius[i], [&](std::size_t, double overlap, const vector&) {
-                e += Contact::normal::elastic_energy(wall_cache_[i].normal, overlap);
-            });
-        return e;
-    }
+    double elastic_energy() const;
     /// Number of pairs currently overlapping.
-    std::size_t touching_pairs() const {
-        std::size_t count = 0;
-        for (const auto& c : contacts_) {
-            vector d = particles_.position[c.j] - particles_.position[c.i];
-            axes_.minimum_image(d);
-            const double reach = particles_.radius[c.i] + particles_.radius[c.j];
-            if (d.squaredNorm() < reach * reach) ++count;
-        }
-        return count;
-    }
+    std::size_t touching_pairs() const;
 
     /// The force on body 1 and the torques on bodies 1 and 2 of one contact. `normal` is the unit
     /// vector from 1 to 2 (for a wall: from the particle towards the wall, r2 = 0, v2 = w2 = 0).
@@ -6208,85 +6109,9 @@ public:
     };
     static pair_result pair_force(const pair_cache& cache, const vector& normal, double overlap, double r1, double r2,
                                   const vector& v1, const vector& v2, const angular& w1, const angular& w2,
-                                  const history_type& h, double history_dt, history_type* h_out) {
-        // Arms to the contact point in the middle of the overlap: arm1 + arm2 = the centre
-        // distance, so the tangential force pair exerts no net torque (angular momentum is kept).
-        const vector arm1 = (r1 - 0.5 * overlap) * normal;
-        const vector arm2 = (r2 - 0.5 * overlap) * normal;
-        // Velocity of the contact point of 1 relative to that of 2, rotation included.
-        const vector v_rel = v1 - v2 + cross(w1, arm1) + cross(w2, arm2);
-        const double v_n = v_rel.dot(normal);  // > 0: approaching, overlap growing
-        const double f_n = Contact::normal::force(cache.normal, overlap, v_n);
-        const vector v_t = v_rel - v_n * normal;
-        history_type scratch{};
-        const vector f_t =
-            Contact::tangential::force(cache.tangential, f_n, v_t, normal, h, history_dt, h_out ? *h_out : scratch);
-        return {vector(f_t - f_n * normal), cross(arm1, f_t), cross(arm2, f_t)};
-    }
+                                  const history_type& h, double history_dt, history_type* h_out);
 
 private:
-    pair_cache make_pair_cache(std::size_t i, std::size_t j) const {
-        const auto& p = particles_;
-        const double ri = p.radius[i], rj = p.radius[j];
-        const double mi = p.mass[i], mj = p.mass[j];
-        const auto a = p.material[i], b = p.material[j];
-        return Contact::make_cache({materials_[a], materials_[b], ri * rj / (ri + rj), mi * mj / (mi + mj)},
-                                   interactions_(a, b));
-    }
-
-    void build_wall_caches() {
-        const auto w = boundary_.wall_material();
-        wall_cache_.resize(particles_.size());
-        for (std::size_t i = 0; i < particles_.size(); ++i) {
-            const auto m = particles_.material[i];
-            wall_cache_[i] = Contact::make_cache({materials_[m], materials_[w], particles_.radius[i], particles_.mass[i]},
-                                                 interactions_(m, w));
-        }
-    }
-
-    bool needs_rebuild() const {
-        if constexpr (requires { neighbors_.needs_rebuild(particles_, axes_, threads_); }) {
-            return neighbors_.needs_rebuild(particles_, axes_, threads_);
-        } else {
-            return neighbors_.needs_rebuild(particles_, axes_);
-        }
-    }
-
-    void rebuild_contacts() {
-        neighbors_.build(particles_, axes_);
-        const auto pairs = neighbors_.pairs();
-        std::vector<contact_entry> fresh;
-        fresh.reserve(pairs.size());
-        std::vector<history_type> carried;
-        if constexpr (has_history) carried.assign(pairs.size(), history_type{});
-        std::size_t old = 0;
-        for (std::size_t k = 0; k < pairs.size(); ++k) {
-            const auto q = pairs[k];
-            fresh.push_back({q.i, q.j, make_pair_cache(q.i, q.j)});
-            if constexpr (has_history) {
-                // Both lists are sorted by (i, j): merge to carry history over.
-                while (old < contacts_.size() &&
-                       (contacts_[old].i < q.i || (contacts_[old].i == q.i && contacts_[old].j < q.j)))
-                    ++old;
-                if (old < contacts_.size() && contacts_[old].i == q.i && contacts_[old].j == q.j) carried[k] = history_[old];
-            }
-        }
-        contacts_.swap(fresh);
-        if constexpr (has_history) {
-            history_.swap(carried);
-            pending_.assign(contacts_.size(), history_type{});
-        }
-        find_wall_candidates();
-        if (threads_ > 1) {
-            if constexpr (packed_kernel)
-                partition_.build(std::span<const contact_entry>(contacts_), particles_.size(),
-                                 std::span<const std::uint32_t>(wall_candidates_), static_cast<std::size_t>(threads_));
-            else
-                incidence_.build(std::span<const contact_entry>(contacts_), particles_.size());
-        }
-        built_ = true;
-    }
-
     /// The integrator's pass writes a spare prediction buffer (next_predicted()) when the
     /// packed kernel runs on several threads.
     bool double_buffered() const noexcept { return packed_kernel && threads_ > 1; }
@@ -6315,113 +6140,8 @@ private:
         void operator()(std::size_t, std::size_t, int) const noexcept {}
     };
 
-    template <class Update>
-    void compute_forces(double t, const kinematics_view& kin, const Update& update) {
-        const double history_dt = t - history_time_;
-#if defined(__SSE2__)
-        if constexpr (packed_kernel) {
-            if (threads_ > 1 && !particles_.empty()) {
-                if (axes_.any()) owned_range_forces<true>(history_dt, kin, update);
-                else owned_range_forces<false>(history_dt, kin, update);
-                return;
-            }
-        }
-#endif
-        auto& p = particles_;
-        const auto n = static_cast<std::ptrdiff_t>(p.size());
-TALUS_PARALLEL_FOR(threads_)
-        for (std::ptrdiff_t i = 0; i < n; ++i) {
-            p.force[i] = p.mass[i] * gravity_;
-            p.torque[i] = angular_zero<angular>();
-        }
-        if (axes_.any()) {
-            add_pair_forces<true>(history_dt, kin);
-        } else {
-            add_pair_forces<false>(history_dt, kin);
-        }
-        add_wall_forces(history_dt, kin);
-        if constexpr (!std::is_same_v<Update, no_update>) update(0, particles_.size(), threads_);
-    }
-
-    template <bool Periodic>
-    void add_pair_forces(double history_dt, const kinematics_view& kin) {
-        if constexpr (Space::dim == 2) {
-            add_pair_forces_2d<Periodic>(history_dt, kin);
-        } else {
-            auto& p = particles_;
-            for (std::size_t k = 0; k < contacts_.size(); ++k) {
-                const auto& c = contacts_[k];
-                vector d = kin.position[c.j] - kin.position[c.i];
-                if constexpr (Periodic) axes_.minimum_image(d);
-                const double reach = p.radius[c.i] + p.radius[c.j];
-                const double dist2 = d.squaredNorm();
-                if (dist2 >= reach * reach) {
-                    if constexpr (has_history) pending_[k] = history_type{};
-                    continue;
-                }
-                const double dist = std::sqrt(dist2);
-                const vector normal = d / dist;
-                history_type* h_out = nullptr;
-                if constexpr (has_history) h_out = &pending_[k];
-                const auto [f, torque_i, torque_j] =
-                    pair_force(c.cache, normal, reach - dist, p.radius[c.i], p.radius[c.j], kin.velocity[c.i],
-                               kin.velocity[c.j], kin.angular_velocity[c.i], kin.angular_velocity[c.j],
-                               has_history ? history_[k] : history_type{}, history_dt, h_out);
-                p.force[c.i] += f;
-                p.force[c.j] -= f;
-                p.torque[c.i] += torque_i;
-                p.torque[c.j] += torque_j;
-            }
-        }
-    }
-
     using flat_2d = contact::kernels::flat_2d;
-    flat_2d view_2d(const kinematics_view& kin) {
-        auto& p = particles_;
-        return {kin.position[0].data(), kin.velocity[0].data(), kin.angular_velocity.data(), p.radius.data(),
-                p.force[0].data(), p.torque.data(), axes_.length[0]};
-    }
-
-    /// One 2D contact: the same physics as pair_force on flat arrays. Returns false when the pair
-    /// does not touch; otherwise the force on i and the torques on i and j. Kept in packed
-    /// Eigen form throughout: mixing scalar and packed halves costs store-forwarding stalls.
-    template <bool Periodic>
-    [[gnu::always_inline]] inline bool contact_2d(const flat_2d& a, std::size_t k, double history_dt,
-                                                  Eigen::Vector2d& force_i, double& torque_i, double& torque_j) {
-        using V = Eigen::Vector2d;
-        const contact_entry& c = contacts_[k];
-        const std::size_t i = c.i, j = c.j;
-        V d = V::Map(a.x + 2 * j) - V::Map(a.x + 2 * i);
-        if constexpr (Periodic) d.x() -= a.period * std::nearbyint(d.x() / a.period);
-        const double ri = a.rad[i], rj = a.rad[j];
-        const double reach = ri + rj;
-        const double dist2 = d.squaredNorm();
-        if (dist2 >= reach * reach) {
-            if constexpr (has_history) pending_[k] = history_type{};
-            return false;
-        }
-        const double dist = std::sqrt(dist2);
-        const V n = d * (1.0 / dist);
-        const double overlap = reach - dist;
-        // Arms to the middle of the overlap (as pair_force).
-        const double arm_i = ri - 0.5 * overlap, arm_j = rj - 0.5 * overlap;
-        // Contact-point velocity of i relative to j: v_i - v_j + w_i x (arm_i n) + w_j x (arm_j n).
-        const double spin = a.w[i] * arm_i + a.w[j] * arm_j;
-        const V v_rel = V::Map(a.v + 2 * i) - V::Map(a.v + 2 * j) + spin * V(-n.y(), n.x());
-        const double vn = v_rel.dot(n);
-        const double fn = Contact::normal::force(c.cache.normal, overlap, vn);
-        const V vt = v_rel - vn * n;
-        history_type scratch{};
-        history_type* h_out = &scratch;
-        if constexpr (has_history) h_out = &pending_[k];
-        const V ft = Contact::tangential::force(c.cache.tangential, fn, vt, n,
-                                                has_history ? history_[k] : history_type{}, history_dt, *h_out);
-        force_i = ft - fn * n;
-        const double n_cross_ft = n.x() * ft.y() - n.y() * ft.x();
-        torque_i = arm_i * n_cross_ft;
-        torque_j = arm_j * n_cross_ft;
-        return true;
-    }
+    flat_2d view_2d(const kinematics_view& kin);
 
     /// The contact model's kernel (contact::kernel_of): a packed 2D kernel evaluates several
     /// contacts per instruction; every other model goes through contact_2d, one at a time.
@@ -6446,249 +6166,37 @@ TALUS_PARALLEL_FOR(threads_)
     }
 #endif
 
-    /// 2D pair forces. One thread: scatter, with the force on i kept in registers over its run of
-    /// pairs (pairs are sorted by i). Several threads (laws without the packed kernel): each
-    /// contact's result goes to a buffer, then every particle sums its contacts in increasing
-    /// contact index — the very order of the scatter, so the bits do not depend on the thread count.
+    // The candidate contacts (contact_list.hpp).
+    bool needs_rebuild() const;
+    pair_cache make_pair_cache(std::size_t i, std::size_t j) const;
+    void build_wall_caches();
+    void rebuild_contacts();
+    void find_wall_candidates();
+
+    // The force passes (contact_pass.hpp).
+    template <class Update>
+    void compute_forces(double t, const kinematics_view& kin, const Update& update);
     template <bool Periodic>
-    void add_pair_forces_2d(double history_dt, const kinematics_view& kin) {
-        if (particles_.empty()) return;
-        const flat_2d a = view_2d(kin);
-        const std::size_t count = contacts_.size();
-#if defined(__SSE2__)
-        if constexpr (packed_kernel) {
-            if (threads_ <= 1) {
-                // When many candidates do not touch (a creeping bed: a quarter), batches: first
-                // the touching ones, then those through the packed kernel; in a settled bed (a
-                // tenth) filtering costs more than it saves. Skipped pairs would add exact zeros,
-                // so the choice, made from the last evaluation, does not change any bit.
-                if (touching_fraction_ > 0.85) {
-                    const std::size_t touched = packed_contacts<Periodic, packed_output::scatter>(a, 0, count);
-                    touching_fraction_ = static_cast<double>(touched) / static_cast<double>(count);
-                    return;
-                }
-                std::size_t touched = 0;
-                std::uint32_t touching[packed_chunk];
-                for (std::size_t begin = 0; begin < count; begin += packed_chunk) {
-                    const std::size_t end = std::min(begin + packed_chunk, count);
-                    const std::size_t m = touching_contacts<Periodic>(a, begin, end, touching);
-                    packed_contacts<Periodic, packed_output::scatter>(a, 0, m, touching);
-                    touched += m;
-                }
-                touching_fraction_ = static_cast<double>(touched) / static_cast<double>(count);
-                return;
-            }
-            // Several threads: compute_forces goes to owned_range_forces instead.
-        }
-#endif
-        if (threads_ <= 1) {
-            std::size_t k = 0;
-            while (k < count) {
-                const std::size_t i = contacts_[k].i;
-                Eigen::Vector2d fi = Eigen::Vector2d::Map(a.f + 2 * i);
-                double tqi = a.tq[i];
-                for (; k < count && contacts_[k].i == i; ++k) {
-                    Eigen::Vector2d fk;
-                    double ti, tj;
-                    if (!contact_2d<Periodic>(a, k, history_dt, fk, ti, tj)) continue;
-                    const std::size_t j = contacts_[k].j;
-                    fi += fk;
-                    Eigen::Vector2d::Map(a.f + 2 * j) -= fk;
-                    tqi += ti;
-                    a.tq[j] += tj;
-                }
-                Eigen::Vector2d::Map(a.f + 2 * i) = fi;
-                a.tq[i] = tqi;
-            }
-            return;
-        }
-        pair_buffer_.resize(4 * count);
-        touching_.resize(count);
-        double* buffer = pair_buffer_.data();
-        std::uint8_t* touching = touching_.data();
-        const auto signed_count = static_cast<std::ptrdiff_t>(count);
-TALUS_PARALLEL_FOR(threads_)
-        for (std::ptrdiff_t k = 0; k < signed_count; ++k) {
-            double* out = buffer + 4 * k;
-            Eigen::Vector2d fk;
-            touching[k] = contact_2d<Periodic>(a, static_cast<std::size_t>(k), history_dt, fk, out[2], out[3]);
-            out[0] = fk.x();
-            out[1] = fk.y();
-        }
-        gather_pairs(a, buffer, touching);
-    }
-
-    /// Threaded pair forces, second half: every particle sums its contacts' buffered results in
-    /// increasing contact index (the order of the serial scatter). `touching` null: all count.
-    void gather_pairs(const flat_2d& a, const double* buffer, const std::uint8_t* touching) {
-        const auto n = static_cast<std::ptrdiff_t>(particles_.size());
-        const std::uint32_t* start = incidence_.start.data();
-        const std::uint32_t* incident = incidence_.incident.data();
-TALUS_PARALLEL_FOR(threads_)
-        for (std::ptrdiff_t i = 0; i < n; ++i) {
-            double fx = a.f[2 * i], fy = a.f[2 * i + 1], tq = a.tq[i];
-            for (std::uint32_t m = start[i]; m < start[i + 1]; ++m) {
-                const std::uint32_t k = incident[m] >> 1;
-                if (touching && !touching[k]) continue;
-                const double* out = buffer + 4 * static_cast<std::size_t>(k);
-                if (incident[m] & 1u) {  // i is the second body of contact k
-                    fx -= out[0];
-                    fy -= out[1];
-                    tq += out[3];
-                } else {
-                    fx += out[0];
-                    fy += out[1];
-                    tq += out[2];
-                }
-            }
-            a.f[2 * i] = fx;
-            a.f[2 * i + 1] = fy;
-            a.tq[i] = tq;
-        }
-    }
-
-#if defined(__SSE2__)
-    /// Several threads, the packed kernel: the particles are cut into contiguous ranges, one per
-    /// thread, with about equal work. A range's thread resets its particles' forces, adds the
-    /// shares of the contacts that reach into it from earlier ranges (j here, i before: their
-    /// indices precede all of this range's contacts), scatters its own contacts (i here; j's share
-    /// only when j is here too) and adds its wall contacts. So every particle's sum takes its terms
-    /// in increasing contact index, the order of the one-thread scatter: the same bits. A contact
-    /// that crosses ranges is evaluated twice (once for each side); no buffer, no barrier.
-    /// evaluate_predicted_forces(t, update) on several threads in one parallel region: the skin
-    /// check per range, a barrier, the rebuild (one thread) when any range moved too far, then
-    /// owned_range_forces' work. Same decisions and sums as the separate passes: same bits.
-    template <bool Periodic, class Update>
-    void step_region(double t, const Update& update) {
-        const double history_dt = t - history_time_;
-        const kinematics_view kin{predicted_.position, predicted_.velocity, predicted_.angular_velocity};
-        const flat_2d a = view_2d(kin);  // the loan swaps buffers and back: the pointers stay valid
-        const std::size_t ranges = partition_.ranges();
-        partition_.moved.assign(ranges, 0);
-        std::exception_ptr failure;
-TALUS_PARALLEL(threads_)
-        {
-            const auto stride = static_cast<std::size_t>(thread_count());
-            const auto own = static_cast<std::size_t>(thread_index());
-            for (std::size_t r = own; r < ranges; r += stride)
-                partition_.moved[r] = *neighbors_.needs_rebuild_in(predicted_.position, axes_, partition_.particle[r],
-                                                               partition_.particle[r + 1]);
-            TALUS_BARRIER
-            bool moved = false;
-            for (const std::uint8_t m : partition_.moved) moved = moved || m;
-            if (moved) {
-                TALUS_SINGLE
-                {
-                    try {
-                        position_loan lent(particles_.position, predicted_.position);
-                        rebuild_contacts();
-                    } catch (...) {
-                        failure = std::current_exception();
-                    }
-                }  // implicit barrier: every thread sees the new contacts and ranges
-            }
-            if (!failure) {
-                for (std::size_t r = own; r < ranges; r += stride) range_forces<Periodic>(a, history_dt, kin, r);
-                if constexpr (!std::is_same_v<Update, no_update>) {
-                    // The update writes the spare prediction buffer, which no range reads: it
-                    // starts as soon as its own range's forces are complete.
-                    if (!double_buffered()) {
-                        TALUS_BARRIER
-                    }
-                    for (std::size_t r = own; r < ranges; r += stride)
-                        update(partition_.particle[r], partition_.particle[r + 1], 1);
-                }
-            }
-        }
-        if (failure) std::rethrow_exception(failure);
-    }
-
-    /// Then, after a barrier, update() on each range by the same thread (its forces are warm).
-    template <bool Periodic, class Update>
-    void owned_range_forces(double history_dt, const kinematics_view& kin, const Update& update) {
-        const flat_2d a = view_2d(kin);
-        const std::size_t ranges = partition_.ranges();
-TALUS_PARALLEL(threads_)
-        {
-            const auto stride = static_cast<std::size_t>(thread_count());
-            const auto own = static_cast<std::size_t>(thread_index());
-            for (std::size_t r = own; r < ranges; r += stride) range_forces<Periodic>(a, history_dt, kin, r);
-            if constexpr (!std::is_same_v<Update, no_update>) {
-                if (!double_buffered()) {
-                    TALUS_BARRIER
-                }
-                for (std::size_t r = own; r < ranges; r += stride) update(partition_.particle[r], partition_.particle[r + 1], 1);
-            }
-        }
-    }
-
+    void add_pair_forces(double history_dt, const kinematics_view& kin);
     template <bool Periodic>
-    void range_forces(const flat_2d& a, double history_dt, const kinematics_view& kin, std::size_t r) {
-        auto& p = particles_;
-        const std::size_t first = partition_.particle[r], last = partition_.particle[r + 1];
-        for (std::size_t i = first; i < last; ++i) {
-            p.force[i] = p.mass[i] * gravity_;
-            p.torque[i] = angular_zero<angular>();
-        }
-        packed_contacts<Periodic, packed_output::scatter_second>(a, partition_.incoming_start[r], partition_.incoming_start[r + 1],
-                                                                  partition_.incoming.data());
-        const std::size_t begin = partition_.contact[r], end = partition_.contact[r + 1];
-        std::size_t touched = 0;
-        if (partition_.touching[r] > 0.85) {  // as add_pair_forces_2d: filter only when many do not touch
-            touched = packed_contacts<Periodic, packed_output::scatter_own>(a, begin, end, nullptr, last);
-        } else {
-            std::uint32_t touching[packed_chunk];
-            for (std::size_t from = begin; from < end; from += packed_chunk) {
-                const std::size_t to = std::min(from + packed_chunk, end);
-                const std::size_t m = touching_contacts<Periodic>(a, from, to, touching);
-                packed_contacts<Periodic, packed_output::scatter_own>(a, 0, m, touching, last);
-                touched += m;
-            }
-        }
-        partition_.touching[r] = end > begin ? static_cast<double>(touched) / static_cast<double>(end - begin) : 1.0;
-        add_wall_forces(history_dt, kin, partition_.wall[r], partition_.wall[r + 1]);
-    }
+    void add_pair_forces_2d(double history_dt, const kinematics_view& kin);
+    void gather_pairs(const flat_2d& a, const double* buffer, const std::uint8_t* touching);
+    template <bool Periodic>
+    [[gnu::always_inline]] inline bool contact_2d(const flat_2d& a, std::size_t k, double history_dt,
+                                                  Eigen::Vector2d& force_i, double& torque_i, double& torque_j);
+    void add_wall_forces(double history_dt, const kinematics_view& kin);
+    void add_wall_forces(double history_dt, const kinematics_view& kin, std::size_t first, std::size_t last);
+#if defined(__SSE2__)
+    // The packed kernel on several threads (range_pass.hpp).
+    template <bool Periodic, class Update>
+    void step_region(double t, const Update& update);
+    template <bool Periodic, class Update>
+    void owned_range_forces(double history_dt, const kinematics_view& kin, const Update& update);
+    template <bool Periodic>
+    void range_forces(const flat_2d& a, double history_dt, const kinematics_view& kin, std::size_t r);
 #endif
 
-    void add_wall_forces(double history_dt, const kinematics_view& kin) {
-        if constexpr (has_history) wall_pending_.assign(particles_.size() * boundary_.wall_count(), history_type{});
-        add_wall_forces(history_dt, kin, 0, wall_candidates_.size());
-    }
-    /// Wall forces of wall_candidates_[first, last).
-    void add_wall_forces(double history_dt, const kinematics_view& kin, std::size_t first, std::size_t last) {
-        auto& p = particles_;
-        const std::size_t walls = boundary_.wall_count();
-        for (std::size_t m = first; m < last; ++m) {
-            const std::uint32_t i = wall_candidates_[m];
-            boundary_.for_each_wall_contact(kin.position[i], p.radius[i], [&](std::size_t w, double overlap, const vector& n) {
-                history_type* h_out = nullptr;
-                if constexpr (has_history) h_out = &wall_pending_[i * walls + w];
-                const auto r = pair_force(wall_cache_[i], n, overlap, p.radius[i], 0.0, kin.velocity[i], vector::Zero(),
-                                          kin.angular_velocity[i], angular_zero<angular>(),
-                                          has_history ? wall_history_[i * walls + w] : history_type{}, history_dt, h_out);
-                p.force[i] += r.force;
-                p.torque[i] += r.torque_first;
-            });
-        }
-    }
-
-    /// Particles within a skin of a wall at the last build: only they can touch one before the
-    /// next build (no particle moves more than skin / 2 in between).
-    void find_wall_candidates() {
-        wall_candidates_.clear();
-        const double skin = neighbors_.skin();
-        for (std::size_t i = 0; i < particles_.size(); ++i) {
-            bool near = false;
-            boundary_.for_each_wall_contact(particles_.position[i], particles_.radius[i] + skin,
-                                            [&](std::size_t, double, const vector&) { near = true; });
-            if (near) wall_candidates_.push_back(static_cast<std::uint32_t>(i));
-        }
-    }
-
-    static bool is_fresh(const history_type& h) {
-        const history_type fresh{};
-        return std::memcmp(&h, &fresh, sizeof h) == 0;
-    }
+    static bool is_fresh(const history_type& h);  // run_state.hpp
 
     particle_set<Space> particles_;
     std::vector<material> materials_;
@@ -6730,6 +6238,749 @@ TALUS_PARALLEL(threads_)
 };
 
 }  // namespace talus
+
+// ---- begin talus/engine/contact_list.hpp ----
+// simulation's candidate contacts: the neighbour list turned into contact entries with their law
+// constants, history carried over by pair, and the particles near a wall.
+
+namespace talus {
+
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+inline bool simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::needs_rebuild() const {
+    if constexpr (requires { neighbors_.needs_rebuild(particles_, axes_, threads_); }) {
+        return neighbors_.needs_rebuild(particles_, axes_, threads_);
+    } else {
+        return neighbors_.needs_rebuild(particles_, axes_);
+    }
+}
+
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+inline auto simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::make_pair_cache(
+    std::size_t i, std::size_t j) const -> pair_cache {
+    const auto& p = particles_;
+    const double ri = p.radius[i], rj = p.radius[j];
+    const double mi = p.mass[i], mj = p.mass[j];
+    const auto a = p.material[i], b = p.material[j];
+    return Contact::make_cache({materials_[a], materials_[b], ri * rj / (ri + rj), mi * mj / (mi + mj)},
+                               interactions_(a, b));
+}
+
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::build_wall_caches() {
+    const auto w = boundary_.wall_material();
+    wall_cache_.resize(particles_.size());
+    for (std::size_t i = 0; i < particles_.size(); ++i) {
+        const auto m = particles_.material[i];
+        wall_cache_[i] = Contact::make_cache({materials_[m], materials_[w], particles_.radius[i], particles_.mass[i]},
+                                             interactions_(m, w));
+    }
+}
+
+// A new candidate list from the neighbour search, history carried over by (i, j), and the
+// threads' share of it.
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::rebuild_contacts() {
+    neighbors_.build(particles_, axes_);
+    const auto pairs = neighbors_.pairs();
+    std::vector<contact_entry> fresh;
+    fresh.reserve(pairs.size());
+    std::vector<history_type> carried;
+    if constexpr (has_history) carried.assign(pairs.size(), history_type{});
+    std::size_t old = 0;
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+        const auto q = pairs[k];
+        fresh.push_back({q.i, q.j, make_pair_cache(q.i, q.j)});
+        if constexpr (has_history) {
+            // Both lists are sorted by (i, j): merge to carry history over.
+            while (old < contacts_.size() &&
+                   (contacts_[old].i < q.i || (contacts_[old].i == q.i && contacts_[old].j < q.j)))
+                ++old;
+            if (old < contacts_.size() && contacts_[old].i == q.i && contacts_[old].j == q.j) carried[k] = history_[old];
+        }
+    }
+    contacts_.swap(fresh);
+    if constexpr (has_history) {
+        history_.swap(carried);
+        pending_.assign(contacts_.size(), history_type{});
+    }
+    find_wall_candidates();
+    if (threads_ > 1) {
+        if constexpr (packed_kernel)
+            partition_.build(std::span<const contact_entry>(contacts_), particles_.size(),
+                             std::span<const std::uint32_t>(wall_candidates_), static_cast<std::size_t>(threads_));
+        else
+            incidence_.build(std::span<const contact_entry>(contacts_), particles_.size());
+    }
+    built_ = true;
+}
+
+// Particles within a skin of a wall at the last build: only they can touch one before the
+// next build (no particle moves more than skin / 2 in between).
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::find_wall_candidates() {
+    wall_candidates_.clear();
+    const double skin = neighbors_.skin();
+    for (std::size_t i = 0; i < particles_.size(); ++i) {
+        bool near = false;
+        boundary_.for_each_wall_contact(particles_.position[i], particles_.radius[i] + skin,
+                                        [&](std::size_t, double, const vector&) { near = true; });
+        if (near) wall_candidates_.push_back(static_cast<std::uint32_t>(i));
+    }
+}
+
+}  // namespace talus
+// ---- end talus/engine/contact_list.hpp ----
+
+// ---- begin talus/engine/contact_pass.hpp ----
+// simulation's force passes: gravity, then pair and wall contacts (one thread, or several through
+// a per-contact buffer and a per-particle gather that sums in the one-thread order). The packed
+// kernel on several threads: range_pass.hpp.
+
+namespace talus {
+
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+template <class Update>
+inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::evaluate_predicted_forces(
+    double t, Update&& update) {
+    if (wall_cache_.size() != particles_.size() || predicted_.position.size() != particles_.size() ||
+        predicted_.velocity.size() != particles_.size() || predicted_.angular_velocity.size() != particles_.size())
+        throw invalid_parameter("particles", "count changed since initialize(); call initialize() again");
+#if defined(__SSE2__)
+    const bool swap_after = double_buffered() && !std::is_same_v<std::decay_t<Update>, no_update>;
+    if constexpr (packed_kernel && requires {
+                      neighbors_.needs_rebuild_in(predicted_.position, axes_, std::size_t{}, std::size_t{});
+                  }) {
+        if (threads_ > 1 && built_ && !particles_.empty() &&
+            neighbors_.needs_rebuild_in(predicted_.position, axes_, 0, 0).has_value()) {
+            if (axes_.any()) step_region<true>(t, update);
+            else step_region<false>(t, update);
+            if (swap_after) swap_predicted();
+            return;
+        }
+    }
+#endif
+    {
+        position_loan lent(particles_.position, predicted_.position);
+        if (!built_ || needs_rebuild()) rebuild_contacts();
+    }
+    compute_forces(t, {predicted_.position, predicted_.velocity, predicted_.angular_velocity}, update);
+    if (swap_after) swap_predicted();
+}
+
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+template <class Update>
+inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::compute_forces(
+    double t, const kinematics_view& kin, const Update& update) {
+    const double history_dt = t - history_time_;
+#if defined(__SSE2__)
+    if constexpr (packed_kernel) {
+        if (threads_ > 1 && !particles_.empty()) {
+            if (axes_.any()) owned_range_forces<true>(history_dt, kin, update);
+            else owned_range_forces<false>(history_dt, kin, update);
+            return;
+        }
+    }
+#endif
+    auto& p = particles_;
+    const auto n = static_cast<std::ptrdiff_t>(p.size());
+TALUS_PARALLEL_FOR(threads_)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+        p.force[i] = p.mass[i] * gravity_;
+        p.torque[i] = angular_zero<angular>();
+    }
+    if (axes_.any()) {
+        add_pair_forces<true>(history_dt, kin);
+    } else {
+        add_pair_forces<false>(history_dt, kin);
+    }
+    add_wall_forces(history_dt, kin);
+    if constexpr (!std::is_same_v<Update, no_update>) update(0, particles_.size(), threads_);
+}
+
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+inline auto simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::pair_force(
+    const pair_cache& cache, const vector& normal, double overlap, double r1, double r2, const vector& v1,
+    const vector& v2, const angular& w1, const angular& w2, const history_type& h, double history_dt,
+    history_type* h_out) -> pair_result {
+    // Arms to the contact point in the middle of the overlap: arm1 + arm2 = the centre
+    // distance, so the tangential force pair exerts no net torque (angular momentum is kept).
+    const vector arm1 = (r1 - 0.5 * overlap) * normal;
+    const vector arm2 = (r2 - 0.5 * overlap) * normal;
+    // Velocity of the contact point of 1 relative to that of 2, rotation included.
+    const vector v_rel = v1 - v2 + cross(w1, arm1) + cross(w2, arm2);
+    const double v_n = v_rel.dot(normal);  // > 0: approaching, overlap growing
+    const double f_n = Contact::normal::force(cache.normal, overlap, v_n);
+    const vector v_t = v_rel - v_n * normal;
+    history_type scratch{};
+    const vector f_t =
+        Contact::tangential::force(cache.tangential, f_n, v_t, normal, h, history_dt, h_out ? *h_out : scratch);
+    return {vector(f_t - f_n * normal), cross(arm1, f_t), cross(arm2, f_t)};
+}
+
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+template <bool Periodic>
+inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::add_pair_forces(
+    double history_dt, const kinematics_view& kin) {
+    if constexpr (Space::dim == 2) {
+        add_pair_forces_2d<Periodic>(history_dt, kin);
+    } else {
+        auto& p = particles_;
+        for (std::size_t k = 0; k < contacts_.size(); ++k) {
+            const auto& c = contacts_[k];
+            vector d = kin.position[c.j] - kin.position[c.i];
+            if constexpr (Periodic) axes_.minimum_image(d);
+            const double reach = p.radius[c.i] + p.radius[c.j];
+            const double dist2 = d.squaredNorm();
+            if (dist2 >= reach * reach) {
+                if constexpr (has_history) pending_[k] = history_type{};
+                continue;
+            }
+            const double dist = std::sqrt(dist2);
+            const vector normal = d / dist;
+            history_type* h_out = nullptr;
+            if constexpr (has_history) h_out = &pending_[k];
+            const auto [f, torque_i, torque_j] =
+                pair_force(c.cache, normal, reach - dist, p.radius[c.i], p.radius[c.j], kin.velocity[c.i],
+                           kin.velocity[c.j], kin.angular_velocity[c.i], kin.angular_velocity[c.j],
+                           has_history ? history_[k] : history_type{}, history_dt, h_out);
+            p.force[c.i] += f;
+            p.force[c.j] -= f;
+            p.torque[c.i] += torque_i;
+            p.torque[c.j] += torque_j;
+        }
+    }
+}
+
+// 2D pair forces. One thread: scatter, with the force on i kept in registers over its run of
+// pairs (pairs are sorted by i). Several threads (laws without the packed kernel): each
+// contact's result goes to a buffer, then every particle sums its contacts in increasing
+// contact index — the very order of the scatter, so the bits do not depend on the thread count.
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+template <bool Periodic>
+inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::add_pair_forces_2d(
+    double history_dt, const kinematics_view& kin) {
+    if (particles_.empty()) return;
+    const flat_2d a = view_2d(kin);
+    const std::size_t count = contacts_.size();
+#if defined(__SSE2__)
+    if constexpr (packed_kernel) {
+        if (threads_ <= 1) {
+            // When many candidates do not touch (a creeping bed: a quarter), batches: first
+            // the touching ones, then those through the packed kernel; in a settled bed (a
+            // tenth) filtering costs more than it saves. Skipped pairs would add exact zeros,
+            // so the choice, made from the last evaluation, does not change any bit.
+            if (touching_fraction_ > 0.85) {
+                const std::size_t touched = packed_contacts<Periodic, packed_output::scatter>(a, 0, count);
+                touching_fraction_ = static_cast<double>(touched) / static_cast<double>(count);
+                return;
+            }
+            std::size_t touched = 0;
+            std::uint32_t touching[packed_chunk];
+            for (std::size_t begin = 0; begin < count; begin += packed_chunk) {
+                const std::size_t end = std::min(begin + packed_chunk, count);
+                const std::size_t m = touching_contacts<Periodic>(a, begin, end, touching);
+                packed_contacts<Periodic, packed_output::scatter>(a, 0, m, touching);
+                touched += m;
+            }
+            touching_fraction_ = static_cast<double>(touched) / static_cast<double>(count);
+            return;
+        }
+        // Several threads: compute_forces goes to owned_range_forces instead.
+    }
+#endif
+    if (threads_ <= 1) {
+        std::size_t k = 0;
+        while (k < count) {
+            const std::size_t i = contacts_[k].i;
+            Eigen::Vector2d fi = Eigen::Vector2d::Map(a.f + 2 * i);
+            double tqi = a.tq[i];
+            for (; k < count && contacts_[k].i == i; ++k) {
+                Eigen::Vector2d fk;
+                double ti, tj;
+                if (!contact_2d<Periodic>(a, k, history_dt, fk, ti, tj)) continue;
+                const std::size_t j = contacts_[k].j;
+                fi += fk;
+                Eigen::Vector2d::Map(a.f + 2 * j) -= fk;
+                tqi += ti;
+                a.tq[j] += tj;
+            }
+            Eigen::Vector2d::Map(a.f + 2 * i) = fi;
+            a.tq[i] = tqi;
+        }
+        return;
+    }
+    pair_buffer_.resize(4 * count);
+    touching_.resize(count);
+    double* buffer = pair_buffer_.data();
+    std::uint8_t* touching = touching_.data();
+    const auto signed_count = static_cast<std::ptrdiff_t>(count);
+TALUS_PARALLEL_FOR(threads_)
+    for (std::ptrdiff_t k = 0; k < signed_count; ++k) {
+        double* out = buffer + 4 * k;
+        Eigen::Vector2d fk;
+        touching[k] = contact_2d<Periodic>(a, static_cast<std::size_t>(k), history_dt, fk, out[2], out[3]);
+        out[0] = fk.x();
+        out[1] = fk.y();
+    }
+    gather_pairs(a, buffer, touching);
+}
+
+// Threaded pair forces, second half: every particle sums its contacts' buffered results in
+// increasing contact index (the order of the serial scatter). `touching` null: all count.
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::gather_pairs(
+    const flat_2d& a, const double* buffer, const std::uint8_t* touching) {
+    const auto n = static_cast<std::ptrdiff_t>(particles_.size());
+    const std::uint32_t* start = incidence_.start.data();
+    const std::uint32_t* incident = incidence_.incident.data();
+TALUS_PARALLEL_FOR(threads_)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+        double fx = a.f[2 * i], fy = a.f[2 * i + 1], tq = a.tq[i];
+        for (std::uint32_t m = start[i]; m < start[i + 1]; ++m) {
+            const std::uint32_t k = incident[m] >> 1;
+            if (touching && !touching[k]) continue;
+            const double* out = buffer + 4 * static_cast<std::size_t>(k);
+            if (incident[m] & 1u) {  // i is the second body of contact k
+                fx -= out[0];
+                fy -= out[1];
+                tq += out[3];
+            } else {
+                fx += out[0];
+                fy += out[1];
+                tq += out[2];
+            }
+        }
+        a.f[2 * i] = fx;
+        a.f[2 * i + 1] = fy;
+        a.tq[i] = tq;
+    }
+}
+
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+inline auto simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::view_2d(
+    const kinematics_view& kin) -> flat_2d {
+    auto& p = particles_;
+    return {kin.position[0].data(), kin.velocity[0].data(), kin.angular_velocity.data(), p.radius.data(),
+            p.force[0].data(), p.torque.data(), axes_.length[0]};
+}
+
+// One 2D contact: the same physics as pair_force on flat arrays. Returns false when the pair
+// does not touch; otherwise the force on i and the torques on i and j. Kept in packed
+// Eigen form throughout: mixing scalar and packed halves costs store-forwarding stalls.
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+template <bool Periodic>
+inline bool simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::contact_2d(
+    const flat_2d& a, std::size_t k, double history_dt, Eigen::Vector2d& force_i, double& torque_i, double& torque_j) {
+    using V = Eigen::Vector2d;
+    const contact_entry& c = contacts_[k];
+    const std::size_t i = c.i, j = c.j;
+    V d = V::Map(a.x + 2 * j) - V::Map(a.x + 2 * i);
+    if constexpr (Periodic) d.x() -= a.period * std::nearbyint(d.x() / a.period);
+    const double ri = a.rad[i], rj = a.rad[j];
+    const double reach = ri + rj;
+    const double dist2 = d.squaredNorm();
+    if (dist2 >= reach * reach) {
+        if constexpr (has_history) pending_[k] = history_type{};
+        return false;
+    }
+    const double dist = std::sqrt(dist2);
+    const V n = d * (1.0 / dist);
+    const double overlap = reach - dist;
+    // Arms to the middle of the overlap (as pair_force).
+    const double arm_i = ri - 0.5 * overlap, arm_j = rj - 0.5 * overlap;
+    // Contact-point velocity of i relative to j: v_i - v_j + w_i x (arm_i n) + w_j x (arm_j n).
+    const double spin = a.w[i] * arm_i + a.w[j] * arm_j;
+    const V v_rel = V::Map(a.v + 2 * i) - V::Map(a.v + 2 * j) + spin * V(-n.y(), n.x());
+    const double vn = v_rel.dot(n);
+    const double fn = Contact::normal::force(c.cache.normal, overlap, vn);
+    const V vt = v_rel - vn * n;
+    history_type scratch{};
+    history_type* h_out = &scratch;
+    if constexpr (has_history) h_out = &pending_[k];
+    const V ft = Contact::tangential::force(c.cache.tangential, fn, vt, n,
+                                            has_history ? history_[k] : history_type{}, history_dt, *h_out);
+    force_i = ft - fn * n;
+    const double n_cross_ft = n.x() * ft.y() - n.y() * ft.x();
+    torque_i = arm_i * n_cross_ft;
+    torque_j = arm_j * n_cross_ft;
+    return true;
+}
+
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::add_wall_forces(
+    double history_dt, const kinematics_view& kin) {
+    if constexpr (has_history) wall_pending_.assign(particles_.size() * boundary_.wall_count(), history_type{});
+    add_wall_forces(history_dt, kin, 0, wall_candidates_.size());
+}
+
+// Wall forces of wall_candidates_[first, last).
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::add_wall_forces(
+    double history_dt, const kinematics_view& kin, std::size_t first, std::size_t last) {
+    auto& p = particles_;
+    const std::size_t walls = boundary_.wall_count();
+    for (std::size_t m = first; m < last; ++m) {
+        const std::uint32_t i = wall_candidates_[m];
+        boundary_.for_each_wall_contact(kin.position[i], p.radius[i], [&](std::size_t w, double overlap, const vector& n) {
+            history_type* h_out = nullptr;
+            if constexpr (has_history) h_out = &wall_pending_[i * walls + w];
+            const auto r = pair_force(wall_cache_[i], n, overlap, p.radius[i], 0.0, kin.velocity[i], vector::Zero(),
+                                      kin.angular_velocity[i], angular_zero<angular>(),
+                                      has_history ? wall_history_[i * walls + w] : history_type{}, history_dt, h_out);
+            p.force[i] += r.force;
+            p.torque[i] += r.torque_first;
+        });
+    }
+}
+
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::evaluate_normal_forces(double t) {
+    static_assert(Space::dim == 2 && std::is_same_v<angular, double>,
+                  "evaluate_normal_forces: implemented for 2D spaces");
+    if (wall_cache_.size() != particles_.size())
+        throw invalid_parameter("particles", "count changed since initialize(); call initialize() again");
+    if (!built_ || needs_rebuild()) rebuild_contacts();
+    (void)t;
+    auto& p = particles_;
+    const std::size_t n = p.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        p.force[i] = p.mass[i] * gravity_;
+        p.torque[i] = 0.0;
+    }
+    // Room for every candidate (the buffer only grows: no per-step allocation or zeroing).
+    const std::size_t bound = contacts_.size() + wall_candidates_.size() * boundary_.wall_count();
+    if (frames_.size() < bound) frames_.resize(bound);
+    contact_frame* out = frames_.data();
+    std::size_t count = 0;
+    const double* x = p.position[0].data();
+    const double* v = p.velocity[0].data();
+    const double* rad = p.radius.data();
+    double* f = p.force[0].data();
+    const double period = axes_.length[0];
+    const bool periodic = axes_.any();
+    for (const contact_entry& c : contacts_) {
+        const std::size_t i = c.i, j = c.j;
+        double dx = x[2 * j] - x[2 * i];
+        const double dy = x[2 * j + 1] - x[2 * i + 1];
+        if (periodic) dx -= period * std::nearbyint(dx / period);
+        const double reach = rad[i] + rad[j], dist2 = dx * dx + dy * dy;
+        if (!(dist2 < reach * reach)) continue;
+        const double dist = std::sqrt(dist2), inv = 1.0 / dist;
+        const double nx = dx * inv, ny = dy * inv, overlap = reach - dist;
+        const double vn = (v[2 * i] - v[2 * j]) * nx + (v[2 * i + 1] - v[2 * j + 1]) * ny;
+        const double fn = Contact::normal::force(c.cache.normal, overlap, vn);
+        f[2 * i] -= fn * nx, f[2 * i + 1] -= fn * ny;
+        f[2 * j] += fn * nx, f[2 * j + 1] += fn * ny;
+        out[count++] = {c.i, c.j, (std::uint64_t{c.i} << 32) | c.j, -ny, nx, rad[i] - 0.5 * overlap,
+                        rad[j] - 0.5 * overlap, fn, c.cache.tangential};
+    }
+    pair_frames_ = count;
+    for (const std::uint32_t i : wall_candidates_) {
+        boundary_.for_each_wall_contact(p.position[i], p.radius[i], [&](std::size_t w, double overlap, const vector& nw) {
+            const double vn = p.velocity[i].dot(nw);
+            const double fn = Contact::normal::force(wall_cache_[i].normal, overlap, vn);
+            p.force[i] -= fn * nw;
+            out[count++] = {i, wall_body, (std::uint64_t{i} << 32) | w, -nw.y(), nw.x(), p.radius[i] - 0.5 * overlap,
+                            0.0, fn, wall_cache_[i].tangential};
+        });
+    }
+    frame_count_ = count;
+}
+
+}  // namespace talus
+// ---- end talus/engine/contact_pass.hpp ----
+
+// ---- begin talus/engine/range_pass.hpp ----
+// simulation's pair and wall forces for the packed kernel on several threads: each thread owns
+// contiguous particle ranges (engine/thread_partition.hpp) and sums their forces in the order of
+// the one-thread scatter, so the bits do not depend on the thread count.
+
+#if defined(__SSE2__)
+namespace talus {
+
+// evaluate_predicted_forces(t, update) on several threads in one parallel region: the skin
+// check per range, a barrier, the rebuild (one thread) when any range moved too far, then
+// owned_range_forces' work. Same decisions and sums as the separate passes: same bits.
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+template <bool Periodic, class Update>
+inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::step_region(
+    double t, const Update& update) {
+    const double history_dt = t - history_time_;
+    const kinematics_view kin{predicted_.position, predicted_.velocity, predicted_.angular_velocity};
+    const flat_2d a = view_2d(kin);  // the loan swaps buffers and back: the pointers stay valid
+    const std::size_t ranges = partition_.ranges();
+    partition_.moved.assign(ranges, 0);
+    std::exception_ptr failure;
+TALUS_PARALLEL(threads_)
+    {
+        const auto stride = static_cast<std::size_t>(thread_count());
+        const auto own = static_cast<std::size_t>(thread_index());
+        for (std::size_t r = own; r < ranges; r += stride)
+            partition_.moved[r] = *neighbors_.needs_rebuild_in(predicted_.position, axes_, partition_.particle[r],
+                                                           partition_.particle[r + 1]);
+        TALUS_BARRIER
+        bool moved = false;
+        for (const std::uint8_t m : partition_.moved) moved = moved || m;
+        if (moved) {
+            TALUS_SINGLE
+            {
+                try {
+                    position_loan lent(particles_.position, predicted_.position);
+                    rebuild_contacts();
+                } catch (...) {
+                    failure = std::current_exception();
+                }
+            }  // implicit barrier: every thread sees the new contacts and ranges
+        }
+        if (!failure) {
+            for (std::size_t r = own; r < ranges; r += stride) range_forces<Periodic>(a, history_dt, kin, r);
+            if constexpr (!std::is_same_v<Update, no_update>) {
+                // The update writes the spare prediction buffer, which no range reads: it
+                // starts as soon as its own range's forces are complete.
+                if (!double_buffered()) {
+                    TALUS_BARRIER
+                }
+                for (std::size_t r = own; r < ranges; r += stride)
+                    update(partition_.particle[r], partition_.particle[r + 1], 1);
+            }
+        }
+    }
+    if (failure) std::rethrow_exception(failure);
+}
+
+// Several threads, the packed kernel: the particles are cut into contiguous ranges, one per
+// thread, with about equal work. A range's thread resets its particles' forces, adds the
+// shares of the contacts that reach into it from earlier ranges (j here, i before: their
+// indices precede all of this range's contacts), scatters its own contacts (i here; j's share
+// only when j is here too) and adds its wall contacts. So every particle's sum takes its terms
+// in increasing contact index, the order of the one-thread scatter: the same bits. A contact
+// that crosses ranges is evaluated twice (once for each side); no buffer, no barrier.
+// Then, after a barrier, update() on each range by the same thread (its forces are warm).
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+template <bool Periodic, class Update>
+inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::owned_range_forces(
+    double history_dt, const kinematics_view& kin, const Update& update) {
+    const flat_2d a = view_2d(kin);
+    const std::size_t ranges = partition_.ranges();
+TALUS_PARALLEL(threads_)
+    {
+        const auto stride = static_cast<std::size_t>(thread_count());
+        const auto own = static_cast<std::size_t>(thread_index());
+        for (std::size_t r = own; r < ranges; r += stride) range_forces<Periodic>(a, history_dt, kin, r);
+        if constexpr (!std::is_same_v<Update, no_update>) {
+            if (!double_buffered()) {
+                TALUS_BARRIER
+            }
+            for (std::size_t r = own; r < ranges; r += stride) update(partition_.particle[r], partition_.particle[r + 1], 1);
+        }
+    }
+}
+
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+template <bool Periodic>
+inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::range_forces(
+    const flat_2d& a, double history_dt, const kinematics_view& kin, std::size_t r) {
+    auto& p = particles_;
+    const std::size_t first = partition_.particle[r], last = partition_.particle[r + 1];
+    for (std::size_t i = first; i < last; ++i) {
+        p.force[i] = p.mass[i] * gravity_;
+        p.torque[i] = angular_zero<angular>();
+    }
+    packed_contacts<Periodic, packed_output::scatter_second>(a, partition_.incoming_start[r], partition_.incoming_start[r + 1],
+                                                              partition_.incoming.data());
+    const std::size_t begin = partition_.contact[r], end = partition_.contact[r + 1];
+    std::size_t touched = 0;
+    if (partition_.touching[r] > 0.85) {  // as add_pair_forces_2d: filter only when many do not touch
+        touched = packed_contacts<Periodic, packed_output::scatter_own>(a, begin, end, nullptr, last);
+    } else {
+        std::uint32_t touching[packed_chunk];
+        for (std::size_t from = begin; from < end; from += packed_chunk) {
+            const std::size_t to = std::min(from + packed_chunk, end);
+            const std::size_t m = touching_contacts<Periodic>(a, from, to, touching);
+            packed_contacts<Periodic, packed_output::scatter_own>(a, 0, m, touching, last);
+            touched += m;
+        }
+    }
+    partition_.touching[r] = end > begin ? static_cast<double>(touched) / static_cast<double>(end - begin) : 1.0;
+    add_wall_forces(history_dt, kin, partition_.wall[r], partition_.wall[r + 1]);
+}
+
+}  // namespace talus
+#endif
+// ---- end talus/engine/range_pass.hpp ----
+
+// ---- begin talus/engine/diagnostics.hpp ----
+// simulation's diagnostics: energies and the count of touching pairs, from the state alone.
+
+namespace talus {
+
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+inline double simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::kinetic_energy() const {
+    double e = 0.0;
+    for (std::size_t i = 0; i < particles_.size(); ++i) e += particles_.kinetic_energy(i);
+    return e;
+}
+
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+inline double simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::gravitational_energy() const {
+    double e = 0.0;
+    for (std::size_t i = 0; i < particles_.size(); ++i) e -= particles_.mass[i] * gravity_.dot(particles_.position[i]);
+    return e;
+}
+
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+inline double simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::elastic_energy() const {
+    double e = 0.0;
+    const auto& p = particles_;
+    for (const auto& c : contacts_) {
+        vector d = p.position[c.j] - p.position[c.i];
+        axes_.minimum_image(d);
+        const double overlap = p.radius[c.i] + p.radius[c.j] - d.norm();
+        if (overlap > 0.0) e += Contact::normal::elastic_energy(c.cache.normal, overlap);
+    }
+    for (std::size_t i = 0; i < p.size(); ++i)
+        boundary_.for_each_wall_contact(p.position[i], p.radius[i], [&](std::size_t, double overlap, const vector&) {
+            e += Contact::normal::elastic_energy(wall_cache_[i].normal, overlap);
+        });
+    return e;
+}
+
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+inline std::size_t simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::touching_pairs() const {
+    std::size_t count = 0;
+    for (const auto& c : contacts_) {
+        vector d = particles_.position[c.j] - particles_.position[c.i];
+        axes_.minimum_image(d);
+        const double reach = particles_.radius[c.i] + particles_.radius[c.j];
+        if (d.squaredNorm() < reach * reach) ++count;
+    }
+    return count;
+}
+
+}  // namespace talus
+// ---- end talus/engine/diagnostics.hpp ----
+
+// ---- begin talus/engine/run_state.hpp ----
+// simulation's run state for checkpoints (io/checkpoint.hpp): the clock and the contact history
+// that differs from a fresh one, keyed by particle pair and by wall slot.
+
+namespace talus {
+
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+inline auto simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::export_run_state() const -> run_state {
+    run_state s{dt_, start_time_, history_time_, steps_, {}, {}, {}, {}, {}};
+    if constexpr (has_history) {
+        for (std::size_t k = 0; k < contacts_.size(); ++k)
+            if (!is_fresh(history_[k])) {
+                s.pair_first.push_back(contacts_[k].i);
+                s.pair_second.push_back(contacts_[k].j);
+                s.pair_history.push_back(history_[k]);
+            }
+        for (std::size_t k = 0; k < wall_history_.size(); ++k)
+            if (!is_fresh(wall_history_[k])) {
+                s.wall_slot.push_back(k);
+                s.wall_history.push_back(wall_history_[k]);
+            }
+    }
+    return s;
+}
+
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::import_run_state(const run_state& s) {
+    if (!initialized_) throw invalid_parameter("run state", "initialize(dt) must be called first");
+    if (s.dt != dt_ || s.start_time != start_time_) throw invalid_parameter("run state", "dt or start time differs from initialize()");
+    const std::size_t n = particles_.size(), slots = n * boundary_.wall_count();
+    if (s.pair_first.size() != s.pair_history.size() || s.pair_second.size() != s.pair_history.size() ||
+        s.wall_slot.size() != s.wall_history.size())
+        throw invalid_parameter("run state", "history keys and values differ in length");
+    if (!has_history && (!s.pair_history.empty() || !s.wall_history.empty()))
+        throw invalid_parameter("run state", "contact history given for a memoryless contact law");
+    for (std::size_t k = 0; k < s.pair_first.size(); ++k) {
+        if (s.pair_first[k] >= s.pair_second[k] || s.pair_second[k] >= n)
+            throw invalid_parameter("run state", "pair (" + std::to_string(s.pair_first[k]) + ", " +
+                                                     std::to_string(s.pair_second[k]) + ") out of range");
+        if (k && (s.pair_first[k - 1] > s.pair_first[k] ||
+                  (s.pair_first[k - 1] == s.pair_first[k] && s.pair_second[k - 1] >= s.pair_second[k])))
+            throw invalid_parameter("run state", "pairs not sorted by (i, j)");
+    }
+    for (std::size_t k = 0; k < s.wall_slot.size(); ++k)
+        if (s.wall_slot[k] >= slots || (k && s.wall_slot[k - 1] >= s.wall_slot[k]))
+            throw invalid_parameter("run state", "wall history slot out of range or unsorted");
+    steps_ = s.steps;
+    time_ = start_time_ + static_cast<double>(steps_) * dt_;
+    history_time_ = s.history_time;
+    contacts_.clear();
+    for (std::size_t k = 0; k < s.pair_first.size(); ++k)  // keys only: the next build merges them
+        contacts_.push_back({s.pair_first[k], s.pair_second[k], pair_cache{}});
+    if constexpr (has_history) {
+        history_ = s.pair_history;
+        wall_history_.assign(slots, history_type{});
+        for (std::size_t k = 0; k < s.wall_slot.size(); ++k) wall_history_[s.wall_slot[k]] = s.wall_history[k];
+    }
+    built_ = false;
+}
+
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+inline bool simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::is_fresh(const history_type& h) {
+    const history_type fresh{};
+    return std::memcmp(&h, &fresh, sizeof h) == 0;
+}
+
+}  // namespace talus
+// ---- end talus/engine/run_state.hpp ----
+
 // ---- end talus/engine/simulation.hpp ----
 
 // ---- begin talus/theory/hertz.hpp ----

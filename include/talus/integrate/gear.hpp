@@ -1,11 +1,13 @@
 #pragma once
 // Gear predictor-corrector, 6 values (5th order), for second-order equations of motion.
-// Coefficients and the measured convergence order: docs/model.md.
+// Coefficients and the measured convergence order: docs/model.md. The arithmetic on one particle's
+// block (predictor, corrector, the packed 2D pass): gear_block.hpp.
 
 #include <talus/core/dof.hpp>
 #include <talus/core/parallel.hpp>
 #include <talus/drive/impose.hpp>
 #include <talus/integrate/concepts.hpp>
+#include <talus/integrate/gear_block.hpp>
 
 #include <array>
 #include <cmath>
@@ -17,15 +19,6 @@
 #include <vector>
 
 namespace talus::integrate {
-
-/// Corrector weights for the scaled derivatives r_k = dt^k / k! d^k x / dt^k, k = 0..5.
-struct gear_coefficients {
-    std::array<double, 6> c;
-};
-/// Gear's values for velocity-dependent forces (c0 = 3/16).
-inline constexpr gear_coefficients gear_velocity_dependent{{3.0 / 16.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0}};
-/// Gear's values for position-only forces (c0 = 3/20).
-inline constexpr gear_coefficients gear_position_only{{3.0 / 20.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0}};
 
 /// The Gear state of each particle is one contiguous block of 6 x dof doubles
 /// (order-major: r0[dof], r1[dof], ...), so one pass touches one cache-friendly block.
@@ -120,8 +113,8 @@ public:
     /// What the integrator carries from one step to the next: the corrected scaled derivatives
     /// r_k = dt^k/k! x^(k) of every particle, or, once the fused 2D pass has run, the prediction
     /// P r for the coming step (holds_prediction()). That pass uses the corrected values once and
-    /// does not store them (that store was 4-7 % of a step); the prediction continues the run
-    /// bit for bit, which is why checkpoints save whichever is held.
+    /// does not store them (nothing reads them again: memory traffic saved, docs/performance.md);
+    /// the prediction continues the run bit for bit, which is why checkpoints save whichever is held.
     bool holds_prediction() const noexcept { return holds_prediction_; }
     /// The scaled derivative r_k of particle i, dof d, of the held block (see holds_prediction()).
     double scaled_derivative(std::size_t i, int order, int d, int dof_count) const {
@@ -157,46 +150,19 @@ public:
     }
 
 private:
-    // Flat views of the particle arrays: dof d < dim lives in position/velocity, the rest in
-    // angle/angular_velocity; the compile-time loops below unroll fully.
-    template <class Space>
-    struct flat_view {
-        static constexpr int dim = Space::dim;
-        static constexpr int rot = Space::rotation_dim;
-        double* x;
-        double* v;
-        double* th;
-        double* w;
-        const double* f;
-        const double* tq;
-        explicit flat_view(particle_set<Space>& p)
-            : x(p.position.empty() ? nullptr : p.position[0].data()),
-              v(p.velocity.empty() ? nullptr : p.velocity[0].data()),
-              th(p.angle.empty() ? nullptr : &angular_component(p.angle[0], 0)),
-              w(p.angular_velocity.empty() ? nullptr : &angular_component(p.angular_velocity[0], 0)),
-              f(p.force.empty() ? nullptr : p.force[0].data()),
-              tq(p.torque.empty() ? nullptr : &angular_component(p.torque[0], 0)) {}
-    };
+    using ops = detail::gear_ops;  // the per-particle arithmetic (gear_block.hpp)
 
     template <class Space>
     void predict(particle_set<Space>& p, double inv_dt, const periodic_axes& axes, [[maybe_unused]] int threads) {
         constexpr int D = Space::dof;
-        const flat_view<Space> fv(p);
+        const ops::flat_view<Space> fv(p);
         const auto n = static_cast<std::ptrdiff_t>(p.size());
         double* block = block_.data();
 TALUS_PARALLEL_FOR(threads)
         for (std::ptrdiff_t i = 0; i < n; ++i) {
             double* r = block + i * 6 * D;
-#pragma GCC unroll 6
-            for (int d = 0; d < D; ++d) {
-                double* q = r + d;
-                q[0] += q[D] + q[2 * D] + q[3 * D] + q[4 * D] + q[5 * D];
-                q[D] += 2 * q[2 * D] + 3 * q[3 * D] + 4 * q[4 * D] + 5 * q[5 * D];
-                q[2 * D] += 3 * q[3 * D] + 6 * q[4 * D] + 10 * q[5 * D];
-                q[3 * D] += 4 * q[4 * D] + 10 * q[5 * D];
-                q[4 * D] += 5 * q[5 * D];
-            }
-            store<Space>(fv, i, r, inv_dt);
+            ops::predict<D>(r);
+            ops::store<Space>(fv, i, r, inv_dt);
         }
         if (axes.any()) wrap_all(p, axes);
     }
@@ -205,7 +171,7 @@ TALUS_PARALLEL_FOR(threads)
     void correct(particle_set<Space>& p, double inv_dt, double half_dt2, const periodic_axes& axes,
                  [[maybe_unused]] int threads) {
         constexpr int D = Space::dof;
-        const flat_view<Space> fv(p);
+        const ops::flat_view<Space> fv(p);
         const auto n = static_cast<std::ptrdiff_t>(p.size());
         double* block = block_.data();
         const double* inv_m = p.inverse_mass.data();
@@ -213,72 +179,18 @@ TALUS_PARALLEL_FOR(threads)
 TALUS_PARALLEL_FOR(threads)
         for (std::ptrdiff_t i = 0; i < n; ++i) {
             double* r = block + i * 6 * D;
-            correct_block<Space>(r, fv, i, inv_m, inv_i, half_dt2);
-            store<Space>(fv, i, r, inv_dt);
+            ops::correct<Coefficients, Space>(r, fv, i, inv_m, inv_i, half_dt2);
+            ops::store<Space>(fv, i, r, inv_dt);
         }
         if (axes.any()) wrap_all(p, axes);
     }
 
-    /// The corrector on one particle's block r: its acceleration from force and torque, then
-    /// every order moved by c_k times the mismatch of the predicted second order.
-    template <class Space>
-    [[gnu::always_inline]] static inline void correct_block(double* r, const flat_view<Space>& fv, std::ptrdiff_t i,
-                                                            const double* inv_m, const double* inv_i, double half_dt2) {
-        constexpr int D = Space::dof, dim = Space::dim, rot = Space::rotation_dim;
-        const auto& c = Coefficients.c;
-        double a[D];
-#pragma GCC unroll 3
-        for (int d = 0; d < dim; ++d) a[d] = fv.f[i * dim + d] * inv_m[i];
-#pragma GCC unroll 3
-        for (int d = 0; d < rot; ++d) a[dim + d] = fv.tq[i * rot + d] * inv_i[i];
-#pragma GCC unroll 6
-        for (int d = 0; d < D; ++d) {
-            const double delta = a[d] * half_dt2 - r[2 * D + d];
-#pragma GCC unroll 6
-            for (int k = 0; k < 6; ++k) r[k * D + d] += c[k] * delta;
-        }
-    }
-
-    /// The predictor on one particle's block: r <- P r (Pascal's triangle).
-    template <int D>
-    [[gnu::always_inline]] static inline void predict_block(double* r) {
-#pragma GCC unroll 6
-        for (int d = 0; d < D; ++d) {
-            double* q = r + d;
-            q[0] += q[D] + q[2 * D] + q[3 * D] + q[4 * D] + q[5 * D];
-            q[D] += 2 * q[2 * D] + 3 * q[3 * D] + 4 * q[4 * D] + 5 * q[5 * D];
-            q[2 * D] += 3 * q[3 * D] + 6 * q[4 * D] + 10 * q[5 * D];
-            q[3 * D] += 4 * q[4 * D] + 10 * q[5 * D];
-            q[4 * D] += 5 * q[5 * D];
-        }
-    }
-    /// axes.wrap on the position values r[0..dim) (same formula, so the same bits).
-    template <int dim>
-    [[gnu::always_inline]] static inline void wrap_block(double* r, const periodic_axes& axes) {
-        for (int a = 0; a < dim; ++a)
-            if (axes.periodic[a]) r[a] = axes.wrapped(a, r[a]);
-    }
     /// Particle i's prediction from its stored block into r (6 D values): P r, positions wrapped.
     template <int D, int dim>
     void predict_row(std::size_t i, const periodic_axes& axes, double* r) const {
         for (int k = 0; k < 6 * D; ++k) r[k] = block_[i * 6 * D + k];
-        predict_block<D>(r);
-        if (axes.any()) wrap_block<dim>(r, axes);
-    }
-    /// Position, velocity and angular velocity of a (predicted) block into the predicted arrays.
-    template <class Space, class Predicted>
-    [[gnu::always_inline]] static inline void store_predicted(Predicted& q, std::size_t i, const double* r, double inv_dt) {
-        constexpr int D = Space::dof, dim = Space::dim, rot = Space::rotation_dim;
-        double* x = q.position[0].data() + i * dim;
-        double* v = q.velocity[0].data() + i * dim;
-        double* w = &angular_component(q.angular_velocity[0], 0) + i * rot;
-#pragma GCC unroll 3
-        for (int d = 0; d < dim; ++d) {
-            x[d] = r[d];
-            v[d] = r[D + d] * inv_dt;
-        }
-#pragma GCC unroll 3
-        for (int d = 0; d < rot; ++d) w[d] = r[D + dim + d] * inv_dt;
+        ops::predict<D>(r);
+        if (axes.any()) ops::wrap<dim>(r, axes);
     }
 
     /// The prediction from the corrected block (first step, or after it was edited). The 2D
@@ -293,11 +205,11 @@ TALUS_PARALLEL_FOR(threads)
         for (std::ptrdiff_t i = 0; i < n; ++i) {
             double r[6 * D];
             predict_row<D, Space::dim>(static_cast<std::size_t>(i), axes, r);
-            store_predicted<Space>(q, static_cast<std::size_t>(i), r, inv_dt);
-            if constexpr (uses_2d_pass<Space>)
+            ops::store_predicted<Space>(q, static_cast<std::size_t>(i), r, inv_dt);
+            if constexpr (ops::uses_2d_pass<Space>)
                 for (int k = 0; k < 6 * D; ++k) block_[i * 6 * D + k] = r[k];
         }
-        if constexpr (uses_2d_pass<Space>) {
+        if constexpr (ops::uses_2d_pass<Space>) {
             predicted_block_.swap(block_);
             std::vector<double>().swap(block_);
             holds_prediction_ = true;
@@ -312,98 +224,8 @@ TALUS_PARALLEL_FOR(threads)
         q.resize(static_cast<std::size_t>(n));
         const double* pr = predicted_block_.data();
 TALUS_PARALLEL_FOR(threads)
-        for (std::ptrdiff_t i = 0; i < n; ++i) store_predicted<Space>(q, static_cast<std::size_t>(i), pr + i * 6 * D, inv_dt);
-    }
-
-    /// Two doubles in one SSE2 register (GCC vector extension): the x and y values of one order.
-    typedef double pair2 __attribute__((vector_size(16)));
-    static pair2 load2(const double* a) {
-        pair2 v;
-        std::memcpy(&v, a, sizeof v);
-        return v;
-    }
-    static void store2(double* a, pair2 v) { std::memcpy(a, &v, sizeof v); }
-    /// predict_block on the six orders of one degree of freedom (T = double) or two (T = pair2);
-    /// the same operations per value, so the same bits.
-    template <class T>
-    [[gnu::always_inline]] static inline void predict_orders(T* q) {
-        q[0] += q[1] + q[2] + q[3] + q[4] + q[5];
-        q[1] += 2.0 * q[2] + 3.0 * q[3] + 4.0 * q[4] + 5.0 * q[5];
-        q[2] += 3.0 * q[3] + 6.0 * q[4] + 10.0 * q[5];
-        q[3] += 4.0 * q[4] + 10.0 * q[5];
-        q[4] += 5.0 * q[5];
-    }
-    template <class T>
-    [[gnu::always_inline]] static inline void correct_orders(T* q, T delta) {
-        const auto& c = Coefficients.c;
-#pragma GCC unroll 6
-        for (int k = 0; k < 6; ++k) q[k] += c[k] * delta;
-    }
-    /// wrap_block on a packed pair, in registers (going through memory stalls store forwarding).
-    [[gnu::always_inline]] static inline void wrap_pair(pair2& x, const periodic_axes& axes) {
-        double x0 = x[0], x1 = x[1];
-        if (axes.periodic[0]) x0 = axes.wrapped(0, x0);
-        if (axes.periodic[1]) x1 = axes.wrapped(1, x1);
-        x = pair2{x0, x1};
-    }
-
-    /// Spaces whose fused pass is correct_and_predict_2d (and keeps predicted_block_).
-    template <class Space>
-    static constexpr bool uses_2d_pass =
-        Space::dim == 2 && Space::rotation_dim == 1 && std::is_same_v<typename Space::angular, double>;
-
-    /// correct_and_predict for 2D (x, y, angle): x and y packed in one register per order.
-    template <class Space, class Predicted>
-    void correct_and_predict_2d(particle_set<Space>& p, Predicted& q, double inv_dt, double half_dt2,
-                                const periodic_axes& axes, [[maybe_unused]] int threads, std::size_t first_particle,
-                                std::size_t last_particle) {
-        const auto first = static_cast<std::ptrdiff_t>(first_particle), n = static_cast<std::ptrdiff_t>(last_particle);
-        const double* f = p.force[0].data();
-        const double* tq = p.torque.data();
-        const double* inv_m = p.inverse_mass.data();
-        const double* inv_i = p.inverse_inertia.data();
-        double* x = p.position[0].data();
-        double* v = p.velocity[0].data();
-        double* th = p.angle.data();
-        double* w = p.angular_velocity.data();
-        double* qx = q.position[0].data();
-        double* qv = q.velocity[0].data();
-        double* qw = q.angular_velocity.data();
-        double* next_block = predicted_block_.data();
-        const bool periodic = axes.any();
-TALUS_PARALLEL_FOR(threads)
-        for (std::ptrdiff_t i = first; i < n; ++i) {
-            double* pr = next_block + 18 * i;
-            pair2 xy[6];
-            double a[6];
-            // This step's prediction, as the forces saw it: stored by the last pass (the same
-            // values the predictor would derive from the block again).
-#pragma GCC unroll 6
-            for (int k = 0; k < 6; ++k) {
-                xy[k] = load2(pr + 3 * k);
-                a[k] = pr[3 * k + 2];
-            }
-            const pair2 delta_xy = load2(f + 2 * i) * inv_m[i] * half_dt2 - xy[2];
-            const double delta_a = tq[i] * inv_i[i] * half_dt2 - a[2];
-            correct_orders(xy, delta_xy);
-            correct_orders(a, delta_a);
-            if (periodic) wrap_pair(xy[0], axes);
-            store2(x + 2 * i, xy[0]);
-            store2(v + 2 * i, xy[1] * inv_dt);
-            th[i] = a[0];
-            w[i] = a[1] * inv_dt;
-            predict_orders(xy);  // the next step's prediction
-            predict_orders(a);
-            if (periodic) wrap_pair(xy[0], axes);
-            store2(qx + 2 * i, xy[0]);
-            store2(qv + 2 * i, xy[1] * inv_dt);
-            qw[i] = a[1] * inv_dt;
-#pragma GCC unroll 6
-            for (int k = 0; k < 6; ++k) {
-                store2(pr + 3 * k, xy[k]);
-                pr[3 * k + 2] = a[k];
-            }
-        }
+        for (std::ptrdiff_t i = 0; i < n; ++i)
+            ops::store_predicted<Space>(q, static_cast<std::size_t>(i), pr + i * 6 * D, inv_dt);
     }
 
     /// Corrector of this step (forces at the prediction), stored in the block and the particles,
@@ -415,10 +237,11 @@ TALUS_PARALLEL_FOR(threads)
                              std::size_t last_particle) {
         constexpr int D = Space::dof, dim = Space::dim;
         if (first_particle >= last_particle) return;
-        if constexpr (uses_2d_pass<Space>) {
-            return correct_and_predict_2d(p, q, inv_dt, half_dt2, axes, threads, first_particle, last_particle);
+        if constexpr (ops::uses_2d_pass<Space>) {
+            return ops::correct_and_predict_2d<Coefficients>(p, q, predicted_block_.data(), inv_dt, half_dt2, axes,
+                                                               threads, first_particle, last_particle);
         }
-        const flat_view<Space> fv(p);
+        const ops::flat_view<Space> fv(p);
         const auto first = static_cast<std::ptrdiff_t>(first_particle), n = static_cast<std::ptrdiff_t>(last_particle);
         double* block = block_.data();
         const double* inv_m = p.inverse_mass.data();
@@ -430,16 +253,16 @@ TALUS_PARALLEL_FOR(threads)
             double r[6 * D];
 #pragma GCC unroll 18
             for (int k = 0; k < 6 * D; ++k) r[k] = stored[k];
-            predict_block<D>(r);  // this step's prediction, as the forces saw it
-            if (periodic) wrap_block<dim>(r, axes);
-            correct_block<Space>(r, fv, i, inv_m, inv_i, half_dt2);
-            if (periodic) wrap_block<dim>(r, axes);
+            ops::predict<D>(r);  // this step's prediction, as the forces saw it
+            if (periodic) ops::wrap<dim>(r, axes);
+            ops::correct<Coefficients, Space>(r, fv, i, inv_m, inv_i, half_dt2);
+            if (periodic) ops::wrap<dim>(r, axes);
 #pragma GCC unroll 18
             for (int k = 0; k < 6 * D; ++k) stored[k] = r[k];
-            store<Space>(fv, static_cast<std::size_t>(i), r, inv_dt);
-            predict_block<D>(r);  // the next step's prediction
-            if (periodic) wrap_block<dim>(r, axes);
-            store_predicted<Space>(q, static_cast<std::size_t>(i), r, inv_dt);
+            ops::store<Space>(fv, static_cast<std::size_t>(i), r, inv_dt);
+            ops::predict<D>(r);  // the next step's prediction
+            if (periodic) ops::wrap<dim>(r, axes);
+            ops::store_predicted<Space>(q, static_cast<std::size_t>(i), r, inv_dt);
         }
     }
 
@@ -457,21 +280,6 @@ TALUS_PARALLEL_FOR(threads)
             } else {
                 angular_component(q.angular_velocity[c.particle], c.dof - dim) = x[1];
             }
-        }
-    }
-
-    template <class Space>
-    static void store(const flat_view<Space>& fv, std::size_t i, const double* r, double inv_dt) {
-        constexpr int D = Space::dof, dim = Space::dim, rot = Space::rotation_dim;
-#pragma GCC unroll 3
-        for (int d = 0; d < dim; ++d) {
-            fv.x[i * dim + d] = r[d];
-            fv.v[i * dim + d] = r[D + d] * inv_dt;
-        }
-#pragma GCC unroll 3
-        for (int d = 0; d < rot; ++d) {
-            fv.th[i * rot + d] = r[dim + d];
-            fv.w[i * rot + d] = r[D + dim + d] * inv_dt;
         }
     }
 
@@ -505,7 +313,7 @@ TALUS_PARALLEL_FOR(threads)
             for (int o = 0; o < 6; ++o) exact[o] = x[o] * factor[o];
             double* r = holds_prediction_ ? &predicted_block_[c.particle * 6 * D] : &block_[c.particle * 6 * D];
             if (holds_prediction_) {
-                predict_orders(exact);
+                ops::predict_orders(exact);
                 if (c.dof < dim && axes.periodic[c.dof]) exact[0] = axes.wrapped(c.dof, exact[0]);
             }
             for (int o = 0; o < 6; ++o) r[o * D + c.dof] = exact[o];

@@ -1,4 +1,5 @@
 #pragma once
+// One header on purpose (over 400 lines): the step and its friction solve share buffers and invariants.
 // Position Verlet for the smooth forces (gravity, normal contact forces) with the viscous-Coulomb
 // tangential force taken implicitly: per contact the exact exponential relaxation of its slip,
 // the contacts coupled by projected Gauss-Seidel. Stable at any tangential damping; why and how

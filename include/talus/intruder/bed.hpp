@@ -2,12 +2,17 @@
 // Bed preparation: deposit polydisperse discs on a jittered lattice, settle them under gravity,
 // cut a hole at the target depth below the free surface for the intruder, settle again, and
 // check rest at the paper's parameters. The protocol and its reasons: docs/intruder.md.
+// The parts: bed_spec.hpp (what to build), bed_metrics.hpp (what describes a bed), settle.hpp
+// (the settling stages).
 
 #include <talus/core/error.hpp>
 #include <talus/core/format_number.hpp>
 #include <talus/core/particles.hpp>
-#include <talus/intruder/system.hpp>
+#include <talus/intruder/bed_metrics.hpp>
+#include <talus/intruder/bed_spec.hpp>
 #include <talus/intruder/random.hpp>
+#include <talus/intruder/settle.hpp>
+#include <talus/intruder/system.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -23,169 +28,6 @@
 #include <vector>
 
 namespace talus::intruder {
-
-/// What bed to build and how. Lengths marked "in d" are multiples of the mean diameter.
-struct bed_spec {
-    std::size_t particles = 20000;  ///< bed discs (the intruder comes on top of these)
-    double width = 200.0;           ///< container width, in d
-    double depth = 37.0;            ///< intruder centre below the free surface, in d
-    double depth_tolerance = 0.5;   ///< accepted |depth - target|, in d
-    double intruder_x = -1.0;       ///< intruder centre from the left wall, in d; < 0: the middle
-    std::uint64_t seed = 1;
-
-    // --- the protocol (docs/intruder.md) -------------------------------------------------
-    double lattice_spacing = 1.25;        ///< nearest-neighbour distance of the deposit lattice, in d
-    double deposit_speed = 0.2;           ///< random deposit velocities, uniform in a disc of this radius [m/s]
-    double settle_damping_time = 3e-4;    ///< a while pouring and relaxing (the paper's a afterwards) [s]
-    double pour_tangential_damping = 0.5; ///< gamma_t while pouring, so that pour_dt is stable [N s/m]
-    double pour_dt = 4e-6;                ///< time step of the pour [s]
-    double pour_energy = 1e-7;            ///< kinetic energy per particle that ends the pour: collapse over [J]
-    double relax_dt = 1e-5;               ///< time step of the frictionless, quenched relaxation [s]
-    double relax_energy = 1e-17;          ///< kinetic energy per particle that ends the relaxation ... [J]
-    double relax_quiet_time = 0.05;       ///< ... after this long without a quench (slow modes of a tall bed) [s]
-    double rest_energy = 1e-15;           ///< rest: kinetic energy per particle below this (the paper's) [J]
-    double check_dt = 4e-7;               ///< time step of the rest check at the paper's parameters [s]
-    double check_time = 0.05;             ///< how long the rest check runs [s]
-    double max_stage_time = 30.0;         ///< simulated time a stage may take before the bed is declared unsettleable [s]
-    double check_every = 1e-3;            ///< simulated time between kinetic-energy checks [s]
-    double surface_column = 2.0;          ///< column width of the free-surface definition, in d
-    /// Pour and relax with the paper's law (its friction and gamma_t) instead of pouring with
-    /// pour_tangential_damping and relaxing without friction: a friction-prepared bed. The
-    /// simulation type must then be stable at the paper's gamma_t at pour_dt and relax_dt
-    /// (verlet-implicit is; Gear is not, docs/model.md).
-    bool paper_law_throughout = false;
-    /// With paper_law_throughout and > 0: every relaxation is this long under the paper's friction
-    /// and gamma_t (damping time settle_damping_time), unquenched, and ends there whatever its
-    /// energy; the rest check runs check_time without a criterion (the report's metrics give the
-    /// energy). The paper's law never meets relax_energy (it creeps towards a frictionless
-    /// equilibrium), so this is the bed the paper's law makes in a given time: friction-poured,
-    /// still creeping, its creep measured by the runs' undriven controls [s].
-    double friction_settle_time = 0.0;
-    int max_placement_attempts = 4;
-    int threads = 1;                      ///< worker threads (results do not depend on it)
-
-    /// The protocol above is set for the paper's E = 5 MPa. A stiffer material has a shorter
-    /// contact time, t_c ~ E^(-2/5), and the same damping time gives it a lower restitution
-    /// (beta = a (k/m)^(2/5) v^(1/5), k ~ E; docs/model.md). For E > 5 MPa this scales pour_dt,
-    /// relax_dt, check_dt and settle_damping_time by (5 MPa / E)^(2/5), so that every settling
-    /// collision takes as many steps and loses as much energy as at 5 MPa; a softer one keeps them.
-    void scale_to_young_modulus(double young_modulus) {
-        require_positive("young modulus", young_modulus);
-        constexpr double reference_modulus = 5e6;
-        if (young_modulus <= reference_modulus) return;
-        const double factor = std::pow(reference_modulus / young_modulus, 0.4);
-        pour_dt *= factor;
-        relax_dt *= factor;
-        check_dt *= factor;
-        settle_damping_time *= factor;
-    }
-
-    void validate() const {
-        if (particles == 0) throw invalid_parameter("particles", "must be positive");
-        if (particles > 50'000'000) throw invalid_parameter("particles", "at most 50000000");
-        require_positive("width", width);
-        require_positive("depth", depth);
-        require_positive("depth tolerance", depth_tolerance);
-        require_finite("intruder x", intruder_x);
-        if (!(lattice_spacing > 1.0)) throw invalid_parameter("lattice spacing", "must exceed 1 (in d)");
-        require_non_negative("deposit speed", deposit_speed);
-        require_positive("settle damping time", settle_damping_time);
-        require_positive("pour tangential damping", pour_tangential_damping);
-        require_positive("pour dt", pour_dt);
-        require_positive("pour energy", pour_energy);
-        require_positive("relax dt", relax_dt);
-        require_positive("relax energy", relax_energy);
-        require_non_negative("relax quiet time", relax_quiet_time);
-        require_positive("rest energy", rest_energy);
-        require_positive("check dt", check_dt);
-        require_positive("check time", check_time);
-        require_positive("max stage time", max_stage_time);
-        require_positive("check every", check_every);
-        require_positive("surface column", surface_column);
-        require_non_negative("friction settle time", friction_settle_time);
-        if (friction_settle_time > 0.0 && !paper_law_throughout)
-            throw invalid_parameter("friction settle time", "times the paper's law: needs paper_law_throughout");
-        if (max_placement_attempts < 1) throw invalid_parameter("max placement attempts", "must be at least 1");
-        if (threads < 1) throw invalid_parameter("threads", "must be at least 1");
-    }
-};
-
-/// A bed: the particles (the intruder among them) in the container [0, width] x [0, inf).
-struct bed {
-    particle_set<space2> particles;
-    std::size_t intruder = std::numeric_limits<std::size_t>::max();  ///< index, or max() for none
-    double width = 0.0;                                                ///< [m]
-
-    bool has_intruder() const noexcept { return intruder < particles.size(); }
-};
-
-/// Free surface: split the width into columns of about `column` metres; in each, take the top
-/// (y + r) of the highest particle whose centre lies in it; average over the columns that hold
-/// one. The intruder (index `skip`) is left out. Returns the height above the floor [m].
-inline double free_surface(const particle_set<space2>& p, double width, double column,
-                           std::size_t skip = std::numeric_limits<std::size_t>::max()) {
-    require_positive("width", width);
-    require_positive("surface column", column);
-    const auto columns = static_cast<std::size_t>(std::max(1.0, std::round(width / column)));
-    const double w = width / static_cast<double>(columns);
-    std::vector<double> top(columns, -std::numeric_limits<double>::infinity());
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        if (i == skip) continue;
-        const double x = p.position[i].x();
-        auto c = static_cast<std::ptrdiff_t>(std::floor(x / w));
-        c = std::clamp<std::ptrdiff_t>(c, 0, static_cast<std::ptrdiff_t>(columns) - 1);
-        top[static_cast<std::size_t>(c)] = std::max(top[static_cast<std::size_t>(c)], p.position[i].y() + p.radius[i]);
-    }
-    double sum = 0.0;
-    std::size_t used = 0;
-    for (double t : top)
-        if (std::isfinite(t)) sum += t, ++used;
-    return used ? sum / static_cast<double>(used) : 0.0;
-}
-
-/// Heights and energies that describe a bed.
-struct bed_metrics {
-    std::size_t bed_particles = 0;        ///< discs, intruder excluded
-    double width = 0.0;                   ///< [m]
-    double free_surface = 0.0;            ///< free-surface height above the floor [m]
-    double bed_height = 0.0;              ///< = free_surface (the floor is at y = 0) [m]
-    double intruder_x = 0.0, intruder_y = 0.0;  ///< intruder centre [m]
-    double depth = 0.0;                   ///< free_surface - intruder_y [m]
-    double kinetic_energy_per_particle = 0.0;  ///< translation + rotation, intruder included [J]
-    double packing_fraction = 0.0;        ///< disc area / (width x bed height), intruder included
-};
-
-inline bed_metrics measure(const bed& b, double column) {
-    bed_metrics m;
-    const auto& p = b.particles;
-    m.width = b.width;
-    m.bed_particles = p.size() - (b.has_intruder() ? 1 : 0);
-    m.free_surface = free_surface(p, b.width, column, b.intruder);
-    m.bed_height = m.free_surface;
-    double area = 0.0, energy = 0.0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        area += std::numbers::pi * p.radius[i] * p.radius[i];
-        energy += p.kinetic_energy(i);
-    }
-    m.kinetic_energy_per_particle = p.size() ? energy / static_cast<double>(p.size()) : 0.0;
-    m.packing_fraction = m.bed_height > 0.0 ? area / (b.width * m.bed_height) : 0.0;
-    if (b.has_intruder()) {
-        m.intruder_x = p.position[b.intruder].x();
-        m.intruder_y = p.position[b.intruder].y();
-        m.depth = m.free_surface - m.intruder_y;
-    }
-    return m;
-}
-
-/// Progress of a settling stage, for a progress line.
-struct settle_progress {
-    std::string_view stage;
-    double time;                          ///< simulated time in this stage [s]
-    double kinetic_energy_per_particle;   ///< [J]
-    double target;                        ///< the stage ends below this [J]
-    std::uint64_t steps;                  ///< steps in this stage
-};
-using settle_observer = std::function<void(const settle_progress&)>;
 
 /// Summary of a preparation.
 struct preparation_report {
@@ -269,94 +111,6 @@ inline intruder_hole cut_hole(const particle_set<space2>& pile, double x_c, doub
     }
 }
 
-inline void require_finite_energy(double energy_per_particle, std::string_view stage, double time) {
-    if (!std::isfinite(energy_per_particle))
-        throw simulation_failure("bed preparation (" + std::string(stage) + "): non-finite kinetic energy at t = " +
-                                 format_rounded(time) + " s");
-}
-
-/// The loop every bed stage runs: `check_every` of simulated time at a time (the last chunk cut
-/// at `total` steps), the kinetic energy per particle reported (`target` beside it) and checked
-/// finite after each chunk; `keep_going(energy)` false ends it. Returns the steps taken.
-template <class Undriven, class KeepGoing>
-std::uint64_t chunked_stage(Undriven& sim, double dt, double check_every, std::uint64_t total, double target,
-                            std::string_view stage, const settle_observer& observe, KeepGoing&& keep_going) {
-    sim.initialize(dt);
-    const auto check = static_cast<std::uint64_t>(std::max(1.0, std::round(check_every / dt)));
-    const double n = static_cast<double>(sim.particles().size());
-    std::uint64_t steps = 0;
-    while (steps < total) {
-        const std::uint64_t chunk = std::min(check, total - steps);
-        sim.run(chunk);
-        steps += chunk;
-        const double e = sim.kinetic_energy() / n;
-        if (observe) observe({stage, sim.time(), e, target, steps});
-        require_finite_energy(e, stage, sim.time());
-        if (!keep_going(e)) break;
-    }
-    return steps;
-}
-
-}  // namespace detail
-
-/// Runs an undriven simulation until the kinetic energy per particle is below `target` at a check
-/// at or after `min_time`. With `quench`, a check at which the energy has fallen since the last
-/// one (the motion has passed its potential minimum) sets all velocities to zero: quenched
-/// dynamics, a descent to the nearest equilibrium; the stage then also needs `quiet_time`
-/// without a quench, because just after one the energy is small even far from equilibrium (a
-/// tall soft bed has modes of period ~0.1 s). Returns the steps taken. Throws
-/// simulation_failure when the energy is not finite or the stage exceeds `max_time`.
-template <class Undriven>
-std::uint64_t settle_stage(Undriven& sim, double dt, double target, double min_time, double max_time,
-                           double check_every, bool quench, std::string_view stage, const settle_observer& observe,
-                           double quiet_time = 0.0) {
-    double previous = 0.0;
-    double last_quench = 0.0;
-    return detail::chunked_stage(sim, dt, check_every, std::numeric_limits<std::uint64_t>::max(), target, stage, observe,
-                                 [&](double e) {
-        if (e < target && sim.time() >= min_time * (1.0 - 1e-12) &&
-            (!quench || sim.time() - last_quench >= quiet_time * (1.0 - 1e-12)))
-            return false;
-        if (sim.time() > max_time)
-            throw simulation_failure("bed preparation (" + std::string(stage) + "): kinetic energy per particle still " +
-                                     format_rounded(e) + " J after " + format_rounded(sim.time()) +
-                                     " s simulated (target " + format_rounded(target) + " J)");
-        if (quench && e < previous) {
-            auto& p = sim.particles();
-            for (std::size_t i = 0; i < p.size(); ++i) p.velocity[i].setZero(), p.angular_velocity[i] = 0.0;
-            sim.initialize(dt, sim.time());
-            last_quench = sim.time();
-            previous = 0.0;
-        } else {
-            previous = e;
-        }
-        return true;
-    });
-}
-
-/// Runs an undriven simulation for `duration` of simulated time at `dt`, whatever its energy
-/// (progress with target 0). Returns the steps taken. Throws simulation_failure when the energy
-/// is not finite.
-template <class Undriven>
-std::uint64_t timed_stage(Undriven& sim, double dt, double duration, double check_every, std::string_view stage,
-                          const settle_observer& observe) {
-    const auto total = static_cast<std::uint64_t>(std::max(1.0, std::round(duration / dt)));
-    return detail::chunked_stage(sim, dt, check_every, total, 0.0, stage, observe, [](double) { return true; });
-}
-
-namespace detail {
-
-/// `ph` with every friction coefficient zero (the relaxation's law).
-inline constants without_friction(constants ph) {
-    ph.friction_bed = ph.friction_intruder = ph.friction_wall = 0.0;
-    return ph;
-}
-
-/// The law of the relaxations: without friction, or the paper's (spec.paper_law_throughout).
-inline constants relaxation_law(const constants& ph, const bed_spec& spec) {
-    return spec.paper_law_throughout ? ph : without_friction(ph);
-}
-
 /// One settling stage of `b` in an undriven `Simulation` with contact law `law` and damping time
 /// `damping_time`: `stage(sim)` runs it and returns its steps; steps and simulated time go to `report`.
 template <class Simulation, class Stage>
@@ -369,61 +123,7 @@ void settle_in(bed& b, const constants& law, double damping_time, int threads, p
     b.particles = std::move(sim.particles());
 }
 
-/// The quenched relaxation (relax_dt, relax_energy, relax_quiet_time); the spins are dropped
-/// first, since without friction nothing can change them (and with it they would only be damped).
-/// With a friction settle time: that long of the paper's law, unquenched, spins kept.
-template <class Undriven>
-std::uint64_t relax(Undriven& sim, const bed_spec& spec, std::string_view stage, const settle_observer& observe) {
-    if (spec.friction_settle_time > 0.0)
-        return timed_stage(sim, spec.relax_dt, spec.friction_settle_time, spec.check_every, stage, observe);
-    for (auto& w : sim.particles().angular_velocity) w = 0.0;
-    return settle_stage(sim, spec.relax_dt, spec.relax_energy, 0.0, spec.max_stage_time, spec.check_every, true, stage,
-                        observe, spec.relax_quiet_time);
-}
-
-/// The paper's rest check: check_time at check_dt with the paper's parameters, then the kinetic
-/// energy per particle below rest_energy (with a friction settle time: no criterion).
-template <class Undriven>
-std::uint64_t rest_check(Undriven& sim, const bed_spec& spec, const settle_observer& observe) {
-    if (spec.friction_settle_time > 0.0)
-        return timed_stage(sim, spec.check_dt, spec.check_time, std::min(spec.check_every, spec.check_time), "rest check",
-                           observe);
-    return settle_stage(sim, spec.check_dt, spec.rest_energy, spec.check_time, spec.max_stage_time,
-                        std::min(spec.check_every, spec.check_time), false, "rest check", observe);
-}
-
 }  // namespace detail
-
-/// Refuses a bed spec that cannot work before any time is spent: bad values, an intruder within
-/// 1 d of a wall, a depth outside the expected bed (packing fraction about 0.82).
-inline void check_bed_spec(const constants& ph, const bed_spec& spec) {
-    ph.validate();
-    spec.validate();
-    const double d = ph.mean_diameter;
-    const double width = spec.width * d;
-    const double R = ph.intruder_radius();
-    const double x_c = spec.intruder_x < 0.0 ? 0.5 * width : spec.intruder_x * d;
-    if (x_c - R < d || x_c + R > width - d)
-        throw invalid_parameter("intruder x", "the intruder must sit at least 1 d from both walls (width " +
-                                                   format_rounded(spec.width) + " d)");
-    const double disc_area = std::numbers::pi / 4.0 * d * d * (1.0 + ph.diameter_spread * ph.diameter_spread / 3.0);
-    const double expected_height = static_cast<double>(spec.particles) * disc_area / (0.82 * width);
-    if (expected_height - R - 2.0 * d < R + d) {
-        // No depth fits (the range below would be empty): too few discs for the width.
-        const double needed_height = std::max(spec.depth * d, R + d) + R + 2.0 * d;
-        const double needed = std::ceil(needed_height * 0.82 * width / disc_area);
-        throw invalid_parameter("particles", std::to_string(spec.particles) + " discs fill a " + format_rounded(spec.width) +
-                                                 " d wide box only about " + format_rounded(expected_height / d) +
-                                                 " d high, no depth fits the intruder: at least " +
-                                                 format_rounded(needed) + " discs (a bed about " +
-                                                 format_rounded(needed_height / d) + " d high)");
-    }
-    if (spec.depth * d < R + d || spec.depth * d > expected_height - R - 2.0 * d)
-        throw invalid_parameter("depth", "target " + format_rounded(spec.depth) + " d does not fit a bed about " +
-                                              format_rounded(expected_height / d) + " d high: it must lie in [" +
-                                              format_rounded((R + d) / d) + ", " +
-                                              format_rounded((expected_height - R - 2.0 * d) / d) + "] d");
-}
 
 /// Prepares a bed by the protocol of docs/intruder.md with the simulation type `Simulation`
 /// (its contact law and integrator; the drive is off while settling).
