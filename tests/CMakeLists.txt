@@ -8,7 +8,7 @@ include(doctest)
 # includes each file inside its own namespace (talus_test_<file>), so the files' helpers cannot
 # collide; every #include of the group's files comes first, so the wrapped includes are no-ops.
 # CTest names a case "<group>: <case>"; `<group> --source-file='*io/test_io.cpp'` runs one file.
-# The test files mirror include/talus/ (core, contact, integrate, theory, engine, neighbor, io, and
+# The test files mirror include/talus/ (core, contact, integrate, theory, engine, neighbor, io, run, and
 # the paper's module in intruder/); the program tests are in programs/, the must-not-compile cases
 # in compile_fail/, the consumer projects in consumers/.
 set(talus_test_groups_physics core/test_validation contact/test_collision contact/test_tangential
@@ -16,7 +16,7 @@ set(talus_test_groups_physics core/test_validation contact/test_collision contac
     engine/test_energy intruder/test_cavity intruder/test_constants intruder/test_wake)
 set(talus_test_groups_engine core/test_smoke contact/test_kernel engine/test_determinism engine/test_fast_paths
     engine/test_health neighbor/test_neighbor io/test_io io/test_checkpoint intruder/test_bed_file
-    intruder/test_experiment)
+    intruder/test_experiment run/test_runner)
 
 # talus_add_test_group(NAME FILES... [OPTIONS COMPILE-OPTION...]): FILES (tests/<dir>/<file>.cpp)
 # as the doctest executable NAME, registered with CTest.

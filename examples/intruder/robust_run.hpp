@@ -14,6 +14,9 @@
 #include <talus/io/number_format.hpp>
 #include <talus/io/vtk.hpp>
 #include <talus/intruder.hpp>
+#include <talus/core/hash.hpp>
+#include <talus/run/observers.hpp>
+#include <talus/run/runner.hpp>
 #include <talus/theory/time_step.hpp>
 
 #include "../common/interrupt.hpp"        // checkpoint and stop on SIGINT, SIGTERM, SIGHUP
@@ -120,7 +123,7 @@ inline std::uint64_t bed_checksum(const intruder::bed& b) {
     const auto& p = b.particles;
     std::string bytes(reinterpret_cast<const char*>(p.position.data()), p.position.size() * sizeof(p.position[0]));
     bytes.append(reinterpret_cast<const char*>(p.radius.data()), p.radius.size() * sizeof(double));
-    return talus::io::detail::archive_checksum(bytes);
+    return talus::fnv1a64(bytes);
 }
 
 /// What identifies a run's outputs: a checkpoint is resumed only by the same run (of the same motion).
@@ -171,8 +174,101 @@ inline void write_snapshot(const fs::path& out, const intruder::bed& b, const in
     talus::io::write_csv(out / "snapshots" / name, {"id", "x", "y", "radius", "intruder", "vx", "vy"}, rows);
 }
 
-/// Runs the experiment like intruder::run_experiment, with the outputs above. Returns the result;
-/// throws talus::simulation_failure after writing OUT/last_good.checkpoint and OUT/last_good.vtp.
+/// The samples, each also a row of OUT/trajectory.csv (resumable: "<file>.partial" until the run
+/// completes), every sample step and at the last; with the stream's length for a checkpoint.
+class trajectory_recorder {
+public:
+    trajectory_recorder(std::vector<intruder::intruder_sample>& samples, fs::path file, std::size_t intruder, double y0, double width,
+                        double column, std::uint64_t every)
+        : samples_(samples), file_(std::move(file)), intruder_(intruder), y0_(y0), width_(width), column_(column), every_(every) {}
+
+    talus::run::schedule when() const { return talus::run::schedule::every_n(every_); }
+    template <class Simulation>
+    void start(const Simulation&) {
+        if (writer_) return;  // continued by load()
+        talus::io::remove_stale_temporaries(file_);
+        writer_.emplace(talus::io::csv_writer::resumable(file_, intruder::sample_columns()));
+    }
+    template <class Simulation>
+    void operator()(const Simulation& sim) {
+        samples_.push_back(intruder::sample_intruder(sim.particles(), intruder_, sim.time(), y0_, width_, column_));
+        writer_->row(intruder::sample_values(samples_.back()));
+    }
+    template <class Simulation>
+    void finish(const Simulation&) {
+        writer_->finish();
+    }
+    void save(talus::io::checkpoint_extra& x) {
+        x.put("intruder.samples", intruder::flatten_samples(samples_));
+        x.put("intruder.trajectory_bytes", writer_->durable_size());
+    }
+    void load(const talus::io::checkpoint_extra& x) {
+        auto samples = intruder::unflatten_samples(x.get_vector<double>("intruder.samples"));
+        const auto bytes = x.get<std::uint64_t>("intruder.trajectory_bytes");
+        writer_.emplace(talus::io::csv_writer::resume(file_, intruder::sample_columns(), bytes, samples.size()));
+        samples_ = std::move(samples);
+    }
+
+private:
+    std::vector<intruder::intruder_sample>& samples_;
+    fs::path file_;
+    std::size_t intruder_;
+    double y0_, width_, column_;
+    std::uint64_t every_;
+    std::optional<talus::io::csv_writer> writer_;
+};
+
+/// The bed snapshots for the pictures (write_snapshot) at their steps, and OUT/snapshots/index.csv
+/// at the end; which were written is its checkpoint state.
+class snapshot_recorder {
+public:
+    snapshot_recorder(const fs::path& out, const intruder::bed& b, const intruder::constants& ph, std::pair<double, double> reach,
+                      std::vector<std::uint64_t> steps)
+        : out_(out), bed_(b), physics_(ph), reach_(reach), steps_(std::move(steps)) {}
+
+    talus::run::schedule when() const { return talus::run::schedule::at_steps(steps_); }
+    template <class Simulation>
+    void operator()(const Simulation& sim) {
+        write_snapshot(out_, bed_, physics_, reach_, sim.particles(), next_);
+        index_.push_back({static_cast<double>(next_), sim.time(), static_cast<double>(sim.step_count())});
+        ++next_;
+    }
+    template <class Simulation>
+    void finish(const Simulation&) {
+        if (index_.empty()) return;
+        std::string index = "k,t,step\n";  // k and step as integers
+        for (const auto& r : index_)
+            index += std::to_string(std::llround(r[0])) + "," + talus::io::format_number(r[1]) + "," + std::to_string(std::llround(r[2])) + "\n";
+        talus::io::write_file_atomically(out_ / "snapshots" / "index.csv", index);
+    }
+    void save(talus::io::checkpoint_extra& x) const {
+        x.put("intruder.next_snapshot", static_cast<std::uint64_t>(next_));
+        std::vector<double> flat;
+        for (const auto& r : index_) flat.insert(flat.end(), r.begin(), r.end());
+        x.put("intruder.snapshot_index", flat);
+    }
+    void load(const talus::io::checkpoint_extra& x) {
+        const auto next = x.get<std::uint64_t>("intruder.next_snapshot");
+        const auto flat = x.get_vector<double>("intruder.snapshot_index");
+        index_.clear();
+        for (std::size_t r = 0; r + 3 <= flat.size(); r += 3) index_.push_back({flat[r], flat[r + 1], flat[r + 2]});
+        next_ = static_cast<std::size_t>(next);
+    }
+
+private:
+    fs::path out_;
+    const intruder::bed& bed_;
+    const intruder::constants& physics_;
+    std::pair<double, double> reach_;
+    std::vector<std::uint64_t> steps_;
+    std::size_t next_ = 0;
+    std::vector<std::array<double, 3>> index_;
+};
+
+/// Runs the experiment like intruder::run_experiment, with the outputs above: talus::run::run_to
+/// with the trajectory, the snapshots, the VTK series and the LAMMPS dump as observers, in that
+/// order at a step. Returns the result; throws talus::simulation_failure after writing
+/// OUT/last_good.checkpoint and OUT/last_good.vtp.
 template <intruder::intruder_system Simulation>
 intruder::run_result run(const intruder::constants& ph, const intruder::bed& b, const intruder::run_settings& spec, const options& o, const fs::path& out,
                    int snapshots, double surface_column, const std::function<void(double, std::uint64_t, std::uint64_t)>& progress) {
@@ -181,13 +277,11 @@ intruder::run_result run(const intruder::constants& ph, const intruder::bed& b, 
     ph.validate();
     spec.validate();
     intruder::check_stroke<profile>(b, ph, spec);
-    const double column = surface_column * ph.mean_diameter;
     const std::size_t k = b.intruder;
     const auto reach = motion::reach(spec);
     auto sim = intruder::make_driven_simulation<Simulation>(ph, b, spec);
-    const double y0 = b.particles.position[k].y();
 
-    const std::uint64_t steps = spec.steps(), sample_every = spec.sample_steps();
+    const std::uint64_t steps = spec.steps();
     const auto steps_of = [&](const std::optional<double>& every) -> std::uint64_t {
         const double seconds = every.value_or(0.0);
         return seconds > 0.0 ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(seconds / spec.dt))) : 0;
@@ -195,36 +289,47 @@ intruder::run_result run(const intruder::constants& ph, const intruder::bed& b, 
     const std::uint64_t checkpoint_every = o.checkpoint ? steps_of(o.checkpoint_every) : 0;
     const std::uint64_t vtk_every = steps_of(o.vtk_every), dump_every = steps_of(o.dump_every);
     const std::string print = fingerprint(motion::name, spec, b, o, snapshots);
-    const std::vector<std::uint64_t> snapshot_steps = intruder_robust::snapshot_steps(spec, snapshots);
-    std::vector<std::vector<double>> snapshot_index;
 
     // Material slots -> LAMMPS types; the dump's box: the container up to twice the bed's top.
     double top = 0.0;
     for (std::size_t i = 0; i < b.particles.size(); ++i) top = std::max(top, b.particles.position[i].y() + b.particles.radius[i]);
     const std::array<double, 3> lower{0.0, 0.0, -0.5 * ph.mean_diameter}, upper{b.width, 2.0 * top, 0.5 * ph.mean_diameter};
-    const std::vector<int> types{1, 2, 3};
 
     intruder::run_result result;
-    std::optional<talus::io::csv_writer> trajectory;
-    std::optional<talus::io::lammps_dump_writer> dump;
-    std::vector<talus::io::vtk_frame> vtk_frames;
-    std::size_t next_snapshot = 0;
+    trajectory_recorder trajectory(result.samples, out / "trajectory.csv", k, b.particles.position[k].y(), b.width, surface_column * ph.mean_diameter,
+                                   spec.sample_steps());
+    snapshot_recorder snapshot(out, b, ph, reach, snapshot_steps(spec, snapshots));
+    // Without --vtk-every or --dump-every (0 steps) these two write nothing; their records are empty.
+    talus::run::vtk_series_observer vtk(out, vtk_every, "particles", talus::io::vtk_options{}, "intruder.vtk_times");
+    talus::run::lammps_dump_observer dump(out / "particles.dump", dump_every, {1, 2, 3}, lower, upper, "intruder.dump");
+    talus::run::last_good_vtp last_good(out / "last_good.vtp");
+
+    talus::run::options plan;
+    plan.progress = progress;
+    plan.check_health_every_chunk = true;
+    auto& c = plan.checkpoint;
+    c.failure_file = out / "last_good.checkpoint";  // with the program's records: `--resume` of it continues the run
+    c.fingerprint = print;
+    c.prefix = "intruder";
+    c.keep_wall_seconds = false;  // the final checkpoints of two runs compare byte for byte
+    c.records.put("intruder.program", o.program);
+    c.records.put("intruder.arguments", o.arguments);
+    if (o.checkpoint) {
+        c.file = *o.checkpoint;
+        c.every = checkpoint_every;
+        c.every_wall_seconds = checkpoint_every ? 0.0 : o.checkpoint_wall_seconds;
+        c.at_end = !o.checkpoint_by_default;
+        c.remove_at_end = o.checkpoint_by_default;  // the run is complete: nothing to resume
+        c.stop_requested = [] { return talus_programs::pending_signal() != 0; };
+    }
+
     if (o.resume) {
         // Every refusal of the file is one line naming it: `--resume: FILE: problem`.
-        std::uint64_t trajectory_bytes = 0, dump_bytes = 0, dump_frames = 0;
-        std::vector<double> vtk_times, index;
         try {
             const talus::io::checkpoint_extra extra = talus::io::load_checkpoint(sim, *o.resume);
             if (extra.get_string("intruder.fingerprint") != print)
                 throw talus::invalid_parameter(o.resume->string(), "checkpoint of another run (saved: " + extra.get_string("intruder.fingerprint") +
                                                                        "; this run: " + print + "): give the flags and the bed of the interrupted run");
-            result.samples = intruder::unflatten_samples(extra.get_vector<double>("intruder.samples"));
-            trajectory_bytes = extra.get<std::uint64_t>("intruder.trajectory_bytes");
-            dump_bytes = extra.get<std::uint64_t>("intruder.dump_bytes");
-            dump_frames = extra.get<std::uint64_t>("intruder.dump_frames");
-            vtk_times = extra.get_vector<double>("intruder.vtk_times");
-            next_snapshot = extra.get<std::uint64_t>("intruder.next_snapshot");
-            index = extra.get_vector<double>("intruder.snapshot_index");
             // The streamed outputs continue in the interrupted run's --out.
             for (const char* name : {"trajectory.csv", "particles.dump"}) {
                 if (std::string(name) == "particles.dump" && !dump_every) continue;
@@ -234,128 +339,31 @@ intruder::run_result run(const intruder::constants& ph, const intruder::bed& b, 
                     throw talus::invalid_parameter(o.resume->string(), "the interrupted run's partial output '" + partial.string() +
                                                                            "' is missing: give the --out of the interrupted run");
             }
+            talus::run::load_observers(extra, trajectory, snapshot, vtk, dump);
         } catch (const talus::invalid_parameter& e) {
             throw resume_refusal(*o.resume, e);
         }
-        trajectory.emplace(talus::io::csv_writer::resume(out / "trajectory.csv", intruder::sample_columns(), trajectory_bytes, result.samples.size()));
-        if (dump_every)
-            dump.emplace(talus::io::lammps_dump_writer::resume(out / "particles.dump", types, lower, upper, dump_bytes, dump_frames));
-        for (double t : vtk_times) {
-            char name[40];
-            std::snprintf(name, sizeof name, "vtk/particles_%06zu.vtp", vtk_frames.size());
-            vtk_frames.push_back({t, name});
-        }
-        for (std::size_t r = 0; r + 3 <= index.size(); r += 3) snapshot_index.push_back({index[r], index[r + 1], index[r + 2]});
-    } else {
-        talus::io::remove_stale_temporaries(out / "trajectory.csv");
-        trajectory.emplace(talus::io::csv_writer::resumable(out / "trajectory.csv", intruder::sample_columns()));
-        if (dump_every) dump.emplace(talus::io::lammps_dump_writer::resumable(out / "particles.dump", types, lower, upper));
+        plan.resumed = true;
     }
-    std::optional<talus::io::vtk_series> vtk;
-    if (vtk_every) vtk.emplace(out, "particles", talus::io::vtk_options{}, vtk_frames);
 
-    const auto& p = sim.particles();
-    const auto save = [&](const fs::path& file, const Simulation& state) {
-        talus::io::checkpoint_extra extra;
-        extra.put("intruder.fingerprint", print);
-        extra.put("intruder.program", o.program);
-        extra.put("intruder.arguments", o.arguments);
-        extra.put("intruder.samples", intruder::flatten_samples(result.samples));
-        extra.put("intruder.trajectory_bytes", trajectory->durable_size());
-        extra.put("intruder.dump_bytes", dump ? dump->durable_size() : std::uint64_t{0});
-        extra.put("intruder.dump_frames", static_cast<std::uint64_t>(dump ? dump->frames() : 0));
-        std::vector<double> times;
-        if (vtk)
-            for (const auto& f : vtk->frames()) times.push_back(f.time);
-        extra.put("intruder.vtk_times", times);
-        extra.put("intruder.next_snapshot", static_cast<std::uint64_t>(next_snapshot));
-        std::vector<double> index;
-        for (const auto& r : snapshot_index) index.insert(index.end(), r.begin(), r.end());
-        extra.put("intruder.snapshot_index", index);
-        talus::io::save_checkpoint(state, file, extra);
-    };
-    auto last_checkpoint = std::chrono::steady_clock::now();
-    // Everything due at the current step, in a fixed order; the checkpoint last.
-    const auto events = [&](bool first) {
-        const std::uint64_t done = sim.step_count();
-        if (done % sample_every == 0 || done == steps) {
-            result.samples.push_back(intruder::sample_intruder(p, k, sim.time(), y0, b.width, column));
-            trajectory->row(intruder::sample_values(result.samples.back()));
-        }
-        while (next_snapshot < snapshot_steps.size() && done >= snapshot_steps[next_snapshot]) {
-            write_snapshot(out, b, ph, reach, p, next_snapshot);
-            snapshot_index.push_back({static_cast<double>(next_snapshot), sim.time(), static_cast<double>(done)});
-            ++next_snapshot;
-        }
-        if (vtk && (done % vtk_every == 0 || done == steps)) vtk->write_frame(p, sim.time());
-        if (dump && (done % dump_every == 0 || done == steps)) dump->write_frame(static_cast<std::int64_t>(done), sim.time(), p);
-        if (o.checkpoint && !first && ((checkpoint_every && done % checkpoint_every == 0) || (done == steps && !o.checkpoint_by_default))) {
-            save(*o.checkpoint, sim);
-            last_checkpoint = std::chrono::steady_clock::now();
-        }
-    };
-    if (!o.resume) events(true);
-    progress(sim.time(), sim.step_count(), steps);
-
-    const auto wall_start = std::chrono::steady_clock::now();
-    const std::uint64_t resumed_at = sim.step_count();
-    Simulation last_good = sim;
-    while (sim.step_count() < steps) {
-        const std::uint64_t done = sim.step_count();
-        std::uint64_t next = std::min(steps, done + 1000);
-        for (std::uint64_t every : {sample_every, checkpoint_every, vtk_every, dump_every})
-            if (every) next = std::min(next, (done / every + 1) * every);
-        for (std::uint64_t s : snapshot_steps)
-            if (s > done) next = std::min(next, s);
-        try {
-            sim.run(next - done);
-            sim.check_health();
-        } catch (const talus::simulation_failure& e) {
-            const fs::path good = out / "last_good.checkpoint";
-            // With the program's records, as a normal checkpoint: `--resume` of it continues the run
-            // (the partial trajectory and dump are cut back to their lengths at that state).
-            save(good, last_good);
-            talus::io::write_vtp(out / "last_good.vtp", last_good.particles(), last_good.time());
-            throw talus::simulation_failure(std::string(e.what()) + "; the last good state (step " + std::to_string(last_good.step_count()) +
-                                            ", t = " + talus::io::format_number(last_good.time()) + " s) is in " + good.string() +
-                                            " and " + (out / "last_good.vtp").string());
-        }
-        events(false);
-        last_good = sim;
-        progress(sim.time(), sim.step_count(), steps);
-        if (o.checkpoint && sim.step_count() < steps) {
-            const auto now = std::chrono::steady_clock::now();
-            if (const int number = talus_programs::pending_signal()) {
-                save(*o.checkpoint, sim);
-                throw talus_programs::interrupted(number, o.checkpoint->string(),
-                                                  "at t = " + talus::format_rounded(sim.time()) + " s (step " +
-                                                      std::to_string(sim.step_count()) + " of " + std::to_string(steps) + ")");
-            }
-            if (!checkpoint_every && std::chrono::duration<double>(now - last_checkpoint).count() >= o.checkpoint_wall_seconds) {
-                save(*o.checkpoint, sim);
-                last_checkpoint = now;
-            }
-        }
-    }
-    if (o.checkpoint_by_default) {
-        std::error_code ec;
-        fs::remove(*o.checkpoint, ec);  // the run is complete: nothing to resume
-    }
-    trajectory->finish();
-    if (dump) dump->finish();
-    if (!snapshot_index.empty()) {
-        std::string index = "k,t,step\n";  // k and step as integers
-        for (const auto& r : snapshot_index)
-            index += std::to_string(std::llround(r[0])) + "," + talus::io::format_number(r[1]) + "," + std::to_string(std::llround(r[2])) + "\n";
-        talus::io::write_file_atomically(out / "snapshots" / "index.csv", index);
+    talus::run::report report;
+    try {
+        report = talus::run::run_to(sim, steps, plan, trajectory, snapshot, vtk, dump, last_good);
+    } catch (const talus::run::stopped& e) {
+        throw talus_programs::interrupted(talus_programs::pending_signal(), o.checkpoint->string(),
+                                          "at t = " + talus::format_rounded(e.time) + " s (step " + std::to_string(e.steps) + " of " +
+                                              std::to_string(steps) + ")");
+    } catch (const talus::simulation_failure& e) {
+        if (!last_good.written()) throw;
+        throw talus::simulation_failure(std::string(e.what()) + "; the last good state (step " + std::to_string(last_good.step()) +
+                                        ", t = " + talus::io::format_number(last_good.time()) + " s) is in " + c.failure_file.string() +
+                                        " and " + last_good.file().string());
     }
 
     result.steps = steps;
-    result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    if (result.wall_seconds > 0.0) {
-        result.steps_per_second = static_cast<double>(steps - resumed_at) / result.wall_seconds;
-        result.particle_steps_per_second = result.steps_per_second * static_cast<double>(p.size());
-    }
+    result.wall_seconds = report.part_wall_seconds;
+    result.steps_per_second = report.steps_per_second();
+    result.particle_steps_per_second = result.steps_per_second * static_cast<double>(sim.particles().size());
     result.stroke_lower = b.particles.position[k].x() + reach.first;
     result.stroke_upper = b.particles.position[k].x() + reach.second;
     result.analysis = intruder::analyse_rise<profile>(result.samples, spec, b.particles.radius[k] + ph.mean_diameter, spec.settled_rate * ph.mean_diameter);

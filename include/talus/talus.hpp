@@ -1,7 +1,7 @@
 #pragma once
-// Umbrella header: the framework (policies, engine, integrators, I/O, contact theory). The paper's
-// experiment is a module over it: <talus/intruder.hpp>. Research codes that care about compile
-// time should include the specific headers they use instead.
+// Umbrella header: the framework (policies, engine, integrators, I/O, the runner, contact
+// theory). The paper's experiment is a module over it: <talus/intruder.hpp>. Research codes that
+// care about compile time should include the specific headers they use instead.
 
 #include <talus/boundary/box.hpp>
 #include <talus/contact/cundall_strack.hpp>
@@ -31,6 +31,9 @@
 #include <talus/core/hash.hpp>
 #include <talus/core/spatial_sort.hpp>
 #include <talus/engine/simulation.hpp>
+#include <talus/run/concepts.hpp>
+#include <talus/run/observers.hpp>
+#include <talus/run/runner.hpp>
 #include <talus/theory/hertz.hpp>
 #include <talus/theory/time_step.hpp>
 #include <talus/version.hpp>

@@ -8,9 +8,9 @@
 #define TALUS_AMALGAMATED 1
 
 // ---- begin talus/talus.hpp ----
-// Umbrella header: the framework (policies, engine, integrators, I/O, contact theory). The paper's
-// experiment is a module over it: <talus/intruder.hpp>. Research codes that care about compile
-// time should include the specific headers they use instead.
+// Umbrella header: the framework (policies, engine, integrators, I/O, the runner, contact
+// theory). The paper's experiment is a module over it: <talus/intruder.hpp>. Research codes that
+// care about compile time should include the specific headers they use instead.
 
 // ---- begin talus/boundary/box.hpp ----
 // Axis-aligned containers: flat walls on chosen faces, optionally periodic axes.
@@ -6731,6 +6731,472 @@ TALUS_PARALLEL(threads_)
 
 }  // namespace talus
 // ---- end talus/engine/simulation.hpp ----
+
+// ---- begin talus/run/concepts.hpp ----
+// What the runner (run/runner.hpp) asks of an observer, stated as Boost.Odeint states its
+// concepts: associated types, valid expressions, models.
+
+namespace talus::run {
+
+/// The steps at which an observer is called: a union of the fields below. Step 0 counts as a
+/// multiple of `every`, so a fresh run calls the observer before its first step.
+struct schedule {
+    std::uint64_t every = 0;            ///< at every multiple of this step count (0: none)
+    std::vector<std::uint64_t> at{};    ///< and at these steps
+    bool at_end = false;                ///< and at the run's last step
+    /// And at the end of every chunk of steps (at most run_options::max_chunk apart). It does not
+    /// end chunks, so a check that runs this way costs nothing in chunking.
+    bool every_chunk = false;
+
+    /// Every n steps and (by default) at the last; n = 0: never.
+    static schedule every_n(std::uint64_t n, bool and_at_end = true) { return {n, {}, n != 0 && and_at_end, false}; }
+    static schedule at_steps(std::vector<std::uint64_t> steps) { return {0, std::move(steps), false, false}; }
+    static schedule after_every_chunk() { return {0, {}, false, true}; }
+
+    /// Whether step `s` (the end of a chunk) of a run ending at `end` is one of them.
+    bool contains(std::uint64_t s, std::uint64_t end) const {
+        return (every != 0 && s % every == 0) || (at_end && s == end) || std::find(at.begin(), at.end(), s) != at.end();
+    }
+    /// The first of its steps after `s` that ends a chunk (`end` when none comes before).
+    std::uint64_t next_after(std::uint64_t s, std::uint64_t end) const {
+        std::uint64_t next = end;
+        if (every != 0) next = std::min(next, (s / every + 1) * every);
+        for (std::uint64_t a : at)
+            if (a > s) next = std::min(next, a);
+        return next;
+    }
+};
+
+/// Observer concept. An observer watches a run at the steps it names; the runner calls it with
+/// the simulation between steps, after every step up to that one.
+///
+/// Associated types: none (an observer may template its call on the simulation type).
+///
+/// Valid expressions (`o` an observer, `c` a const one, `sim` a const Simulation,
+/// `x` an io::checkpoint_extra, `cx` a const one):
+/// - `c.when()` -> schedule        its steps; read once, when the run starts
+/// - `o(sim)`                      called at each of those steps
+/// Optional (the runner calls what is there):
+/// - `o.start(sim)`                once, before the run's first step (also after a resume)
+/// - `o.finish(sim)`               once, after the run's last step
+/// - `o.save(x)`                   puts its own state into a checkpoint (names like "vtk.frames")
+/// - `o.load(cx)`                  restores that state from a checkpoint of the same run; reads
+///                                 everything before it assigns, so that a throw leaves it as it was
+/// - `o.failed(sim)`               the run failed (simulation_failure); `sim` is its last good state
+/// `save` and `load` go together.
+///
+/// Models: run::vtk_series_observer, run::lammps_dump_observer, run::last_good_vtp
+/// (run/observers.hpp); intruder::run_experiment's sampling; examples/tutorials/07_observer.cpp.
+template <class O, class Simulation>
+concept observer = requires(O& o, const O& c, const Simulation& sim) {
+    { c.when() } -> std::convertible_to<schedule>;
+    o(sim);
+};
+
+template <class O, class Simulation>
+concept observer_with_start = requires(O& o, const Simulation& sim) { o.start(sim); };
+template <class O, class Simulation>
+concept observer_with_finish = requires(O& o, const Simulation& sim) { o.finish(sim); };
+template <class O>
+concept observer_with_save = requires(O& o, io::checkpoint_extra& x) { o.save(x); };
+template <class O>
+concept observer_with_load = requires(O& o, const io::checkpoint_extra& x) { o.load(x); };
+template <class O, class Simulation>
+concept observer_with_failure = requires(O& o, const Simulation& sim) { o.failed(sim); };
+
+namespace detail {
+/// One short error per broken observer; true when `O` is one.
+template <class O, class Simulation>
+constexpr bool check_observer() {
+    static_assert(requires(const O& c) {
+        { c.when() } -> std::convertible_to<schedule>;
+    }, "talus::run observer: needs `talus::run::schedule when() const` (the steps it is called at)");
+    static_assert(requires(O& o, const Simulation& sim) { o(sim); },
+                  "talus::run observer: needs a call operator taking the simulation (`void operator()(const Simulation&)`)");
+    static_assert(observer_with_save<O> == observer_with_load<O>,
+                  "talus::run observer: `save(io::checkpoint_extra&)` and `load(const io::checkpoint_extra&)` go together");
+    return observer<O, Simulation>;
+}
+}  // namespace detail
+
+}  // namespace talus::run
+// ---- end talus/run/concepts.hpp ----
+
+// ---- begin talus/run/observers.hpp ----
+// Observers (run/concepts.hpp) that programs compose: a ParaView series, a LAMMPS dump, the last
+// good state of a blown-up run. Each one that writes as the run goes keeps what a checkpoint needs
+// to continue its file byte for byte after a resume.
+
+namespace talus::run {
+
+/// A ParaView series (io::vtk_series: `<dir>/vtk/<name>_<frame>.vtp` and `<dir>/<name>.pvd`), a
+/// frame every `every` steps and at the last step. Its checkpoint record: the frames' times.
+/// `every` = 0: it writes nothing (a program composes it whether or not frames were asked for).
+class vtk_series_observer {
+public:
+    vtk_series_observer(std::filesystem::path directory, std::uint64_t every, std::string name = "particles",
+                        io::vtk_options options = {}, std::string record = "vtk.times")
+        : directory_(std::move(directory)), name_(std::move(name)), record_(std::move(record)), options_(options), every_(every) {}
+
+    schedule when() const { return schedule::every_n(every_); }
+    /// A fresh series, unless load() continued one.
+    template <class Simulation>
+    void start(const Simulation&) {
+        if (every_ != 0 && !series_) series_.emplace(directory_, name_, options_);
+    }
+    template <class Simulation>
+    void operator()(const Simulation& sim) {
+        series_->write_frame(sim.particles(), sim.time());
+    }
+    void save(io::checkpoint_extra& x) const {
+        std::vector<double> times;
+        if (series_)
+            for (const auto& f : series_->frames()) times.push_back(f.time);
+        x.put(record_, times);
+    }
+    /// Continues the series of the checkpoint's run: later frames are numbered after its frames.
+    void load(const io::checkpoint_extra& x) {
+        std::vector<io::vtk_frame> frames;
+        for (double t : x.get_vector<double>(record_)) {
+            char number[32];
+            std::snprintf(number, sizeof number, "_%06zu.vtp", frames.size());
+            frames.push_back({t, "vtk/" + name_ + number});
+        }
+        if (every_ != 0) series_.emplace(directory_, name_, options_, std::move(frames));
+    }
+    /// The frames written so far (none before the run starts).
+    std::vector<io::vtk_frame> frames() const { return series_ ? series_->frames() : std::vector<io::vtk_frame>{}; }
+
+private:
+    std::filesystem::path directory_;
+    std::string name_, record_;
+    io::vtk_options options_;
+    std::uint64_t every_;
+    std::optional<io::vtk_series> series_;
+};
+
+/// A LAMMPS dump (io::lammps_dump_writer, resumable: "<file>.partial" until the run completes), a
+/// frame every `every` steps and at the last step, timestep = the step count. Its checkpoint
+/// records: "<record>_bytes" and "<record>_frames", where a resume cuts the partial file back to.
+/// `every` = 0: it writes nothing (its records are zeros).
+class lammps_dump_observer {
+public:
+    lammps_dump_observer(std::filesystem::path file, std::uint64_t every, std::vector<int> type_of_material, std::array<double, 3> lower,
+                         std::array<double, 3> upper, std::string record = "dump", io::lammps_dump_options options = {})
+        : file_(std::move(file)), record_(std::move(record)), types_(std::move(type_of_material)), lower_(lower), upper_(upper),
+          options_(std::move(options)), every_(every) {}
+
+    schedule when() const { return schedule::every_n(every_); }
+    /// A fresh dump, unless load() continued one.
+    template <class Simulation>
+    void start(const Simulation&) {
+        if (every_ != 0 && !writer_) writer_.emplace(io::lammps_dump_writer::resumable(file_, types_, lower_, upper_, options_));
+    }
+    template <class Simulation>
+    void operator()(const Simulation& sim) {
+        writer_->write_frame(static_cast<std::int64_t>(sim.step_count()), sim.time(), sim.particles());
+    }
+    /// The complete file appears (atomically).
+    template <class Simulation>
+    void finish(const Simulation&) {
+        if (writer_) writer_->finish();
+    }
+    void save(io::checkpoint_extra& x) {
+        x.put(record_ + "_bytes", writer_ ? writer_->durable_size() : std::uint64_t{0});
+        x.put(record_ + "_frames", static_cast<std::uint64_t>(writer_ ? writer_->frames() : 0));
+    }
+    /// Continues the partial file of the checkpoint's run; throws std::runtime_error when it is
+    /// missing or shorter than the checkpoint says.
+    void load(const io::checkpoint_extra& x) {
+        const auto bytes = x.get<std::uint64_t>(record_ + "_bytes");
+        const auto frames = x.get<std::uint64_t>(record_ + "_frames");
+        if (every_ != 0)
+            writer_.emplace(io::lammps_dump_writer::resume(file_, types_, lower_, upper_, bytes, static_cast<std::size_t>(frames), options_));
+    }
+
+private:
+    std::filesystem::path file_;
+    std::string record_;
+    std::vector<int> types_;
+    std::array<double, 3> lower_, upper_;
+    io::lammps_dump_options options_;
+    std::uint64_t every_;
+    std::optional<io::lammps_dump_writer> writer_;
+};
+
+/// The blow-up record: when the steps fail (a simulation_failure, e.g. from the health check),
+/// writes the last good state (the end of the chunk before) as one .vtp file and keeps its step
+/// and time for the program's message. Never called otherwise.
+class last_good_vtp {
+public:
+    explicit last_good_vtp(std::filesystem::path file) : file_(std::move(file)) {}
+
+    schedule when() const { return {}; }
+    template <class Simulation>
+    void operator()(const Simulation&) {}
+    template <class Simulation>
+    void failed(const Simulation& last_good) {
+        io::write_vtp(file_, last_good.particles(), last_good.time());
+        step_ = last_good.step_count();
+        time_ = last_good.time();
+    }
+
+    const std::filesystem::path& file() const noexcept { return file_; }
+    bool written() const noexcept { return step_.has_value(); }
+    std::uint64_t step() const { return step_.value(); }
+    double time() const noexcept { return time_; }
+
+private:
+    std::filesystem::path file_;
+    std::optional<std::uint64_t> step_;
+    double time_ = 0.0;
+};
+
+}  // namespace talus::run
+// ---- end talus/run/observers.hpp ----
+
+// ---- begin talus/run/runner.hpp ----
+// The one step loop of a long run: a simulation stepped to a step count in chunks, observers
+// (run/concepts.hpp) called at their steps, checkpoints saved and resumed, a stop request honoured,
+// progress reported. In the shape of Boost.Odeint's integrate_const(stepper, system, state, t0, t1,
+// dt, observer), with the simulation as stepper, system and state:
+//
+//     talus::run::run_to(sim, steps, options, vtk, dump, my_observer);
+//
+// Chunks end at every observer's step and every checkpoint step, so the state at each is the same
+// whatever else is observed and whether or not the run was interrupted (the steps themselves do
+// not depend on the chunking).
+
+#include <chrono>
+#include <functional>
+
+namespace talus::run {
+
+/// Where a run keeps its state, so that an interrupted run continues instead of starting over.
+/// Only for an io::checkpointable_simulation: run_to refuses a checkpoint of any other with one line.
+struct checkpoint_options {
+    std::filesystem::path file;          ///< saves go here (atomically); empty: no checkpoints, no stop requests
+    std::uint64_t every = 0;             ///< save at every multiple of this step count before the last (0: none)
+    double every_wall_seconds = 0.0;     ///< and after this much wall time since the last save (0: never)
+    bool at_end = false;                 ///< and at the last step
+    /// Continue from `file` when it holds this run (the same fingerprint); a file of another run,
+    /// or one that does not load into this simulation, is ignored and later overwritten.
+    bool resume = false;
+    bool remove_at_end = false;          ///< remove `file` when the run completes
+    std::string fingerprint;             ///< identifies the run's inputs
+    std::string prefix = "run";          ///< the runner's records: <prefix>.fingerprint, <prefix>.wall_seconds
+    /// Store the wall time so far, so that a resumed run reports the whole run's. Off, the file is
+    /// a function of the state alone (two runs' final checkpoints compare byte for byte).
+    bool keep_wall_seconds = true;
+    io::checkpoint_extra records;        ///< stored as they are in every checkpoint (observers' records win)
+    /// Asked after every chunk before the last step: true saves a checkpoint and throws run::stopped
+    /// (a program's signal handler sets what it reads; the run resumes from the file).
+    std::function<bool()> stop_requested{};
+    /// On a simulation_failure the last good state (the end of the chunk before) is saved here as a
+    /// normal checkpoint, so that it can be resumed or inspected; empty: not saved.
+    std::filesystem::path failure_file;
+
+    bool enabled() const { return !file.empty(); }
+};
+
+/// How run_to runs.
+struct options {
+    checkpoint_options checkpoint{};
+    /// Called with (t, step, last step) at the start and after every chunk.
+    std::function<void(double, std::uint64_t, std::uint64_t)> progress{};
+    std::uint64_t max_chunk = 1000;        ///< the most steps between two calls of progress or stop_requested
+    bool check_health_every_chunk = false;  ///< sim.check_health() after every chunk (a failure: see failure_file)
+    /// The program restored the simulation and the observers (run::load_observers) from a
+    /// checkpoint itself: the calls at its step were made before it was saved.
+    bool resumed = false;
+};
+
+/// What run_to reports.
+struct report {
+    std::uint64_t first_step = 0;     ///< where this part of the run started (0, or where it resumed)
+    std::uint64_t last_step = 0;
+    double wall_seconds = 0.0;        ///< the whole run's, across resumes (checkpoint_options::keep_wall_seconds)
+    double part_wall_seconds = 0.0;   ///< this part's
+    /// Steps per wall second of this part (0 when too fast to time).
+    double steps_per_second() const {
+        return part_wall_seconds > 0.0 ? static_cast<double>(last_step - first_step) / part_wall_seconds : 0.0;
+    }
+};
+
+/// A run stopped on request (checkpoint_options::stop_requested), its state saved.
+struct stopped : std::runtime_error {
+    stopped(double t, std::uint64_t step_count, const std::filesystem::path& file)
+        : std::runtime_error("stopped at t = " + format_number(t) + " s, step " + std::to_string(step_count) + "; saved in " + file.string()),
+          time(t), steps(step_count) {}
+    double time;
+    std::uint64_t steps;
+};
+
+/// Adds every observer's state to `extra`.
+template <class... Observers>
+void save_observers(io::checkpoint_extra& extra, Observers&... observers) {
+    [[maybe_unused]] const auto one = [&](auto& o) {
+        if constexpr (observer_with_save<std::remove_cvref_t<decltype(o)>>) o.save(extra);
+    };
+    (one(observers), ...);
+}
+
+/// Restores every observer that saves state from `extra` (a checkpoint of the same run); for a
+/// program that loads the checkpoint itself (and refuses it in its own words) before run_to.
+template <class... Observers>
+void load_observers(const io::checkpoint_extra& extra, Observers&... observers) {
+    [[maybe_unused]] const auto one = [&](auto& o) {
+        if constexpr (observer_with_load<std::remove_cvref_t<decltype(o)>>) o.load(extra);
+    };
+    (one(observers), ...);
+}
+
+/// Runs `sim` (initialized) to step `last_step`, calling every observer at its steps, in the
+/// order given, after the step; the checkpoint is saved after them. A fresh run also calls those
+/// due at its first step, before stepping; a resumed one had those calls before its save. Throws
+/// run::stopped on a stop request and invalid_parameter for a checkpoint the simulation cannot
+/// write; a simulation_failure of the steps passes through once the last good state is saved
+/// (failure_file) and the observers' `failed` hooks have run.
+template <class Simulation, class... Observers>
+report run_to(Simulation& sim, std::uint64_t last_step, const options& opt, Observers&&... observers) {
+    constexpr bool valid = (detail::check_observer<std::remove_cvref_t<Observers>, Simulation>() && ...);
+    if constexpr (!valid) {
+        return {};
+    } else {
+        using clock = std::chrono::steady_clock;
+        const checkpoint_options& ck = opt.checkpoint;
+        constexpr bool checkpointable = io::checkpointable_simulation<Simulation>;
+        if constexpr (!checkpointable) {
+            if (ck.enabled() || !ck.failure_file.empty())
+                throw invalid_parameter("checkpoint", "the run's integrator (" + std::string(Simulation::integrator_type::name()) +
+                                                          ") or driver has no checkpoint support (io::checkpointable_simulation)");
+        }
+        if (opt.max_chunk == 0) throw invalid_parameter("max chunk", "must be at least 1 step");
+        const std::array<schedule, sizeof...(Observers)> schedules{schedule(observers.when())...};
+
+        double earlier_wall = 0.0;  // the interrupted parts' wall time
+        bool resumed = opt.resumed;
+        if constexpr (checkpointable) {
+            std::error_code ec;
+            if (ck.enabled() && ck.resume && std::filesystem::exists(ck.file, ec)) {
+                Simulation restored = sim;
+                std::optional<io::checkpoint_extra> extra;
+                try {
+                    extra = io::load_checkpoint(restored, ck.file);
+                    if (extra->get_string(ck.prefix + ".fingerprint") != ck.fingerprint) extra.reset();
+                    else if (ck.keep_wall_seconds) earlier_wall = extra->get<double>(ck.prefix + ".wall_seconds");
+                } catch (const std::exception&) {
+                    extra.reset();  // a foreign or damaged file: start afresh
+                    earlier_wall = 0.0;
+                }
+                if (extra) {
+                    try {
+                        load_observers(*extra, observers...);
+                    } catch (const std::exception& e) {
+                        throw invalid_parameter(ck.file.string(), e.what());
+                    }
+                    sim = std::move(restored);
+                    resumed = true;
+                }
+            }
+        }
+
+        const std::uint64_t first_step = sim.step_count();
+        const auto wall_start = clock::now();
+        auto last_save = wall_start;
+        const auto wall_so_far = [&] { return earlier_wall + std::chrono::duration<double>(clock::now() - wall_start).count(); };
+        const auto save = [&](const std::filesystem::path& file, const Simulation& state) {
+            if constexpr (checkpointable) {
+                io::checkpoint_extra extra = ck.records;
+                extra.put(ck.prefix + ".fingerprint", ck.fingerprint);
+                if (ck.keep_wall_seconds) extra.put(ck.prefix + ".wall_seconds", wall_so_far());
+                save_observers(extra, observers...);
+                io::save_checkpoint(state, file, extra);
+            }
+        };
+        // Calls the observers due at `step`; `chunk_end` also those that run after every chunk.
+        const auto observe = [&](std::uint64_t step, bool chunk_end) {
+            std::size_t k = 0;
+            [[maybe_unused]] const auto one = [&](auto& o) {
+                const schedule& s = schedules[k++];
+                if (s.contains(step, last_step) || (chunk_end && s.every_chunk)) o(std::as_const(sim));
+            };
+            (one(observers), ...);
+        };
+        const auto progress = [&] {
+            if (opt.progress) opt.progress(sim.time(), sim.step_count(), last_step);
+        };
+
+        [[maybe_unused]] const auto one_start = [&](auto& o) {
+            if constexpr (observer_with_start<std::remove_cvref_t<decltype(o)>, Simulation>) o.start(std::as_const(sim));
+        };
+        (one_start(observers), ...);
+        if (!resumed) observe(first_step, false);
+        progress();
+
+        // The last good state is kept only where a failure has a use for it (a copy per chunk).
+        constexpr bool failure_hooks = (observer_with_failure<std::remove_cvref_t<Observers>, Simulation> || ...);
+        std::optional<Simulation> last_good;
+        if (failure_hooks || !ck.failure_file.empty()) last_good.emplace(sim);
+
+        while (sim.step_count() < last_step) {
+            const std::uint64_t done = sim.step_count();
+            std::uint64_t next = std::min(last_step, done + std::min(opt.max_chunk, last_step - done));
+            for (const schedule& s : schedules) next = std::min(next, s.next_after(done, last_step));
+            if (ck.enabled() && ck.every) next = std::min(next, (done / ck.every + 1) * ck.every);
+            try {
+                sim.run(next - done);
+                if (opt.check_health_every_chunk) sim.check_health();
+            } catch (const simulation_failure&) {
+                if (last_good) {
+                    if (!ck.failure_file.empty()) save(ck.failure_file, *last_good);
+                    [[maybe_unused]] const auto one_failed = [&](auto& o) {
+                        if constexpr (observer_with_failure<std::remove_cvref_t<decltype(o)>, Simulation>) o.failed(std::as_const(*last_good));
+                    };
+                    (one_failed(observers), ...);
+                }
+                throw;
+            }
+            observe(next, true);
+            bool saved = false;
+            if (ck.enabled() && ((ck.every && next % ck.every == 0 && next < last_step) || (ck.at_end && next == last_step))) {
+                save(ck.file, sim);
+                saved = true;
+                last_save = clock::now();
+            }
+            if (last_good) *last_good = sim;
+            progress();
+            if (ck.enabled() && next < last_step) {
+                if (ck.stop_requested && ck.stop_requested()) {
+                    if (!saved) save(ck.file, sim);
+                    throw stopped(sim.time(), next, ck.file);
+                }
+                if (ck.every_wall_seconds > 0.0 && std::chrono::duration<double>(clock::now() - last_save).count() >= ck.every_wall_seconds) {
+                    save(ck.file, sim);
+                    last_save = clock::now();
+                }
+            }
+        }
+
+        [[maybe_unused]] const auto one_finish = [&](auto& o) {
+            if constexpr (observer_with_finish<std::remove_cvref_t<decltype(o)>, Simulation>) o.finish(std::as_const(sim));
+        };
+        (one_finish(observers), ...);
+        if (ck.enabled() && ck.remove_at_end) {
+            std::error_code ec;
+            std::filesystem::remove(ck.file, ec);
+        }
+        report r;
+        r.first_step = first_step;
+        r.last_step = sim.step_count();
+        r.part_wall_seconds = std::chrono::duration<double>(clock::now() - wall_start).count();
+        r.wall_seconds = earlier_wall + r.part_wall_seconds;
+        return r;
+    }
+}
+
+}  // namespace talus::run
+// ---- end talus/run/runner.hpp ----
 
 // ---- begin talus/theory/hertz.hpp ----
 /// \file

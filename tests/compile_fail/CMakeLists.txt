@@ -46,6 +46,8 @@ talus_compile_case(bad_driver fail "${driver_pattern}")
 talus_compile_case(bad_neighbor fail "${neighbor_pattern}")
 talus_compile_case(bad_motion fail "${intruder_pattern}")
 talus_compile_case(bad_checkpoint fail "${checkpointable_pattern}")
+# A static_assert of the runner, not a constraint: it names what the observer lacks.
+talus_compile_case(bad_observer fail "talus::run observer: needs `talus::run::schedule when[(][)] const`")
 talus_compile_case(control_valid pass "build of control_valid: passed as expected")
 talus_compile_case(harness_unrelated_error fail "${contact_pattern}")
 set_tests_properties("compile_fail: harness_unrelated_error" PROPERTIES WILL_FAIL TRUE)

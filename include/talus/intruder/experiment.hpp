@@ -1,7 +1,8 @@
 #pragma once
 // The experiment: a prepared bed, the intruder driven horizontally (the paper's v_x = A sin(2 pi f t),
 // or a one-way drag; y and rotation free), sampled by an observer; and the analysis of its rise
-// (initial rise rate, final rise, status). Definitions: docs/intruder.md.
+// (initial rise rate, final rise, status). Definitions: docs/intruder.md. The steps, checkpoints and
+// stop requests are the framework runner's (run/runner.hpp).
 
 #include <talus/core/error.hpp>
 #include <talus/core/format_number.hpp>
@@ -9,10 +10,10 @@
 #include <talus/io/checkpoint.hpp>
 #include <talus/intruder/bed.hpp>
 #include <talus/intruder/system.hpp>
+#include <talus/run/runner.hpp>
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <concepts>
 #include <cmath>
 #include <cstdint>
@@ -325,13 +326,7 @@ struct run_checkpoint {
 };
 
 /// run_experiment stopped on request (run_checkpoint::stop_requested), its state saved.
-struct run_stopped : std::runtime_error {
-    run_stopped(double t, std::uint64_t step_count, const std::filesystem::path& file)
-        : std::runtime_error("stopped at t = " + format_number(t) + " s, step " + std::to_string(step_count) + "; saved in " + file.string()),
-          time(t), steps(step_count) {}
-    double time;
-    std::uint64_t steps;
-};
+using run_stopped = run::stopped;
 
 /// The simulation of a run on bed `b`, initialised at t = 0: the intruder driven by the spec's motion,
 /// the bed's particles, the spec's threads and overlap bound. run_experiment's, and that of a program
@@ -347,10 +342,48 @@ Simulation make_driven_simulation(const constants& ph, const bed& b, const run_s
     return sim;
 }
 
+namespace detail {
+/// run_experiment's sampling: a sample every `every` steps and at the last, each shown to the
+/// caller's observer; the samples so far are its checkpoint state.
+template <class Observer>
+struct intruder_sampler {
+    std::vector<intruder_sample>& samples;
+    Observer& observe;
+    std::size_t intruder;
+    double y0, width, column;
+    std::uint64_t every, last_step;
+
+    run::schedule when() const { return run::schedule::every_n(every); }
+    template <class Simulation>
+    void start(const Simulation&) {
+        samples.reserve(static_cast<std::size_t>(last_step / every + 2));
+    }
+    template <class Simulation>
+    void operator()(const Simulation& sim) {
+        samples.push_back(sample_intruder(sim.particles(), intruder, sim.time(), y0, width, column));
+        observe.sample(samples.back(), sim);
+    }
+    void save(io::checkpoint_extra& x) const { x.put("experiment.samples", flatten_samples(samples)); }
+    void load(const io::checkpoint_extra& x) { samples = unflatten_samples(x.get_vector<double>("experiment.samples")); }
+};
+
+/// After every chunk: a non-finite intruder stops the run (between the health check's steps too).
+struct finite_intruder {
+    std::size_t intruder;
+    run::schedule when() const { return run::schedule::after_every_chunk(); }
+    template <class Simulation>
+    void operator()(const Simulation& sim) const {
+        const auto& p = sim.particles();
+        if (!std::isfinite(p.position[intruder].y()) || !std::isfinite(p.velocity[intruder].y()))
+            throw simulation_failure("intruder run: non-finite intruder state at step " + std::to_string(sim.step_count()));
+    }
+};
+}  // namespace detail
+
 /// Runs the experiment on bed `b` with the simulation type `Simulation` (any contact law and
 /// integrator, box walls, the intruder's motion: see intruder_system). The bed is copied; `observe` sees each sample
 /// (after a resume, only the samples taken after it). `checkpoint`: see run_checkpoint (needs an
-/// integrator with checkpoint support: gear<> or odeint_rk4).
+/// integrator with checkpoint support: gear<> or odeint_rk4). The steps are run::run_to's.
 template <intruder_system Simulation, class Observer = null_observer>
 run_result run_experiment(const constants& ph, const bed& b, const run_settings& spec, Observer&& observe = {},
                           double surface_column = 2.0, const run_checkpoint& checkpoint = {}) {
@@ -360,93 +393,36 @@ run_result run_experiment(const constants& ph, const bed& b, const run_settings&
     if (!b.has_intruder()) throw invalid_parameter("bed", "has no intruder");
     check_stroke<profile>(b, ph, spec);
     if (!checkpoint.file.empty()) require_positive("checkpoint every", checkpoint.every);
-    const double column = surface_column * ph.mean_diameter;
 
     auto sim = make_driven_simulation<Simulation>(ph, b, spec);
-
     const std::size_t k = b.intruder;
-    const auto& p = sim.particles();
-    const double y0 = b.particles.position[k].y();
+    const std::uint64_t steps = spec.steps();
     run_result result;
     const auto [lo, hi] = intruder_motion<profile>::reach(spec);
     result.stroke_lower = b.particles.position[k].x() + lo;
     result.stroke_upper = b.particles.position[k].x() + hi;
-    auto take_sample = [&] {
-        result.samples.push_back(sample_intruder(p, k, sim.time(), y0, b.width, column));
-        observe.sample(result.samples.back(), sim);
-    };
 
-    const std::uint64_t steps = spec.steps();
-    const std::uint64_t every = spec.sample_steps();
-    const std::uint64_t save_every =
-        checkpoint.enabled() ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(checkpoint.every / spec.dt))) : 0;
-    double earlier_wall = 0.0;  // wall time of the interrupted part of the run
-    if constexpr (!io::checkpointable_simulation<Simulation>) {
-        if (checkpoint.enabled())
-            throw invalid_parameter("checkpoint", "the run's integrator (" + std::string(Simulation::integrator_type::name()) +
-                                                      ") or driver has no checkpoint support (io::checkpointable_simulation)");
-    } else if (checkpoint.enabled()) {
-        std::error_code ec;
-        if (std::filesystem::exists(checkpoint.file, ec)) {
-            try {
-                Simulation restored = sim;
-                const io::checkpoint_extra extra = io::load_checkpoint(restored, checkpoint.file);
-                if (extra.get_string("experiment.fingerprint") == checkpoint.fingerprint) {
-                    result.samples = unflatten_samples(extra.get_vector<double>("experiment.samples"));
-                    earlier_wall = extra.get<double>("experiment.wall_seconds");
-                    sim = std::move(restored);
-                }
-            } catch (const std::exception&) {
-                result.samples.clear();  // a foreign or damaged file: start afresh
-            }
-        }
-    }
-    const std::uint64_t resumed_at = sim.step_count();
-    const auto wall_start = std::chrono::steady_clock::now();
-    const auto wall_so_far = [&] {
-        return earlier_wall + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    };
-    const auto save = [&] {
-        if constexpr (io::checkpointable_simulation<Simulation>) {
-            io::checkpoint_extra extra;
-            extra.put("experiment.fingerprint", checkpoint.fingerprint);
-            extra.put("experiment.samples", flatten_samples(result.samples));
-            extra.put("experiment.wall_seconds", wall_so_far());
-            io::save_checkpoint(sim, checkpoint.file, extra);
-        }
-    };
-
-    result.samples.reserve(static_cast<std::size_t>(steps / every + 2));
-    if (resumed_at == 0) take_sample();
-    observe.progress(sim.time(), resumed_at, steps);
-    // Chunks end at every sample and checkpoint step, so the state at each is the same whether or
-    // not the run was interrupted (the steps themselves do not depend on the chunking).
-    while (sim.step_count() < steps) {
-        const std::uint64_t done = sim.step_count();
-        std::uint64_t next = std::min({steps, done + 1000, (done / every + 1) * every});
-        if (save_every) next = std::min(next, (done / save_every + 1) * save_every);
-        sim.run(next - done);
-        if (!std::isfinite(p.position[k].y()) || !std::isfinite(p.velocity[k].y()))
-            throw simulation_failure("intruder run: non-finite intruder state at step " + std::to_string(next));
-        if (next % every == 0 || next == steps) take_sample();
-        if (save_every && next % save_every == 0 && next < steps) save();
-        observe.progress(sim.time(), next, steps);
-        if (save_every && next < steps && checkpoint.stop_requested && checkpoint.stop_requested()) {
-            if (next % save_every != 0) save();
-            throw run_stopped(sim.time(), next, checkpoint.file);
-        }
-    }
+    run::options options;
     if (checkpoint.enabled()) {
-        std::error_code ec;
-        std::filesystem::remove(checkpoint.file, ec);
+        auto& c = options.checkpoint;
+        c.file = checkpoint.file;
+        c.every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(checkpoint.every / spec.dt)));
+        c.resume = true;
+        c.remove_at_end = true;
+        c.fingerprint = checkpoint.fingerprint;
+        c.prefix = "experiment";
+        c.stop_requested = checkpoint.stop_requested;
     }
+    options.progress = [&observe](double t, std::uint64_t step, std::uint64_t last) { observe.progress(t, step, last); };
+    detail::intruder_sampler<std::remove_reference_t<Observer>> sampler{
+        result.samples, observe, k, b.particles.position[k].y(), b.width, surface_column * ph.mean_diameter, spec.sample_steps(), steps};
+    const run::report report = run::run_to(sim, steps, options, detail::finite_intruder{k}, sampler);
+
+    const auto& p = sim.particles();
     result.steps = steps;
-    result.wall_seconds = wall_so_far();
-    const double this_part = result.wall_seconds - earlier_wall;
-    if (this_part > 0.0) {
-        result.steps_per_second = static_cast<double>(steps - resumed_at) / this_part;
-        result.particle_steps_per_second = result.steps_per_second * static_cast<double>(p.size());
-    }
+    result.wall_seconds = report.wall_seconds;
+    result.steps_per_second = report.steps_per_second();
+    result.particle_steps_per_second = result.steps_per_second * static_cast<double>(p.size());
     if constexpr (requires { sim.integrator().statistics(); }) {
         const auto& st = sim.integrator().statistics();
         result.friction_sweeps_mean = st.mean_sweeps();
