@@ -10,7 +10,6 @@
 
 #include <talus/io/checkpoint.hpp>
 #include <talus/io/csv.hpp>
-#include <talus/io/lammps_dump.hpp>
 #include <talus/io/number_format.hpp>
 #include <talus/io/vtk.hpp>
 #include <talus/intruder.hpp>
@@ -28,7 +27,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>

@@ -6779,7 +6779,7 @@ struct schedule {
 /// Optional (the runner calls what is there):
 /// - `o.start(sim)`                once, before the run's first step (also after a resume)
 /// - `o.finish(sim)`               once, after the run's last step
-/// - `o.save(x)`                   puts its own state into a checkpoint (names like "vtk.frames")
+/// - `o.save(x)`                   puts its own state into a checkpoint (record names like "vtk.times")
 /// - `o.load(cx)`                  restores that state from a checkpoint of the same run; reads
 ///                                 everything before it assigns, so that a throw leaves it as it was
 /// - `o.failed(sim)`               the run failed (simulation_failure); `sim` is its last good state
@@ -6875,9 +6875,9 @@ private:
     std::optional<io::vtk_series> series_;
 };
 
-/// A LAMMPS dump (io::lammps_dump_writer, resumable: "<file>.partial" until the run completes), a
+/// A LAMMPS dump (io::lammps_dump_writer, resumable: `<file>.partial` until the run completes), a
 /// frame every `every` steps and at the last step, timestep = the step count. Its checkpoint
-/// records: "<record>_bytes" and "<record>_frames", where a resume cuts the partial file back to.
+/// records: `<record>_bytes` and `<record>_frames`, where a resume cuts the partial file back to.
 /// `every` = 0: it writes nothing (its records are zeros).
 class lammps_dump_observer {
 public:
@@ -6984,7 +6984,7 @@ struct checkpoint_options {
     bool resume = false;
     bool remove_at_end = false;          ///< remove `file` when the run completes
     std::string fingerprint;             ///< identifies the run's inputs
-    std::string prefix = "run";          ///< the runner's records: <prefix>.fingerprint, <prefix>.wall_seconds
+    std::string prefix = "run";          ///< the runner's records: `<prefix>.fingerprint`, `<prefix>.wall_seconds`
     /// Store the wall time so far, so that a resumed run reports the whole run's. Off, the file is
     /// a function of the state alone (two runs' final checkpoints compare byte for byte).
     bool keep_wall_seconds = true;

@@ -53,7 +53,7 @@ struct schedule {
 /// Optional (the runner calls what is there):
 /// - `o.start(sim)`                once, before the run's first step (also after a resume)
 /// - `o.finish(sim)`               once, after the run's last step
-/// - `o.save(x)`                   puts its own state into a checkpoint (names like "vtk.frames")
+/// - `o.save(x)`                   puts its own state into a checkpoint (record names like "vtk.times")
 /// - `o.load(cx)`                  restores that state from a checkpoint of the same run; reads
 ///                                 everything before it assigns, so that a throw leaves it as it was
 /// - `o.failed(sim)`               the run failed (simulation_failure); `sim` is its last good state

@@ -65,9 +65,9 @@ private:
     std::optional<io::vtk_series> series_;
 };
 
-/// A LAMMPS dump (io::lammps_dump_writer, resumable: "<file>.partial" until the run completes), a
+/// A LAMMPS dump (io::lammps_dump_writer, resumable: `<file>.partial` until the run completes), a
 /// frame every `every` steps and at the last step, timestep = the step count. Its checkpoint
-/// records: "<record>_bytes" and "<record>_frames", where a resume cuts the partial file back to.
+/// records: `<record>_bytes` and `<record>_frames`, where a resume cuts the partial file back to.
 /// `every` = 0: it writes nothing (its records are zeros).
 class lammps_dump_observer {
 public:

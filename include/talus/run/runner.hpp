@@ -42,7 +42,7 @@ struct checkpoint_options {
     bool resume = false;
     bool remove_at_end = false;          ///< remove `file` when the run completes
     std::string fingerprint;             ///< identifies the run's inputs
-    std::string prefix = "run";          ///< the runner's records: <prefix>.fingerprint, <prefix>.wall_seconds
+    std::string prefix = "run";          ///< the runner's records: `<prefix>.fingerprint`, `<prefix>.wall_seconds`
     /// Store the wall time so far, so that a resumed run reports the whole run's. Off, the file is
     /// a function of the state alone (two runs' final checkpoints compare byte for byte).
     bool keep_wall_seconds = true;
