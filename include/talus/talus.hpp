@@ -1,7 +1,7 @@
 #pragma once
-// Umbrella header: the framework (policies, engine, integrators, I/O, contact theory). The paper's
-// experiment is a module over it: <talus/intruder.hpp>. Research codes that care about compile
-// time should include the specific headers they use instead.
+// Umbrella header: the framework (policies, engine, integrators, I/O, the runner, contact
+// theory). The paper's experiment is a module over it: <talus/intruder.hpp>. Research codes that
+// care about compile time should include the specific headers they use instead.
 
 #include <talus/boundary/box.hpp>
 #include <talus/contact/cundall_strack.hpp>
@@ -39,6 +39,9 @@
 #include <talus/engine/diagnostics.hpp>
 #include <talus/engine/range_pass.hpp>
 #include <talus/engine/run_state.hpp>
+#include <talus/run/concepts.hpp>
+#include <talus/run/observers.hpp>
+#include <talus/run/runner.hpp>
 #include <talus/theory/hertz.hpp>
 #include <talus/theory/time_step.hpp>
 #include <talus/version.hpp>
