@@ -87,8 +87,8 @@ if(NOT TALUS_NATIVE AND NOT TALUS_SANITIZE)
 endif()
 
 # The tests with a CMakeLists.txt of their own: a VTK reader's round trip, the API reference, the
-# must-not-compile cases, the consumer projects and the programs' command lines.
-foreach(dir IN ITEMS io/vtk docs compile_fail consumers programs/bench programs/intruder
+# style check, the must-not-compile cases, the consumer projects and the programs' command lines.
+foreach(dir IN ITEMS io/vtk docs style compile_fail consumers programs/bench programs/intruder
         programs/intruder_robust programs/phase_diagram programs/restitution programs/variants programs/wake)
   add_subdirectory(${dir})
 endforeach()

@@ -7,10 +7,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <exception>
 #include <iostream>
 #include <optional>
-#include <cmath>
 #include <string>
 #include <vector>
 

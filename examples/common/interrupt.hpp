@@ -16,7 +16,9 @@ inline volatile std::sig_atomic_t& pending_signal() {
     return signal_number;
 }
 
-extern "C" inline void talus_record_signal(int number) { pending_signal() = number; }
+extern "C" inline void talus_record_signal(int number) {
+    pending_signal() = number;
+}
 
 /// Installs the handler for SIGINT, SIGTERM and SIGHUP.
 inline void catch_interrupts() {
@@ -30,7 +32,9 @@ inline void catch_interrupts() {
 /// Thrown by a run loop that stopped for a signal; `checkpoint` is empty when nothing was saved.
 struct interrupted : std::runtime_error {
     interrupted(int number, std::string saved_to, std::string where)
-        : std::runtime_error("interrupted by " + signal_name(number) + " " + where), signal(number), checkpoint(std::move(saved_to)) {}
+        : std::runtime_error("interrupted by " + signal_name(number) + " " + where),
+          signal(number),
+          checkpoint(std::move(saved_to)) {}
     static std::string signal_name(int number) {
         const char* abbreviation = sigabbrev_np(number);
         return abbreviation ? std::string("SIG") + abbreviation : "signal " + std::to_string(number);

@@ -16,8 +16,8 @@
 #include <string>
 #include <thread>
 
-#include <cstdlib>
 #include <unistd.h>
+#include <cstdlib>
 
 namespace talus_programs {
 

@@ -55,8 +55,9 @@ inline void check_output_file(const std::string& flag, const std::filesystem::pa
         throw talus::invalid_parameter(flag, "'" + file.string() + "' is a directory, not a file");
     const std::filesystem::path dir = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
     if (!std::filesystem::is_directory(dir, ec))
-        throw talus::invalid_parameter(flag, std::filesystem::exists(dir, ec) ? "'" + dir.string() + "' is not a directory"
-                                                                              : "directory '" + dir.string() + "' does not exist");
+        throw talus::invalid_parameter(flag, std::filesystem::exists(dir, ec)
+                                                 ? "'" + dir.string() + "' is not a directory"
+                                                 : "directory '" + dir.string() + "' does not exist");
     if (const auto problem = file_creation_problem(dir); !problem.empty())
         throw talus::invalid_parameter(flag, "cannot write in '" + dir.string() + "': " + problem);
 }

@@ -44,12 +44,13 @@ inline constexpr parameter_flag parameter_flags[] = {
 /// The cavity model's parameters (talus::intruder::cavity_model::validate) as phase_diagram's
 /// --theory-* flags.
 inline constexpr parameter_flag cavity_parameter_flags[] = {
-    {"intruder_diameter", "--theory-D"}, {"gravity", "--theory-g"},         {"intruder_mass", "--theory-M"},
+    {"intruder_diameter", "--theory-D"}, {"gravity", "--theory-g"},       {"intruder_mass", "--theory-M"},
     {"alpha", "--theory-alpha"},         {"epsilon", "--theory-epsilon"}, {"mobilising_force", "--theory-phi"},
 };
 
 /// The flag `table` gives `parameter`, if any.
-inline std::optional<std::string> flag_for(std::string_view parameter, std::span<const parameter_flag> table = parameter_flags) {
+inline std::optional<std::string> flag_for(std::string_view parameter,
+                                           std::span<const parameter_flag> table = parameter_flags) {
     for (const auto& entry : table)
         if (entry.parameter == parameter) return std::string(entry.flag);
     return std::nullopt;

@@ -73,7 +73,9 @@ public:
         if (!force && since < (tty_ ? 0.5 : 10.0)) return;
         last_ = now;
         // On a terminal, blank only what the previous line had beyond this one.
-        if (tty_) std::fprintf(stderr, "\r%s%*s", text.c_str(), static_cast<int>(shown_ > text.size() ? shown_ - text.size() : 0), "");
+        if (tty_)
+            std::fprintf(stderr, "\r%s%*s", text.c_str(),
+                         static_cast<int>(shown_ > text.size() ? shown_ - text.size() : 0), "");
         else std::fprintf(stderr, "%s\n", text.c_str());
         shown_ = text.size();
         std::fflush(stderr);

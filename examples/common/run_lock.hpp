@@ -55,7 +55,8 @@ private:
 
 /// The one-line refusal when `dir` is locked: names the flag and the holder.
 inline std::string locked_message(const std::filesystem::path& dir, const std::string& holder) {
-    return "'" + dir.string() + "' is in use by another run" + (holder.empty() ? std::string() : " (pid " + holder + ")") +
+    return "'" + dir.string() + "' is in use by another run" +
+           (holder.empty() ? std::string() : " (pid " + holder + ")") +
            ": wait for it to finish or choose another --out";
 }
 

@@ -33,27 +33,31 @@ inline intruder::bed planned_bed(const intruder::constants& ph, const intruder::
     intruder::bed b;
     b.width = spec.width * ph.mean_diameter;
     const double disc = 0.5 * ph.mean_diameter * (1.0 - ph.diameter_spread);
-    b.intruder = b.particles.add(Eigen::Vector2d(0.5 * b.width, ph.intruder_radius()), ph.intruder_radius(), ph.intruder_density,
-                                 intruder::intruder_material, ph.body);
+    b.intruder = b.particles.add(Eigen::Vector2d(0.5 * b.width, ph.intruder_radius()), ph.intruder_radius(),
+                                 ph.intruder_density, intruder::intruder_material, ph.body);
     b.particles.add(Eigen::Vector2d(disc, disc), disc, ph.bed_density, intruder::bed_material, ph.body);
     return b;
 }
 
-inline std::string short_number(double v) { return talus::format_significant(v, 3); }
+inline std::string short_number(double v) {
+    return talus::format_significant(v, 3);
+}
 
 /// Checks `dt` on bed `b` at impact speed max(1 m/s, `max_amplitude`) (the intruder hits discs at
 /// up to its peak speed; discs hit each other more slowly). Throws talus::invalid_parameter("--dt", ...);
 /// returns the warning lines.
 template <class Simulation>
-std::vector<std::string> check_time_step(const intruder::constants& ph, const intruder::bed& b, double dt, double max_amplitude, bool force) {
+std::vector<std::string> check_time_step(const intruder::constants& ph, const intruder::bed& b, double dt,
+                                         double max_amplitude, bool force) {
     auto sim = intruder::make_simulation<Simulation>(ph, b.width);  // the contacts are what is checked, not the drive
     sim.particles() = b.particles;
     const auto report = talus::theory::assess_time_step(sim, dt, std::max(1.0, std::abs(max_amplitude)));
     if (!(dt < report.contact_time))
-        throw talus::invalid_parameter("--dt", short_number(dt) + " s is not shorter than the shortest contact itself (t_c = " +
-                                                   short_number(report.contact_time) + " s at impact speed " +
-                                                   short_number(report.impact_speed) + " m/s), not even with --force: recommended dt <= " +
-                                                   short_number(report.recommended_dt) + " s");
+        throw talus::invalid_parameter(
+            "--dt", short_number(dt) + " s is not shorter than the shortest contact itself (t_c = " +
+                        short_number(report.contact_time) + " s at impact speed " + short_number(report.impact_speed) +
+                        " m/s), not even with --force: recommended dt <= " + short_number(report.recommended_dt) +
+                        " s");
     std::vector<std::string> notes;
     if (report.too_large()) {
         if (!force) throw talus::invalid_parameter("--dt", report.refusal() + " (--force runs it anyway)");

@@ -17,14 +17,14 @@ using drag_model = talus::intruder::intruder_simulation<talus::intruder::paper_c
 static_assert(std::is_same_v<drag_model, talus::intruder::drag_simulation>);
 
 // The same with the tangential force integrated implicitly (--integrator verlet-implicit).
-using implicit_drag_model = talus::intruder::intruder_simulation<talus::intruder::paper_contact,
-                                                                 talus::integrate::verlet_implicit_friction,
-                                                                 talus::neighbor::verlet_list, talus::drive::drag>;
+using implicit_drag_model =
+    talus::intruder::intruder_simulation<talus::intruder::paper_contact, talus::integrate::verlet_implicit_friction,
+                                         talus::neighbor::verlet_list, talus::drive::drag>;
 
 int main(int argc, char** argv) {
     if (talus_programs::integrator_flag(argc, argv) == "verlet-implicit")
-        return intruder_app::run<implicit_drag_model>(argc, argv,
-                                                      "hertz_viscoelastic + viscous_coulomb, verlet-implicit-friction, box_walls, drag",
-                                                      "drag");
-    return intruder_app::run<drag_model>(argc, argv, "hertz_viscoelastic + viscous_coulomb, gear6, box_walls, drag", "drag");
+        return intruder_app::run<implicit_drag_model>(
+            argc, argv, "hertz_viscoelastic + viscous_coulomb, verlet-implicit-friction, box_walls, drag", "drag");
+    return intruder_app::run<drag_model>(argc, argv, "hertz_viscoelastic + viscous_coulomb, gear6, box_walls, drag",
+                                         "drag");
 }

@@ -16,7 +16,7 @@
 #include "../common/parameter_flags.hpp"  // a library refusal names the flag
 #include "../common/progress.hpp"         // progress lines, ETA
 #include "../common/time_step_check.hpp"  // planned_bed
-#include "robust_run.hpp"  // checkpoints, resume, VTK/dump, time-step check, blow-up handling
+#include "robust_run.hpp"                 // checkpoints, resume, VTK/dump, time-step check, blow-up handling
 
 #include <chrono>
 #include <cstdint>
@@ -46,7 +46,8 @@ std::optional<settings> parse(int argc, char** argv) {
     s.robust.program = program_name();
     s.robust.arguments = saved_arguments(s);
     if (s.drive.duration == 0.0 && !s.save_bed && !s.quiet)
-        std::cerr << said("--duration 0 without --save-bed: the bed is prepared and kept in ") << (s.out / "bed.data").string() << " only\n";
+        std::cerr << said("--duration 0 without --save-bed: the bed is prepared and kept in ")
+                  << (s.out / "bed.data").string() << " only\n";
     return s;
 }
 
@@ -57,10 +58,10 @@ public:
     void operator()(double t, std::uint64_t step, std::uint64_t steps) {
         rate_.update(step);
         char b[200];
-        std::snprintf(b, sizeof b, "%s: run  t = %.4f / %.4g s  %5.1f %%  %.0f steps/s  ETA %s", program_name().c_str(), t,
-                      static_cast<double>(steps) * dt_,
-                      steps ? 100.0 * static_cast<double>(step) / static_cast<double>(steps) : 100.0, rate_.per_second(),
-                      talus_programs::clock_text(rate_.eta_seconds(steps)).c_str());
+        std::snprintf(b, sizeof b, "%s: run  t = %.4f / %.4g s  %5.1f %%  %.0f steps/s  ETA %s", program_name().c_str(),
+                      t, static_cast<double>(steps) * dt_,
+                      steps ? 100.0 * static_cast<double>(step) / static_cast<double>(steps) : 100.0,
+                      rate_.per_second(), talus_programs::clock_text(rate_.eta_seconds(steps)).c_str());
         line_.show(b, step == steps);
     }
 
@@ -78,7 +79,9 @@ int report_failure(std::exception_ptr failure) {
     } catch (const talus_programs::interrupted& e) {
         std::cerr << said(e.what());
         if (e.checkpoint.empty()) std::cerr << "; nothing to resume\n";
-        else std::cerr << "; the run is saved in " << e.checkpoint << ": continue it with " << program_name() << " --resume " << e.checkpoint << "\n";
+        else
+            std::cerr << "; the run is saved in " << e.checkpoint << ": continue it with " << program_name()
+                      << " --resume " << e.checkpoint << "\n";
         return e.exit_code();
     } catch (const usage_error& e) {
         std::cerr << said(e.what()) << "\n";
@@ -100,13 +103,14 @@ template <intruder::intruder_system Simulation>
 void run_intruder(const settings& s, intruder::bed& b, std::vector<std::string> time_step_notes,
                   talus_programs::progress_line& progress, nlohmann::json& summary) {
     intruder::check_stroke<intruder::motion_profile_t<Simulation>>(b, s.physics, s.drive);
-    if (s.bed_file) time_step_notes = intruder_robust::check_time_step<Simulation>(s.physics, b, s.drive, s.robust.force);
+    if (s.bed_file)
+        time_step_notes = intruder_robust::check_time_step<Simulation>(s.physics, b, s.drive, s.robust.force);
     for (const auto& line : time_step_notes) {
         progress.done();
         std::cerr << said(line) << "\n";  // also with --quiet
     }
-    const auto result = intruder_robust::run<Simulation>(s.physics, b, s.drive, s.robust, s.out, s.snapshots, s.bed.surface_column,
-                                                         run_progress(progress, s.drive.dt));
+    const auto result = intruder_robust::run<Simulation>(s.physics, b, s.drive, s.robust, s.out, s.snapshots,
+                                                         s.bed.surface_column, run_progress(progress, s.drive.dt));
     progress.done();
     add_run(summary, result);
 }
@@ -130,13 +134,15 @@ int run(int argc, char** argv, const std::string& model_name, const std::string&
         const settings& s = *parsed;
         auto& progress = progress_holder.emplace(!s.quiet);
         const auto start = std::chrono::steady_clock::now();
-        const auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+        const auto wall = [&] {
+            return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        };
         // The time-step check, on the planned bed before a bed is prepared (or reused: a cached bed
         // has the same spec), on the file's bed after loading it. Warnings go out even with --quiet.
         std::vector<std::string> time_step_notes;
         if (s.drive.duration > 0.0 && !s.bed_file)
-            time_step_notes = intruder_robust::check_time_step<Simulation>(s.physics, talus_programs::planned_bed(s.physics, s.bed),
-                                                                          s.drive, s.robust.force);
+            time_step_notes = intruder_robust::check_time_step<Simulation>(
+                s.physics, talus_programs::planned_bed(s.physics, s.bed), s.drive, s.robust.force);
         auto [b, origin] = obtain_bed<Simulation>(s, progress, bed_copy);
         const auto metrics = intruder::measure(b, s.bed.surface_column * s.physics.mean_diameter);
         nlohmann::json summary = summary_json<profile>(s, model_name, metrics, origin);

@@ -25,10 +25,10 @@ inline std::string bed_key(const intruder::constants& ph, const intruder::bed_sp
     std::ostringstream o;
     auto put = [&](double v) { o << talus::io::format_number(v) << ' '; };
     o << "v2 " << b.particles << ' ' << b.seed << ' ' << b.max_placement_attempts << ' ';
-    for (double v : {b.width, b.depth, b.depth_tolerance, b.intruder_x, b.lattice_spacing, b.deposit_speed,
-                     b.settle_damping_time, b.pour_tangential_damping, b.pour_dt, b.pour_energy, b.relax_dt,
-                     b.relax_energy, b.relax_quiet_time, b.rest_energy, b.check_dt, b.check_time, b.max_stage_time, b.check_every,
-                     b.surface_column})
+    for (double v :
+         {b.width, b.depth, b.depth_tolerance, b.intruder_x, b.lattice_spacing, b.deposit_speed, b.settle_damping_time,
+          b.pour_tangential_damping, b.pour_dt, b.pour_energy, b.relax_dt, b.relax_energy, b.relax_quiet_time,
+          b.rest_energy, b.check_dt, b.check_time, b.max_stage_time, b.check_every, b.surface_column})
         put(v);
     for (double v : {ph.mean_diameter, ph.diameter_spread, ph.bed_density, ph.intruder_diameter, ph.intruder_density,
                      ph.young_modulus, ph.poisson_ratio, ph.damping_time, ph.tangential_damping, ph.friction_bed,
@@ -89,8 +89,8 @@ void check_planned_bed(const settings& s) {
     intruder::bed planned;
     planned.width = s.bed.width * s.physics.mean_diameter;
     const double x0 = (s.bed.intruder_x < 0.0 ? 0.5 * s.bed.width : s.bed.intruder_x) * s.physics.mean_diameter;
-    planned.intruder = planned.particles.add(Eigen::Vector2d(x0, 0.0), s.physics.intruder_radius(), s.physics.intruder_density,
-                                             intruder::intruder_material, s.physics.body);
+    planned.intruder = planned.particles.add(Eigen::Vector2d(x0, 0.0), s.physics.intruder_radius(),
+                                             s.physics.intruder_density, intruder::intruder_material, s.physics.body);
     intruder::check_stroke<Profile>(planned, s.physics, s.drive);
 }
 
@@ -99,22 +99,23 @@ template <intruder::intruder_system Simulation>
 obtained_bed prepare_new_bed(const settings& s, const std::string& key, talus_programs::progress_line& progress) {
     check_planned_bed<intruder::motion_profile_t<Simulation>>(s);
     progress.note(said("preparing a bed of ") + std::to_string(s.bed.particles) + " discs, width " +
-                  talus::io::format_number(s.bed.width) + " d, intruder at depth " + talus::io::format_number(s.bed.depth) +
-                  " d (seed " + std::to_string(s.bed.seed) + ")");
+                  talus::io::format_number(s.bed.width) + " d, intruder at depth " +
+                  talus::io::format_number(s.bed.depth) + " d (seed " + std::to_string(s.bed.seed) + ")");
     const auto start = std::chrono::steady_clock::now();
     auto observe = [&](const intruder::settle_progress& p) {
         talus_programs::throw_if_interrupted("while preparing the bed");
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        progress.show(talus_programs::settle_text(program_name(), p.stage, p.time, p.kinetic_energy_per_particle, p.target, wall));
+        progress.show(talus_programs::settle_text(program_name(), p.stage, p.time, p.kinetic_energy_per_particle,
+                                                  p.target, wall));
     };
     auto [prepared, report] = intruder::prepare_bed<Simulation>(s.physics, s.bed, observe);
     const fs::path cached = s.out / "bed.data";
     talus::io::remove_stale_temporaries(cached);
     intruder::save_bed(cached, prepared, bed_title(key, s.bed));
     char line[200];
-    std::snprintf(line, sizeof line, "%s: bed ready in %s: height %.2f d, intruder depth %.2f d", program_name().c_str(),
-                  talus_programs::clock_text(report.wall_seconds).c_str(), report.metrics.bed_height / s.physics.mean_diameter,
-                  report.metrics.depth / s.physics.mean_diameter);
+    std::snprintf(line, sizeof line, "%s: bed ready in %s: height %.2f d, intruder depth %.2f d",
+                  program_name().c_str(), talus_programs::clock_text(report.wall_seconds).c_str(),
+                  report.metrics.bed_height / s.physics.mean_diameter, report.metrics.depth / s.physics.mean_diameter);
     progress.note(line);
     return {std::move(prepared), {"prepared", cached, report}};
 }

@@ -68,14 +68,17 @@ inline bool draw_figures(const fs::path& out, bool quiet, talus_programs::progre
         return false;
     }
     if (python.find('/') != std::string::npos && ::access(python.c_str(), X_OK) != 0) {
-        std::cerr << said("warning: the plotting script's python ") << python << " is not an executable file; no pictures\n";
+        std::cerr << said("warning: the plotting script's python ") << python
+                  << " is not an executable file; no pictures\n";
         return false;
     }
-    const std::string command = shell_quoted(python) + " " + shell_quoted(script.string()) + " " + shell_quoted(out.string());
+    const std::string command =
+        shell_quoted(python) + " " + shell_quoted(script.string()) + " " + shell_quoted(out.string());
     progress.note(said("pictures: ") + command + " (--no-plots skips them)");
     const int status = std::system((command + (quiet ? " > /dev/null" : "")).c_str());
     if (status != 0) {
-        std::cerr << said("warning: the plotting script failed (") << wait_status_text(status, python) << "); no pictures\n";
+        std::cerr << said("warning: the plotting script failed (") << wait_status_text(status, python)
+                  << "); no pictures\n";
         return false;
     }
     return true;

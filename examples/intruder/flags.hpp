@@ -34,8 +34,8 @@ struct command_line {
     std::string bed_file, save_bed, out = program_name() + "-out";
     bool no_plots = false, show_config = false;
     typename motion_flags<Profile>::values motion;
-    CLI::Option *duration_option, *dt_option, *particles_option, *width_option, *depth_option, *seed_option, *intruder_x_option,
-        *bed_option, *save_bed_option, *sample_option, *snapshots_option;
+    CLI::Option *duration_option, *dt_option, *particles_option, *width_option, *depth_option, *seed_option,
+        *intruder_x_option, *bed_option, *save_bed_option, *sample_option, *snapshots_option;
 };
 
 /// Every flag, in --help's order; the motion's own after --preset.
@@ -45,24 +45,34 @@ void add_flags(CLI::App& app, command_line<Profile>& c, settings& s) {
     app.add_option("--preset", c.preset_name, motion::preset_help);
     motion::add(app, c.motion);
     c.duration_option = app.add_option("--duration", c.duration, motion::duration_help);
-    c.dt_option = app.add_option("--dt", c.dt, "time step [s] (demo 5e-7; paper 1e-6, the paper's; verlet-implicit: 2e-5 up to 1 m/s, 1.75e-5 up to 2 m/s, 1e-5 above)");
+    c.dt_option = app.add_option(
+        "--dt", c.dt,
+        "time step [s] (demo 5e-7; paper 1e-6, the paper's; verlet-implicit: 2e-5 up to 1 m/s, 1.75e-5 up to 2 m/s, 1e-5 above)");
     app.add_option("--integrator", s.integrator, talus_programs::integrator_help)
         ->check(CLI::IsMember(talus_programs::integrator_names))
         ->capture_default_str();
     c.particles_option = app.add_option("--particles", c.particles, "bed discs (demo 560, paper 20000)");
     c.width_option = app.add_option("--width", c.width, "container width in mean diameters d (demo 30, paper 200)");
-    c.depth_option = app.add_option("--depth", c.depth, "intruder centre below the free surface, in d (demo 11, paper 37)");
-    c.seed_option = app.add_option("--bed-seed", c.seed, "random seed of the bed preparation (unsigned integer, default 1)");
+    c.depth_option =
+        app.add_option("--depth", c.depth, "intruder centre below the free surface, in d (demo 11, paper 37)");
+    c.seed_option =
+        app.add_option("--bed-seed", c.seed, "random seed of the bed preparation (unsigned integer, default 1)");
     c.intruder_x_option = app.add_option("--intruder-x", c.intruder_x, motion::intruder_x_help);
-    c.bed_option = app.add_option("--bed", c.bed_file, "start from a saved bed (LAMMPS data file; default: prepare one, or reuse OUT/bed.data when its parameters match)");
-    c.save_bed_option = app.add_option("--save-bed", c.save_bed, "also save the prepared bed to this file (default: only OUT/bed.data)");
+    c.bed_option = app.add_option(
+        "--bed", c.bed_file,
+        "start from a saved bed (LAMMPS data file; default: prepare one, or reuse OUT/bed.data when its parameters match)");
+    c.save_bed_option = app.add_option("--save-bed", c.save_bed,
+                                       "also save the prepared bed to this file (default: only OUT/bed.data)");
     app.add_option("--out", c.out, "output directory (default " + c.out + ")");
     app.add_option("--threads", c.threads, "worker threads (default 1; results do not depend on it)");
-    c.sample_option = app.add_option("--sample-every", c.sample_every, "simulated time between trajectory samples [s] (preset: 1e-3)");
-    c.snapshots_option = app.add_option("--snapshots", c.snapshots, "bed snapshots for the pictures, evenly spaced in time (demo 6, paper 8)");
+    c.sample_option = app.add_option("--sample-every", c.sample_every,
+                                     "simulated time between trajectory samples [s] (preset: 1e-3)");
+    c.snapshots_option = app.add_option("--snapshots", c.snapshots,
+                                        "bed snapshots for the pictures, evenly spaced in time (demo 6, paper 8)");
     app.add_flag("--quiet", s.quiet, "no progress line");
     app.add_flag("--no-plots", c.no_plots, "do not call the plotting script");
-    app.add_flag("--print-config", c.show_config, "print the resolved parameters as key=value lines and exit 0 (runs nothing, writes nothing)");
+    app.add_flag("--print-config", c.show_config,
+                 "print the resolved parameters as key=value lines and exit 0 (runs nothing, writes nothing)");
     intruder_robust::add_options(app, s.robust);
     talus_programs::add_version_flag(app, program_name());
 }
@@ -82,7 +92,8 @@ template <class Profile>
 void resolve_bed(const command_line<Profile>& c, const preset& p, settings& s) {
     if (given(c.bed_option)) {
         for (const auto* o : {c.particles_option, c.width_option, c.depth_option, c.seed_option, c.intruder_x_option})
-            if (given(o)) throw usage_error(o->get_name(), "the bed file fixes the bed; drop " + o->get_name() + " or --bed");
+            if (given(o))
+                throw usage_error(o->get_name(), "the bed file fixes the bed; drop " + o->get_name() + " or --bed");
         s.bed_file = fs::path(c.bed_file);
         std::error_code ec;
         if (!fs::is_regular_file(*s.bed_file, ec) || !std::ifstream(*s.bed_file))
@@ -93,14 +104,16 @@ void resolve_bed(const command_line<Profile>& c, const preset& p, settings& s) {
     s.bed.width = given(c.width_option) ? c.width : p.width;
     s.bed.depth = given(c.depth_option) ? c.depth : p.depth;
     if (!talus::io::parse_integer(c.seed, s.bed.seed))
-        throw usage_error("--bed-seed", "must be an integer in 0.." + std::to_string(UINT64_MAX) + ", got '" + c.seed + "'");
+        throw usage_error("--bed-seed",
+                          "must be an integer in 0.." + std::to_string(UINT64_MAX) + ", got '" + c.seed + "'");
     // A preset's intruder position belongs to its own bed size.
     s.bed.intruder_x = given(c.intruder_x_option) ? c.intruder_x : given(c.width_option) ? -1.0 : p.intruder_x;
     talus::require_positive("--width", s.bed.width);
     const double narrowest = 3.0 + s.physics.intruder_diameter / s.physics.mean_diameter;
     if (s.bed.width < narrowest)
         throw usage_error("--width", "must be at least " + talus::io::format_number(narrowest) +
-                                         " d to hold the intruder and a disc beside it, got " + talus::io::format_number(s.bed.width));
+                                         " d to hold the intruder and a disc beside it, got " +
+                                         talus::io::format_number(s.bed.width));
     talus::require_positive("--depth", s.bed.depth);
     if (given(c.intruder_x_option)) talus::require_non_negative("--intruder-x", c.intruder_x);
 }
@@ -127,7 +140,8 @@ void resolve_drive(const command_line<Profile>& c, const preset& p, settings& s)
     // No fixed upper bound: the time-step check against the bed's contact time decides (run()).
     if (drive.duration / drive.dt > 1e12) throw usage_error("--duration", "more than 1e12 steps of --dt");
     talus::require_positive("--sample-every", drive.sample_every);
-    if (drive.sample_every < drive.dt * (1.0 - 1e-9)) throw usage_error("--sample-every", "must not be shorter than --dt");
+    if (drive.sample_every < drive.dt * (1.0 - 1e-9))
+        throw usage_error("--sample-every", "must not be shorter than --dt");
 }
 
 /// Threads, snapshots, pictures, outputs and the robustness flags.
@@ -145,7 +159,8 @@ void resolve_run(const command_line<Profile>& c, const preset& p, settings& s) {
     s.show_config = c.show_config;
     s.out = fs::path(c.out);
     if (given(c.save_bed_option)) s.save_bed = fs::path(c.save_bed);
-    if (s.robust.resume && s.drive.duration == 0.0) throw usage_error("--resume", "--duration 0 leaves nothing to continue");
+    if (s.robust.resume && s.drive.duration == 0.0)
+        throw usage_error("--resume", "--duration 0 leaves nothing to continue");
 }
 
 /// CLI11's parse of `args`; false after --help and --version (printed).
@@ -175,7 +190,8 @@ std::optional<settings> parse_arguments(const std::vector<std::string>& args) {
     add_flags(app, c, s);
     if (!parse_flags(app, args)) return std::nullopt;
     for (const CLI::Option* o : app.get_options())  // a flag has no values
-        if (o->count() > 0) s.given[o->get_name()] = o->get_expected_max() == 0 ? std::vector<std::string>{} : o->results();
+        if (o->count() > 0)
+            s.given[o->get_name()] = o->get_expected_max() == 0 ? std::vector<std::string>{} : o->results();
     const auto& presets = motion_flags<Profile>::presets();
     const auto it = presets.find(c.preset_name);
     if (it == presets.end()) throw usage_error("--preset", "unknown preset '" + c.preset_name + "' (demo or paper)");

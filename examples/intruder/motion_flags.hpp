@@ -26,7 +26,9 @@ struct motion_flags;
 template <class Profile>
 concept has_motion_flags = requires { motion_flags<Profile>::description; };
 
-inline bool given(const CLI::Option* o) { return o && o->count() > 0; }
+inline bool given(const CLI::Option* o) {
+    return o && o->count() > 0;
+}
 
 /// The paper's oscillation, v_x = A sin(2 pi f t): --amplitude, --frequency.
 template <>
@@ -83,10 +85,10 @@ struct motion_flags<talus::drive::constant_velocity> {
         CLI::Option *speed_option = nullptr, *ramp_time_option = nullptr;
     };
     static void add(CLI::App& app, values& v) {
-        v.speed_option =
-            app.add_option("--speed", v.speed, "v: drag velocity [m/s], negative towards the left wall (demo 0.2, paper 0.5)");
-        v.ramp_time_option =
-            app.add_option("--ramp-time", v.ramp_time, "time to reach v through a half-cosine ramp [s] (preset: 0.05; 0: at once)");
+        v.speed_option = app.add_option("--speed", v.speed,
+                                        "v: drag velocity [m/s], negative towards the left wall (demo 0.2, paper 0.5)");
+        v.ramp_time_option = app.add_option(
+            "--ramp-time", v.ramp_time, "time to reach v through a half-cosine ramp [s] (preset: 0.05; 0: at once)");
     }
     static void resolve(const values& v, talus::intruder::run_settings& drive) {
         if (given(v.speed_option)) drive.speed = v.speed;

@@ -39,15 +39,17 @@ inline void release_claimed_output() {
 inline void clear_earlier_run(const settings& s) {
     std::error_code ec;
     std::string cleared;
-    for (const char* name : {"trajectory.csv", "trajectory.csv.partial", "summary.json", "particles.dump", "particles.dump.partial",
-                             "particles.pvd", "vtk", "snapshots", "rise.png", "snapshots.png", "last_good.checkpoint", "last_good.vtp"}) {
+    for (const char* name :
+         {"trajectory.csv", "trajectory.csv.partial", "summary.json", "particles.dump", "particles.dump.partial",
+          "particles.pvd", "vtk", "snapshots", "rise.png", "snapshots.png", "last_good.checkpoint", "last_good.vtp"}) {
         const fs::path path = s.out / name;
         if (!fs::exists(fs::symlink_status(path, ec))) continue;
         fs::remove_all(path, ec);
         if (ec) throw usage_error("--out", "cannot remove the earlier run's '" + path.string() + "': " + ec.message());
         cleared += std::string(cleared.empty() ? "" : ", ") + name + (fs::path(name).has_extension() ? "" : "/");
     }
-    if (!cleared.empty() && !s.quiet) std::cerr << said("cleared the earlier run's outputs in ") << s.out.string() << ": " << cleared << "\n";
+    if (!cleared.empty() && !s.quiet)
+        std::cerr << said("cleared the earlier run's outputs in ") << s.out.string() << ": " << cleared << "\n";
 }
 
 /// Makes --out (and takes its run lock), checks every output path, and clears what an earlier
@@ -71,8 +73,9 @@ inline void prepare_outputs(settings& s) {
     for (const fs::path& dir : {s.out, s.out / "vtk", s.out / "snapshots"}) talus::io::remove_stale_temporaries_in(dir);
     if (s.robust.resume || s.drive.duration == 0.0) return;
     if (s.robust.checkpoint_by_default && fs::exists(*s.robust.checkpoint, ec))
-        throw usage_error("--out", "'" + s.out.string() + "' holds an interrupted run: continue it with " + program_name() +
-                                       " --resume " + s.robust.checkpoint->string() + ", or delete that file to start over");
+        throw usage_error("--out", "'" + s.out.string() + "' holds an interrupted run: continue it with " +
+                                       program_name() + " --resume " + s.robust.checkpoint->string() +
+                                       ", or delete that file to start over");
     clear_earlier_run(s);
 }
 

@@ -17,10 +17,9 @@ struct preset {
 
 /// demo: a reduced bed with the paper's physics, the paper's rise case (A = 1 m/s, f = 2.5 Hz) for
 /// 1 s, the intruder placed so its stroke (12.7 d) is centred, at dt = 5e-7 s: the production step
-/// of the science runs, below Gear's ~5.55e-7 s limit with the paper's gamma_t (docs/figures/science/time_step/README.md;
-/// under 3 minutes on two busy cores, docs/intruder.md);
-/// paper: the paper's bed and run (20,000 discs, W = 200 d, h0 = 37 d, dt = 1e-6 s, 10 s).
-/// intruder_x < 0: the middle.
+/// of the science runs, below Gear's ~5.55e-7 s limit with the paper's gamma_t
+/// (docs/figures/science/time_step/README.md; under 3 minutes on two busy cores, docs/intruder.md); paper: the paper's
+/// bed and run (20,000 discs, W = 200 d, h0 = 37 d, dt = 1e-6 s, 10 s). intruder_x < 0: the middle.
 inline const std::map<std::string, preset>& oscillation_presets() {
     static const double demo_x = 15.0 - 1.0 / (2.0 * std::numbers::pi * 2.5) / 0.01;  // W/2 - A/w, in d
     static const std::map<std::string, preset> presets{

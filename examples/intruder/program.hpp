@@ -18,7 +18,9 @@ inline std::string& program_name() {
     static std::string name = "intruder";
     return name;
 }
-inline std::string said(const std::string& text) { return program_name() + ": " + text; }
+inline std::string said(const std::string& text) {
+    return program_name() + ": " + text;
+}
 
 /// Bad input: one line naming the flag, exit code 2.
 struct usage_error : std::runtime_error {

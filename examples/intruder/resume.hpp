@@ -17,13 +17,16 @@ namespace intruder_app {
 
 /// Flags that may differ between a run and its --resume: they change neither the physics nor the outputs.
 inline bool may_change_on_resume(const std::string& flag) {
-    static const std::set<std::string> flags{"--resume", "--threads", "--quiet", "--no-plots", "--print-config", "--force"};
+    static const std::set<std::string> flags{"--resume",   "--threads",      "--quiet",
+                                             "--no-plots", "--print-config", "--force"};
     return flags.count(flag) != 0;
 }
 inline bool is_path_flag(const std::string& flag) {
     return flag == "--bed" || flag == "--out" || flag == "--checkpoint" || flag == "--save-bed";
 }
-inline std::string absolute_text(const std::string& path) { return fs::absolute(fs::path(path)).lexically_normal().string(); }
+inline std::string absolute_text(const std::string& path) {
+    return fs::absolute(fs::path(path)).lexically_normal().string();
+}
 
 /// The run's flags as a checkpoint keeps them (one token per line): everything but this command's
 /// own (--resume, --threads, --quiet, --no-plots, --print-config), paths absolute, and --out always,
@@ -44,7 +47,8 @@ inline std::string saved_arguments(const settings& s) {
 inline std::vector<std::string> split_lines(const std::string& text) {
     std::vector<std::string> out;
     std::size_t begin = 0;
-    for (std::size_t end; (end = text.find('\n', begin)) != std::string::npos; begin = end + 1) out.push_back(text.substr(begin, end - begin));
+    for (std::size_t end; (end = text.find('\n', begin)) != std::string::npos; begin = end + 1)
+        out.push_back(text.substr(begin, end - begin));
     return out;
 }
 
@@ -66,11 +70,12 @@ inline void check_repeated_flags(const settings& now, const settings& original) 
         std::string was;
         if (it != original.given.end())
             for (const auto& v : it->second) was += " " + v;
-        throw usage_error(flag, it == original.given.end()
-                                    ? "the interrupted run was started without it; --resume FILE continues the run as it was started "
-                                      "(only --threads, --quiet, --no-plots, --force may be given)"
-                                    : "the interrupted run was started with " + flag + was +
-                                          "; --resume FILE continues the run as it was started (drop " + flag + ")");
+        throw usage_error(
+            flag, it == original.given.end()
+                      ? "the interrupted run was started without it; --resume FILE continues the run as it was started "
+                        "(only --threads, --quiet, --no-plots, --force may be given)"
+                      : "the interrupted run was started with " + flag + was +
+                            "; --resume FILE continues the run as it was started (drop " + flag + ")");
     }
 }
 
@@ -87,9 +92,11 @@ settings merge_with_checkpoint(settings now) {
     }
     if (!extra.contains("intruder.arguments")) return now;
     const std::string file = now.robust.resume->string();
-    const std::string program = extra.contains("intruder.program") ? extra.get_string("intruder.program") : program_name();
+    const std::string program =
+        extra.contains("intruder.program") ? extra.get_string("intruder.program") : program_name();
     if (program != program_name())
-        throw usage_error("--resume", file + ": a checkpoint of a '" + program + "' run: continue it with " + program + " --resume " + file);
+        throw usage_error("--resume", file + ": a checkpoint of a '" + program + "' run: continue it with " + program +
+                                          " --resume " + file);
     std::vector<std::string> args = split_lines(extra.get_string("intruder.arguments"));
     auto original = parse_arguments<Profile>(args);
     if (!original) throw usage_error("--resume", file + ": the stored flags ask for help");

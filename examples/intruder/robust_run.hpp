@@ -8,12 +8,12 @@
 // streamed files (trajectory.csv, particles.dump) go to "<file>.partial" and are cut back to the
 // length stored in the checkpoint; frames and snapshots after it are rewritten identically.
 
+#include <talus/core/hash.hpp>
+#include <talus/intruder.hpp>
 #include <talus/io/checkpoint.hpp>
 #include <talus/io/csv.hpp>
 #include <talus/io/number_format.hpp>
 #include <talus/io/vtk.hpp>
-#include <talus/intruder.hpp>
-#include <talus/core/hash.hpp>
 #include <talus/run/observers.hpp>
 #include <talus/run/runner.hpp>
 #include <talus/theory/time_step.hpp>
@@ -50,24 +50,29 @@ struct options {
     /// completes), so that a long run can always be resumed.
     bool checkpoint_by_default = false;
     double checkpoint_wall_seconds = 600.0;  ///< without --checkpoint-every
-    std::string program;    ///< stored in checkpoints: --resume FILE alone continues the run
-    std::string arguments;  ///< the run's flags, one per line, paths absolute
+    std::string program;                     ///< stored in checkpoints: --resume FILE alone continues the run
+    std::string arguments;                   ///< the run's flags, one per line, paths absolute
     std::optional<double> vtk_every;         ///< none: no VTK frames
     std::optional<double> dump_every;        ///< none: no LAMMPS dump
-    bool force = false;             ///< run a dt the time-step check refuses
+    bool force = false;                      ///< run a dt the time-step check refuses
 };
 
 /// Registers the flags on the program's CLI::App.
 inline void add_options(CLI::App& app, options& o) {
-    app.add_option_function<std::string>("--checkpoint", [&o](const std::string& v) { o.checkpoint = fs::path(v); },
-                                         "write the complete state to this file (atomically) every --checkpoint-every s and at the end "
-                                         "(default OUT/run.checkpoint, every 10 wall minutes and on SIGINT/SIGTERM/SIGHUP, removed when the run completes)");
-    app.add_option("--checkpoint-every", o.checkpoint_every, "simulated time between checkpoints [s] (default: every 10 wall minutes)");
-    app.add_option_function<std::string>("--resume", [&o](const std::string& v) { o.resume = fs::path(v); },
-                                         "continue an interrupted run from its checkpoint: the file carries the run's flags "
-                                         "(only --threads, --quiet, --no-plots, --force may be given again, or a flag with its value unchanged)");
-    app.add_option("--vtk-every", o.vtk_every, "simulated time between ParaView frames (OUT/vtk/*.vtp, OUT/particles.pvd) [s] (default: none)");
-    app.add_option("--dump-every", o.dump_every, "simulated time between LAMMPS dump frames (OUT/particles.dump) [s] (default: none)");
+    app.add_option_function<std::string>(
+        "--checkpoint", [&o](const std::string& v) { o.checkpoint = fs::path(v); },
+        "write the complete state to this file (atomically) every --checkpoint-every s and at the end "
+        "(default OUT/run.checkpoint, every 10 wall minutes and on SIGINT/SIGTERM/SIGHUP, removed when the run completes)");
+    app.add_option("--checkpoint-every", o.checkpoint_every,
+                   "simulated time between checkpoints [s] (default: every 10 wall minutes)");
+    app.add_option_function<std::string>(
+        "--resume", [&o](const std::string& v) { o.resume = fs::path(v); },
+        "continue an interrupted run from its checkpoint: the file carries the run's flags "
+        "(only --threads, --quiet, --no-plots, --force may be given again, or a flag with its value unchanged)");
+    app.add_option("--vtk-every", o.vtk_every,
+                   "simulated time between ParaView frames (OUT/vtk/*.vtp, OUT/particles.pvd) [s] (default: none)");
+    app.add_option("--dump-every", o.dump_every,
+                   "simulated time between LAMMPS dump frames (OUT/particles.dump) [s] (default: none)");
     app.add_flag("--force", o.force, "run a --dt the time-step check refuses");
 }
 
@@ -94,9 +99,12 @@ inline void validate_paths(const options& o) {
     if (o.checkpoint) {
         const fs::path parent = o.checkpoint->has_parent_path() ? o.checkpoint->parent_path() : fs::path(".");
         std::error_code ec;
-        if (!fs::is_directory(parent, ec)) throw talus::invalid_parameter("--checkpoint", "directory '" + parent.string() + "' does not exist");
-        if (fs::is_directory(*o.checkpoint, ec)) throw talus::invalid_parameter("--checkpoint", "'" + o.checkpoint->string() + "' is a directory");
-        if (::access(parent.c_str(), W_OK) != 0) throw talus::invalid_parameter("--checkpoint", "directory '" + parent.string() + "' is not writable");
+        if (!fs::is_directory(parent, ec))
+            throw talus::invalid_parameter("--checkpoint", "directory '" + parent.string() + "' does not exist");
+        if (fs::is_directory(*o.checkpoint, ec))
+            throw talus::invalid_parameter("--checkpoint", "'" + o.checkpoint->string() + "' is a directory");
+        if (::access(parent.c_str(), W_OK) != 0)
+            throw talus::invalid_parameter("--checkpoint", "directory '" + parent.string() + "' is not writable");
     }
 }
 
@@ -110,9 +118,10 @@ inline talus::invalid_parameter resume_refusal(const fs::path& file, const talus
 /// dt not shorter than the shortest contact, and one with fewer than 50 steps per contact unless
 /// --force; warns about the integrator's damping stability limit. Returns the warning lines.
 template <class Simulation>
-std::vector<std::string> check_time_step(const intruder::constants& ph, const intruder::bed& b, const intruder::run_settings& spec, bool force) {
-    return talus_programs::check_time_step<Simulation>(ph, b, spec.dt, intruder::intruder_motion<intruder::motion_profile_t<Simulation>>::peak_speed(spec),
-                                                       force);
+std::vector<std::string> check_time_step(const intruder::constants& ph, const intruder::bed& b,
+                                         const intruder::run_settings& spec, bool force) {
+    return talus_programs::check_time_step<Simulation>(
+        ph, b, spec.dt, intruder::intruder_motion<intruder::motion_profile_t<Simulation>>::peak_speed(spec), force);
 }
 
 /// FNV-1a of the bed's position and radius bytes: a resume against another bed is refused even
@@ -125,13 +134,15 @@ inline std::uint64_t bed_checksum(const intruder::bed& b) {
 }
 
 /// What identifies a run's outputs: a checkpoint is resumed only by the same run (of the same motion).
-inline std::string fingerprint(const char* motion, const intruder::run_settings& spec, const intruder::bed& b, const options& o, int snapshots) {
+inline std::string fingerprint(const char* motion, const intruder::run_settings& spec, const intruder::bed& b,
+                               const options& o, int snapshots) {
     char bed[24];
     std::snprintf(bed, sizeof bed, " bed=%016llx", static_cast<unsigned long long>(bed_checksum(b)));
     std::string f = std::string("v3 ") + motion + bed;
-    for (double v : {spec.amplitude, spec.frequency, spec.speed, spec.ramp_time, spec.duration, spec.dt, spec.sample_every, b.width, o.vtk_every.value_or(0.0),
-                     o.dump_every.value_or(0.0), static_cast<double>(b.intruder), static_cast<double>(b.particles.size()),
-                     static_cast<double>(snapshots)}) {
+    for (double v :
+         {spec.amplitude, spec.frequency, spec.speed, spec.ramp_time, spec.duration, spec.dt, spec.sample_every,
+          b.width, o.vtk_every.value_or(0.0), o.dump_every.value_or(0.0), static_cast<double>(b.intruder),
+          static_cast<double>(b.particles.size()), static_cast<double>(snapshots)}) {
         f += ' ';
         f += talus::io::format_number(v);
     }
@@ -144,7 +155,9 @@ inline std::vector<std::uint64_t> snapshot_steps(const intruder::run_settings& d
     const std::uint64_t steps = drive.steps(), every = drive.sample_steps();
     for (int k = 0; k < count; ++k) {
         const double fraction = count == 1 ? 0.0 : static_cast<double>(k) / (count - 1);
-        std::uint64_t step = static_cast<std::uint64_t>(std::llround(fraction * static_cast<double>(steps) / static_cast<double>(every))) * every;
+        std::uint64_t step = static_cast<std::uint64_t>(
+                                 std::llround(fraction * static_cast<double>(steps) / static_cast<double>(every))) *
+                             every;
         if (step > steps || k == count - 1) step = steps;
         if (out.empty() || step > out.back()) out.push_back(step);
     }
@@ -153,8 +166,9 @@ inline std::vector<std::uint64_t> snapshot_steps(const intruder::run_settings& d
 
 /// Writes OUT/snapshots/snapshot_KK.csv: the discs around the intruder's path `reach` (the range of
 /// x(t) - x(0)).
-inline void write_snapshot(const fs::path& out, const intruder::bed& b, const intruder::constants& ph, std::pair<double, double> reach,
-                           const talus::particle_set<talus::space2>& p, std::size_t k) {
+inline void write_snapshot(const fs::path& out, const intruder::bed& b, const intruder::constants& ph,
+                           std::pair<double, double> reach, const talus::particle_set<talus::space2>& p,
+                           std::size_t k) {
     const double d = ph.mean_diameter, R = b.particles.radius[b.intruder];
     const auto [lo, hi] = reach;
     const double x0 = b.particles.position[b.intruder].x(), y0 = b.particles.position[b.intruder].y();
@@ -163,8 +177,9 @@ inline void write_snapshot(const fs::path& out, const intruder::bed& b, const in
     for (std::size_t i = 0; i < p.size(); ++i) {
         const auto& x = p.position[i];
         if (x.x() < window[0] || x.x() > window[1] || x.y() < window[2]) continue;
-        rows.push_back({static_cast<double>(p.id[i]), x.x(), x.y(), p.radius[i], p.material[i] == intruder::intruder_material ? 1.0 : 0.0,
-                        p.velocity[i].x(), p.velocity[i].y()});
+        rows.push_back({static_cast<double>(p.id[i]), x.x(), x.y(), p.radius[i],
+                        p.material[i] == intruder::intruder_material ? 1.0 : 0.0, p.velocity[i].x(),
+                        p.velocity[i].y()});
     }
     char name[48];
     std::snprintf(name, sizeof name, "snapshot_%02zu.csv", k);
@@ -176,9 +191,15 @@ inline void write_snapshot(const fs::path& out, const intruder::bed& b, const in
 /// completes), every sample step and at the last; with the stream's length for a checkpoint.
 class trajectory_recorder {
 public:
-    trajectory_recorder(std::vector<intruder::intruder_sample>& samples, fs::path file, std::size_t intruder, double y0, double width,
-                        double column, std::uint64_t every)
-        : samples_(samples), file_(std::move(file)), intruder_(intruder), y0_(y0), width_(width), column_(column), every_(every) {}
+    trajectory_recorder(std::vector<intruder::intruder_sample>& samples, fs::path file, std::size_t intruder, double y0,
+                        double width, double column, std::uint64_t every)
+        : samples_(samples),
+          file_(std::move(file)),
+          intruder_(intruder),
+          y0_(y0),
+          width_(width),
+          column_(column),
+          every_(every) {}
 
     talus::run::schedule when() const { return talus::run::schedule::every_n(every_); }
     template <class Simulation>
@@ -220,8 +241,8 @@ private:
 /// at the end; which were written is its checkpoint state.
 class snapshot_recorder {
 public:
-    snapshot_recorder(const fs::path& out, const intruder::bed& b, const intruder::constants& ph, std::pair<double, double> reach,
-                      std::vector<std::uint64_t> steps)
+    snapshot_recorder(const fs::path& out, const intruder::bed& b, const intruder::constants& ph,
+                      std::pair<double, double> reach, std::vector<std::uint64_t> steps)
         : out_(out), bed_(b), physics_(ph), reach_(reach), steps_(std::move(steps)) {}
 
     talus::run::schedule when() const { return talus::run::schedule::at_steps(steps_); }
@@ -236,7 +257,8 @@ public:
         if (index_.empty()) return;
         std::string index = "k,t,step\n";  // k and step as integers
         for (const auto& r : index_)
-            index += std::to_string(std::llround(r[0])) + "," + talus::io::format_number(r[1]) + "," + std::to_string(std::llround(r[2])) + "\n";
+            index += std::to_string(std::llround(r[0])) + "," + talus::io::format_number(r[1]) + "," +
+                     std::to_string(std::llround(r[2])) + "\n";
         talus::io::write_file_atomically(out_ / "snapshots" / "index.csv", index);
     }
     void save(talus::io::checkpoint_extra& x) const {
@@ -268,8 +290,9 @@ private:
 /// order at a step. Returns the result; throws talus::simulation_failure after writing
 /// OUT/last_good.checkpoint and OUT/last_good.vtp.
 template <intruder::intruder_system Simulation>
-intruder::run_result run(const intruder::constants& ph, const intruder::bed& b, const intruder::run_settings& spec, const options& o, const fs::path& out,
-                   int snapshots, double surface_column, const std::function<void(double, std::uint64_t, std::uint64_t)>& progress) {
+intruder::run_result run(const intruder::constants& ph, const intruder::bed& b, const intruder::run_settings& spec,
+                         const options& o, const fs::path& out, int snapshots, double surface_column,
+                         const std::function<void(double, std::uint64_t, std::uint64_t)>& progress) {
     using profile = intruder::motion_profile_t<Simulation>;
     using motion = intruder::intruder_motion<profile>;
     ph.validate();
@@ -282,7 +305,8 @@ intruder::run_result run(const intruder::constants& ph, const intruder::bed& b, 
     const std::uint64_t steps = spec.steps();
     const auto steps_of = [&](const std::optional<double>& every) -> std::uint64_t {
         const double seconds = every.value_or(0.0);
-        return seconds > 0.0 ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(seconds / spec.dt))) : 0;
+        return seconds > 0.0 ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(seconds / spec.dt)))
+                             : 0;
     };
     const std::uint64_t checkpoint_every = o.checkpoint ? steps_of(o.checkpoint_every) : 0;
     const std::uint64_t vtk_every = steps_of(o.vtk_every), dump_every = steps_of(o.dump_every);
@@ -290,12 +314,14 @@ intruder::run_result run(const intruder::constants& ph, const intruder::bed& b, 
 
     // Material slots -> LAMMPS types; the dump's box: the container up to twice the bed's top.
     double top = 0.0;
-    for (std::size_t i = 0; i < b.particles.size(); ++i) top = std::max(top, b.particles.position[i].y() + b.particles.radius[i]);
-    const std::array<double, 3> lower{0.0, 0.0, -0.5 * ph.mean_diameter}, upper{b.width, 2.0 * top, 0.5 * ph.mean_diameter};
+    for (std::size_t i = 0; i < b.particles.size(); ++i)
+        top = std::max(top, b.particles.position[i].y() + b.particles.radius[i]);
+    const std::array<double, 3> lower{0.0, 0.0, -0.5 * ph.mean_diameter},
+        upper{b.width, 2.0 * top, 0.5 * ph.mean_diameter};
 
     intruder::run_result result;
-    trajectory_recorder trajectory(result.samples, out / "trajectory.csv", k, b.particles.position[k].y(), b.width, surface_column * ph.mean_diameter,
-                                   spec.sample_steps());
+    trajectory_recorder trajectory(result.samples, out / "trajectory.csv", k, b.particles.position[k].y(), b.width,
+                                   surface_column * ph.mean_diameter, spec.sample_steps());
     snapshot_recorder snapshot(out, b, ph, reach, snapshot_steps(spec, snapshots));
     // Without --vtk-every or --dump-every (0 steps) these two write nothing; their records are empty.
     talus::run::vtk_series_observer vtk(out, vtk_every, "particles", talus::io::vtk_options{}, "intruder.vtk_times");
@@ -326,16 +352,19 @@ intruder::run_result run(const intruder::constants& ph, const intruder::bed& b, 
         try {
             const talus::io::checkpoint_extra extra = talus::io::load_checkpoint(sim, *o.resume);
             if (extra.get_string("intruder.fingerprint") != print)
-                throw talus::invalid_parameter(o.resume->string(), "checkpoint of another run (saved: " + extra.get_string("intruder.fingerprint") +
-                                                                       "; this run: " + print + "): give the flags and the bed of the interrupted run");
+                throw talus::invalid_parameter(
+                    o.resume->string(),
+                    "checkpoint of another run (saved: " + extra.get_string("intruder.fingerprint") +
+                        "; this run: " + print + "): give the flags and the bed of the interrupted run");
             // The streamed outputs continue in the interrupted run's --out.
             for (const char* name : {"trajectory.csv", "particles.dump"}) {
                 if (std::string(name) == "particles.dump" && !dump_every) continue;
                 const fs::path partial = (out / name).string() + ".partial";
                 std::error_code ec;
                 if (!fs::is_regular_file(partial, ec))
-                    throw talus::invalid_parameter(o.resume->string(), "the interrupted run's partial output '" + partial.string() +
-                                                                           "' is missing: give the --out of the interrupted run");
+                    throw talus::invalid_parameter(o.resume->string(),
+                                                   "the interrupted run's partial output '" + partial.string() +
+                                                       "' is missing: give the --out of the interrupted run");
             }
             talus::run::load_observers(extra, trajectory, snapshot, vtk, dump);
         } catch (const talus::invalid_parameter& e) {
@@ -349,13 +378,14 @@ intruder::run_result run(const intruder::constants& ph, const intruder::bed& b, 
         report = talus::run::run_to(sim, steps, plan, trajectory, snapshot, vtk, dump, last_good);
     } catch (const talus::run::stopped& e) {
         throw talus_programs::interrupted(talus_programs::pending_signal(), o.checkpoint->string(),
-                                          "at t = " + talus::format_rounded(e.time) + " s (step " + std::to_string(e.steps) + " of " +
-                                              std::to_string(steps) + ")");
+                                          "at t = " + talus::format_rounded(e.time) + " s (step " +
+                                              std::to_string(e.steps) + " of " + std::to_string(steps) + ")");
     } catch (const talus::simulation_failure& e) {
         if (!last_good.written()) throw;
-        throw talus::simulation_failure(std::string(e.what()) + "; the last good state (step " + std::to_string(last_good.step()) +
-                                        ", t = " + talus::io::format_number(last_good.time()) + " s) is in " + c.failure_file.string() +
-                                        " and " + last_good.file().string());
+        throw talus::simulation_failure(std::string(e.what()) + "; the last good state (step " +
+                                        std::to_string(last_good.step()) +
+                                        ", t = " + talus::io::format_number(last_good.time()) + " s) is in " +
+                                        c.failure_file.string() + " and " + last_good.file().string());
     }
 
     result.steps = steps;
@@ -364,7 +394,8 @@ intruder::run_result run(const intruder::constants& ph, const intruder::bed& b, 
     result.particle_steps_per_second = result.steps_per_second * static_cast<double>(sim.particles().size());
     result.stroke_lower = b.particles.position[k].x() + reach.first;
     result.stroke_upper = b.particles.position[k].x() + reach.second;
-    result.analysis = intruder::analyse_rise<profile>(result.samples, spec, b.particles.radius[k] + ph.mean_diameter, spec.settled_rate * ph.mean_diameter);
+    result.analysis = intruder::analyse_rise<profile>(result.samples, spec, b.particles.radius[k] + ph.mean_diameter,
+                                                      spec.settled_rate * ph.mean_diameter);
     return result;
 }
 

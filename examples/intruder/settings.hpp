@@ -77,7 +77,8 @@ void print_config(std::ostream& o, const settings& s) {
       << "gravity=" << n(s.physics.gravity) << "\n"
       << "rest_energy=" << n(s.bed.rest_energy) << "\n"
       << "integrator=" << s.integrator << "\n"
-      << "checkpoint=" << (s.robust.checkpoint ? s.robust.checkpoint->string() : (s.out / "run.checkpoint").string()) << "\n"
+      << "checkpoint=" << (s.robust.checkpoint ? s.robust.checkpoint->string() : (s.out / "run.checkpoint").string())
+      << "\n"
       << "resume=" << (s.robust.resume ? s.robust.resume->string() : std::string()) << "\n";
 }
 

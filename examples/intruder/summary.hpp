@@ -22,18 +22,27 @@
 namespace intruder_app {
 
 inline nlohmann::json physics_json(const intruder::constants& ph) {
-    return {{"mean_diameter", ph.mean_diameter},       {"diameter_range", {ph.mean_diameter * (1 - ph.diameter_spread), ph.mean_diameter * (1 + ph.diameter_spread)}},
-            {"bed_density", ph.bed_density},           {"intruder_diameter", ph.intruder_diameter},
-            {"intruder_density", ph.intruder_density}, {"intruder_mass", ph.intruder_mass()},
-            {"bed_disc_mass_mean_diameter", ph.body.mass(0.5 * ph.mean_diameter, ph.bed_density)},
-            {"young_modulus", ph.young_modulus},       {"poisson_ratio", ph.poisson_ratio},
-            {"damping_time", ph.damping_time},         {"tangential_damping", ph.tangential_damping},
-            {"friction_bed", ph.friction_bed},         {"friction_intruder", ph.friction_intruder},
-            {"friction_wall", ph.friction_wall},       {"gravity", ph.gravity},
-            {"intruder_inertia", "2/5 M R^2 (sphere), rotation free"}};
+    return {
+        {"mean_diameter", ph.mean_diameter},
+        {"diameter_range", {ph.mean_diameter * (1 - ph.diameter_spread), ph.mean_diameter * (1 + ph.diameter_spread)}},
+        {"bed_density", ph.bed_density},
+        {"intruder_diameter", ph.intruder_diameter},
+        {"intruder_density", ph.intruder_density},
+        {"intruder_mass", ph.intruder_mass()},
+        {"bed_disc_mass_mean_diameter", ph.body.mass(0.5 * ph.mean_diameter, ph.bed_density)},
+        {"young_modulus", ph.young_modulus},
+        {"poisson_ratio", ph.poisson_ratio},
+        {"damping_time", ph.damping_time},
+        {"tangential_damping", ph.tangential_damping},
+        {"friction_bed", ph.friction_bed},
+        {"friction_intruder", ph.friction_intruder},
+        {"friction_wall", ph.friction_wall},
+        {"gravity", ph.gravity},
+        {"intruder_inertia", "2/5 M R^2 (sphere), rotation free"}};
 }
 
-inline nlohmann::json bed_json(const intruder::bed_metrics& m, const intruder::constants& ph, const bed_origin& origin) {
+inline nlohmann::json bed_json(const intruder::bed_metrics& m, const intruder::constants& ph,
+                               const bed_origin& origin) {
     const double d = ph.mean_diameter;
     nlohmann::json j{{"source", origin.source},
                      {"file", origin.file.string()},
@@ -51,9 +60,9 @@ inline nlohmann::json bed_json(const intruder::bed_metrics& m, const intruder::c
                      {"packing_fraction", m.packing_fraction}};
     if (origin.preparation) {
         const auto& r = *origin.preparation;
-        j["preparation"] = {{"wall_time", r.wall_seconds}, {"simulated_time", r.settle_time}, {"steps", r.settle_steps},
-                            {"placement_attempts", r.placement_attempts}, {"moved_discs", r.moved_discs},
-                            {"depth_errors", r.depth_errors}};
+        j["preparation"] = {{"wall_time", r.wall_seconds},  {"simulated_time", r.settle_time},
+                            {"steps", r.settle_steps},      {"placement_attempts", r.placement_attempts},
+                            {"moved_discs", r.moved_discs}, {"depth_errors", r.depth_errors}};
     }
     return j;
 }

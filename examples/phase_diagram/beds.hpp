@@ -20,7 +20,8 @@ using talus::io::format_number;
 
 /// The bed file of ensemble member `seed` (prepared by rank 0 when missing or stale).
 inline fs::path bed_path(const settings& s, int seed) {
-    if (s.bed_file) return s.resize_diameter ? s.out / "bed-resized.data" : s.resettle ? s.out / "bed-resettled.data" : *s.bed_file;
+    if (s.bed_file)
+        return s.resize_diameter ? s.out / "bed-resized.data" : s.resettle ? s.out / "bed-resettled.data" : *s.bed_file;
     const std::uint64_t bed_seed = s.bed.seed + (s.ensemble == "beds" ? static_cast<std::uint64_t>(seed) : 0u);
     return s.out / ("bed-seed" + std::to_string(bed_seed) + ".data");
 }
@@ -45,8 +46,8 @@ inline intruder::settle_observer settle_progress_lines(const settings& s, bool q
         const auto now = std::chrono::steady_clock::now();
         if (std::chrono::duration<double>(now - last).count() < s.progress_every) return;
         last = now;
-        std::cerr << talus_programs::settle_text("phase_diagram", p.stage, p.time, p.kinetic_energy_per_particle, p.target,
-                                                 std::chrono::duration<double>(now - start).count())
+        std::cerr << talus_programs::settle_text("phase_diagram", p.stage, p.time, p.kinetic_energy_per_particle,
+                                                 p.target, std::chrono::duration<double>(now - start).count())
                   << '\n';
     };
 }
@@ -64,15 +65,17 @@ inline void resize_bed(const settings& s, bool quiet) {
                               " D=" + format_number(*s.resize_diameter);
     if (first_line(path) == title) return;
     intruder::bed source = load_given_bed(*s.bed_file);
-    if (!quiet) std::cerr << "phase_diagram: resizing the intruder of " << s.bed_file->string() << " to D = "
-                          << format_number(*s.resize_diameter) << " m -> " << path.string() << "\n";
+    if (!quiet)
+        std::cerr << "phase_diagram: resizing the intruder of " << s.bed_file->string()
+                  << " to D = " << format_number(*s.resize_diameter) << " m -> " << path.string() << "\n";
     const Eigen::Vector2d before = source.particles.position[source.intruder];
-    auto [b, report] =
-        intruder::resize_intruder<simulation_type>(s.physics, source, 0.5 * *s.resize_diameter, s.bed, settle_progress_lines(s, quiet));
+    auto [b, report] = intruder::resize_intruder<simulation_type>(s.physics, source, 0.5 * *s.resize_diameter, s.bed,
+                                                                  settle_progress_lines(s, quiet));
     if (!quiet)
         std::cerr << "phase_diagram: resized in " << format_number(report.wall_seconds) << " s: " << report.moved_discs
                   << " discs removed, the intruder moved " << format_number(intruder_moved_d(b, before, s))
-                  << " d while settling, depth " << format_number(report.metrics.depth / s.physics.mean_diameter) << " d\n";
+                  << " d while settling, depth " << format_number(report.metrics.depth / s.physics.mean_diameter)
+                  << " d\n";
     intruder::save_bed(path, b, title);
 }
 
@@ -81,10 +84,13 @@ inline void resize_bed(const settings& s, bool quiet) {
 inline void resettle_bed(const settings& s, bool quiet) {
     const fs::path path = bed_path(s, 0);
     const std::string title = "talus phase_diagram resettled bed source=" + fingerprint(file_text(*s.bed_file)) +
-                              " mass_factor=" + format_number(s.mass_factor) + " disc_masses=" + (s.disc_masses ? "1" : "0");
+                              " mass_factor=" + format_number(s.mass_factor) +
+                              " disc_masses=" + (s.disc_masses ? "1" : "0");
     if (first_line(path) == title) return;
     intruder::bed b = load_given_bed(*s.bed_file);
-    if (!quiet) std::cerr << "phase_diagram: settling " << s.bed_file->string() << " again with the runs' bodies -> " << path.string() << "\n";
+    if (!quiet)
+        std::cerr << "phase_diagram: settling " << s.bed_file->string() << " again with the runs' bodies -> "
+                  << path.string() << "\n";
     const Eigen::Vector2d before = b.particles.position[b.intruder];
     change_masses(b, s);
     const auto report = intruder::resettle<simulation_type>(s.physics, b, s.bed, settle_progress_lines(s, quiet));
@@ -103,9 +109,10 @@ inline void prepare_bed(const settings& s, int member, bool quiet) {
     const std::string title = bed_title(s, spec.seed);
     if (first_line(path) == title) return;
     if (!quiet) std::cerr << "phase_diagram: preparing " << path.string() << " (" << spec.particles << " discs)\n";
-    auto [b, report] = s.bed.paper_law_throughout  // Gear is unstable at the paper's gamma_t and the pour's step
-                           ? intruder::prepare_bed<implicit_simulation_type>(s.physics, spec, settle_progress_lines(s, quiet))
-                           : intruder::prepare_bed<simulation_type>(s.physics, spec, settle_progress_lines(s, quiet));
+    auto [b, report] =
+        s.bed.paper_law_throughout  // Gear is unstable at the paper's gamma_t and the pour's step
+            ? intruder::prepare_bed<implicit_simulation_type>(s.physics, spec, settle_progress_lines(s, quiet))
+            : intruder::prepare_bed<simulation_type>(s.physics, spec, settle_progress_lines(s, quiet));
     if (!quiet)
         std::cerr << "phase_diagram: bed ready in " << format_number(report.wall_seconds) << " s: height "
                   << format_number(report.metrics.bed_height / s.physics.mean_diameter) << " d, depth "

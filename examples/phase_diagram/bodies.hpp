@@ -28,7 +28,9 @@ inline intruder::bed load_given_bed(const fs::path& path) {
 }
 
 /// --disc-masses: the disc thickness 2d/3, so that a disc of the mean diameter d keeps its mass.
-inline double disc_thickness(const intruder::constants& ph) { return 2.0 / 3.0 * ph.mean_diameter; }
+inline double disc_thickness(const intruder::constants& ph) {
+    return 2.0 / 3.0 * ph.mean_diameter;
+}
 
 /// The runs' masses put into a bed settled with the paper's: the mass factor and the disc bodies
 /// (what --resettle settles).

@@ -10,7 +10,9 @@
 namespace phase_diagram {
 
 /// FNV-1a of a text, as 16 hex digits.
-inline std::string fingerprint(const std::string& text) { return talus::hex16(talus::fnv1a64(text)); }
+inline std::string fingerprint(const std::string& text) {
+    return talus::hex16(talus::fnv1a64(text));
+}
 
 inline std::string file_text(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);

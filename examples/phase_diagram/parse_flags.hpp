@@ -59,7 +59,8 @@ inline void check_sweep_numbers(settings& s, const flag_inputs& in) {
     s.amplitudes = parse_list("--amplitudes", in.amplitudes, false);
     s.frequencies = parse_list("--frequencies", in.frequencies, true);
     talus::require_integer_in_range("--seeds", s.seeds, 1, 10000);
-    if (s.ensemble != "kick" && s.ensemble != "beds") throw usage_error("--ensemble: must be kick or beds, got '" + s.ensemble + "'");
+    if (s.ensemble != "kick" && s.ensemble != "beds")
+        throw usage_error("--ensemble: must be kick or beds, got '" + s.ensemble + "'");
     talus::require_non_negative("--kick", s.kick);
     talus::require_positive("--mass-factor", s.mass_factor);
     talus::require_integer_in_range("--threads", s.threads, 1, 1024);
@@ -82,8 +83,8 @@ inline void check_sweep_numbers(settings& s, const flag_inputs& in) {
 /// --bed and what may go with it: the preparation's flags may not, the bodies' flags need it.
 inline void check_given_bed(settings& s, const flag_inputs& in) {
     if (given(in.bed)) {
-        for (const auto* o : {in.particles_option, in.width_option, in.depth_option, in.intruder_x_option, in.bed_seed_option,
-                              in.depth_tolerance, in.relaxation, in.settle_time})
+        for (const auto* o : {in.particles_option, in.width_option, in.depth_option, in.intruder_x_option,
+                              in.bed_seed_option, in.depth_tolerance, in.relaxation, in.settle_time})
             if (given(o)) throw usage_error(o->get_name() + ": the bed file fixes the bed; drop it or --bed");
         if (given(in.intruder_diameter))
             throw usage_error("--intruder-diameter: the bed file fixes the intruder; --resize-intruder resizes it");
@@ -98,7 +99,8 @@ inline void check_given_bed(settings& s, const flag_inputs& in) {
             throw usage_error("--bed: cannot read '" + in.bed_file + "'");
     }
     if (given(in.resize) && !given(in.bed))
-        throw usage_error("--resize-intruder: resizes the intruder of a --bed (a prepared bed takes --intruder-diameter)");
+        throw usage_error(
+            "--resize-intruder: resizes the intruder of a --bed (a prepared bed takes --intruder-diameter)");
     for (const auto* o : {in.resettle, in.disc_masses}) {
         if (given(o) && !given(in.bed)) throw usage_error(o->get_name() + ": changes the bodies of a --bed");
         if (given(o) && given(in.resize))
@@ -117,7 +119,8 @@ inline void set_prepared_bed(settings& s, const flag_inputs& in) {
     s.bed.paper_law_throughout = in.bed_relaxation == "paper";
     if (given(in.settle_time)) {
         talus::require_positive("--bed-settle-time", in.bed_settle_time);
-        if (!s.bed.paper_law_throughout) throw usage_error("--bed-settle-time: times the relaxation of --bed-relaxation paper");
+        if (!s.bed.paper_law_throughout)
+            throw usage_error("--bed-settle-time: times the relaxation of --bed-relaxation paper");
         s.bed.friction_settle_time = in.bed_settle_time;
     }
     if (!talus::io::parse_integer(in.bed_seed, s.bed.seed))
@@ -134,13 +137,15 @@ inline void check_time_step_of_sweep(settings& s, const flag_inputs& in) {
     for (double a : s.amplitudes) largest_amplitude = std::max(largest_amplitude, std::abs(a));
     intruder::bed checked = s.bed_file ? load_given_bed(*s.bed_file) : talus_programs::planned_bed(s.physics, s.bed);
     change_bodies(checked, s);  // as the runs have them: a lighter intruder has shorter contacts
-    if (s.integrator == "verlet-implicit" && !given(in.dt)) s.drive.dt = talus_programs::implicit_friction_dt(largest_amplitude);
-    s.time_step_notes =
-        s.contact == "lammps-granular"
-            ? talus_programs::check_time_step<lammps_law_simulation_type>(s.physics, checked, s.drive.dt, largest_amplitude, s.force)
-        : s.integrator == "verlet-implicit"
-            ? talus_programs::check_time_step<implicit_simulation_type>(s.physics, checked, s.drive.dt, largest_amplitude, s.force)
-            : talus_programs::check_time_step<simulation_type>(s.physics, checked, s.drive.dt, largest_amplitude, s.force);
+    if (s.integrator == "verlet-implicit" && !given(in.dt))
+        s.drive.dt = talus_programs::implicit_friction_dt(largest_amplitude);
+    s.time_step_notes = s.contact == "lammps-granular" ? talus_programs::check_time_step<lammps_law_simulation_type>(
+                                                             s.physics, checked, s.drive.dt, largest_amplitude, s.force)
+                        : s.integrator == "verlet-implicit"
+                            ? talus_programs::check_time_step<implicit_simulation_type>(s.physics, checked, s.drive.dt,
+                                                                                        largest_amplitude, s.force)
+                            : talus_programs::check_time_step<simulation_type>(s.physics, checked, s.drive.dt,
+                                                                               largest_amplitude, s.force);
 }
 
 /// Every drive the sweep runs must be one the step resolves, and a checkpoint at least a step apart.
@@ -155,8 +160,9 @@ inline void check_drives(const settings& s) {
         }
     }
     if (s.checkpoint_every > 0.0 && s.checkpoint_every < s.drive.dt)
-        throw usage_error("--checkpoint-every: " + talus::io::format_number(s.checkpoint_every) + " s is shorter than --dt (" +
-                          talus::io::format_number(s.drive.dt) + " s): give at least --dt, or 0 for no checkpoints");
+        throw usage_error("--checkpoint-every: " + talus::io::format_number(s.checkpoint_every) +
+                          " s is shorter than --dt (" + talus::io::format_number(s.drive.dt) +
+                          " s): give at least --dt, or 0 for no checkpoints");
 }
 
 /// The library's checks (talus::invalid_parameter) with the parameter spelled as its flag, so
@@ -186,10 +192,11 @@ inline settings check_flags(settings s, const flag_inputs& in) {
 /// The settings, or std::nullopt after --help or --version (printed).
 inline std::optional<settings> parse(int argc, char** argv) {
     settings s;
-    CLI::App app{"Sweep of the oscillating intruder over amplitudes A and frequencies f (the seed paper's phase "
-                 "diagram): one settled bed, many runs, resumable; writes DIR/results.csv and each run's trajectory. "
-                 "--theory prints the cavity model's f_c, A_min, g_c instead.",
-                 "phase_diagram"};
+    CLI::App app{
+        "Sweep of the oscillating intruder over amplitudes A and frequencies f (the seed paper's phase "
+        "diagram): one settled bed, many runs, resumable; writes DIR/results.csv and each run's trajectory. "
+        "--theory prints the cavity model's f_c, A_min, g_c instead.",
+        "phase_diagram"};
     flag_inputs in;
     add_flags(app, s, in);
     try {

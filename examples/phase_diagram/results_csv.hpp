@@ -22,10 +22,11 @@ namespace phase_diagram {
 
 /// The columns of results.csv (deterministic: no wall times; those are in timings.csv).
 inline const std::vector<std::string>& result_columns() {
-    static const std::vector<std::string> c{"amplitude", "frequency", "seed", "initial_rise_rate", "final_rise", "status",
-                                            "A_omega", "initial_rise_rate_fit", "final_rate", "max_rise", "min_rise",
-                                            "surface_time", "initial_depth", "final_depth", "particles", "dt", "duration",
-                                            "steps", "run"};
+    static const std::vector<std::string> c{"amplitude",     "frequency",   "seed",      "initial_rise_rate",
+                                            "final_rise",    "status",      "A_omega",   "initial_rise_rate_fit",
+                                            "final_rate",    "max_rise",    "min_rise",  "surface_time",
+                                            "initial_depth", "final_depth", "particles", "dt",
+                                            "duration",      "steps",       "run"};
     return c;
 }
 
@@ -73,9 +74,9 @@ struct ensemble_member_values {
         const auto [rm, rs] = mean_and_std(rates);
         const auto [fm, fsd] = mean_and_std(rises);
         std::ostringstream row;
-        row << format_number(pt.amplitude) << ',' << format_number(pt.frequency) << ',' << format_number(a_omega(pt)) << ','
-            << rates.size() << ',' << format_number(rm) << ',' << format_number(rs) << ',' << format_number(fm) << ','
-            << format_number(fsd) << "\n";
+        row << format_number(pt.amplitude) << ',' << format_number(pt.frequency) << ',' << format_number(a_omega(pt))
+            << ',' << rates.size() << ',' << format_number(rm) << ',' << format_number(rs) << ',' << format_number(fm)
+            << ',' << format_number(fsd) << "\n";
         rates.clear(), rises.clear();
         return row.str();
     }
@@ -84,11 +85,12 @@ struct ensemble_member_values {
 /// results.csv, timings.csv and ensemble.csv (mean and sample standard deviation over seeds).
 /// `allow_pending`: a run without a finished summary gets a row with status `pending` and NaNs.
 /// Returns the number of pending runs.
-inline std::size_t assemble(const settings& s, const std::vector<run_point>& points, const std::vector<std::string>& keys,
-                            bool allow_pending = false) {
+inline std::size_t assemble(const settings& s, const std::vector<run_point>& points,
+                            const std::vector<std::string>& keys, bool allow_pending = false) {
     std::string results, timings = "run,wall_time,steps,particle_steps_per_s\n",
-                         ensemble = "amplitude,frequency,A_omega,runs,initial_rise_rate_mean,initial_rise_rate_std,"
-                                    "final_rise_mean,final_rise_std\n";
+                         ensemble =
+                             "amplitude,frequency,A_omega,runs,initial_rise_rate_mean,initial_rise_rate_std,"
+                             "final_rise_mean,final_rise_std\n";
     for (const auto& c : result_columns()) results += (results.empty() ? "" : ",") + c;
     results += "\n";
     ensemble_member_values members;

@@ -37,13 +37,15 @@ public:
                 if (!written) throw std::runtime_error("cannot write " + path.string());
                 return run_lock(path);
             }
-            if (errno != EEXIST) throw std::runtime_error("cannot create " + path.string() + ": " + std::strerror(errno));
+            if (errno != EEXIST)
+                throw std::runtime_error("cannot create " + path.string() + ": " + std::strerror(errno));
             std::ifstream in(path);
             long long pid = 0;
             std::string host;
             in >> pid >> host;
             holder = std::to_string(pid) + " " + host;
-            const bool gone = pid > 0 && host == host_name() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+            const bool gone =
+                pid > 0 && host == host_name() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
             if (!gone) return std::nullopt;  // alive, on another host, or being written right now
             std::error_code ec;
             std::filesystem::remove(path, ec);

@@ -50,7 +50,8 @@ struct run_progress {
         if (!started) {
             started = true;
             if (step > 0 && !s.quiet)
-                std::fprintf(stderr, "phase_diagram: %s continues from its checkpoint at t = %.6g s\n", pt.id.c_str(), t);
+                std::fprintf(stderr, "phase_diagram: %s continues from its checkpoint at t = %.6g s\n", pt.id.c_str(),
+                             t);
         }
         const auto now = std::chrono::steady_clock::now();
         if (s.quiet || std::chrono::duration<double>(now - last).count() < s.progress_every) return;
@@ -66,12 +67,16 @@ inline intruder::run_result drive_run(const settings& s, const run_point& pt, co
                                       const intruder::run_settings& spec, const fs::path& dir, const std::string& key) {
     intruder::run_checkpoint checkpoint;
     if (s.checkpoint_every > 0.0)
-        checkpoint = {dir / "run.checkpoint", s.checkpoint_every, key, [] { return talus_programs::pending_signal() != 0; }};
+        checkpoint = {dir / "run.checkpoint", s.checkpoint_every, key,
+                      [] { return talus_programs::pending_signal() != 0; }};
     return s.contact == "lammps-granular"
-               ? intruder::run_experiment<lammps_law_simulation_type>(s.physics, b, spec, run_progress{s, pt}, s.bed.surface_column, checkpoint)
+               ? intruder::run_experiment<lammps_law_simulation_type>(s.physics, b, spec, run_progress{s, pt},
+                                                                      s.bed.surface_column, checkpoint)
            : s.integrator == "verlet-implicit"
-               ? intruder::run_experiment<implicit_simulation_type>(s.physics, b, spec, run_progress{s, pt}, s.bed.surface_column, checkpoint)
-               : intruder::run_experiment<simulation_type>(s.physics, b, spec, run_progress{s, pt}, s.bed.surface_column, checkpoint);
+               ? intruder::run_experiment<implicit_simulation_type>(s.physics, b, spec, run_progress{s, pt},
+                                                                    s.bed.surface_column, checkpoint)
+               : intruder::run_experiment<simulation_type>(s.physics, b, spec, run_progress{s, pt},
+                                                           s.bed.surface_column, checkpoint);
 }
 
 inline void write_trajectory(const fs::path& file, const intruder::run_result& r) {
@@ -107,13 +112,20 @@ inline void mark_not_run(nlohmann::json& j, const char* status, const char* note
 }
 
 /// One run: perturb, drive, write trajectory.csv then summary.json (the completion mark), atomically.
-inline nlohmann::json do_run(const settings& s, const run_point& pt, const intruder::bed& base, const std::string& key, double column) {
+inline nlohmann::json do_run(const settings& s, const run_point& pt, const intruder::bed& base, const std::string& key,
+                             double column) {
     const fs::path dir = s.out / "runs" / pt.id;  // made by the caller, which holds its run.lock
     intruder::run_settings spec = s.drive;
     spec.amplitude = pt.amplitude;
     spec.frequency = pt.frequency;
-    nlohmann::json j{{"key", key}, {"amplitude", pt.amplitude}, {"frequency", pt.frequency}, {"seed", pt.seed},
-                     {"A_omega", a_omega(pt)}, {"dt", spec.dt}, {"duration", spec.duration}, {"run", pt.id},
+    nlohmann::json j{{"key", key},
+                     {"amplitude", pt.amplitude},
+                     {"frequency", pt.frequency},
+                     {"seed", pt.seed},
+                     {"A_omega", a_omega(pt)},
+                     {"dt", spec.dt},
+                     {"duration", spec.duration},
+                     {"run", pt.id},
                      {"integrator", s.integrator},
                      {"contact", s.contact}};
     if (s.drive.centred_strokes) j["centred_strokes"] = true;
@@ -131,7 +143,9 @@ inline nlohmann::json do_run(const settings& s, const run_point& pt, const intru
     perturb(b, pt.seed, s.kick);
     bodies_of_run(b, s);
     if (s.resettle || s.lock_rotation)
-        j["bodies"] = {{"resettled", s.resettle}, {"disc_masses", s.disc_masses}, {"lock_rotation", s.lock_rotation},
+        j["bodies"] = {{"resettled", s.resettle},
+                       {"disc_masses", s.disc_masses},
+                       {"lock_rotation", s.lock_rotation},
                        {"intruder_mass", b.particles.mass[b.intruder]}};
     try {
         const auto r = drive_run(s, pt, b, spec, dir, key);

@@ -21,7 +21,9 @@ inline std::optional<nlohmann::json> finished_run(const std::filesystem::path& s
     try {
         auto j = nlohmann::json::parse(in);
         // A failed run is redone by the next invocation (after a fix it may succeed).
-        if (j.value("key", std::string()) == key && (retry_failed == false || j.value("status", std::string()) != "failed")) return j;
+        if (j.value("key", std::string()) == key &&
+            (retry_failed == false || j.value("status", std::string()) != "failed"))
+            return j;
     } catch (const std::exception&) {
     }
     return std::nullopt;

@@ -33,7 +33,8 @@ struct rank_share {
 
 inline rank_share share_of_rank(const settings& s, const sweep_plan& plan, const ranks& world) {
     rank_share share;
-    for (std::size_t i = static_cast<std::size_t>(world.rank); i < plan.points.size(); i += static_cast<std::size_t>(world.size)) {
+    for (std::size_t i = static_cast<std::size_t>(world.rank); i < plan.points.size();
+         i += static_cast<std::size_t>(world.size)) {
         if (finished_run(s.out / "runs" / plan.points[i].id / "summary.json", plan.keys[i], true)) ++share.skipped;
         else share.todo.push_back(i);
     }
@@ -109,10 +110,13 @@ private:
 
     void report_done(std::size_t n, const run_point& pt, const nlohmann::json& j) {
         std::lock_guard lock(output_);
-        std::fprintf(stderr, "phase_diagram: rank %d [%zu/%zu] A = %s m/s, f = %s Hz, seed %d: %s, initial rise rate %s m/s (%.0f s, %.0f s elapsed)\n",
-                     world_.rank, n + 1, todo_.size(), format_number(pt.amplitude).c_str(), format_number(pt.frequency).c_str(),
-                     pt.seed, j.value("status", std::string()).c_str(), json_number(j, "initial_rise_rate").c_str(),
-                     j.value("wall_time", 0.0), std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
+        std::fprintf(
+            stderr,
+            "phase_diagram: rank %d [%zu/%zu] A = %s m/s, f = %s Hz, seed %d: %s, initial rise rate %s m/s (%.0f s, %.0f s elapsed)\n",
+            world_.rank, n + 1, todo_.size(), format_number(pt.amplitude).c_str(), format_number(pt.frequency).c_str(),
+            pt.seed, j.value("status", std::string()).c_str(), json_number(j, "initial_rise_rate").c_str(),
+            j.value("wall_time", 0.0),
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
     }
 
     const settings& s_;
@@ -131,8 +135,9 @@ inline int report_interruption(int signal_number, const std::vector<std::string>
     std::string list;
     for (const auto& r : stopped) list += (list.empty() ? "" : ", ") + r;
     std::cerr << "phase_diagram: interrupted by " << talus_programs::interrupted::signal_name(signal_number) << ": "
-              << (stopped.empty() ? std::string("no run was in flight")
-                                  : std::to_string(stopped.size()) + " run(s) in flight saved their checkpoints (" + list + ")")
+              << (stopped.empty()
+                      ? std::string("no run was in flight")
+                      : std::to_string(stopped.size()) + " run(s) in flight saved their checkpoints (" + list + ")")
               << "; run the same command to continue\n";
     return 128 + signal_number;
 }

@@ -19,8 +19,8 @@ struct settings {
     int seeds = 1;
     std::string integrator = "gear";  ///< gear or verlet-implicit
     std::string contact = "paper";    ///< paper or lammps-granular (the normal law)
-    std::string ensemble = "kick";  ///< kick: velocity kick on one bed; beds: one settled bed per seed
-    double kick = 0.01;             ///< [m/s]
+    std::string ensemble = "kick";    ///< kick: velocity kick on one bed; beds: one settled bed per seed
+    double kick = 0.01;               ///< [m/s]
     intruder::constants physics;
     intruder::bed_spec bed;
     intruder::run_settings drive;
@@ -36,8 +36,8 @@ struct settings {
     double checkpoint_every = 0.05;  ///< simulated seconds between a run's checkpoints; 0: none
     double progress_every = 60.0;    ///< wall seconds between a run's progress lines
     bool quiet = false;
-    bool force = false;                     ///< run a dt the time-step check refuses
-    bool collect = false;                   ///< run nothing: results.csv from the finished runs
+    bool force = false;                        ///< run a dt the time-step check refuses
+    bool collect = false;                      ///< run nothing: results.csv from the finished runs
     std::vector<std::string> time_step_notes;  ///< the time-step check's warnings (printed by rank 0)
     // --theory
     bool theory = false;
@@ -49,6 +49,8 @@ struct settings {
 };
 
 /// The number of beds: one per seed for the beds ensemble, else the one every seed perturbs.
-inline int bed_count(const settings& s) { return s.ensemble == "beds" ? s.seeds : 1; }
+inline int bed_count(const settings& s) {
+    return s.ensemble == "beds" ? s.seeds : 1;
+}
 
 }  // namespace phase_diagram

@@ -24,7 +24,9 @@ struct run_point {
 };
 
 /// The drive's acceleration amplitude A omega.
-inline double a_omega(const run_point& pt) { return pt.amplitude * 2.0 * std::numbers::pi * pt.frequency; }
+inline double a_omega(const run_point& pt) {
+    return pt.amplitude * 2.0 * std::numbers::pi * pt.frequency;
+}
 
 /// A number in a directory name: '-' spelled 'm'.
 inline std::string number_tag(double v) {
@@ -38,8 +40,7 @@ inline std::vector<run_point> make_points(const settings& s) {
     std::vector<run_point> points;
     for (double a : s.amplitudes)
         for (double f : s.frequencies)
-            for (int k = 0; k < s.seeds; ++k)
-            {
+            for (int k = 0; k < s.seeds; ++k) {
                 std::string id = "A";  // appended piecewise: g++ 12 warns (-Wrestrict) on "A" + string&&
                 id.append(number_tag(a)).append("_f").append(number_tag(f)).append("_s").append(std::to_string(k));
                 points.push_back({a, f, k, id});
@@ -59,8 +60,8 @@ inline std::string run_key(const settings& s, const std::string& bed_fingerprint
     if (s.drive.centred_strokes) o << " centred_strokes";
     for (double v : {s.kick, s.mass_factor, s.drive.duration, s.drive.dt, s.drive.sample_every, s.drive.initial_window,
                      s.drive.settled_rate, s.drive.wall_margin, s.physics.young_modulus, s.physics.poisson_ratio,
-                     s.physics.damping_time, s.physics.tangential_damping, s.physics.friction_bed, s.physics.friction_intruder,
-                     s.physics.friction_wall, s.physics.gravity})
+                     s.physics.damping_time, s.physics.tangential_damping, s.physics.friction_bed,
+                     s.physics.friction_intruder, s.physics.friction_wall, s.physics.gravity})
         o << ' ' << format_number(v);
     return fingerprint(o.str());
 }
@@ -85,8 +86,7 @@ inline sweep_plan make_plan(const settings& s) {
         plan.beds.push_back(load_given_bed(path));
         bed_prints.push_back(fingerprint(file_text(path)));
     }
-    for (const auto& pt : plan.points)
-        plan.keys.push_back(run_key(s, bed_prints[plan.bed_index(pt.seed)], pt.seed));
+    for (const auto& pt : plan.points) plan.keys.push_back(run_key(s, bed_prints[plan.bed_index(pt.seed)], pt.seed));
     return plan;
 }
 

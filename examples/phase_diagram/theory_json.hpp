@@ -48,8 +48,9 @@ inline std::vector<intruder::sweep_sample> read_sweep_samples(const fs::path& re
     while (std::getline(in, line)) {
         const std::vector<std::string> fields = csv_fields(line);
         double a = 0, freq = 0, rate = 0;
-        if (fields.size() > needed && talus::io::parse_number(fields[c_amp], a) && talus::io::parse_number(fields[c_freq], freq) &&
-            talus::io::parse_number(fields[c_rate], rate) && std::isfinite(a) && std::isfinite(freq) && std::isfinite(rate))
+        if (fields.size() > needed && talus::io::parse_number(fields[c_amp], a) &&
+            talus::io::parse_number(fields[c_freq], freq) && talus::io::parse_number(fields[c_rate], rate) &&
+            std::isfinite(a) && std::isfinite(freq) && std::isfinite(rate))
             samples.push_back({a, freq, rate});
     }
     return samples;
@@ -74,7 +75,8 @@ inline nlohmann::json by_amplitude_rows(const std::vector<intruder::amplitude_th
 }
 
 /// g_c pooled over all runs, and g_c and the rise frequency at each amplitude, into `j`.
-inline void add_sweep_estimates(nlohmann::json& j, const settings& s, const std::vector<intruder::sweep_sample>& samples) {
+inline void add_sweep_estimates(nlohmann::json& j, const settings& s,
+                                const std::vector<intruder::sweep_sample>& samples) {
     const auto& p = s.cavity;
     j["runs_with_a_rate"] = samples.size();
     j["sink_tolerance"] = s.sink_tolerance;
@@ -91,7 +93,8 @@ inline void add_sweep_estimates(nlohmann::json& j, const settings& s, const std:
         j["g_c_from_sweep"] = nullptr;
         j["g_c_from_sweep_note"] = e.what();
     }
-    j["g_c_by_amplitude"] = by_amplitude_rows(intruder::estimate_critical_acceleration_by_amplitude(samples, s.sink_tolerance), "g_c");
+    j["g_c_by_amplitude"] =
+        by_amplitude_rows(intruder::estimate_critical_acceleration_by_amplitude(samples, s.sink_tolerance), "g_c");
     j["rise_frequency_by_amplitude"] =
         by_amplitude_rows(intruder::estimate_rise_frequency_by_amplitude(samples, s.rise_tolerance), "f_rise");
 }

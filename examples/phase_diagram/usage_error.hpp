@@ -20,7 +20,8 @@ struct usage_error : std::runtime_error {
 /// is one of this program's own, already named as its flag less the dashes.
 inline usage_error flag_error(const talus::invalid_parameter& e, bool theory = false) {
     const std::string flag =
-        theory ? talus_programs::flag_for(e.parameter(), talus_programs::cavity_parameter_flags).value_or("--theory-" + e.parameter())
+        theory ? talus_programs::flag_for(e.parameter(), talus_programs::cavity_parameter_flags)
+                     .value_or("--theory-" + e.parameter())
                : talus_programs::flag_for(e.parameter()).value_or(talus_programs::flag_spelling(e.parameter()));
     return usage_error(flag + std::string(e.what()).substr(e.parameter().size()));
 }

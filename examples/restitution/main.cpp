@@ -13,12 +13,12 @@
 #include <talus/contact/model.hpp>
 #include <talus/contact/viscous_coulomb.hpp>
 #include <talus/drive/drivers.hpp>
-#include <talus/integrate/gear.hpp>
 #include <talus/engine/simulation.hpp>
+#include <talus/integrate/gear.hpp>
 #include <talus/theory/hertz.hpp>
 
-#include "../common/command_line.hpp"  // one-line refusals
 #include <CLI/CLI.hpp>
+#include "../common/command_line.hpp"  // one-line refusals
 
 #include <algorithm>
 #include <cmath>
@@ -45,7 +45,9 @@ struct setup {
 /// dt = (elastic Hertz contact time) / steps_per_contact: 2000 puts Gear's error in e near 1e-7.
 constexpr double steps_per_contact = 2000.0;
 
-talus::material material_of(const setup& s) { return {"particle", s.young_modulus, s.poisson, s.density}; }
+talus::material material_of(const setup& s) {
+    return {"particle", s.young_modulus, s.poisson, s.density};
+}
 
 /// The head-on contact the simulation will see (sphere masses, the paper's choice).
 talus::theory::head_on_contact contact_of(const setup& s) {
@@ -187,7 +189,8 @@ std::optional<std::string> overlap_refusal(const setup& s, const CLI::App& app) 
     const candidate* blamed = &candidates[0];
     double best = ratio;
     for (const auto& c : candidates) {
-        if (app.count(c.flag) == 0 || (s.wall && (c.field == &setup::density2 || c.field == &setup::diameter2))) continue;
+        if (app.count(c.flag) == 0 || (s.wall && (c.field == &setup::density2 || c.field == &setup::diameter2)))
+            continue;
         setup reset = s;
         reset.*(c.field) = defaults.*(c.field);
         const double r = overlap_ratio(reset);
@@ -195,8 +198,9 @@ std::optional<std::string> overlap_refusal(const setup& s, const CLI::App& app) 
     }
     const double smallest_radius = 0.5 * (s.wall ? s.diameter : std::min(s.diameter, s.diameter2));
     char line[256];
-    std::snprintf(line, sizeof line, "%s: %g %s is %s: the elastic overlap %g m would exceed the radius %g m", blamed->flag,
-                  s.*(blamed->field), blamed->unit, blamed->problem, ratio * smallest_radius, smallest_radius);
+    std::snprintf(line, sizeof line, "%s: %g %s is %s: the elastic overlap %g m would exceed the radius %g m",
+                  blamed->flag, s.*(blamed->field), blamed->unit, blamed->problem, ratio * smallest_radius,
+                  smallest_radius);
     return std::string(line);
 }
 
@@ -210,21 +214,26 @@ int fail(const std::string& message) {
 int main(int argc, char** argv) {
     setup s;
     double target_e = -1.0;
-    CLI::App app{"Head-on collision with talus's viscoelastic Hertz law (Brilliantov et al. 1996) and the\n"
-                 "6-value Gear integrator; prints e=, contact_time= [s] and max_overlap= [m] (SI units).\n"
-                 "Particles are spheres (m = pi d^3 rho / 6). dt = elastic Hertz contact time / 2000.\n"
-                 "With --target-e, the collision is run with the damping that gives that e, printed as damping=.",
-                 "restitution"};
+    CLI::App app{
+        "Head-on collision with talus's viscoelastic Hertz law (Brilliantov et al. 1996) and the\n"
+        "6-value Gear integrator; prints e=, contact_time= [s] and max_overlap= [m] (SI units).\n"
+        "Particles are spheres (m = pi d^3 rho / 6). dt = elastic Hertz contact time / 2000.\n"
+        "With --target-e, the collision is run with the damping that gives that e, printed as damping=.",
+        "restitution"};
     app.add_option("--young-modulus", s.young_modulus, "Young's modulus E [Pa]")->capture_default_str();
     app.add_option("--poisson", s.poisson, "Poisson's ratio nu, in (-1, 0.5)")->capture_default_str();
-    app.add_option("--damping-time", s.damping_time, "damping time a [s] of F = k d^1.5 + a k d^0.5 d_dot")->capture_default_str();
+    app.add_option("--damping-time", s.damping_time, "damping time a [s] of F = k d^1.5 + a k d^0.5 d_dot")
+        ->capture_default_str();
     app.add_option("--diameter", s.diameter, "diameter of particle 1 [m]")->capture_default_str();
     app.add_option("--density", s.density, "density of particle 1 [kg/m^3]")->capture_default_str();
-    app.add_option("--diameter2", s.diameter2, "diameter of particle 2 [m] (ignored with --wall)")->capture_default_str();
-    app.add_option("--density2", s.density2, "density of particle 2 [kg/m^3] (ignored with --wall)")->capture_default_str();
+    app.add_option("--diameter2", s.diameter2, "diameter of particle 2 [m] (ignored with --wall)")
+        ->capture_default_str();
+    app.add_option("--density2", s.density2, "density of particle 2 [kg/m^3] (ignored with --wall)")
+        ->capture_default_str();
     app.add_option("--velocity", s.velocity, "impact speed, the relative normal velocity [m/s]")->capture_default_str();
     app.add_flag("--wall", s.wall, "collide with a flat wall of the same material (infinite radius and mass)");
-    app.add_option("--target-e", target_e, "restitution to calibrate the damping for, in [0.05, 1) (default: none, run at --damping-time)");
+    app.add_option("--target-e", target_e,
+                   "restitution to calibrate the damping for, in [0.05, 1) (default: none, run at --damping-time)");
     talus_programs::add_version_flag(app, "restitution");
     if (const auto code = talus_programs::parse_or_exit_code(app, argc, argv, "restitution")) return *code;
 

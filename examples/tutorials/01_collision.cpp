@@ -10,8 +10,8 @@
 #include <talus/contact/model.hpp>
 #include <talus/contact/viscous_coulomb.hpp>
 #include <talus/drive/drivers.hpp>
-#include <talus/integrate/gear.hpp>
 #include <talus/engine/simulation.hpp>
+#include <talus/integrate/gear.hpp>
 #include <talus/theory/hertz.hpp>
 
 #include <cmath>

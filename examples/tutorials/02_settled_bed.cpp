@@ -11,9 +11,9 @@
 #include <talus/contact/model.hpp>
 #include <talus/contact/viscous_coulomb.hpp>
 #include <talus/drive/drivers.hpp>
+#include <talus/engine/simulation.hpp>
 #include <talus/integrate/verlet_implicit_friction.hpp>
 #include <talus/io/vtk.hpp>
-#include <talus/engine/simulation.hpp>
 #include <talus/theory/time_step.hpp>
 
 #include <cstdio>

@@ -12,8 +12,8 @@
 #include <talus/contact/model.hpp>
 #include <talus/contact/viscous_coulomb.hpp>
 #include <talus/drive/drivers.hpp>
-#include <talus/integrate/gear.hpp>
 #include <talus/engine/simulation.hpp>
+#include <talus/integrate/gear.hpp>
 #include <talus/theory/hertz.hpp>
 
 #include <cmath>
@@ -28,10 +28,12 @@ constexpr double radius = 0.005, speed = 1.0;
 template <class Normal>
 double bounce(const typename Normal::parameters& law) {
     using contact = tl::contact::model<Normal, tl::contact::viscous_coulomb>;
-    using one_disc = tl::simulation<tl::space2, contact, tl::integrate::gear<>, tl::boundary::box_walls, tl::drive::none>;
+    using one_disc =
+        tl::simulation<tl::space2, contact, tl::integrate::gear<>, tl::boundary::box_walls, tl::drive::none>;
     typename contact::pair_parameters pair;
     pair.normal = law;
-    one_disc sim({glass}, tl::pair_table<typename contact::pair_parameters>(1, pair), tl::boundary::box_walls(-1.0, 1.0, 0.0));
+    one_disc sim({glass}, tl::pair_table<typename contact::pair_parameters>(1, pair),
+                 tl::boundary::box_walls(-1.0, 1.0, 0.0));
     sim.gravity().setZero();
     sim.particles().add({0.0, radius + 1e-5}, radius, glass.density, 0, tl::body_model{}, {0.0, -speed});
     sim.initialize(1e-8);

@@ -11,10 +11,10 @@
 #include <talus/contact/model.hpp>
 #include <talus/contact/viscous_coulomb.hpp>
 #include <talus/drive/drivers.hpp>
+#include <talus/engine/simulation.hpp>
 #include <talus/integrate/gear.hpp>
 #include <talus/integrate/odeint.hpp>
 #include <talus/integrate/verlet_implicit_friction.hpp>
-#include <talus/engine/simulation.hpp>
 #include <talus/theory/time_step.hpp>
 
 #include <algorithm>
@@ -51,14 +51,16 @@ outcome bounce(double dt) {
 template <class Integrator>
 bool compare(double dt, const outcome& reference) {
     const outcome o = bounce<Integrator>(dt);
-    const double error = std::max({std::abs(o.vx - reference.vx), std::abs(o.vy - reference.vy),
-                                   std::abs(o.spin - reference.spin) * radius});
+    const double error = std::max(
+        {std::abs(o.vx - reference.vx), std::abs(o.vy - reference.vy), std::abs(o.spin - reference.spin) * radius});
     const double limit = Integrator::damping_stability_limit;
-    const std::string stability = limit > 1e100 ? "stable at any lambda dt" : "stable to lambda dt = " + std::to_string(limit).substr(0, 5) +
-                                                                                 " (dt <= " + std::to_string(o.limit_dt * 1e6).substr(0, 4) + " us here)";
+    const std::string stability = limit > 1e100
+                                      ? "stable at any lambda dt"
+                                      : "stable to lambda dt = " + std::to_string(limit).substr(0, 5) +
+                                            " (dt <= " + std::to_string(o.limit_dt * 1e6).substr(0, 4) + " us here)";
     std::printf("%-24s order %d, %-38s dt = %.0e s: v = (%+.5f, %+.5f) m/s, w = %+.2f rad/s, error %.1e%s\n",
-                std::string(Integrator::name()).c_str(), static_cast<int>(Integrator::order_value), stability.c_str(), dt,
-                o.vx, o.vy, o.spin, error, error < 1e-3 ? "" : " (TOO LARGE)");
+                std::string(Integrator::name()).c_str(), static_cast<int>(Integrator::order_value), stability.c_str(),
+                dt, o.vx, o.vy, o.spin, error, error < 1e-3 ? "" : " (TOO LARGE)");
     return error < 1e-3;
 }
 

@@ -12,9 +12,9 @@
 #include <talus/contact/model.hpp>
 #include <talus/contact/viscous_coulomb.hpp>
 #include <talus/drive/drivers.hpp>
+#include <talus/engine/simulation.hpp>
 #include <talus/integrate/gear.hpp>
 #include <talus/io/checkpoint.hpp>
-#include <talus/engine/simulation.hpp>
 
 #include <cstdint>
 #include <cstdio>
@@ -24,8 +24,8 @@
 namespace tl = talus;
 
 using paper_contact = tl::contact::model<tl::contact::hertz_viscoelastic, tl::contact::viscous_coulomb>;
-using shaken_box = tl::simulation<tl::space2, paper_contact, tl::integrate::gear<>, tl::boundary::box_walls,
-                                  tl::drive::oscillating>;
+using shaken_box =
+    tl::simulation<tl::space2, paper_contact, tl::integrate::gear<>, tl::boundary::box_walls, tl::drive::oscillating>;
 
 /// Everything but the particles: what a program that resumes builds again.
 shaken_box make_box() {
@@ -52,19 +52,20 @@ int main() {
     std::uniform_real_distribution<double> size(0.4, 0.6);
     run.particles().add({0.05, 0.012}, 0.012, 1000.0, 0, tl::body_model{});  // the shaken disc
     for (int k = 0; k < 80; ++k)
-        run.particles().add({(k % 8 + 0.6) * 0.012, 0.03 + (k / 8) * 0.012}, 0.01 * size(rng), 2500.0, 0, tl::body_model{});
+        run.particles().add({(k % 8 + 0.6) * 0.012, 0.03 + (k / 8) * 0.012}, 0.01 * size(rng), 2500.0, 0,
+                            tl::body_model{});
     run.initialize(5e-7);
     run.run(20000);
 
     tl::io::checkpoint_extra extra;
     extra.put("tutorial.steps_done", static_cast<std::uint64_t>(run.step_count()));
     tl::io::save_checkpoint(run, "shaken.checkpoint", extra);  // atomic: a temporary file, then a rename
-    run.run(20000);                                             // the run that never stopped
+    run.run(20000);                                            // the run that never stopped
 
     shaken_box resumed = make_box();  // no particles: the checkpoint brings them
     const auto back = tl::io::load_checkpoint(resumed, "shaken.checkpoint");
-    std::printf("resumed at step %llu (t = %g s)\n", static_cast<unsigned long long>(back.get<std::uint64_t>("tutorial.steps_done")),
-                resumed.time());
+    std::printf("resumed at step %llu (t = %g s)\n",
+                static_cast<unsigned long long>(back.get<std::uint64_t>("tutorial.steps_done")), resumed.time());
     resumed.run(20000);
 
     const bool same = same_bits(run, resumed);

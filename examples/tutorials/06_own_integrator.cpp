@@ -14,9 +14,9 @@
 #include <talus/core/dof.hpp>
 #include <talus/drive/drivers.hpp>
 #include <talus/drive/impose.hpp>
+#include <talus/engine/simulation.hpp>
 #include <talus/integrate/gear.hpp>
 #include <talus/io/checkpoint.hpp>
-#include <talus/engine/simulation.hpp>
 #include <talus/theory/time_step.hpp>
 
 #include <algorithm>
@@ -90,8 +90,9 @@ int main() {
                                    std::abs(own.spin - reference.spin) * radius});
     std::printf("gear6 at 1e-8 s:            v = (%+.5f, %+.5f) m/s, w = %+.2f rad/s\n", reference.vx, reference.vy,
                 reference.spin);
-    std::printf("symplectic-euler at 1e-7 s: v = (%+.5f, %+.5f) m/s, w = %+.2f rad/s (error %.1e; order %d; the time-step "
-                "check's damping limit for it: %.2g s)\n",
-                own.vx, own.vy, own.spin, error, symplectic_euler::order_value, own.limit_dt);
+    std::printf(
+        "symplectic-euler at 1e-7 s: v = (%+.5f, %+.5f) m/s, w = %+.2f rad/s (error %.1e; order %d; the time-step "
+        "check's damping limit for it: %.2g s)\n",
+        own.vx, own.vy, own.spin, error, symplectic_euler::order_value, own.limit_dt);
     return error < 1e-3 ? 0 : 1;
 }

@@ -17,8 +17,8 @@
 #include <talus/contact/model.hpp>
 #include <talus/contact/viscous_coulomb.hpp>
 #include <talus/drive/drivers.hpp>
-#include <talus/integrate/verlet_implicit_friction.hpp>
 #include <talus/engine/simulation.hpp>
+#include <talus/integrate/verlet_implicit_friction.hpp>
 #include <talus/run/runner.hpp>
 
 #include <algorithm>
@@ -71,7 +71,8 @@ int main() {
     double mass = 0.0;
     for (int k = 0; k < 60; ++k) {
         const double r = 0.5 * d * size(rng);
-        sim.particles().add({(k % 15 + 0.75) * 1.3 * d, (k / 15 + 0.75) * 1.3 * d}, r, glass.density, 0, tl::body_model{});
+        sim.particles().add({(k % 15 + 0.75) * 1.3 * d, (k / 15 + 0.75) * 1.3 * d}, r, glass.density, 0,
+                            tl::body_model{});
         mass += sim.particles().mass[static_cast<std::size_t>(k)];
     }
     const double dt = 1e-5;
@@ -88,14 +89,16 @@ int main() {
         const double t = energy.time[k], expected = 0.5 * mass * g * g * t * t;
         const double error = std::abs(energy.kinetic[k] - expected) / expected;
         const double drift = std::abs(energy.total(k) - energy.total(0)) / energy.total(0);
-        std::printf("t = %.2f s: kinetic energy %.6g J, (1/2) M g^2 t^2 = %.6g J (relative difference %.1e); total drifted %.1e\n", t,
-                    energy.kinetic[k], expected, error, drift);
+        std::printf(
+            "t = %.2f s: kinetic energy %.6g J, (1/2) M g^2 t^2 = %.6g J (relative difference %.1e); total drifted %.1e\n",
+            t, energy.kinetic[k], expected, error, drift);
         ok = ok && error < 1e-9 && drift < 1e-9;
     }
     // Then the contacts dissipate: the total falls well below its start.
     const std::size_t last = energy.time.size() - 1;
     const double lost = 1.0 - energy.total(last) / energy.total(0);
-    std::printf("t = %.2f s: total %.4g J, %.1f %% of the start's lost\n", energy.time[last], energy.total(last), 100.0 * lost);
+    std::printf("t = %.2f s: total %.4g J, %.1f %% of the start's lost\n", energy.time[last], energy.total(last),
+                100.0 * lost);
     ok = ok && lost > 0.05;
     std::printf("%s\n", ok ? "the pile fell freely, then dissipated energy" : "UNEXPECTED energy record");
     return ok ? 0 : 1;

@@ -6,7 +6,8 @@
 //
 // Checked against its theory: a disc bouncing off the floor at v leaves at v (e = 1), its contact
 // lasts pi sqrt(m / k) and its deepest overlap is v sqrt(m / k); the time-step check recommends
-// a fiftieth of the shortest contact, that of two such discs (m_eff = m / 2). Exit status 1 if any differs by more than 1e-4 (relative).
+// a fiftieth of the shortest contact, that of two such discs (m_eff = m / 2). Exit status 1 if any differs by more than
+// 1e-4 (relative).
 #include <talus/boundary/box.hpp>
 #include <talus/contact/concepts.hpp>
 #include <talus/contact/model.hpp>

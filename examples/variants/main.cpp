@@ -4,15 +4,15 @@
 // Each variant is one alias of talus::intruder::intruder_simulation; docs/figures/science/README.md, "Variants".
 
 #include <talus/integrate/odeint.hpp>
+#include <talus/intruder.hpp>
 #include <talus/io/atomic_file.hpp>
 #include <talus/io/number_format.hpp>
-#include <talus/intruder.hpp>
 
+#include <CLI/CLI.hpp>
 #include "../common/command_line.hpp"  // one-line refusals
 #include "../common/openmp_waits.hpp"
 #include "../common/output_paths.hpp"  // --bed and --out checked before any run
 #include "../common/time_step_check.hpp"
-#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -48,9 +48,10 @@ row run_variant(const char* integrator, const char* tangential, const intruder::
 }
 
 int main(int argc, char** argv) {
-    CLI::App app{"The oscillating intruder with Gear vs odeint RK4 and viscous-Coulomb vs Cundall-Strack tangential "
-                 "forces (compile-time variants); prints the initial rise rate of each.",
-                 "variants"};
+    CLI::App app{
+        "The oscillating intruder with Gear vs odeint RK4 and viscous-Coulomb vs Cundall-Strack tangential "
+        "forces (compile-time variants); prints the initial rise rate of each.",
+        "variants"};
     intruder::constants ph;
     intruder::bed_spec bed_spec;
     bed_spec.particles = 400;
@@ -72,12 +73,15 @@ int main(int argc, char** argv) {
     app.add_option("--duration", spec.duration, "simulated time [s] (default 0.3)");
     app.add_option("--dt", spec.dt, "time step of the Gear and RK4 variants [s] (default 5e-7)");
     double implicit_dt = 0.0;
-    auto* o_implicit_dt = app.add_option("--implicit-dt", implicit_dt,
-                                         "time step of the verlet-implicit variant [s] (default 2e-5 up to A = 1 m/s, 1.75e-5 up to 2 m/s, 1e-5 above)")
-                              ->check(talus_programs::positive_number);
+    auto* o_implicit_dt =
+        app.add_option(
+               "--implicit-dt", implicit_dt,
+               "time step of the verlet-implicit variant [s] (default 2e-5 up to A = 1 m/s, 1.75e-5 up to 2 m/s, 1e-5 above)")
+            ->check(talus_programs::positive_number);
     app.add_option("--initial-window", spec.initial_window, "initial rise rate over t <= this [s] (default 1.5)");
     app.add_option("--tangential-stiffness", ph.tangential_stiffness, "k_t of Cundall-Strack [N/m] (default 1e3)");
-    app.add_option("--threads", threads, "worker threads of each run and of the bed preparation (default 1; results do not depend on it)");
+    app.add_option("--threads", threads,
+                   "worker threads of each run and of the bed preparation (default 1; results do not depend on it)");
     app.add_option("--out", out, "also write the table to this CSV file (default: none)");
     app.add_flag("--quiet", quiet, "no progress lines");
     app.add_flag("--force", force, "run a --dt the time-step check refuses (warned)");
@@ -109,7 +113,8 @@ int main(int argc, char** argv) {
         // contacts last as long as the paper's), before any runs.
         auto notes = talus_programs::check_time_step<gear_viscous>(ph, b, spec.dt, spec.amplitude, force);
         try {
-            for (auto& note : talus_programs::check_time_step<implicit_viscous>(ph, b, implicit_spec.dt, spec.amplitude, force))
+            for (auto& note :
+                 talus_programs::check_time_step<implicit_viscous>(ph, b, implicit_spec.dt, spec.amplitude, force))
                 notes.push_back("--implicit-dt: " + note);
         } catch (const talus::invalid_parameter& e) {  // the check names --dt; here it is --implicit-dt
             throw talus::invalid_parameter("--implicit-dt", std::string(e.what()).substr(e.parameter().size() + 2));
@@ -120,23 +125,26 @@ int main(int argc, char** argv) {
         rows.push_back(run_variant<rk4_viscous>("odeint_rk4", "viscous_coulomb", ph, b, spec, quiet));
         rows.push_back(run_variant<gear_cundall>("gear6", "cundall_strack", ph, b, spec, quiet));
         rows.push_back(run_variant<rk4_cundall>("odeint_rk4", "cundall_strack", ph, b, spec, quiet));
-        rows.push_back(run_variant<implicit_viscous>("verlet-implicit", "viscous_coulomb", ph, b, implicit_spec, quiet));
+        rows.push_back(
+            run_variant<implicit_viscous>("verlet-implicit", "viscous_coulomb", ph, b, implicit_spec, quiet));
         const double d = ph.mean_diameter;
         std::ostringstream csv;
         csv << "integrator,tangential,amplitude,frequency,dt,duration,particles,initial_rise_rate,final_rise,status,wall_time\n";
         std::printf("A = %s m/s, f = %s Hz, %s s, %zu discs\n", format_number(spec.amplitude).c_str(),
-                    format_number(spec.frequency).c_str(), format_number(spec.duration).c_str(), b.particles.size() - 1);
+                    format_number(spec.frequency).c_str(), format_number(spec.duration).c_str(),
+                    b.particles.size() - 1);
         std::printf("%-15s %-16s %8s %18s %14s %-16s %8s\n", "integrator", "tangential", "dt [s]", "initial rate [d/s]",
                     "final rise [d]", "status", "wall [s]");
         for (const auto& r : rows) {
             const auto& a = r.result.analysis;
-            std::printf("%-15s %-16s %8.2g %18.4f %14.4f %-16s %8.1f\n", r.integrator.c_str(), r.tangential.c_str(), r.dt,
-                        a.initial_rise_rate / d, a.final_rise / d, std::string(intruder::to_string(a.status)).c_str(),
-                        r.result.wall_seconds);
+            std::printf("%-15s %-16s %8.2g %18.4f %14.4f %-16s %8.1f\n", r.integrator.c_str(), r.tangential.c_str(),
+                        r.dt, a.initial_rise_rate / d, a.final_rise / d,
+                        std::string(intruder::to_string(a.status)).c_str(), r.result.wall_seconds);
             csv << r.integrator << ',' << r.tangential << ',' << format_number(spec.amplitude) << ','
-                << format_number(spec.frequency) << ',' << format_number(r.dt) << ',' << format_number(spec.duration) << ','
-                << b.particles.size() - 1 << ',' << format_number(a.initial_rise_rate) << ',' << format_number(a.final_rise)
-                << ',' << intruder::to_string(a.status) << ',' << format_number(r.result.wall_seconds) << "\n";
+                << format_number(spec.frequency) << ',' << format_number(r.dt) << ',' << format_number(spec.duration)
+                << ',' << b.particles.size() - 1 << ',' << format_number(a.initial_rise_rate) << ','
+                << format_number(a.final_rise) << ',' << intruder::to_string(a.status) << ','
+                << format_number(r.result.wall_seconds) << "\n";
         }
         if (!out.empty()) talus::io::write_file_atomically(out, csv.str());
         return 0;

@@ -11,6 +11,6 @@ inline constexpr int version_major = TALUS_VERSION_MAJOR;
 inline constexpr int version_minor = TALUS_VERSION_MINOR;
 inline constexpr int version_patch = TALUS_VERSION_PATCH;
 /// "MAJOR.MINOR.PATCH", from the macros above.
-inline constexpr const char* version_string =
-    TALUS_VERSION_STRINGIFY(TALUS_VERSION_MAJOR) "." TALUS_VERSION_STRINGIFY(TALUS_VERSION_MINOR) "." TALUS_VERSION_STRINGIFY(TALUS_VERSION_PATCH);
+inline constexpr const char* version_string = TALUS_VERSION_STRINGIFY(TALUS_VERSION_MAJOR) "." TALUS_VERSION_STRINGIFY(
+    TALUS_VERSION_MINOR) "." TALUS_VERSION_STRINGIFY(TALUS_VERSION_PATCH);
 }  // namespace talus

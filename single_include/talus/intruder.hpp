@@ -30,7 +30,7 @@ namespace talus::intruder {
 struct bed {
     particle_set<space2> particles;
     std::size_t intruder = std::numeric_limits<std::size_t>::max();  ///< index, or max() for none
-    double width = 0.0;                                                ///< [m]
+    double width = 0.0;                                              ///< [m]
 
     bool has_intruder() const noexcept { return intruder < particles.size(); }
 };
@@ -61,14 +61,14 @@ inline double free_surface(const particle_set<space2>& p, double width, double c
 
 /// Heights and energies that describe a bed.
 struct bed_metrics {
-    std::size_t bed_particles = 0;        ///< discs, intruder excluded
-    double width = 0.0;                   ///< [m]
-    double free_surface = 0.0;            ///< free-surface height above the floor [m]
-    double bed_height = 0.0;              ///< = free_surface (the floor is at y = 0) [m]
+    std::size_t bed_particles = 0;              ///< discs, intruder excluded
+    double width = 0.0;                         ///< [m]
+    double free_surface = 0.0;                  ///< free-surface height above the floor [m]
+    double bed_height = 0.0;                    ///< = free_surface (the floor is at y = 0) [m]
     double intruder_x = 0.0, intruder_y = 0.0;  ///< intruder centre [m]
-    double depth = 0.0;                   ///< free_surface - intruder_y [m]
-    double kinetic_energy_per_particle = 0.0;  ///< translation + rotation, intruder included [J]
-    double packing_fraction = 0.0;        ///< disc area / (width x bed height), intruder included
+    double depth = 0.0;                         ///< free_surface - intruder_y [m]
+    double kinetic_energy_per_particle = 0.0;   ///< translation + rotation, intruder included [J]
+    double packing_fraction = 0.0;              ///< disc area / (width x bed height), intruder included
 };
 
 inline bed_metrics measure(const bed& b, double column) {
@@ -143,23 +143,23 @@ enum material_slot : std::uint16_t { bed_material = 0, intruder_material = 1, wa
 /// The physical constants of the experiment (SI). Defaults are the paper's values; where the
 /// paper is silent the choice is marked and explained in docs/intruder.md.
 struct constants {
-    double mean_diameter = 0.01;       ///< d [m]
-    double diameter_spread = 0.2;      ///< bed diameters uniform in [(1 - s) d, (1 + s) d]
-    double bed_density = 2500.0;       ///< glass [kg/m^3]
-    double intruder_diameter = 0.06;   ///< D = 6 d [m]
-    double intruder_density = 1000.0;  ///< hollow glass [kg/m^3]
-    double young_modulus = 5e6;        ///< E [Pa], every body and the walls
-    double poisson_ratio = 0.45;       ///< nu
-    double damping_time = 1.5e-6;      ///< a [s] of the viscoelastic normal force
-    double tangential_damping = 10.0;  ///< gamma_t [N s/m]
-    double friction_bed = 0.3;         ///< mu between bed discs
-    double friction_intruder = 0.4;    ///< mu between the intruder and a bed disc
-    double friction_wall = 0.3;        ///< mu against the walls (paper silent: as bed-bed)
-    double tangential_stiffness = 1e3; ///< k_t [N/m], only for a Cundall-Strack variant
+    double mean_diameter = 0.01;        ///< d [m]
+    double diameter_spread = 0.2;       ///< bed diameters uniform in [(1 - s) d, (1 + s) d]
+    double bed_density = 2500.0;        ///< glass [kg/m^3]
+    double intruder_diameter = 0.06;    ///< D = 6 d [m]
+    double intruder_density = 1000.0;   ///< hollow glass [kg/m^3]
+    double young_modulus = 5e6;         ///< E [Pa], every body and the walls
+    double poisson_ratio = 0.45;        ///< nu
+    double damping_time = 1.5e-6;       ///< a [s] of the viscoelastic normal force
+    double tangential_damping = 10.0;   ///< gamma_t [N s/m]
+    double friction_bed = 0.3;          ///< mu between bed discs
+    double friction_intruder = 0.4;     ///< mu between the intruder and a bed disc
+    double friction_wall = 0.3;         ///< mu against the walls (paper silent: as bed-bed)
+    double tangential_stiffness = 1e3;  ///< k_t [N/m], only for a Cundall-Strack variant
     /// eta [N s/m] of the hertz_dashpot variant (LAMMPS's constant normal damping; the paper's a
     /// k sqrt(d) for two mean discs at the largest overlap of a 1 m/s impact), only for that variant
     double dashpot_damping = 6.528e-3;
-    double gravity = 9.81;             ///< [m/s^2]
+    double gravity = 9.81;  ///< [m/s^2]
     /// Spheres confined to the plane (the paper's masses): m = 4/3 pi r^3 rho, I = 2/5 m r^2.
     body_model body{body::sphere, 0.01};
 
@@ -280,21 +280,21 @@ struct bed_spec {
     std::uint64_t seed = 1;
 
     // --- the protocol (docs/intruder.md) -------------------------------------------------
-    double lattice_spacing = 1.25;        ///< nearest-neighbour distance of the deposit lattice, in d
-    double deposit_speed = 0.2;           ///< random deposit velocities, uniform in a disc of this radius [m/s]
-    double settle_damping_time = 3e-4;    ///< a while pouring and relaxing (the paper's a afterwards) [s]
-    double pour_tangential_damping = 0.5; ///< gamma_t while pouring, so that pour_dt is stable [N s/m]
-    double pour_dt = 4e-6;                ///< time step of the pour [s]
-    double pour_energy = 1e-7;            ///< kinetic energy per particle that ends the pour: collapse over [J]
-    double relax_dt = 1e-5;               ///< time step of the frictionless, quenched relaxation [s]
-    double relax_energy = 1e-17;          ///< kinetic energy per particle that ends the relaxation ... [J]
-    double relax_quiet_time = 0.05;       ///< ... after this long without a quench (slow modes of a tall bed) [s]
-    double rest_energy = 1e-15;           ///< rest: kinetic energy per particle below this (the paper's) [J]
-    double check_dt = 4e-7;               ///< time step of the rest check at the paper's parameters [s]
-    double check_time = 0.05;             ///< how long the rest check runs [s]
-    double max_stage_time = 30.0;         ///< simulated time a stage may take before the bed is declared unsettleable [s]
-    double check_every = 1e-3;            ///< simulated time between kinetic-energy checks [s]
-    double surface_column = 2.0;          ///< column width of the free-surface definition, in d
+    double lattice_spacing = 1.25;         ///< nearest-neighbour distance of the deposit lattice, in d
+    double deposit_speed = 0.2;            ///< random deposit velocities, uniform in a disc of this radius [m/s]
+    double settle_damping_time = 3e-4;     ///< a while pouring and relaxing (the paper's a afterwards) [s]
+    double pour_tangential_damping = 0.5;  ///< gamma_t while pouring, so that pour_dt is stable [N s/m]
+    double pour_dt = 4e-6;                 ///< time step of the pour [s]
+    double pour_energy = 1e-7;             ///< kinetic energy per particle that ends the pour: collapse over [J]
+    double relax_dt = 1e-5;                ///< time step of the frictionless, quenched relaxation [s]
+    double relax_energy = 1e-17;           ///< kinetic energy per particle that ends the relaxation ... [J]
+    double relax_quiet_time = 0.05;        ///< ... after this long without a quench (slow modes of a tall bed) [s]
+    double rest_energy = 1e-15;            ///< rest: kinetic energy per particle below this (the paper's) [J]
+    double check_dt = 4e-7;                ///< time step of the rest check at the paper's parameters [s]
+    double check_time = 0.05;              ///< how long the rest check runs [s]
+    double max_stage_time = 30.0;  ///< simulated time a stage may take before the bed is declared unsettleable [s]
+    double check_every = 1e-3;     ///< simulated time between kinetic-energy checks [s]
+    double surface_column = 2.0;   ///< column width of the free-surface definition, in d
     /// Pour and relax with the paper's law (its friction and gamma_t) instead of pouring with
     /// pour_tangential_damping and relaxing without friction: a friction-prepared bed. The
     /// simulation type must then be stable at the paper's gamma_t at pour_dt and relax_dt
@@ -308,7 +308,7 @@ struct bed_spec {
     /// still creeping, its creep measured by the runs' undriven controls [s].
     double friction_settle_time = 0.0;
     int max_placement_attempts = 4;
-    int threads = 1;                      ///< worker threads (results do not depend on it)
+    int threads = 1;  ///< worker threads (results do not depend on it)
 
     /// The protocol above is set for the paper's E = 5 MPa. A stiffer material has a shorter
     /// contact time, t_c ~ E^(-2/5), and the same damping time gives it a lower restitution
@@ -367,24 +367,24 @@ inline void check_bed_spec(const constants& ph, const bed_spec& spec) {
     const double x_c = spec.intruder_x < 0.0 ? 0.5 * width : spec.intruder_x * d;
     if (x_c - R < d || x_c + R > width - d)
         throw invalid_parameter("intruder x", "the intruder must sit at least 1 d from both walls (width " +
-                                                   format_rounded(spec.width) + " d)");
+                                                  format_rounded(spec.width) + " d)");
     const double disc_area = std::numbers::pi / 4.0 * d * d * (1.0 + ph.diameter_spread * ph.diameter_spread / 3.0);
     const double expected_height = static_cast<double>(spec.particles) * disc_area / (0.82 * width);
     if (expected_height - R - 2.0 * d < R + d) {
         // No depth fits (the range below would be empty): too few discs for the width.
         const double needed_height = std::max(spec.depth * d, R + d) + R + 2.0 * d;
         const double needed = std::ceil(needed_height * 0.82 * width / disc_area);
-        throw invalid_parameter("particles", std::to_string(spec.particles) + " discs fill a " + format_rounded(spec.width) +
-                                                 " d wide box only about " + format_rounded(expected_height / d) +
-                                                 " d high, no depth fits the intruder: at least " +
-                                                 format_rounded(needed) + " discs (a bed about " +
-                                                 format_rounded(needed_height / d) + " d high)");
+        throw invalid_parameter("particles",
+                                std::to_string(spec.particles) + " discs fill a " + format_rounded(spec.width) +
+                                    " d wide box only about " + format_rounded(expected_height / d) +
+                                    " d high, no depth fits the intruder: at least " + format_rounded(needed) +
+                                    " discs (a bed about " + format_rounded(needed_height / d) + " d high)");
     }
     if (spec.depth * d < R + d || spec.depth * d > expected_height - R - 2.0 * d)
         throw invalid_parameter("depth", "target " + format_rounded(spec.depth) + " d does not fit a bed about " +
-                                              format_rounded(expected_height / d) + " d high: it must lie in [" +
-                                              format_rounded((R + d) / d) + ", " +
-                                              format_rounded((expected_height - R - 2.0 * d) / d) + "] d");
+                                             format_rounded(expected_height / d) + " d high: it must lie in [" +
+                                             format_rounded((R + d) / d) + ", " +
+                                             format_rounded((expected_height - R - 2.0 * d) / d) + "] d");
 }
 
 }  // namespace talus::intruder
@@ -433,10 +433,10 @@ namespace talus::intruder {
 /// Progress of a settling stage, for a progress line.
 struct settle_progress {
     std::string_view stage;
-    double time;                          ///< simulated time in this stage [s]
-    double kinetic_energy_per_particle;   ///< [J]
-    double target;                        ///< the stage ends below this [J]
-    std::uint64_t steps;                  ///< steps in this stage
+    double time;                         ///< simulated time in this stage [s]
+    double kinetic_energy_per_particle;  ///< [J]
+    double target;                       ///< the stage ends below this [J]
+    std::uint64_t steps;                 ///< steps in this stage
 };
 using settle_observer = std::function<void(const settle_progress&)>;
 
@@ -444,8 +444,8 @@ namespace detail {
 
 inline void require_finite_energy(double energy_per_particle, std::string_view stage, double time) {
     if (!std::isfinite(energy_per_particle))
-        throw simulation_failure("bed preparation (" + std::string(stage) + "): non-finite kinetic energy at t = " +
-                                 format_rounded(time) + " s");
+        throw simulation_failure("bed preparation (" + std::string(stage) +
+                                 "): non-finite kinetic energy at t = " + format_rounded(time) + " s");
 }
 
 /// The loop every bed stage runs: `check_every` of simulated time at a time (the last chunk cut
@@ -485,26 +485,27 @@ std::uint64_t settle_stage(Undriven& sim, double dt, double target, double min_t
                            double quiet_time = 0.0) {
     double previous = 0.0;
     double last_quench = 0.0;
-    return detail::chunked_stage(sim, dt, check_every, std::numeric_limits<std::uint64_t>::max(), target, stage, observe,
-                                 [&](double e) {
-        if (e < target && sim.time() >= min_time * (1.0 - 1e-12) &&
-            (!quench || sim.time() - last_quench >= quiet_time * (1.0 - 1e-12)))
-            return false;
-        if (sim.time() > max_time)
-            throw simulation_failure("bed preparation (" + std::string(stage) + "): kinetic energy per particle still " +
-                                     format_rounded(e) + " J after " + format_rounded(sim.time()) +
-                                     " s simulated (target " + format_rounded(target) + " J)");
-        if (quench && e < previous) {
-            auto& p = sim.particles();
-            for (std::size_t i = 0; i < p.size(); ++i) p.velocity[i].setZero(), p.angular_velocity[i] = 0.0;
-            sim.initialize(dt, sim.time());
-            last_quench = sim.time();
-            previous = 0.0;
-        } else {
-            previous = e;
-        }
-        return true;
-    });
+    return detail::chunked_stage(
+        sim, dt, check_every, std::numeric_limits<std::uint64_t>::max(), target, stage, observe, [&](double e) {
+            if (e < target && sim.time() >= min_time * (1.0 - 1e-12) &&
+                (!quench || sim.time() - last_quench >= quiet_time * (1.0 - 1e-12)))
+                return false;
+            if (sim.time() > max_time)
+                throw simulation_failure("bed preparation (" + std::string(stage) +
+                                         "): kinetic energy per particle still " + format_rounded(e) + " J after " +
+                                         format_rounded(sim.time()) + " s simulated (target " + format_rounded(target) +
+                                         " J)");
+            if (quench && e < previous) {
+                auto& p = sim.particles();
+                for (std::size_t i = 0; i < p.size(); ++i) p.velocity[i].setZero(), p.angular_velocity[i] = 0.0;
+                sim.initialize(dt, sim.time());
+                last_quench = sim.time();
+                previous = 0.0;
+            } else {
+                previous = e;
+            }
+            return true;
+        });
 }
 
 /// Runs an undriven simulation for `duration` of simulated time at `dt`, whatever its energy
@@ -547,8 +548,8 @@ std::uint64_t relax(Undriven& sim, const bed_spec& spec, std::string_view stage,
 template <class Undriven>
 std::uint64_t rest_check(Undriven& sim, const bed_spec& spec, const settle_observer& observe) {
     if (spec.friction_settle_time > 0.0)
-        return timed_stage(sim, spec.check_dt, spec.check_time, std::min(spec.check_every, spec.check_time), "rest check",
-                           observe);
+        return timed_stage(sim, spec.check_dt, spec.check_time, std::min(spec.check_every, spec.check_time),
+                           "rest check", observe);
     return settle_stage(sim, spec.check_dt, spec.rest_energy, spec.check_time, spec.max_stage_time,
                         std::min(spec.check_every, spec.check_time), false, "rest check", observe);
 }
@@ -563,10 +564,10 @@ namespace talus::intruder {
 /// Summary of a preparation.
 struct preparation_report {
     bed_metrics metrics;
-    double settle_time = 0.0;       ///< simulated time of all stages [s]
+    double settle_time = 0.0;  ///< simulated time of all stages [s]
     std::uint64_t settle_steps = 0;
     int placement_attempts = 0;
-    std::size_t moved_discs = 0;    ///< discs cut out for the intruder and poured back on top
+    std::size_t moved_discs = 0;       ///< discs cut out for the intruder and poured back on top
     std::vector<double> depth_errors;  ///< depth - target after each placement attempt's relaxation [m]
     double wall_seconds = 0.0;
 };
@@ -645,7 +646,8 @@ inline intruder_hole cut_hole(const particle_set<space2>& pile, double x_c, doub
 /// One settling stage of `b` in an undriven `Simulation` with contact law `law` and damping time
 /// `damping_time`: `stage(sim)` runs it and returns its steps; steps and simulated time go to `report`.
 template <class Simulation, class Stage>
-void settle_in(bed& b, const constants& law, double damping_time, int threads, preparation_report& report, Stage&& stage) {
+void settle_in(bed& b, const constants& law, double damping_time, int threads, preparation_report& report,
+               Stage&& stage) {
     auto sim = make_simulation<undriven_t<Simulation>>(law, b.width, drive::none{}, damping_time);
     sim.particles() = std::move(b.particles);
     sim.set_threads(threads);
@@ -699,7 +701,7 @@ std::pair<bed, preparation_report> prepare_bed(const constants& ph, const bed_sp
     const double surface0 = free_surface(pile.particles, width, column);
     if (spec.depth * d > surface0 - R - d)
         throw invalid_parameter("depth", "target " + format_rounded(spec.depth) + " d does not fit the settled bed (" +
-                                              format_rounded(surface0 / d) + " d high)");
+                                             format_rounded(surface0 / d) + " d high)");
     const double packing = [&] {
         double a = 0.0;
         for (double r : pile.particles.radius) a += std::numbers::pi * r * r;
@@ -716,7 +718,8 @@ std::pair<bed, preparation_report> prepare_bed(const constants& ph, const bed_sp
     std::size_t fallback_moved = 0;
     for (int attempt = 1;; ++attempt) {
         report.placement_attempts = attempt;
-        const auto [y_c, cut] = detail::cut_hole(pile.particles, x_c, surface0 - target + offset, R, packing * width, d);
+        const auto [y_c, cut] =
+            detail::cut_hole(pile.particles, x_c, surface0 - target + offset, R, packing * width, d);
         std::vector<double> moved;
         std::vector<char> keep(cut.size());
         for (std::size_t i = 0; i < cut.size(); ++i) {
@@ -730,8 +733,8 @@ std::pair<bed, preparation_report> prepare_bed(const constants& ph, const bed_sp
         report.moved_discs = moved.size();
         // Above the intruder too: in a shallow bed it can stand out of the pile.
         detail::deposit_lattice(placed.particles, moved, ph, width,
-                                std::max(detail::highest_top(pile.particles), y_c + R), spacing,
-                                spec.deposit_speed, rng);
+                                std::max(detail::highest_top(pile.particles), y_c + R), spacing, spec.deposit_speed,
+                                rng);
         placed.intruder =
             placed.particles.add(Eigen::Vector2d(x_c, y_c), R, ph.intruder_density, intruder_material, ph.body);
         relax(placed);
@@ -762,11 +765,11 @@ std::pair<bed, preparation_report> prepare_bed(const constants& ph, const bed_sp
         if (last) {
             std::string errors;
             for (double e : report.depth_errors) errors += (errors.empty() ? "" : ", ") + format_rounded(e / d);
-            throw simulation_failure("bed preparation: intruder depth " +
-                                     format_rounded(measure(placed, column).depth / d) + " d misses the target " +
-                                     format_rounded(spec.depth) + " +- " + format_rounded(spec.depth_tolerance) +
-                                     " d after " + format_rounded(attempt) + " attempts (relaxed depth errors " + errors +
-                                     " d; in a shallow bed they scatter by ~1 d: another seed or a deeper target may fit)");
+            throw simulation_failure(
+                "bed preparation: intruder depth " + format_rounded(measure(placed, column).depth / d) +
+                " d misses the target " + format_rounded(spec.depth) + " +- " + format_rounded(spec.depth_tolerance) +
+                " d after " + format_rounded(attempt) + " attempts (relaxed depth errors " + errors +
+                " d; in a shallow bed they scatter by ~1 d: another seed or a deeper target may fit)");
         }
         offset += measure(placed, column).depth - target;
     }
@@ -854,7 +857,8 @@ std::pair<bed, preparation_report> resize_intruder(const constants& ph, bed b, d
     const std::size_t k = b.intruder;
     const Eigen::Vector2d centre = b.particles.position[k];
     if (centre.x() - radius < 0.0 || centre.x() + radius > b.width || centre.y() - radius < 0.0)
-        throw invalid_parameter("intruder radius", format_rounded(radius) + " m: the intruder would cross a wall or the floor");
+        throw invalid_parameter("intruder radius",
+                                format_rounded(radius) + " m: the intruder would cross a wall or the floor");
     // A disc goes when the new disc would overlap it by more than the deepest contact the intruder
     // has at rest (Hertz overlaps; so the same radius removes nothing).
     double rest_overlap = 0.0;
@@ -865,7 +869,8 @@ std::pair<bed, preparation_report> resize_intruder(const constants& ph, bed b, d
     std::vector<char> keep(b.particles.size(), 1);
     std::size_t removed = 0, removed_before = 0;
     for (std::size_t i = 0; i < b.particles.size(); ++i) {
-        if (i == k || radius + b.particles.radius[i] - (b.particles.position[i] - centre).norm() <= rest_overlap) continue;
+        if (i == k || radius + b.particles.radius[i] - (b.particles.position[i] - centre).norm() <= rest_overlap)
+            continue;
         keep[i] = 0;
         ++removed;
         removed_before += i < k;
@@ -952,7 +957,8 @@ inline overlap_summary disc_overlaps(const particle_set<space2>& p, double thres
     for (std::size_t a = 0; a < entries.size();) {
         std::size_t b = a;
         while (b < entries.size() && entries[b].first == entries[a].first) ++b;
-        const auto cx = static_cast<std::uint32_t>(entries[a].first >> 32), cy = static_cast<std::uint32_t>(entries[a].first);
+        const auto cx = static_cast<std::uint32_t>(entries[a].first >> 32),
+                   cy = static_cast<std::uint32_t>(entries[a].first);
         for (std::size_t u = a; u < b; ++u)
             for (std::size_t v = u + 1; v < b; ++v) {
                 const std::size_t i = entries[u].second, j = entries[v].second;
@@ -996,16 +1002,19 @@ inline void save_bed(const std::filesystem::path& path, const bed& b, const std:
 inline bed load_bed(const std::filesystem::path& path) {
     const auto data = io::read_lammps_data(path);
     const std::string where = path.string();
-    if (data.atom_types > 2) throw invalid_parameter(where, "has " + std::to_string(data.atom_types) + " atom types; a bed has 2 (1 = disc, 2 = intruder)");
+    if (data.atom_types > 2)
+        throw invalid_parameter(
+            where, "has " + std::to_string(data.atom_types) + " atom types; a bed has 2 (1 = disc, 2 = intruder)");
     const auto at = [&](std::uint32_t id) {  // "<file>:<line>" of atom `id`
         for (const auto& a : data.atoms)
             if (a.id == id && a.line > 0) return where + ":" + std::to_string(a.line);
         return where;
     };
     for (const auto& a : data.atoms)
-        if (a.position.z() != 0.0 || a.velocity.z() != 0.0 || a.angular_velocity.x() != 0.0 || a.angular_velocity.y() != 0.0)
-            throw invalid_parameter(at(a.id), "atom " + std::to_string(a.id) +
-                                                  " has a z, vz, wx or wy that is not 0 (a bed is 2D)");
+        if (a.position.z() != 0.0 || a.velocity.z() != 0.0 || a.angular_velocity.x() != 0.0 ||
+            a.angular_velocity.y() != 0.0)
+            throw invalid_parameter(
+                at(a.id), "atom " + std::to_string(a.id) + " has a z, vz, wx or wy that is not 0 (a bed is 2D)");
     bed b;
     b.width = data.upper[0] - data.lower[0];
     try {
@@ -1020,14 +1029,16 @@ inline bed load_bed(const std::filesystem::path& path) {
             b.particles.position[i] -= Eigen::Vector2d(data.lower[0], data.lower[1]);
     }
     if (intruders != 1)
-        throw invalid_parameter(where, "has " + std::to_string(intruders) + " intruders (type 2 atoms); a bed has exactly one");
+        throw invalid_parameter(
+            where, "has " + std::to_string(intruders) + " intruders (type 2 atoms); a bed has exactly one");
     if (b.particles.size() < 2) throw invalid_parameter(where, "has no bed discs");
     for (std::size_t i = 0; i < b.particles.size(); ++i) {
         const auto& x = b.particles.position[i];
         const double r = b.particles.radius[i];
         if (x.x() - r < -0.5 * r || x.x() + r > b.width + 0.5 * r || x.y() - r < -0.5 * r)
-            throw invalid_parameter(at(b.particles.id[i] + 1), "atom " + std::to_string(b.particles.id[i] + 1) +
-                                                                  " overlaps a wall or the floor by more than half its radius");
+            throw invalid_parameter(at(b.particles.id[i] + 1),
+                                    "atom " + std::to_string(b.particles.id[i] + 1) +
+                                        " overlaps a wall or the floor by more than half its radius");
     }
     const overlap_summary o = disc_overlaps(b.particles, max_bed_overlap);
     if (o.above > 0) {
@@ -1037,9 +1048,9 @@ inline bed load_bed(const std::filesystem::path& path) {
         throw invalid_parameter(
             where, "atoms " + std::to_string(i) + " and " + std::to_string(j) +
                        (same ? " have the same centre" : " overlap by " + amount + " of the smaller radius") +
-                       ": not a settled bed (" + std::to_string(o.above) + (o.above == 1 ? " pair overlaps" : " pairs overlap") +
-                       " by more than the " + std::to_string(static_cast<int>(100.0 * max_bed_overlap)) +
-                       " % a run allows)");
+                       ": not a settled bed (" + std::to_string(o.above) +
+                       (o.above == 1 ? " pair overlaps" : " pairs overlap") + " by more than the " +
+                       std::to_string(static_cast<int>(100.0 * max_bed_overlap)) + " % a run allows)");
     }
     return b;
 }
@@ -1080,7 +1091,9 @@ inline double critical_frequency(const cavity_parameters& p) {
 }
 
 /// A_min = sqrt(g D / 2): no rise below it (eq. Amin).
-inline double minimal_amplitude(const cavity_parameters& p) { return std::sqrt(p.gravity * p.intruder_diameter / 2.0); }
+inline double minimal_amplitude(const cavity_parameters& p) {
+    return std::sqrt(p.gravity * p.intruder_diameter / 2.0);
+}
 
 /// g_c = 2 phi / (epsilon M): sinking needs A omega >= g_c (eq. SinkCondition).
 inline double critical_acceleration(const cavity_parameters& p) {
@@ -1088,7 +1101,9 @@ inline double critical_acceleration(const cavity_parameters& p) {
 }
 
 /// phi = epsilon M g_c / 2: the mobilising force implied by a measured g_c.
-inline double mobilising_force_from(double g_c, const cavity_parameters& p) { return 0.5 * p.epsilon * p.intruder_mass * g_c; }
+inline double mobilising_force_from(double g_c, const cavity_parameters& p) {
+    return 0.5 * p.epsilon * p.intruder_mass * g_c;
+}
 
 /// Gamma = sqrt(2 D / g) f / (2 alpha), the paper's definition; f = f_c is Gamma = 1/4.
 inline double gamma_number(double frequency, const cavity_parameters& p) {
@@ -1143,9 +1158,10 @@ struct rate_point {
 /// not their order. The uncertainty is half the bracketing interval, widened to cover every
 /// threshold that separates equally well.
 template <class Beyond>
-threshold_estimate separate(std::vector<rate_point> points, double level, Beyond beyond, const char* x_name, const char* what,
-                            const char* boundary) {
-    if (points.size() < 2) throw invalid_parameter("samples", std::string("at least two runs are needed to estimate ") + what);
+threshold_estimate separate(std::vector<rate_point> points, double level, Beyond beyond, const char* x_name,
+                            const char* what, const char* boundary) {
+    if (points.size() < 2)
+        throw invalid_parameter("samples", std::string("at least two runs are needed to estimate ") + what);
     std::sort(points.begin(), points.end(), [](const rate_point& a, const rate_point& b) { return a.x < b.x; });
     struct group {
         double x, mean_rate;
@@ -1164,7 +1180,9 @@ threshold_estimate separate(std::vector<rate_point> points, double level, Beyond
         m = end;
     }
     const std::size_t n = groups.size();
-    if (n < 2) throw invalid_parameter("samples", std::string("at least two values of ") + x_name + " are needed to estimate " + what);
+    if (n < 2)
+        throw invalid_parameter("samples",
+                                std::string("at least two values of ") + x_name + " are needed to estimate " + what);
     // Threshold between groups k-1 and k (k = 0: below all; k = n: above all).
     std::vector<int> errors(n + 1, 0);
     for (std::size_t k = 0; k <= n; ++k)
@@ -1174,12 +1192,14 @@ threshold_estimate separate(std::vector<rate_point> points, double level, Beyond
     for (std::size_t k = 0; k <= n; ++k)
         if (errors[k] == best) first = std::min(first, k), last = std::max(last, k);
     if (first == 0 || last == n)
-        throw invalid_parameter("samples", std::string("no ") + boundary + " boundary inside the sampled range of " + x_name);
+        throw invalid_parameter("samples",
+                                std::string("no ") + boundary + " boundary inside the sampled range of " + x_name);
     auto crossing = [&](std::size_t k) {
         const group& lo = groups[k - 1];
         const group& hi = groups[k];
         if (lo.mean_rate > hi.mean_rate)
-            return std::clamp(lo.x + (lo.mean_rate - level) * (hi.x - lo.x) / (lo.mean_rate - hi.mean_rate), lo.x, hi.x);
+            return std::clamp(lo.x + (lo.mean_rate - level) * (hi.x - lo.x) / (lo.mean_rate - hi.mean_rate), lo.x,
+                              hi.x);
         return 0.5 * (lo.x + hi.x);
     };
     double value = 0.0;
@@ -1192,7 +1212,8 @@ threshold_estimate separate(std::vector<rate_point> points, double level, Beyond
 
 /// g_c from sweep data: the threshold in A omega above which runs sink (rise_rate < -tolerance),
 /// interpolated where the rate crosses -tolerance (detail::separate).
-inline threshold_estimate estimate_critical_acceleration(const std::vector<rise_sample>& samples, double tolerance = 0.0) {
+inline threshold_estimate estimate_critical_acceleration(const std::vector<rise_sample>& samples,
+                                                         double tolerance = 0.0) {
     std::vector<detail::rate_point> points;
     for (const auto& s : samples) {
         require_finite("acceleration", s.acceleration);
@@ -1257,8 +1278,8 @@ std::vector<amplitude_threshold> by_amplitude(const std::vector<sweep_sample>& s
 /// g_c at each amplitude on its own [m/s^2]: estimate_critical_acceleration on the runs of that
 /// amplitude (along f, since A omega = 2 pi A f). The cavity model's sinking condition says the
 /// threshold in A omega does not depend on A; these estimates test that.
-inline std::vector<amplitude_threshold> estimate_critical_acceleration_by_amplitude(const std::vector<sweep_sample>& samples,
-                                                                                     double tolerance = 0.0) {
+inline std::vector<amplitude_threshold> estimate_critical_acceleration_by_amplitude(
+    const std::vector<sweep_sample>& samples, double tolerance = 0.0) {
     return detail::by_amplitude(samples, [tolerance](const std::vector<sweep_sample>& at_a) {
         std::vector<rise_sample> runs;
         for (const auto& s : at_a) runs.push_back({s.acceleration(), s.rise_rate});
@@ -1275,8 +1296,8 @@ inline std::vector<amplitude_threshold> estimate_rise_frequency_by_amplitude(con
         std::vector<detail::rate_point> points;
         for (const auto& s : at_a) points.push_back({s.frequency, s.rise_rate});
         return detail::separate(
-            std::move(points), tolerance, [tolerance](double rate) { return !(rate > tolerance); }, "f", "the rise frequency",
-            "rising/non-rising");
+            std::move(points), tolerance, [tolerance](double rate) { return !(rate > tolerance); }, "f",
+            "the rise frequency", "rising/non-rising");
     });
 }
 
@@ -1321,8 +1342,7 @@ struct run_settings {
         require_non_negative("wall margin", wall_margin);
         if (threads < 1) throw invalid_parameter("threads", "must be at least 1");
         require_positive("max overlap fraction", max_overlap_fraction);
-        if (sample_every < dt * (1.0 - 1e-9))
-            throw invalid_parameter("sample every", "shorter than the time step");
+        if (sample_every < dt * (1.0 - 1e-9)) throw invalid_parameter("sample every", "shorter than the time step");
         if (duration / dt > 1e13) throw invalid_parameter("duration", "more than 1e13 steps");
     }
     double angular_frequency() const { return 2.0 * std::numbers::pi * frequency; }
@@ -1439,7 +1459,8 @@ inline std::vector<double> flatten_samples(const std::vector<intruder_sample>& s
 inline std::vector<intruder_sample> unflatten_samples(const std::vector<double>& flat) {
     std::vector<intruder_sample> samples;
     for (std::size_t s = 0; s + 8 <= flat.size(); s += 8)
-        samples.push_back({flat[s], flat[s + 1], flat[s + 2], flat[s + 3], flat[s + 4], flat[s + 5], flat[s + 6], flat[s + 7]});
+        samples.push_back(
+            {flat[s], flat[s + 1], flat[s + 2], flat[s + 3], flat[s + 4], flat[s + 5], flat[s + 6], flat[s + 7]});
     return samples;
 }
 
@@ -1448,28 +1469,37 @@ inline std::vector<intruder_sample> unflatten_samples(const std::vector<double>&
 inline intruder_sample sample_intruder(const particle_set<space2>& p, std::size_t k, double t, double y0, double width,
                                        double column) {
     const double surface = free_surface(p, width, column, k);
-    return {t, p.position[k].x(), p.position[k].y(), p.position[k].y() - y0, p.velocity[k].x(), p.velocity[k].y(),
-            p.angular_velocity[k], surface - p.position[k].y()};
+    return {t,
+            p.position[k].x(),
+            p.position[k].y(),
+            p.position[k].y() - y0,
+            p.velocity[k].x(),
+            p.velocity[k].y(),
+            p.angular_velocity[k],
+            surface - p.position[k].y()};
 }
 
 enum class rise_status { reached_surface, settled, still_moving };
 
 inline std::string_view to_string(rise_status s) {
     switch (s) {
-        case rise_status::reached_surface: return "reached_surface";
-        case rise_status::settled: return "settled";
-        case rise_status::still_moving: return "still_moving";
+        case rise_status::reached_surface:
+            return "reached_surface";
+        case rise_status::settled:
+            return "settled";
+        case rise_status::still_moving:
+            return "still_moving";
     }
     return "unknown";
 }
 
 /// What the run says about the rise (definitions in docs/intruder.md).
 struct rise_analysis {
-    double initial_window = 0.0;         ///< min(initial_window, duration) [s]
-    double initial_rise_rate = 0.0;      ///< (y(t_w) - y(0)) / t_w: the mean dy/dt over t <= t_w [m/s]
-    double initial_rise_rate_fit = 0.0;  ///< least-squares slope of y over t <= t_w [m/s]
-    double final_rise = 0.0;             ///< mean rise over the last drive period (last sample if shorter) [m]
-    double final_rate = 0.0;             ///< least-squares slope of y over the last quarter [m/s]
+    double initial_window = 0.0;            ///< min(initial_window, duration) [s]
+    double initial_rise_rate = 0.0;         ///< (y(t_w) - y(0)) / t_w: the mean dy/dt over t <= t_w [m/s]
+    double initial_rise_rate_fit = 0.0;     ///< least-squares slope of y over t <= t_w [m/s]
+    double final_rise = 0.0;                ///< mean rise over the last drive period (last sample if shorter) [m]
+    double final_rate = 0.0;                ///< least-squares slope of y over the last quarter [m/s]
     double max_rise = 0.0, min_rise = 0.0;  ///< [m]
     double surface_time = std::numeric_limits<double>::quiet_NaN();  ///< first sample at the surface [s]
     rise_status status = rise_status::still_moving;
@@ -1484,7 +1514,8 @@ inline double slope(const std::vector<intruder_sample>& s, std::size_t first, st
     const double n = static_cast<double>(last - first);
     mt /= n, my /= n;
     double stt = 0.0, sty = 0.0;
-    for (std::size_t k = first; k < last; ++k) stt += (s[k].t - mt) * (s[k].t - mt), sty += (s[k].t - mt) * (s[k].y - my);
+    for (std::size_t k = first; k < last; ++k)
+        stt += (s[k].t - mt) * (s[k].t - mt), sty += (s[k].t - mt) * (s[k].y - my);
     return stt > 0.0 ? sty / stt : 0.0;
 }
 }  // namespace detail
@@ -1493,7 +1524,7 @@ inline double slope(const std::vector<intruder_sample>& s, std::size_t first, st
 /// `surface_reach`: a sample with depth <= this counts as at the surface [m]; `settled_rate` [m/s].
 template <class Profile = drive::sinusoid>
 rise_analysis analyse_rise(const std::vector<intruder_sample>& s, const run_settings& spec, double surface_reach,
-                                  double settled_rate) {
+                           double settled_rate) {
     rise_analysis a;
     if (s.empty()) return a;
     const double t_end = s.back().t;
@@ -1563,11 +1594,11 @@ void check_stroke(const bed& b, const constants& ph, const run_settings& spec) {
     const double margin = spec.wall_margin * ph.mean_diameter;
     if (x0 + lo - R < margin || x0 + hi + R > b.width - margin)
         throw invalid_parameter(motion::speed_parameter,
-                                std::string(motion::reach_text) + " = " + format_rounded((hi - lo) / ph.mean_diameter) + " d from x0 = " +
-                                    format_rounded(x0 / ph.mean_diameter) + " d brings the intruder within " +
-                                    format_rounded(spec.wall_margin) + " d of a wall (width " +
-                                    format_rounded(b.width / ph.mean_diameter) + " d); use a wider bed, another intruder x, " +
-                                    motion::remedy);
+                                std::string(motion::reach_text) + " = " + format_rounded((hi - lo) / ph.mean_diameter) +
+                                    " d from x0 = " + format_rounded(x0 / ph.mean_diameter) +
+                                    " d brings the intruder within " + format_rounded(spec.wall_margin) +
+                                    " d of a wall (width " + format_rounded(b.width / ph.mean_diameter) +
+                                    " d); use a wider bed, another intruder x, " + motion::remedy);
 }
 
 /// Where a long run keeps its state, so that an interrupted run continues instead of starting
@@ -1595,7 +1626,8 @@ using run_stopped = run::stopped;
 template <intruder_system Simulation>
 Simulation make_driven_simulation(const constants& ph, const bed& b, const run_settings& spec) {
     auto sim = make_simulation<Simulation>(
-        ph, b.width, typename Simulation::driver_type(b.intruder, 0, intruder_motion<motion_profile_t<Simulation>>::profile(spec)));
+        ph, b.width,
+        typename Simulation::driver_type(b.intruder, 0, intruder_motion<motion_profile_t<Simulation>>::profile(spec)));
     sim.particles() = b.particles;
     sim.set_threads(spec.threads);
     sim.set_health_check(100, spec.max_overlap_fraction);
@@ -1625,7 +1657,9 @@ struct intruder_sampler {
         observe.sample(samples.back(), sim);
     }
     void save(io::checkpoint_extra& x) const { x.put("experiment.samples", flatten_samples(samples)); }
-    void load(const io::checkpoint_extra& x) { samples = unflatten_samples(x.get_vector<double>("experiment.samples")); }
+    void load(const io::checkpoint_extra& x) {
+        samples = unflatten_samples(x.get_vector<double>("experiment.samples"));
+    }
 };
 
 /// After every chunk: a non-finite intruder stops the run (between the health check's steps too).
@@ -1636,7 +1670,8 @@ struct finite_intruder {
     void operator()(const Simulation& sim) const {
         const auto& p = sim.particles();
         if (!std::isfinite(p.position[intruder].y()) || !std::isfinite(p.velocity[intruder].y()))
-            throw simulation_failure("intruder run: non-finite intruder state at step " + std::to_string(sim.step_count()));
+            throw simulation_failure("intruder run: non-finite intruder state at step " +
+                                     std::to_string(sim.step_count()));
     }
 };
 }  // namespace detail
@@ -1674,9 +1709,12 @@ run_result run_experiment(const constants& ph, const bed& b, const run_settings&
         c.prefix = "experiment";
         c.stop_requested = checkpoint.stop_requested;
     }
-    options.progress = [&observe](double t, std::uint64_t step, std::uint64_t last) { observe.progress(t, step, last); };
+    options.progress = [&observe](double t, std::uint64_t step, std::uint64_t last) {
+        observe.progress(t, step, last);
+    };
     detail::intruder_sampler<std::remove_reference_t<Observer>> sampler{
-        result.samples, observe, k, b.particles.position[k].y(), b.width, surface_column * ph.mean_diameter, spec.sample_steps(), steps};
+        result.samples,      observe, k, b.particles.position[k].y(), b.width, surface_column * ph.mean_diameter,
+        spec.sample_steps(), steps};
     const run::report report = run::run_to(sim, steps, options, detail::finite_intruder{k}, sampler);
 
     const auto& p = sim.particles();
@@ -1691,7 +1729,7 @@ run_result run_experiment(const constants& ph, const bed& b, const run_settings&
         result.friction_unconverged_steps = st.unconverged_steps;
     }
     result.analysis = analyse_rise<profile>(result.samples, spec, b.particles.radius[k] + ph.mean_diameter,
-                                   spec.settled_rate * ph.mean_diameter);
+                                            spec.settled_rate * ph.mean_diameter);
     return result;
 }
 
@@ -1729,7 +1767,8 @@ struct wake_spec {
 /// (error ~ perimeter x resolution). The base: the discs with centres within `base_depth` below
 /// the intruder's bottom and |x - x_I| <= R + length. The region is cut at the walls (`left`,
 /// `right`), so that the space beyond them does not count as void.
-inline wake_measure measure_wake(const particle_set<space2>& p, std::size_t intruder, double direction, const wake_spec& spec = {}) {
+inline wake_measure measure_wake(const particle_set<space2>& p, std::size_t intruder, double direction,
+                                 const wake_spec& spec = {}) {
     require_positive("wake length", spec.length);
     require_positive("wake resolution", spec.resolution);
     require_positive("wake base depth", spec.base_depth);
@@ -1743,7 +1782,8 @@ inline wake_measure measure_wake(const particle_set<space2>& p, std::size_t intr
     const double h = spec.resolution;
     // Bounded in double: a cell count beyond size_t would make the casts undefined.
     const double nx_real = std::ceil((x_hi - x_lo) / h), ny_real = std::ceil((y_hi - y_lo) / h);
-    if (!(nx_real * ny_real <= 5e7)) throw invalid_parameter("wake resolution", "too fine for the region (over 5e7 cells)");
+    if (!(nx_real * ny_real <= 5e7))
+        throw invalid_parameter("wake resolution", "too fine for the region (over 5e7 cells)");
     const auto nx = static_cast<std::size_t>(nx_real);
     const auto ny = static_cast<std::size_t>(ny_real);
     // covered: 0 outside the region (inside the intruder), 1 empty, 2 covered by a disc.

@@ -123,7 +123,9 @@ inline std::string format_significant(double value, int digits) {
 
 /// The messages' usual rounding: 6 significant digits (format_number gives every digit, for
 /// values the user typed).
-inline std::string format_rounded(double value) { return format_significant(value, 6); }
+inline std::string format_rounded(double value) {
+    return format_significant(value, 6);
+}
 
 }  // namespace talus
 // ---- end talus/core/format_number.hpp ----
@@ -169,8 +171,8 @@ inline void require_finite(const std::string& parameter, double value) {
 /// An integer count or index in lower..upper, both included ("must lie in 1..1024, got 0").
 inline void require_integer_in_range(const std::string& parameter, long long value, long long lower, long long upper) {
     if (value < lower || value > upper)
-        throw invalid_parameter(parameter, "must lie in " + std::to_string(lower) + ".." + std::to_string(upper) + ", got " +
-                                               std::to_string(value));
+        throw invalid_parameter(parameter, "must lie in " + std::to_string(lower) + ".." + std::to_string(upper) +
+                                               ", got " + std::to_string(value));
 }
 
 /// Which ends of an interval belong to it: `closed_open` is [lower, upper).
@@ -185,9 +187,9 @@ inline void require_in_interval(const std::string& parameter, double value, doub
     const bool above = lower_closed ? value >= lower : value > lower;
     const bool below = upper_closed ? value <= upper : value < upper;
     if (!(above && below))
-        throw invalid_parameter(parameter, std::string("must lie in ") + (lower_closed ? "[" : "(") + format_number(lower) +
-                                               ", " + format_number(upper) + (upper_closed ? "]" : ")") + ", got " +
-                                               format_number(value));
+        throw invalid_parameter(parameter, std::string("must lie in ") + (lower_closed ? "[" : "(") +
+                                               format_number(lower) + ", " + format_number(upper) +
+                                               (upper_closed ? "]" : ")") + ", got " + format_number(value));
 }
 
 }  // namespace talus
@@ -245,7 +247,8 @@ public:
 private:
     std::array<double, 3> lower_{0, 0, 0};
     std::array<double, 3> upper_{0, 0, 0};
-    std::array<std::array<face, 2>, 3> faces_{{{face::open, face::open}, {face::open, face::open}, {face::open, face::open}}};
+    std::array<std::array<face, 2>, 3> faces_{
+        {{face::open, face::open}, {face::open, face::open}, {face::open, face::open}}};
     periodic_axes axes_{};
     std::uint16_t wall_material_ = 0;
 };
@@ -257,7 +260,8 @@ public:
     box_walls() = default;
     box_walls(double left, double right, double floor, std::uint16_t wall_material = 0, double depth = 0.0)
         : box({left, floor, 0.0}, {right, floor + 1.0, depth},
-              {{{face::wall, face::wall}, {face::wall, face::open},
+              {{{face::wall, face::wall},
+                {face::wall, face::open},
                 {depth > 0 ? face::wall : face::open, depth > 0 ? face::wall : face::open}}},
               {false, false, false}, wall_material) {}
 };
@@ -362,9 +366,9 @@ inline void require_poisson_ratio(const std::string& parameter, double poisson_r
 /// Bulk properties of a particle or wall material (SI units).
 struct material {
     std::string name;
-    double young_modulus = 5e6;  ///< E [Pa]
-    double poisson_ratio = 0.45; ///< nu, in (-1, 0.5)
-    double density = 2500.0;     ///< [kg/m^3]
+    double young_modulus = 5e6;   ///< E [Pa]
+    double poisson_ratio = 0.45;  ///< nu, in (-1, 0.5)
+    double density = 2500.0;      ///< [kg/m^3]
 
     void validate() const {
         const std::string p = name.empty() ? std::string("material") : "material '" + name + "'";
@@ -404,7 +408,8 @@ public:
 private:
     void check(std::size_t i, std::size_t j) const {
         if (i >= n_ || j >= n_) {
-            throw invalid_parameter("material index", "out of range of the pair table (" + std::to_string(n_) + " materials)");
+            throw invalid_parameter("material index",
+                                    "out of range of the pair table (" + std::to_string(n_) + " materials)");
         }
     }
     std::size_t n_ = 0;
@@ -430,13 +435,14 @@ struct pair_info {
 struct no_history {};
 
 template <class N>
-concept normal_law =
-    requires { typename N::parameters; typename N::pair_cache; } &&
-    requires(const pair_info& info, const typename N::parameters& p, const typename N::pair_cache& c, double d) {
-        { N::make_cache(info, p) } -> std::same_as<typename N::pair_cache>;
-        { N::force(c, d, d) } -> std::convertible_to<double>;
-        { N::elastic_energy(c, d) } -> std::convertible_to<double>;
-    };
+concept normal_law = requires {
+    typename N::parameters;
+    typename N::pair_cache;
+} && requires(const pair_info& info, const typename N::parameters& p, const typename N::pair_cache& c, double d) {
+    { N::make_cache(info, p) } -> std::same_as<typename N::pair_cache>;
+    { N::force(c, d, d) } -> std::convertible_to<double>;
+    { N::elastic_energy(c, d) } -> std::convertible_to<double>;
+};
 
 template <class T>
 concept tangential_law =
@@ -446,10 +452,9 @@ concept tangential_law =
         typename T::template history<Eigen::Vector2d>;
         { T::has_history } -> std::convertible_to<bool>;
         typename std::bool_constant<T::has_history>;  // a constant expression
-    } &&
-    requires(const pair_info& info, const typename T::parameters& p, const typename T::pair_cache& c, double fn,
-             const Eigen::Vector2d& v, const typename T::template history<Eigen::Vector2d>& h,
-             typename T::template history<Eigen::Vector2d>& h_out, double dt) {
+    } && requires(const pair_info& info, const typename T::parameters& p, const typename T::pair_cache& c, double fn,
+                  const Eigen::Vector2d& v, const typename T::template history<Eigen::Vector2d>& h,
+                  typename T::template history<Eigen::Vector2d>& h_out, double dt) {
         { T::make_cache(info, p) } -> std::same_as<typename T::pair_cache>;
         { T::force(c, fn, v, v, h, dt, h_out) } -> std::convertible_to<Eigen::Vector2d>;
     };
@@ -457,8 +462,7 @@ concept tangential_law =
 /// A tangential law an implicit integrator can solve contact by contact (ImplicitTangentialLaw).
 template <class T>
 concept implicit_tangential_law =
-    tangential_law<T> && !T::has_history &&
-    requires(const typename T::pair_cache& c, double x) {
+    tangential_law<T> && !T::has_history && requires(const typename T::pair_cache& c, double x) {
         { T::relaxation_rate(c, x) } -> std::convertible_to<double>;
         { T::relax(c, x, x, x, x, x) } -> std::same_as<typename T::relaxation>;
         { T::implicit_impulse(T::relax(c, x, x, x, x, x), x) } -> std::convertible_to<double>;
@@ -602,73 +606,6 @@ struct hertz_viscoelastic {
 }  // namespace talus::contact
 // ---- end talus/contact/hertz_viscoelastic.hpp ----
 
-// ---- begin talus/contact/linear_spring_dashpot.hpp ----
-// Linear spring-dashpot normal force with the damping set from a restitution coefficient.
-
-#include <numbers>
-
-namespace talus::contact {
-
-/// Restitution of the clamped law m x'' = -max(0, k x + gamma x') at damping ratio
-/// z = gamma / (2 sqrt(m k)) < 1: the force reaches zero before the overlap does, at
-/// w t = pi - atan2(2 z w, w^2 - z^2), w = sqrt(1 - z^2) (units of sqrt(m / k)); e = -x'/v there
-/// (Schwager and Poeschel, PRE 75, 051304 (2007)). Exceeds exp(-pi z / w), the unclamped value.
-inline double clamped_dashpot_restitution(double damping_ratio) {
-    const double z = damping_ratio, w = std::sqrt(1.0 - z * z);
-    const double theta = std::numbers::pi - std::atan2(2.0 * z * w, w * w - z * z);
-    return -std::exp(-z * theta / w) * (std::cos(theta) - z / w * std::sin(theta));
-}
-
-/// The damping ratio whose clamped collision has restitution e, for e in (exp(-2), 1]
-/// (exp(-2) is the critically damped limit). Illinois regula falsi from the unclamped ratio,
-/// a lower bound; the last answer is kept because every pair of a material pair asks the same.
-inline double clamped_dashpot_damping_ratio(double restitution) {
-    if (!(restitution > std::exp(-2.0) && restitution <= 1.0))
-        throw invalid_parameter("restitution", "must lie in (exp(-2) = 0.135, 1] for a linear spring-dashpot");
-    if (restitution == 1.0) return 0.0;
-    thread_local double last_restitution = -1.0, last_ratio = 0.0;
-    if (restitution == last_restitution) return last_ratio;
-    const double log_e = std::log(restitution);
-    double lo = -log_e / std::sqrt(std::numbers::pi * std::numbers::pi + log_e * log_e), hi = 1.0 - 1e-12;
-    double f_lo = clamped_dashpot_restitution(lo) - restitution, f_hi = clamped_dashpot_restitution(hi) - restitution;
-    double z = lo;
-    for (int it = 0; it < 100 && hi - lo > 1e-15; ++it) {
-        z = lo - f_lo * (hi - lo) / (f_hi - f_lo);
-        const double f = clamped_dashpot_restitution(z) - restitution;
-        if (f == 0.0) break;
-        if (f > 0.0) lo = z, f_lo = f, f_hi *= 0.5;
-        else hi = z, f_hi = f, f_lo *= 0.5;
-    }
-    last_restitution = restitution;
-    last_ratio = z;
-    return z;
-}
-
-/// F_n = k d + gamma d_dot, clamped at zero, gamma = 2 z sqrt(m_eff k) with the damping ratio z
-/// for which the clamped collision has restitution e (velocity independent).
-struct linear_spring_dashpot {
-    struct parameters {
-        double stiffness = 1e4;    ///< k [N/m]
-        double restitution = 0.8;  ///< e in (0, 1]
-    };
-    struct pair_cache {
-        double stiffness;  ///< k [N/m]
-        double damping;    ///< gamma [N s/m]
-    };
-
-    static pair_cache make_cache(const pair_info& info, const parameters& p) {
-        const double gamma = 2.0 * std::sqrt(info.effective_mass * p.stiffness) * clamped_dashpot_damping_ratio(p.restitution);
-        return {p.stiffness, gamma};
-    }
-    static double force(const pair_cache& c, double overlap, double overlap_rate) {
-        return std::max(c.stiffness * overlap + c.damping * overlap_rate, 0.0);
-    }
-    static double elastic_energy(const pair_cache& c, double overlap) { return 0.5 * c.stiffness * overlap * overlap; }
-};
-
-}  // namespace talus::contact
-// ---- end talus/contact/linear_spring_dashpot.hpp ----
-
 // ---- begin talus/contact/kernels/hertz_coulomb_2d.hpp ----
 // The packed kernel of the paper's law in 2D: contact::model<hertz_viscoelastic, viscous_coulomb>
 // evaluated two (SSE2) or four (AVX) contacts per instruction, with per lane the very operations
@@ -748,10 +685,10 @@ struct entry_archetype {
 }  // namespace detail
 
 template <class K>
-concept packed_2d_kernel = requires(const detail::entry_archetype* c, const flat_2d& a, std::size_t k,
-                                    const std::uint32_t* index) {
-    { K::template contacts<false, packed_output::scatter>(c, a, k, k, index, k) } -> std::same_as<std::size_t>;
-};
+concept packed_2d_kernel =
+    requires(const detail::entry_archetype* c, const flat_2d& a, std::size_t k, const std::uint32_t* index) {
+        { K::template contacts<false, packed_output::scatter>(c, a, k, k, index, k) } -> std::same_as<std::size_t>;
+    };
 
 }  // namespace kernels
 
@@ -794,11 +731,11 @@ namespace talus {
     constexpr double log2e = 1.4426950408889634074;
     constexpr double ln2_hi = 6.93147180369123816490e-01;  // Cody-Waite split of ln 2
     constexpr double ln2_lo = 1.90821492927058770002e-10;
-    constexpr double round_magic = 6755399441055744.0;       // 1.5 2^52: adding it rounds to an integer
+    constexpr double round_magic = 6755399441055744.0;  // 1.5 2^52: adding it rounds to an integer
     const double x = a > 745.0 ? -745.0 : -a;
     const double shifted = x * log2e + round_magic;
-    const double n = shifted - round_magic;                  // nearest integer to x / ln 2
-    const double r = (x - n * ln2_hi) - n * ln2_lo;          // |r| <= ln 2 / 2
+    const double n = shifted - round_magic;          // nearest integer to x / ln 2
+    const double r = (x - n * ln2_hi) - n * ln2_lo;  // |r| <= ln 2 / 2
     // Taylor series of e^r to r^13 (the next term is below 2^-53 relative for |r| <= ln 2 / 2).
     double p = 1.0 / 6227020800.0;
     p = p * r + 1.0 / 479001600.0;
@@ -879,7 +816,8 @@ struct viscous_coulomb {
     /// capped at h mu F_n (then the force is exactly mu F_n). `free_slip`: the slip at the end of
     /// the step without this contact's impulse. Derivation: docs/model.md, "Implicit friction".
     [[gnu::always_inline]] static double implicit_impulse(const relaxation& r, double free_slip) {
-        return std::min(std::max(r.offset + r.slope * free_slip, -r.cap), r.cap);  // branch-free: sweeps visit every contact
+        return std::min(std::max(r.offset + r.slope * free_slip, -r.cap),
+                        r.cap);  // branch-free: sweeps visit every contact
     }
 };
 
@@ -959,8 +897,13 @@ private:
                 const __m128d dist = _mm_sqrt_pd(dist2);
                 const __m128d inv = _mm_div_pd(one, dist);
                 const __m128d overlap = _mm_sub_pd(reach, dist);
-                g[m] = {_mm_mul_pd(dx, inv), _mm_mul_pd(dy, inv), overlap, _mm_sqrt_pd(overlap),
-                        _mm_sub_pd(ri, _mm_mul_pd(half, overlap)), _mm_sub_pd(rj, _mm_mul_pd(half, overlap)), touching};
+                g[m] = {_mm_mul_pd(dx, inv),
+                        _mm_mul_pd(dy, inv),
+                        overlap,
+                        _mm_sqrt_pd(overlap),
+                        _mm_sub_pd(ri, _mm_mul_pd(half, overlap)),
+                        _mm_sub_pd(rj, _mm_mul_pd(half, overlap)),
+                        touching};
             }
             for (std::size_t k = batch, m = 0; k < stop; k += 2, ++m) {
                 const bool pair = k + 1 < stop;
@@ -976,8 +919,8 @@ private:
                 const __m128d vj0 = _mm_loadu_pd(a.v + 2 * j0), vj1 = _mm_loadu_pd(a.v + 2 * j1);
                 const __m128d vrx = _mm_add_pd(_mm_sub_pd(_mm_unpacklo_pd(vi0, vi1), _mm_unpacklo_pd(vj0, vj1)),
                                                _mm_mul_pd(spin, _mm_sub_pd(zero, ny)));
-                const __m128d vry = _mm_add_pd(_mm_sub_pd(_mm_unpackhi_pd(vi0, vi1), _mm_unpackhi_pd(vj0, vj1)),
-                                               _mm_mul_pd(spin, nx));
+                const __m128d vry =
+                    _mm_add_pd(_mm_sub_pd(_mm_unpackhi_pd(vi0, vi1), _mm_unpackhi_pd(vj0, vj1)), _mm_mul_pd(spin, nx));
                 const __m128d vn = _mm_add_pd(_mm_mul_pd(vrx, nx), _mm_mul_pd(vry, ny));
                 // hertz_viscoelastic::force: max(k sqrt(d) (d + a d_dot), 0).
                 const __m128d stiffness = _mm_setr_pd(c0.cache.normal.stiffness, c1.cache.normal.stiffness);
@@ -1091,15 +1034,16 @@ private:
                 const Entry& c2 = entry(lanes_in > 2 ? k + 2 : k);
                 const Entry& c3 = entry(lanes_in > 3 ? k + 3 : k);
                 __m256d xi, yi, xj, yj;
-                transpose_pairs(_mm_loadu_pd(a.x + 2 * c0.i), _mm_loadu_pd(a.x + 2 * c1.i), _mm_loadu_pd(a.x + 2 * c2.i),
-                                _mm_loadu_pd(a.x + 2 * c3.i), xi, yi);
-                transpose_pairs(_mm_loadu_pd(a.x + 2 * c0.j), _mm_loadu_pd(a.x + 2 * c1.j), _mm_loadu_pd(a.x + 2 * c2.j),
-                                _mm_loadu_pd(a.x + 2 * c3.j), xj, yj);
+                transpose_pairs(_mm_loadu_pd(a.x + 2 * c0.i), _mm_loadu_pd(a.x + 2 * c1.i),
+                                _mm_loadu_pd(a.x + 2 * c2.i), _mm_loadu_pd(a.x + 2 * c3.i), xi, yi);
+                transpose_pairs(_mm_loadu_pd(a.x + 2 * c0.j), _mm_loadu_pd(a.x + 2 * c1.j),
+                                _mm_loadu_pd(a.x + 2 * c2.j), _mm_loadu_pd(a.x + 2 * c3.j), xj, yj);
                 __m256d dx = _mm256_sub_pd(xj, xi);
                 const __m256d dy = _mm256_sub_pd(yj, yi);
                 if constexpr (Periodic) {
                     const __m256d q = _mm256_div_pd(dx, period);
-                    dx = _mm256_sub_pd(dx, _mm256_mul_pd(period, _mm256_sub_pd(_mm256_add_pd(q, round_magic), round_magic)));
+                    dx = _mm256_sub_pd(
+                        dx, _mm256_mul_pd(period, _mm256_sub_pd(_mm256_add_pd(q, round_magic), round_magic)));
                 }
                 const __m256d ri = _mm256_setr_pd(a.rad[c0.i], a.rad[c1.i], a.rad[c2.i], a.rad[c3.i]);
                 const __m256d rj = _mm256_setr_pd(a.rad[c0.j], a.rad[c1.j], a.rad[c2.j], a.rad[c3.j]);
@@ -1121,8 +1065,8 @@ private:
             }
             for (std::size_t k = batch, m = 0; k < stop; k += 4, ++m) {
                 const std::size_t lanes_in = std::min<std::size_t>(4, stop - k);
-                const Entry* lane[4] = {&entry(k), &entry(lanes_in > 1 ? k + 1 : k),
-                                                &entry(lanes_in > 2 ? k + 2 : k), &entry(lanes_in > 3 ? k + 3 : k)};
+                const Entry* lane[4] = {&entry(k), &entry(lanes_in > 1 ? k + 1 : k), &entry(lanes_in > 2 ? k + 2 : k),
+                                        &entry(lanes_in > 3 ? k + 3 : k)};
                 const std::uint32_t i0 = lane[0]->i, i1 = lane[1]->i, i2 = lane[2]->i, i3 = lane[3]->i;
                 const std::uint32_t j0 = lane[0]->j, j1 = lane[1]->j, j2 = lane[2]->j, j3 = lane[3]->j;
                 const __m256d nx = g[m].nx, ny = g[m].ny, overlap = g[m].overlap, touching = g[m].touching;
@@ -1136,14 +1080,16 @@ private:
                                 _mm_loadu_pd(a.v + 2 * i3), vxi, vyi);
                 transpose_pairs(_mm_loadu_pd(a.v + 2 * j0), _mm_loadu_pd(a.v + 2 * j1), _mm_loadu_pd(a.v + 2 * j2),
                                 _mm_loadu_pd(a.v + 2 * j3), vxj, vyj);
-                const __m256d vrx = _mm256_add_pd(_mm256_sub_pd(vxi, vxj), _mm256_mul_pd(spin, _mm256_sub_pd(zero, ny)));
+                const __m256d vrx =
+                    _mm256_add_pd(_mm256_sub_pd(vxi, vxj), _mm256_mul_pd(spin, _mm256_sub_pd(zero, ny)));
                 const __m256d vry = _mm256_add_pd(_mm256_sub_pd(vyi, vyj), _mm256_mul_pd(spin, nx));
                 const __m256d vn = _mm256_add_pd(_mm256_mul_pd(vrx, nx), _mm256_mul_pd(vry, ny));
                 // The contact constants: (k, a) and (gamma, mu) are adjacent in each entry.
                 __m256d stiffness, damping_time, gamma, mu;
-                transpose_pairs(_mm_loadu_pd(&lane[0]->cache.normal.stiffness), _mm_loadu_pd(&lane[1]->cache.normal.stiffness),
-                                _mm_loadu_pd(&lane[2]->cache.normal.stiffness), _mm_loadu_pd(&lane[3]->cache.normal.stiffness),
-                                stiffness, damping_time);
+                transpose_pairs(_mm_loadu_pd(&lane[0]->cache.normal.stiffness),
+                                _mm_loadu_pd(&lane[1]->cache.normal.stiffness),
+                                _mm_loadu_pd(&lane[2]->cache.normal.stiffness),
+                                _mm_loadu_pd(&lane[3]->cache.normal.stiffness), stiffness, damping_time);
                 transpose_pairs(_mm_loadu_pd(&lane[0]->cache.tangential.damping),
                                 _mm_loadu_pd(&lane[1]->cache.tangential.damping),
                                 _mm_loadu_pd(&lane[2]->cache.tangential.damping),
@@ -1209,6 +1155,74 @@ struct kernel_for<hertz_viscoelastic, viscous_coulomb> {
 }  // namespace talus::contact
 // ---- end talus/contact/kernels/hertz_coulomb_2d.hpp ----
 
+// ---- begin talus/contact/linear_spring_dashpot.hpp ----
+// Linear spring-dashpot normal force with the damping set from a restitution coefficient.
+
+#include <numbers>
+
+namespace talus::contact {
+
+/// Restitution of the clamped law m x'' = -max(0, k x + gamma x') at damping ratio
+/// z = gamma / (2 sqrt(m k)) < 1: the force reaches zero before the overlap does, at
+/// w t = pi - atan2(2 z w, w^2 - z^2), w = sqrt(1 - z^2) (units of sqrt(m / k)); e = -x'/v there
+/// (Schwager and Poeschel, PRE 75, 051304 (2007)). Exceeds exp(-pi z / w), the unclamped value.
+inline double clamped_dashpot_restitution(double damping_ratio) {
+    const double z = damping_ratio, w = std::sqrt(1.0 - z * z);
+    const double theta = std::numbers::pi - std::atan2(2.0 * z * w, w * w - z * z);
+    return -std::exp(-z * theta / w) * (std::cos(theta) - z / w * std::sin(theta));
+}
+
+/// The damping ratio whose clamped collision has restitution e, for e in (exp(-2), 1]
+/// (exp(-2) is the critically damped limit). Illinois regula falsi from the unclamped ratio,
+/// a lower bound; the last answer is kept because every pair of a material pair asks the same.
+inline double clamped_dashpot_damping_ratio(double restitution) {
+    if (!(restitution > std::exp(-2.0) && restitution <= 1.0))
+        throw invalid_parameter("restitution", "must lie in (exp(-2) = 0.135, 1] for a linear spring-dashpot");
+    if (restitution == 1.0) return 0.0;
+    thread_local double last_restitution = -1.0, last_ratio = 0.0;
+    if (restitution == last_restitution) return last_ratio;
+    const double log_e = std::log(restitution);
+    double lo = -log_e / std::sqrt(std::numbers::pi * std::numbers::pi + log_e * log_e), hi = 1.0 - 1e-12;
+    double f_lo = clamped_dashpot_restitution(lo) - restitution, f_hi = clamped_dashpot_restitution(hi) - restitution;
+    double z = lo;
+    for (int it = 0; it < 100 && hi - lo > 1e-15; ++it) {
+        z = lo - f_lo * (hi - lo) / (f_hi - f_lo);
+        const double f = clamped_dashpot_restitution(z) - restitution;
+        if (f == 0.0) break;
+        if (f > 0.0) lo = z, f_lo = f, f_hi *= 0.5;
+        else hi = z, f_hi = f, f_lo *= 0.5;
+    }
+    last_restitution = restitution;
+    last_ratio = z;
+    return z;
+}
+
+/// F_n = k d + gamma d_dot, clamped at zero, gamma = 2 z sqrt(m_eff k) with the damping ratio z
+/// for which the clamped collision has restitution e (velocity independent).
+struct linear_spring_dashpot {
+    struct parameters {
+        double stiffness = 1e4;    ///< k [N/m]
+        double restitution = 0.8;  ///< e in (0, 1]
+    };
+    struct pair_cache {
+        double stiffness;  ///< k [N/m]
+        double damping;    ///< gamma [N s/m]
+    };
+
+    static pair_cache make_cache(const pair_info& info, const parameters& p) {
+        const double gamma =
+            2.0 * std::sqrt(info.effective_mass * p.stiffness) * clamped_dashpot_damping_ratio(p.restitution);
+        return {p.stiffness, gamma};
+    }
+    static double force(const pair_cache& c, double overlap, double overlap_rate) {
+        return std::max(c.stiffness * overlap + c.damping * overlap_rate, 0.0);
+    }
+    static double elastic_energy(const pair_cache& c, double overlap) { return 0.5 * c.stiffness * overlap * overlap; }
+};
+
+}  // namespace talus::contact
+// ---- end talus/contact/linear_spring_dashpot.hpp ----
+
 // ---- begin talus/contact/model.hpp ----
 // contact::model<Normal, Tangential>: any normal law composed with any tangential law.
 
@@ -1243,37 +1257,38 @@ struct model {
 }  // namespace talus::contact
 // ---- end talus/contact/model.hpp ----
 
-// ---- begin talus/drive/drivers.hpp ----
-// Drivers: none, fixed particles, prescribed velocity on chosen degrees of freedom.
+// ---- begin talus/core/hash.hpp ----
+// The one checksum of talus: FNV-1a, 64 bit (bed-file footers, archives, run keys, state hashes).
+// Cheap, and it catches truncation and flipped digits; not a cryptographic hash.
 
-// ---- begin talus/drive/concepts.hpp ----
-/// \file
-/// Driver concept.
-///
-/// ## Driver
-/// A driver prescribes the motion of chosen degrees of freedom; every other degree of freedom is
-/// integrated. Degree of freedom `dof` of a particle is `0 .. dim-1` for translation and
-/// `dim ..` for rotation (2D: 2 is the rotation angle).
-/// Associated types: `drive::constraint` (particle index, dof).
-/// Valid expressions (`d` a driver, `cd` a const driver, `p` a `particle_set<space<2>>`, `k`
-/// an index, `t` a time)
-/// - `d.bind(p, t)`                     remembers reference positions at time t (called by `initialize`)
-/// - `cd.constraint_count()` -> size_t
-/// - `cd.constraint(k)` -> `constraint`
-/// - `cd.kinematics(k, t)` -> `std::array<double, 6>`: value, and time derivatives 1..5 of the
-///    prescribed coordinate at time t (integrators use as many as they need).
-/// Models: `none`, `fixed`, `prescribed_velocity<Profile>` (`oscillating`: sinusoidal velocity;
-/// `drag`: constant velocity after a smooth start).
-///
-/// ## VelocityProfile (the `Profile` of `prescribed_velocity<Profile>`)
-/// The motion of one prescribed degree of freedom, relative to where it was when the driver was
-/// bound. Stated as `drive::velocity_profile` in `drive/drivers.hpp`, beside its models.
-/// Associated types: none.
-/// Valid expressions (`p` a const profile, `t` a time [s])
-/// - `p.derivatives(t)` -> `std::array<double, 6>`: the displacement since the start (element 0,
-///    [m] or [rad]) and its time derivatives 1..5 at t (element 1 is the velocity).
-/// Models: `sinusoid{amplitude, frequency, start_time}` (v = A sin(2 pi f (t - t0)), the paper's
-/// intruder), `constant_velocity{velocity, start_time, ramp_time}` (a half-cosine start, then v).
+#include <string_view>
+
+namespace talus {
+
+inline constexpr std::uint64_t fnv1a64_offset_basis = 14695981039346656037ull;
+
+/// FNV-1a of `bytes`, continuing from `hash` (so a sequence of pieces hashes as their concatenation).
+inline std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t hash = fnv1a64_offset_basis) noexcept {
+    for (unsigned char c : bytes) {
+        hash ^= c;
+        hash *= 1099511628211ull;
+    }
+    return hash;
+}
+
+/// 16 lower-case hex digits.
+inline std::string hex16(std::uint64_t v) {
+    char buffer[17];
+    std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(v));
+    return buffer;
+}
+
+}  // namespace talus
+// ---- end talus/core/hash.hpp ----
+
+// ---- begin talus/core/spatial_sort.hpp ----
+// Reorders particles so that neighbours in space are neighbours in memory: the force loop then
+// reads positions and velocities from cache instead of memory. Identity survives in `id`.
 
 // ---- begin talus/core/particles.hpp ----
 // Structure-of-arrays particle storage: the state every policy reads and writes.
@@ -1309,9 +1324,8 @@ concept space_type =
         typename std::integral_constant<int, S::dim>;
         typename std::integral_constant<int, S::rotation_dim>;
         typename std::integral_constant<int, S::dof>;
-    } &&
-    (S::dim == 2 || S::dim == 3) && S::rotation_dim == (S::dim == 2 ? 1 : 3) && S::dof == S::dim + S::rotation_dim &&
-    std::same_as<typename S::vector, Eigen::Matrix<double, S::dim, 1>> &&
+    } && (S::dim == 2 || S::dim == 3) && S::rotation_dim == (S::dim == 2 ? 1 : 3) &&
+    S::dof == S::dim + S::rotation_dim && std::same_as<typename S::vector, Eigen::Matrix<double, S::dim, 1>> &&
     std::same_as<typename S::angular, std::conditional_t<S::dim == 2, double, Eigen::Vector3d>>;
 
 }  // namespace talus
@@ -1339,11 +1353,17 @@ using space3 = space<3>;
 static_assert(space_type<space2> && space_type<space3>);
 
 /// w x r for an angular velocity w (scalar in 2D) and a position vector r.
-inline Eigen::Vector2d cross(double w, const Eigen::Vector2d& r) { return {-w * r.y(), w * r.x()}; }
-inline Eigen::Vector3d cross(const Eigen::Vector3d& w, const Eigen::Vector3d& r) { return w.cross(r); }
+inline Eigen::Vector2d cross(double w, const Eigen::Vector2d& r) {
+    return {-w * r.y(), w * r.x()};
+}
+inline Eigen::Vector3d cross(const Eigen::Vector3d& w, const Eigen::Vector3d& r) {
+    return w.cross(r);
+}
 
 /// a x b for two vectors: the scalar z-component in 2D.
-inline double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+inline double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() * b.y() - a.y() * b.x();
+}
 
 /// Zero of an angular quantity (double or 3-vector).
 template <class Angular>
@@ -1356,14 +1376,26 @@ inline Angular angular_zero() {
 }
 
 /// Component `c` of an angular quantity (only c == 0 exists in 2D).
-inline double& angular_component(double& w, int) { return w; }
-inline double angular_component(const double& w, int) { return w; }
-inline double& angular_component(Eigen::Vector3d& w, int c) { return w[c]; }
-inline double angular_component(const Eigen::Vector3d& w, int c) { return w[c]; }
+inline double& angular_component(double& w, int) {
+    return w;
+}
+inline double angular_component(const double& w, int) {
+    return w;
+}
+inline double& angular_component(Eigen::Vector3d& w, int c) {
+    return w[c];
+}
+inline double angular_component(const Eigen::Vector3d& w, int c) {
+    return w[c];
+}
 
 /// Squared magnitude of an angular quantity.
-inline double angular_squared_norm(double w) { return w * w; }
-inline double angular_squared_norm(const Eigen::Vector3d& w) { return w.squaredNorm(); }
+inline double angular_squared_norm(double w) {
+    return w * w;
+}
+inline double angular_squared_norm(const Eigen::Vector3d& w) {
+    return w.squaredNorm();
+}
 
 }  // namespace talus
 // ---- end talus/core/space.hpp ----
@@ -1458,13 +1490,93 @@ struct particle_set {
 
     template <class F>
     void for_each_array(F&& f) {
-        f(position); f(velocity); f(angle); f(angular_velocity); f(force); f(torque);
-        f(radius); f(mass); f(inverse_mass); f(inverse_inertia); f(material); f(id);
+        f(position);
+        f(velocity);
+        f(angle);
+        f(angular_velocity);
+        f(force);
+        f(torque);
+        f(radius);
+        f(mass);
+        f(inverse_mass);
+        f(inverse_inertia);
+        f(material);
+        f(id);
     }
 };
 
 }  // namespace talus
 // ---- end talus/core/particles.hpp ----
+
+#include <numeric>
+
+namespace talus {
+
+/// Applies `order` (new slot k holds old particle order[k]) to every array of `p`.
+template <class Space>
+void permute(particle_set<Space>& p, const std::vector<std::uint32_t>& order) {
+    p.for_each_array([&order](auto& a) {
+        auto copy = a;
+        for (std::size_t k = 0; k < order.size(); ++k) a[k] = copy[order[k]];
+    });
+}
+
+/// Sorts particles into rows of height `row` (bottom to top), by x within a row, alternating
+/// direction row by row (boustrophedon) so consecutive rows join up. Returns the order applied
+/// (new slot k holds old particle order[k]). Deterministic: ties keep the old order.
+template <class Space>
+std::vector<std::uint32_t> sort_spatially(particle_set<Space>& p, double row) {
+    std::vector<std::uint32_t> order(p.size());
+    std::iota(order.begin(), order.end(), 0u);
+    if (p.empty() || !(row > 0.0)) return order;
+    double y0 = p.position[0][1];
+    for (const auto& x : p.position) y0 = std::min(y0, x[1]);
+    std::vector<std::int64_t> band(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i)
+        band[i] = static_cast<std::int64_t>(std::floor((p.position[i][1] - y0) / row));
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+        if (band[a] != band[b]) return band[a] < band[b];
+        const bool reversed = band[a] % 2 != 0;
+        return reversed ? p.position[a][0] > p.position[b][0] : p.position[a][0] < p.position[b][0];
+    });
+    permute(p, order);
+    return order;
+}
+
+}  // namespace talus
+// ---- end talus/core/spatial_sort.hpp ----
+
+// ---- begin talus/drive/drivers.hpp ----
+// Drivers: none, fixed particles, prescribed velocity on chosen degrees of freedom.
+
+// ---- begin talus/drive/concepts.hpp ----
+/// \file
+/// Driver concept.
+///
+/// ## Driver
+/// A driver prescribes the motion of chosen degrees of freedom; every other degree of freedom is
+/// integrated. Degree of freedom `dof` of a particle is `0 .. dim-1` for translation and
+/// `dim ..` for rotation (2D: 2 is the rotation angle).
+/// Associated types: `drive::constraint` (particle index, dof).
+/// Valid expressions (`d` a driver, `cd` a const driver, `p` a `particle_set<space<2>>`, `k`
+/// an index, `t` a time)
+/// - `d.bind(p, t)`                     remembers reference positions at time t (called by `initialize`)
+/// - `cd.constraint_count()` -> size_t
+/// - `cd.constraint(k)` -> `constraint`
+/// - `cd.kinematics(k, t)` -> `std::array<double, 6>`: value, and time derivatives 1..5 of the
+///    prescribed coordinate at time t (integrators use as many as they need).
+/// Models: `none`, `fixed`, `prescribed_velocity<Profile>` (`oscillating`: sinusoidal velocity;
+/// `drag`: constant velocity after a smooth start).
+///
+/// ## VelocityProfile (the `Profile` of `prescribed_velocity<Profile>`)
+/// The motion of one prescribed degree of freedom, relative to where it was when the driver was
+/// bound. Stated as `drive::velocity_profile` in `drive/drivers.hpp`, beside its models.
+/// Associated types: none.
+/// Valid expressions (`p` a const profile, `t` a time [s])
+/// - `p.derivatives(t)` -> `std::array<double, 6>`: the displacement since the start (element 0,
+///    [m] or [rad]) and its time derivatives 1..5 at t (element 1 is the velocity).
+/// Models: `sinusoid{amplitude, frequency, start_time}` (v = A sin(2 pi f (t - t0)), the paper's
+/// intruder), `constant_velocity{velocity, start_time, ramp_time}` (a half-cosine start, then v).
 
 namespace talus::drive {
 
@@ -1499,7 +1611,9 @@ struct none {
     template <class Space>
     void bind(const particle_set<Space>&, double) {}
     std::size_t constraint_count() const noexcept { return 0; }
-    drive::constraint constraint(std::size_t) const { throw invalid_parameter("constraint index", "driver none has none"); }
+    drive::constraint constraint(std::size_t) const {
+        throw invalid_parameter("constraint index", "driver none has none");
+    }
     std::array<double, 6> kinematics(std::size_t, double) const { return {}; }
 };
 
@@ -1536,9 +1650,9 @@ private:
 /// the strokes afterwards span [-A/w, A/w], centred on the start (x = -A/w cos w t).
 /// `derivatives(t)` returns displacement since t0 and d^k x/dt^k for k = 1..5.
 struct sinusoid {
-    double amplitude = 0.0;  ///< A [m/s]
-    double frequency = 0.0;  ///< f [Hz]
-    double start_time = 0.0; ///< t0 [s]
+    double amplitude = 0.0;          ///< A [m/s]
+    double frequency = 0.0;          ///< f [Hz]
+    double start_time = 0.0;         ///< t0 [s]
     double first_half_stroke = 1.0;  ///< the velocity's scale over the first half period
 
     std::array<double, 6> derivatives(double t) const {
@@ -1549,12 +1663,11 @@ struct sinusoid {
         if (w == 0.0) return {0, 0, 0, 0, 0, 0};
         double k = a, offset = 0.0;  // this half period's speed, and the first stroke's shortfall
         if (first_half_stroke != 1.0) {
-            if (w * (t - start_time) < std::numbers::pi)
-                k = first_half_stroke * a;
-            else
-                offset = (first_half_stroke - 1.0) * 2.0 * a / w;
+            if (w * (t - start_time) < std::numbers::pi) k = first_half_stroke * a;
+            else offset = (first_half_stroke - 1.0) * 2.0 * a / w;
         }
-        return {k / w * (1.0 - c) + offset, k * s, k * w * c, -k * w * w * s, -k * w * w * w * c, k * w * w * w * w * s};
+        return {k / w * (1.0 - c) + offset, k * s, k * w * c, -k * w * w * s, -k * w * w * w * c,
+                k * w * w * w * w * s};
     }
 };
 
@@ -1573,7 +1686,8 @@ struct constant_velocity {
         if (s <= 0.0) return {0, 0, 0, 0, 0, 0};
         if (s >= ramp_time) return {v * (s - 0.5 * ramp_time), v, 0, 0, 0, 0};
         const double k = std::numbers::pi / ramp_time, sn = std::sin(k * s), cs = std::cos(k * s), h = 0.5 * v;
-        return {h * (s - sn / k), h * (1.0 - cs), h * k * sn, h * k * k * cs, -h * k * k * k * sn, -h * k * k * k * k * cs};
+        return {h * (s - sn / k), h * (1.0 - cs),      h * k * sn,
+                h * k * k * cs,   -h * k * k * k * sn, -h * k * k * k * k * cs};
     }
 };
 
@@ -1677,6 +1791,61 @@ void impose(const Driver& driver, particle_set<Space>& p, double t, imposed what
 }  // namespace talus::drive
 // ---- end talus/drive/impose.hpp ----
 
+// ---- begin talus/engine/contact_list.hpp ----
+// simulation's candidate contacts: the neighbour list turned into contact entries with their law
+// constants, history carried over by pair, and the particles near a wall.
+
+// ---- begin talus/engine/simulation.hpp ----
+// simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>: a DEM system composed from
+// compile-time policies. Each template parameter is constrained by its area's concept, so a wrong
+// policy is reported at the user's alias, naming the concept it does not model.
+// Here: configuration, state, stepping and the interface integrators drive. The work is defined
+// by concern in the headers included at the end: contact_list.hpp (candidate contacts),
+// contact_pass.hpp and range_pass.hpp (force passes), diagnostics.hpp, run_state.hpp.
+
+// ---- begin talus/core/parallel.hpp ----
+// OpenMP without the dependency: loops marked TALUS_PARALLEL_FOR run on `threads` threads when the
+// program is compiled with OpenMP and serially otherwise. Only loops whose iterations write
+// disjoint data are marked, so results never depend on the thread count.
+// TALUS_PARALLEL(threads) opens a parallel region; inside it thread_index() / thread_count()
+// say which of how many threads runs (0 / 1 without OpenMP), TALUS_BARRIER waits for all of them
+// and TALUS_SINGLE runs the next block on one of them (the others wait at its end). OpenMP may
+// give a region fewer threads than asked for: split work by thread_count(), not by the request.
+
+#ifdef _OPENMP
+#include <omp.h>
+#define TALUS_PRAGMA(x) _Pragma(#x)
+#define TALUS_PARALLEL_FOR(threads) TALUS_PRAGMA(omp parallel for num_threads(threads) schedule(static))
+#define TALUS_PARALLEL(threads) TALUS_PRAGMA(omp parallel num_threads(threads))
+#define TALUS_BARRIER TALUS_PRAGMA(omp barrier)
+#define TALUS_SINGLE TALUS_PRAGMA(omp single)
+#else
+#define TALUS_PARALLEL_FOR(threads)
+#define TALUS_PARALLEL(threads)
+#define TALUS_BARRIER
+#define TALUS_SINGLE
+#endif
+
+namespace talus {
+
+inline int thread_index() noexcept {
+#ifdef _OPENMP
+    return omp_get_thread_num();
+#else
+    return 0;
+#endif
+}
+inline int thread_count() noexcept {
+#ifdef _OPENMP
+    return omp_get_num_threads();
+#else
+    return 1;
+#endif
+}
+
+}  // namespace talus
+// ---- end talus/core/parallel.hpp ----
+
 // ---- begin talus/engine/health.hpp ----
 // Blow-up detection: what simulation::check_health looks for, on the state alone (docs/robustness.md).
 
@@ -1692,7 +1861,8 @@ namespace talus::engine {
 /// the candidate pairs (members i, j); `boundary` a boundary::boundary.
 template <class Space, class Contact, class Boundary>
 std::string health_problem(const particle_set<Space>& p, std::span<const Contact> contacts, const periodic_axes& axes,
-                           const Boundary& boundary, double dt, std::uint64_t step, double time, double max_overlap_fraction) {
+                           const Boundary& boundary, double dt, std::uint64_t step, double time,
+                           double max_overlap_fraction) {
     using vector = typename Space::vector;
     using angular = typename Space::angular;
     const auto number = [](double v) { return format_significant(v, 9); };
@@ -1706,20 +1876,19 @@ std::string health_problem(const particle_set<Space>& p, std::span<const Contact
         else return a.allFinite();
     };
     for (std::size_t i = 0; i < p.size(); ++i) {
-        const char* bad = !finite_vector(p.position[i])           ? "position"
-                          : !finite_vector(p.velocity[i])         ? "velocity"
-                          : !finite_angular(p.angle[i])           ? "angle"
+        const char* bad = !finite_vector(p.position[i])            ? "position"
+                          : !finite_vector(p.velocity[i])          ? "velocity"
+                          : !finite_angular(p.angle[i])            ? "angle"
                           : !finite_angular(p.angular_velocity[i]) ? "angular velocity"
-                          : !finite_vector(p.force[i])            ? "force"
-                          : !finite_angular(p.torque[i])          ? "torque"
-                                                                  : nullptr;
+                          : !finite_vector(p.force[i])             ? "force"
+                          : !finite_angular(p.torque[i])           ? "torque"
+                                                                   : nullptr;
         if (bad) return where(i) + "has a non-finite " + bad;
         // A particle that moves a good part of its radius per step can pass through contacts.
         const double per_step = p.velocity[i].norm() * dt;
         if (per_step > max_overlap_fraction * p.radius[i])
-            return where(i) + "moves " + number(per_step) + " m per step (speed " +
-                   number(p.velocity[i].norm()) + " m/s), more than " + number(max_overlap_fraction) +
-                   " of its radius " + number(p.radius[i]) + " m";
+            return where(i) + "moves " + number(per_step) + " m per step (speed " + number(p.velocity[i].norm()) +
+                   " m/s), more than " + number(max_overlap_fraction) + " of its radius " + number(p.radius[i]) + " m";
     }
     for (const auto& c : contacts) {
         vector d = p.position[c.j] - p.position[c.i];
@@ -1729,8 +1898,8 @@ std::string health_problem(const particle_set<Space>& p, std::span<const Contact
         if (overlap > max_overlap_fraction * smaller) {
             const std::size_t i = p.radius[c.i] <= p.radius[c.j] ? c.i : c.j, j = c.i + c.j - i;
             return where(i) + "overlaps particle id " + std::to_string(p.id[j]) + " (index " + std::to_string(j) +
-                   ") by " + number(overlap) + " m, more than " + number(max_overlap_fraction) +
-                   " of its radius " + number(smaller) + " m";
+                   ") by " + number(overlap) + " m, more than " + number(max_overlap_fraction) + " of its radius " +
+                   number(smaller) + " m";
         }
     }
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -1738,8 +1907,8 @@ std::string health_problem(const particle_set<Space>& p, std::span<const Contact
         boundary.for_each_wall_contact(p.position[i], p.radius[i], [&](std::size_t w, double overlap, const vector&) {
             if (problem.empty() && overlap > max_overlap_fraction * p.radius[i])
                 problem = where(i) + "overlaps wall " + std::to_string(w) + " by " + number(overlap) +
-                          " m, more than " + number(max_overlap_fraction) + " of its radius " +
-                          number(p.radius[i]) + " m";
+                          " m, more than " + number(max_overlap_fraction) + " of its radius " + number(p.radius[i]) +
+                          " m";
         });
         if (!problem.empty()) return problem;
     }
@@ -1777,8 +1946,8 @@ struct thread_partition {
     /// Work per particle: its contacts as first body, plus a share for the reset, the walls and
     /// the integrator's pass.
     template <class Contact>
-    void build(std::span<const Contact> contacts, std::size_t particle_count, std::span<const std::uint32_t> wall_candidates,
-               std::size_t range_count) {
+    void build(std::span<const Contact> contacts, std::size_t particle_count,
+               std::span<const std::uint32_t> wall_candidates, std::size_t range_count) {
         const std::size_t n = particle_count, count = contacts.size();
         std::vector<std::uint32_t> run_start(n + 1, 0);
         for (const auto& c : contacts) ++run_start[c.i + 1];
@@ -1796,11 +1965,13 @@ struct thread_partition {
         wall.resize(range_count + 1);
         for (std::size_t r = 0; r <= range_count; ++r) {
             contact[r] = run_start[particle[r]];
-            wall[r] = static_cast<std::uint32_t>(std::lower_bound(wall_candidates.begin(), wall_candidates.end(), particle[r]) -
-                                                 wall_candidates.begin());
+            wall[r] = static_cast<std::uint32_t>(
+                std::lower_bound(wall_candidates.begin(), wall_candidates.end(), particle[r]) -
+                wall_candidates.begin());
         }
         const auto range_of = [&](std::uint32_t p) {
-            return static_cast<std::size_t>(std::upper_bound(particle.begin(), particle.end(), p) - particle.begin() - 1);
+            return static_cast<std::size_t>(std::upper_bound(particle.begin(), particle.end(), p) - particle.begin() -
+                                            1);
         };
         incoming_start.assign(range_count + 1, 0);
         std::vector<std::uint32_t> crossing;  // (contact, range of j) of contacts that cross
@@ -1845,54 +2016,6 @@ struct contact_incidence {
 
 }  // namespace talus::engine
 // ---- end talus/engine/thread_partition.hpp ----
-
-// ---- begin talus/integrate/gear.hpp ----
-// Gear predictor-corrector, 6 values (5th order), for second-order equations of motion.
-// Coefficients and the measured convergence order: docs/model.md. The arithmetic on one particle's
-// block (predictor, corrector, the packed 2D pass): gear_block.hpp.
-
-// ---- begin talus/core/parallel.hpp ----
-// OpenMP without the dependency: loops marked TALUS_PARALLEL_FOR run on `threads` threads when the
-// program is compiled with OpenMP and serially otherwise. Only loops whose iterations write
-// disjoint data are marked, so results never depend on the thread count.
-// TALUS_PARALLEL(threads) opens a parallel region; inside it thread_index() / thread_count()
-// say which of how many threads runs (0 / 1 without OpenMP), TALUS_BARRIER waits for all of them
-// and TALUS_SINGLE runs the next block on one of them (the others wait at its end). OpenMP may
-// give a region fewer threads than asked for: split work by thread_count(), not by the request.
-
-#ifdef _OPENMP
-#include <omp.h>
-#define TALUS_PRAGMA(x) _Pragma(#x)
-#define TALUS_PARALLEL_FOR(threads) TALUS_PRAGMA(omp parallel for num_threads(threads) schedule(static))
-#define TALUS_PARALLEL(threads) TALUS_PRAGMA(omp parallel num_threads(threads))
-#define TALUS_BARRIER TALUS_PRAGMA(omp barrier)
-#define TALUS_SINGLE TALUS_PRAGMA(omp single)
-#else
-#define TALUS_PARALLEL_FOR(threads)
-#define TALUS_PARALLEL(threads)
-#define TALUS_BARRIER
-#define TALUS_SINGLE
-#endif
-
-namespace talus {
-
-inline int thread_index() noexcept {
-#ifdef _OPENMP
-    return omp_get_thread_num();
-#else
-    return 0;
-#endif
-}
-inline int thread_count() noexcept {
-#ifdef _OPENMP
-    return omp_get_num_threads();
-#else
-    return 1;
-#endif
-}
-
-}  // namespace talus
-// ---- end talus/core/parallel.hpp ----
 
 // ---- begin talus/integrate/concepts.hpp ----
 /// \file
@@ -1949,8 +2072,6 @@ inline int thread_count() noexcept {
 /// `verlet_implicit_friction` (position Verlet, tangential force implicit; accepts models whose
 /// tangential law is a contact::implicit_tangential_law).
 
-#include <string_view>
-
 namespace talus::integrate {
 
 /// Positions, velocities and angular velocities at which an integrator asks for forces while the
@@ -1991,3431 +2112,11 @@ concept integrator = std::default_initializable<I> && requires(I& i, system_arch
 
 /// An integrator that can step systems with contact model C (see `accepts_contact` above).
 template <class I, class C>
-concept integrator_for = integrator<I> && (!requires { I::template accepts_contact<C>; } || I::template accepts_contact<C>);
+concept integrator_for =
+    integrator<I> && (!requires { I::template accepts_contact<C>; } || I::template accepts_contact<C>);
 
 }  // namespace talus::integrate
 // ---- end talus/integrate/concepts.hpp ----
-
-// ---- begin talus/integrate/gear_block.hpp ----
-// The arithmetic of integrate::gear on one particle's block of scaled derivatives: the predictor
-// (Pascal's triangle), the corrector, the stores into the particles and the predicted arrays, and
-// the fused 2D pass with x and y of each order in one SSE2 register. Stateless: gear.hpp holds the
-// blocks and decides which pass runs.
-
-#include <cstring>
-
-namespace talus::integrate {
-
-/// Corrector weights for the scaled derivatives r_k = dt^k / k! d^k x / dt^k, k = 0..5.
-struct gear_coefficients {
-    std::array<double, 6> c;
-};
-/// Gear's values for velocity-dependent forces (c0 = 3/16).
-inline constexpr gear_coefficients gear_velocity_dependent{{3.0 / 16.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0}};
-/// Gear's values for position-only forces (c0 = 3/20).
-inline constexpr gear_coefficients gear_position_only{{3.0 / 20.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0}};
-
-namespace detail {
-
-/// gear's per-particle operations; one block is 6 x dof doubles, order-major.
-struct gear_ops {
-    // Flat views of the particle arrays: dof d < dim lives in position/velocity, the rest in
-    // angle/angular_velocity; the compile-time loops below unroll fully.
-    template <class Space>
-    struct flat_view {
-        static constexpr int dim = Space::dim;
-        static constexpr int rot = Space::rotation_dim;
-        double* x;
-        double* v;
-        double* th;
-        double* w;
-        const double* f;
-        const double* tq;
-        explicit flat_view(particle_set<Space>& p)
-            : x(p.position.empty() ? nullptr : p.position[0].data()),
-              v(p.velocity.empty() ? nullptr : p.velocity[0].data()),
-              th(p.angle.empty() ? nullptr : &angular_component(p.angle[0], 0)),
-              w(p.angular_velocity.empty() ? nullptr : &angular_component(p.angular_velocity[0], 0)),
-              f(p.force.empty() ? nullptr : p.force[0].data()),
-              tq(p.torque.empty() ? nullptr : &angular_component(p.torque[0], 0)) {}
-    };
-
-    /// The corrector on one particle's block r: its acceleration from force and torque, then
-    /// every order moved by c_k times the mismatch of the predicted second order.
-    template <const gear_coefficients& C, class Space>
-    [[gnu::always_inline]] static inline void correct(double* r, const flat_view<Space>& fv, std::ptrdiff_t i,
-                                                      const double* inv_m, const double* inv_i, double half_dt2) {
-        constexpr int D = Space::dof, dim = Space::dim, rot = Space::rotation_dim;
-        const auto& c = C.c;
-        double a[D];
-#pragma GCC unroll 3
-        for (int d = 0; d < dim; ++d) a[d] = fv.f[i * dim + d] * inv_m[i];
-#pragma GCC unroll 3
-        for (int d = 0; d < rot; ++d) a[dim + d] = fv.tq[i * rot + d] * inv_i[i];
-#pragma GCC unroll 6
-        for (int d = 0; d < D; ++d) {
-            const double delta = a[d] * half_dt2 - r[2 * D + d];
-#pragma GCC unroll 6
-            for (int k = 0; k < 6; ++k) r[k * D + d] += c[k] * delta;
-        }
-    }
-
-    /// The predictor on one particle's block: r <- P r (Pascal's triangle).
-    template <int D>
-    [[gnu::always_inline]] static inline void predict(double* r) {
-#pragma GCC unroll 6
-        for (int d = 0; d < D; ++d) {
-            double* q = r + d;
-            q[0] += q[D] + q[2 * D] + q[3 * D] + q[4 * D] + q[5 * D];
-            q[D] += 2 * q[2 * D] + 3 * q[3 * D] + 4 * q[4 * D] + 5 * q[5 * D];
-            q[2 * D] += 3 * q[3 * D] + 6 * q[4 * D] + 10 * q[5 * D];
-            q[3 * D] += 4 * q[4 * D] + 10 * q[5 * D];
-            q[4 * D] += 5 * q[5 * D];
-        }
-    }
-
-    /// axes.wrap on the position values r[0..dim) (same formula, so the same bits).
-    template <int dim>
-    [[gnu::always_inline]] static inline void wrap(double* r, const periodic_axes& axes) {
-        for (int a = 0; a < dim; ++a)
-            if (axes.periodic[a]) r[a] = axes.wrapped(a, r[a]);
-    }
-
-    /// Position, velocity and angular velocity of a (predicted) block into the predicted arrays.
-    template <class Space, class Predicted>
-    [[gnu::always_inline]] static inline void store_predicted(Predicted& q, std::size_t i, const double* r, double inv_dt) {
-        constexpr int D = Space::dof, dim = Space::dim, rot = Space::rotation_dim;
-        double* x = q.position[0].data() + i * dim;
-        double* v = q.velocity[0].data() + i * dim;
-        double* w = &angular_component(q.angular_velocity[0], 0) + i * rot;
-#pragma GCC unroll 3
-        for (int d = 0; d < dim; ++d) {
-            x[d] = r[d];
-            v[d] = r[D + d] * inv_dt;
-        }
-#pragma GCC unroll 3
-        for (int d = 0; d < rot; ++d) w[d] = r[D + dim + d] * inv_dt;
-    }
-
-    /// Two doubles in one SSE2 register (GCC vector extension): the x and y values of one order.
-    typedef double pair2 __attribute__((vector_size(16)));
-    static pair2 load2(const double* a) {
-        pair2 v;
-        std::memcpy(&v, a, sizeof v);
-        return v;
-    }
-    static void store2(double* a, pair2 v) { std::memcpy(a, &v, sizeof v); }
-    /// predict on the six orders of one degree of freedom (T = double) or two (T = pair2);
-    /// the same operations per value, so the same bits.
-    template <class T>
-    [[gnu::always_inline]] static inline void predict_orders(T* q) {
-        q[0] += q[1] + q[2] + q[3] + q[4] + q[5];
-        q[1] += 2.0 * q[2] + 3.0 * q[3] + 4.0 * q[4] + 5.0 * q[5];
-        q[2] += 3.0 * q[3] + 6.0 * q[4] + 10.0 * q[5];
-        q[3] += 4.0 * q[4] + 10.0 * q[5];
-        q[4] += 5.0 * q[5];
-    }
-    template <const gear_coefficients& C, class T>
-    [[gnu::always_inline]] static inline void correct_orders(T* q, T delta) {
-        const auto& c = C.c;
-#pragma GCC unroll 6
-        for (int k = 0; k < 6; ++k) q[k] += c[k] * delta;
-    }
-    /// wrap on a packed pair, in registers (going through memory stalls store forwarding).
-    [[gnu::always_inline]] static inline void wrap_pair(pair2& x, const periodic_axes& axes) {
-        double x0 = x[0], x1 = x[1];
-        if (axes.periodic[0]) x0 = axes.wrapped(0, x0);
-        if (axes.periodic[1]) x1 = axes.wrapped(1, x1);
-        x = pair2{x0, x1};
-    }
-
-    /// Spaces whose fused pass is correct_and_predict_2d (gear then holds the prediction only).
-    template <class Space>
-    static constexpr bool uses_2d_pass =
-        Space::dim == 2 && Space::rotation_dim == 1 && std::is_same_v<typename Space::angular, double>;
-
-    /// correct_and_predict for 2D (x, y, angle): x and y packed in one register per order.
-    /// `next_block`: the held prediction, 18 doubles per particle, read and replaced by the next one.
-    template <const gear_coefficients& C, class Space, class Predicted>
-    static void correct_and_predict_2d(particle_set<Space>& p, Predicted& q, double* next_block, double inv_dt,
-                                       double half_dt2, const periodic_axes& axes, [[maybe_unused]] int threads,
-                                       std::size_t first_particle, std::size_t last_particle) {
-        const auto first = static_cast<std::ptrdiff_t>(first_particle), n = static_cast<std::ptrdiff_t>(last_particle);
-        const double* f = p.force[0].data();
-        const double* tq = p.torque.data();
-        const double* inv_m = p.inverse_mass.data();
-        const double* inv_i = p.inverse_inertia.data();
-        double* x = p.position[0].data();
-        double* v = p.velocity[0].data();
-        double* th = p.angle.data();
-        double* w = p.angular_velocity.data();
-        double* qx = q.position[0].data();
-        double* qv = q.velocity[0].data();
-        double* qw = q.angular_velocity.data();
-        const bool periodic = axes.any();
-TALUS_PARALLEL_FOR(threads)
-        for (std::ptrdiff_t i = first; i < n; ++i) {
-            double* pr = next_block + 18 * i;
-            pair2 xy[6];
-            double a[6];
-            // This step's prediction, as the forces saw it: stored by the last pass (the same
-            // values the predictor would derive from the block again).
-#pragma GCC unroll 6
-            for (int k = 0; k < 6; ++k) {
-                xy[k] = load2(pr + 3 * k);
-                a[k] = pr[3 * k + 2];
-            }
-            const pair2 delta_xy = load2(f + 2 * i) * inv_m[i] * half_dt2 - xy[2];
-            const double delta_a = tq[i] * inv_i[i] * half_dt2 - a[2];
-            correct_orders<C>(xy, delta_xy);
-            correct_orders<C>(a, delta_a);
-            if (periodic) wrap_pair(xy[0], axes);
-            store2(x + 2 * i, xy[0]);
-            store2(v + 2 * i, xy[1] * inv_dt);
-            th[i] = a[0];
-            w[i] = a[1] * inv_dt;
-            predict_orders(xy);  // the next step's prediction
-            predict_orders(a);
-            if (periodic) wrap_pair(xy[0], axes);
-            store2(qx + 2 * i, xy[0]);
-            store2(qv + 2 * i, xy[1] * inv_dt);
-            qw[i] = a[1] * inv_dt;
-#pragma GCC unroll 6
-            for (int k = 0; k < 6; ++k) {
-                store2(pr + 3 * k, xy[k]);
-                pr[3 * k + 2] = a[k];
-            }
-        }
-    }
-
-    /// Position, velocity, angle and angular velocity of a block into the particles.
-    template <class Space>
-    static void store(const flat_view<Space>& fv, std::size_t i, const double* r, double inv_dt) {
-        constexpr int D = Space::dof, dim = Space::dim, rot = Space::rotation_dim;
-#pragma GCC unroll 3
-        for (int d = 0; d < dim; ++d) {
-            fv.x[i * dim + d] = r[d];
-            fv.v[i * dim + d] = r[D + d] * inv_dt;
-        }
-#pragma GCC unroll 3
-        for (int d = 0; d < rot; ++d) {
-            fv.th[i * rot + d] = r[dim + d];
-            fv.w[i * rot + d] = r[D + dim + d] * inv_dt;
-        }
-    }
-};
-
-}  // namespace detail
-
-}  // namespace talus::integrate
-// ---- end talus/integrate/gear_block.hpp ----
-
-#include <utility>
-
-namespace talus::integrate {
-
-/// The Gear state of each particle is one contiguous block of 6 x dof doubles
-/// (order-major: r0[dof], r1[dof], ...), so one pass touches one cache-friendly block.
-template <const gear_coefficients& Coefficients = gear_velocity_dependent>
-class gear {
-public:
-    static constexpr std::string_view name() { return "gear6"; }
-    static constexpr const gear_coefficients& coefficients() { return Coefficients; }
-    /// The method's order (from an exact start; initialize's zero start gives 2): integrate/test_gear.cpp.
-    static constexpr int order_value = 5;
-    /// The largest stable lambda dt for x'' = -lambda x', both coefficient sets: integrate/test_gear.cpp.
-    static constexpr double damping_stability_limit = 0.164;
-
-    template <class System>
-    void initialize(System& s, double t, double dt) {
-        using space_t = typename System::space_type;
-        constexpr int D = space_t::dof;
-        auto& p = s.particles();
-        dt_ = dt;
-        s.evaluate_forces(t);
-        block_.assign(p.size() * 6 * D, 0.0);
-        predicted_block_.clear();
-        holds_prediction_ = false;
-        predicted_ = false;
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            double* r = &block_[i * 6 * D];
-            for (int d = 0; d < D; ++d) {
-                r[d] = coordinate(p, i, d);
-                r[D + d] = rate(p, i, d) * dt;
-                r[2 * D + d] = acceleration(p, i, d) * dt * dt / 2.0;
-            }
-        }
-        impose(s, t);
-    }
-
-    template <class System>
-    void step(System& s, double t, double dt) {
-        using space_t = typename System::space_type;
-        constexpr int D = space_t::dof;
-        auto& p = s.particles();
-        if (std::as_const(*this).state().size() != p.size() * 6 * D) initialize(s, t, dt);
-        if (dt != dt_) {
-            // A held prediction is for t + dt_: back to the corrected values at t first.
-            if (holds_prediction_) release_prediction(D);
-            rescale(dt / dt_, D), dt_ = dt, predicted_ = false;
-        }
-        const auto axes = s.periodicity();
-        int threads = 1;
-        if constexpr (requires { s.threads(); }) threads = s.threads();
-        if constexpr (requires { s.predicted(); s.evaluate_predicted_forces(t); }) {
-            // Fused: the corrector of this step and the predictor of the next share one pass over
-            // the block; the prediction goes to s.predicted(), so the particles always hold the
-            // corrected state. Same operations in the same order as the two-pass form: same bits.
-            auto& q = s.predicted();
-            if (!predicted_ || q.position.size() != p.size()) {
-                if (holds_prediction_) fill_predicted<space_t>(q, 1.0 / dt, threads);
-                else predict_only<space_t>(p, q, 1.0 / dt, axes, threads);
-            }
-            impose_predicted(s, q, t + dt);
-            const double inv_dt = 1.0 / dt, half_dt2 = 0.5 * dt * dt;
-            // The next prediction goes where the system asks (a spare buffer it swaps in, or q).
-            auto& q_next = [&]() -> decltype(q)& {
-                if constexpr (requires { s.next_predicted(); }) return s.next_predicted();
-                else return q;
-            }();
-            const auto pass = [&](std::size_t first, std::size_t last, int pass_threads) {
-                correct_and_predict<space_t>(p, q_next, inv_dt, half_dt2, axes, pass_threads, first, last);
-            };
-            if constexpr (requires { s.evaluate_predicted_forces(t, pass); }) {
-                // The system runs the pass per particle range once its forces are complete (one
-                // parallel region for forces and pass).
-                s.evaluate_predicted_forces(t + dt, pass);
-            } else {
-                s.evaluate_predicted_forces(t + dt);
-                pass(0, p.size(), threads);
-            }
-            predicted_ = true;
-            impose(s, t + dt);
-            s.end_step(t + dt);
-        } else {
-            if (holds_prediction_)
-                throw std::logic_error("gear: holds the fused 2D pass's prediction; a system without predicted() cannot continue from it");
-            predict<space_t>(p, 1.0 / dt, axes, threads);
-            impose(s, t + dt);
-            s.evaluate_forces(t + dt);
-            correct<space_t>(p, 1.0 / dt, 0.5 * dt * dt, axes, threads);
-            impose(s, t + dt);
-            s.end_step(t + dt);
-        }
-    }
-
-    /// What the integrator carries from one step to the next: the corrected scaled derivatives
-    /// r_k = dt^k/k! x^(k) of every particle, or, once the fused 2D pass has run, the prediction
-    /// P r for the coming step (holds_prediction()). That pass uses the corrected values once and
-    /// does not store them (nothing reads them again: memory traffic saved, docs/performance.md);
-    /// the prediction continues the run bit for bit, which is why checkpoints save whichever is held.
-    bool holds_prediction() const noexcept { return holds_prediction_; }
-    /// The scaled derivative r_k of particle i, dof d, of the held block (see holds_prediction()).
-    double scaled_derivative(std::size_t i, int order, int d, int dof_count) const {
-        return state()[i * 6 * dof_count + order * dof_count + d];
-    }
-    const std::vector<double>& state() const noexcept { return holds_prediction_ ? predicted_block_ : block_; }
-    /// Mutable access (edits, checkpoint restore): the next step starts from the edited block.
-    std::vector<double>& state() noexcept {
-        predicted_ = false;
-        return holds_prediction_ ? predicted_block_ : block_;
-    }
-    /// Restores a held prediction (a checkpoint of a run whose fused 2D pass had run).
-    void restore_prediction(std::vector<double> prediction) {
-        predicted_block_ = std::move(prediction);
-        std::vector<double>().swap(block_);
-        holds_prediction_ = true;
-        predicted_ = false;
-    }
-
-    /// Checkpoint state: the held block, the corrected one ("integrator.gear_state") or the
-    /// prediction of the coming step ("integrator.gear_prediction"); either kind loads.
-    template <class Writer>
-    void save_checkpoint(Writer& w) const {
-        w.put(holds_prediction() ? "integrator.gear_prediction" : "integrator.gear_state", state());
-    }
-    /// `dof_count`: particles x dof; called after initialize, whose block it replaces.
-    template <class Reader>
-    void load_checkpoint(const Reader& r, std::size_t dof_count) {
-        if (r.contains("integrator.gear_prediction"))
-            restore_prediction(r.template get_vector<double>("integrator.gear_prediction", dof_count * 6));
-        else
-            state() = r.template get_vector<double>("integrator.gear_state", dof_count * 6);
-    }
-
-private:
-    using ops = detail::gear_ops;  // the per-particle arithmetic (gear_block.hpp)
-
-    template <class Space>
-    void predict(particle_set<Space>& p, double inv_dt, const periodic_axes& axes, [[maybe_unused]] int threads) {
-        constexpr int D = Space::dof;
-        const ops::flat_view<Space> fv(p);
-        const auto n = static_cast<std::ptrdiff_t>(p.size());
-        double* block = block_.data();
-TALUS_PARALLEL_FOR(threads)
-        for (std::ptrdiff_t i = 0; i < n; ++i) {
-            double* r = block + i * 6 * D;
-            ops::predict<D>(r);
-            ops::store<Space>(fv, i, r, inv_dt);
-        }
-        if (axes.any()) wrap_all(p, axes);
-    }
-
-    template <class Space>
-    void correct(particle_set<Space>& p, double inv_dt, double half_dt2, const periodic_axes& axes,
-                 [[maybe_unused]] int threads) {
-        constexpr int D = Space::dof;
-        const ops::flat_view<Space> fv(p);
-        const auto n = static_cast<std::ptrdiff_t>(p.size());
-        double* block = block_.data();
-        const double* inv_m = p.inverse_mass.data();
-        const double* inv_i = p.inverse_inertia.data();
-TALUS_PARALLEL_FOR(threads)
-        for (std::ptrdiff_t i = 0; i < n; ++i) {
-            double* r = block + i * 6 * D;
-            ops::correct<Coefficients, Space>(r, fv, i, inv_m, inv_i, half_dt2);
-            ops::store<Space>(fv, i, r, inv_dt);
-        }
-        if (axes.any()) wrap_all(p, axes);
-    }
-
-    /// Particle i's prediction from its stored block into r (6 D values): P r, positions wrapped.
-    template <int D, int dim>
-    void predict_row(std::size_t i, const periodic_axes& axes, double* r) const {
-        for (int k = 0; k < 6 * D; ++k) r[k] = block_[i * 6 * D + k];
-        ops::predict<D>(r);
-        if (axes.any()) ops::wrap<dim>(r, axes);
-    }
-
-    /// The prediction from the corrected block (first step, or after it was edited). The 2D
-    /// pass predicts in place and from then on holds the prediction only (one block in memory).
-    template <class Space, class Predicted>
-    void predict_only(particle_set<Space>& p, Predicted& q, double inv_dt, const periodic_axes& axes,
-                      [[maybe_unused]] int threads) {
-        constexpr int D = Space::dof;
-        q.resize(p.size());
-        const auto n = static_cast<std::ptrdiff_t>(p.size());
-TALUS_PARALLEL_FOR(threads)
-        for (std::ptrdiff_t i = 0; i < n; ++i) {
-            double r[6 * D];
-            predict_row<D, Space::dim>(static_cast<std::size_t>(i), axes, r);
-            ops::store_predicted<Space>(q, static_cast<std::size_t>(i), r, inv_dt);
-            if constexpr (ops::uses_2d_pass<Space>)
-                for (int k = 0; k < 6 * D; ++k) block_[i * 6 * D + k] = r[k];
-        }
-        if constexpr (ops::uses_2d_pass<Space>) {
-            predicted_block_.swap(block_);
-            std::vector<double>().swap(block_);
-            holds_prediction_ = true;
-        }
-    }
-
-    /// The predicted arrays from the held prediction (after an edit or a restore).
-    template <class Space, class Predicted>
-    void fill_predicted(Predicted& q, double inv_dt, [[maybe_unused]] int threads) {
-        constexpr int D = Space::dof;
-        const auto n = static_cast<std::ptrdiff_t>(predicted_block_.size() / (6 * D));
-        q.resize(static_cast<std::size_t>(n));
-        const double* pr = predicted_block_.data();
-TALUS_PARALLEL_FOR(threads)
-        for (std::ptrdiff_t i = 0; i < n; ++i)
-            ops::store_predicted<Space>(q, static_cast<std::size_t>(i), pr + i * 6 * D, inv_dt);
-    }
-
-    /// Corrector of this step (forces at the prediction), stored in the block and the particles,
-    /// then the predictor of the next step from the corrected block, into the predicted arrays.
-    /// Particles [first_particle, last_particle).
-    template <class Space, class Predicted>
-    void correct_and_predict(particle_set<Space>& p, Predicted& q, double inv_dt, double half_dt2,
-                             const periodic_axes& axes, [[maybe_unused]] int threads, std::size_t first_particle,
-                             std::size_t last_particle) {
-        constexpr int D = Space::dof, dim = Space::dim;
-        if (first_particle >= last_particle) return;
-        if constexpr (ops::uses_2d_pass<Space>) {
-            return ops::correct_and_predict_2d<Coefficients>(p, q, predicted_block_.data(), inv_dt, half_dt2, axes,
-                                                               threads, first_particle, last_particle);
-        }
-        const ops::flat_view<Space> fv(p);
-        const auto first = static_cast<std::ptrdiff_t>(first_particle), n = static_cast<std::ptrdiff_t>(last_particle);
-        double* block = block_.data();
-        const double* inv_m = p.inverse_mass.data();
-        const double* inv_i = p.inverse_inertia.data();
-        const bool periodic = axes.any();
-TALUS_PARALLEL_FOR(threads)
-        for (std::ptrdiff_t i = first; i < n; ++i) {
-            double* stored = block + i * 6 * D;
-            double r[6 * D];
-#pragma GCC unroll 18
-            for (int k = 0; k < 6 * D; ++k) r[k] = stored[k];
-            ops::predict<D>(r);  // this step's prediction, as the forces saw it
-            if (periodic) ops::wrap<dim>(r, axes);
-            ops::correct<Coefficients, Space>(r, fv, i, inv_m, inv_i, half_dt2);
-            if (periodic) ops::wrap<dim>(r, axes);
-#pragma GCC unroll 18
-            for (int k = 0; k < 6 * D; ++k) stored[k] = r[k];
-            ops::store<Space>(fv, static_cast<std::size_t>(i), r, inv_dt);
-            ops::predict<D>(r);  // the next step's prediction
-            if (periodic) ops::wrap<dim>(r, axes);
-            ops::store_predicted<Space>(q, static_cast<std::size_t>(i), r, inv_dt);
-        }
-    }
-
-    /// Prescribed degrees of freedom in the predicted arrays (as impose() does on the particles).
-    template <class System, class Predicted>
-    void impose_predicted(System& s, Predicted& q, double t) {
-        constexpr int dim = System::space_type::dim;
-        const auto& drv = s.driver();
-        for (std::size_t k = 0; k < drv.constraint_count(); ++k) {
-            const auto c = drv.constraint(k);
-            const auto x = drv.kinematics(k, t);
-            if (c.dof < dim) {
-                q.position[c.particle][c.dof] = x[0];
-                q.velocity[c.particle][c.dof] = x[1];
-            } else {
-                angular_component(q.angular_velocity[c.particle], c.dof - dim) = x[1];
-            }
-        }
-    }
-
-    /// Periodic axes: wrap positions and the Gear value r0 together.
-    template <class Space>
-    void wrap_all(particle_set<Space>& p, const periodic_axes& axes) {
-        constexpr int D = Space::dof;
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            axes.wrap(p.position[i]);
-            for (int d = 0; d < Space::dim; ++d) block_[i * 6 * D + d] = p.position[i][d];
-        }
-    }
-
-    /// Overwrites prescribed degrees of freedom with their exact scaled derivatives.
-    /// With a held prediction, the imposed dof's column of it becomes P of the exact values (each
-    /// dof's orders are predicted on their own, so this is what predicting the whole imposed
-    /// block would give: the same bits as the two-pass form).
-    template <class System>
-    void impose(System& s, double t) {
-        constexpr int D = System::space_type::dof, dim = System::space_type::dim;
-        const auto& drv = s.driver();
-        auto& p = s.particles();
-        const auto axes = s.periodicity();
-        double factor[6] = {1, dt_, dt_ * dt_ / 2, dt_ * dt_ * dt_ / 6, dt_ * dt_ * dt_ * dt_ / 24,
-                            dt_ * dt_ * dt_ * dt_ * dt_ / 120};
-        drive::impose(drv, p, t);
-        for (std::size_t k = 0; k < drv.constraint_count(); ++k) {
-            const auto c = drv.constraint(k);
-            const auto x = drv.kinematics(k, t);
-            double exact[6];
-            for (int o = 0; o < 6; ++o) exact[o] = x[o] * factor[o];
-            double* r = holds_prediction_ ? &predicted_block_[c.particle * 6 * D] : &block_[c.particle * 6 * D];
-            if (holds_prediction_) {
-                ops::predict_orders(exact);
-                if (c.dof < dim && axes.periodic[c.dof]) exact[0] = axes.wrapped(c.dof, exact[0]);
-            }
-            for (int o = 0; o < 6; ++o) r[o * D + c.dof] = exact[o];
-        }
-    }
-
-    /// The corrected block from the held prediction, r = P^-1 (P r): (P^-1)_kj = (-1)^(j-k) C(j, k).
-    /// Exact but for rounding (the step size changes, so no uninterrupted run to match bits with).
-    void release_prediction(int D) {
-        static constexpr double binomial[6][6] = {{1, 1, 1, 1, 1, 1},    {0, 1, 2, 3, 4, 5},   {0, 0, 1, 3, 6, 10},
-                                                  {0, 0, 0, 1, 4, 10},   {0, 0, 0, 0, 1, 5},   {0, 0, 0, 0, 0, 1}};
-        block_.assign(predicted_block_.size(), 0.0);
-        const std::size_t n = predicted_block_.size() / (6 * D);
-        for (std::size_t i = 0; i < n; ++i)
-            for (int d = 0; d < D; ++d)
-                for (int k = 0; k < 6; ++k) {
-                    double r = 0.0;
-                    for (int j = 5; j >= k; --j)
-                        r += ((j - k) % 2 ? -binomial[k][j] : binomial[k][j]) * predicted_block_[i * 6 * D + j * D + d];
-                    block_[i * 6 * D + k * D + d] = r;
-                }
-        std::vector<double>().swap(predicted_block_);
-        holds_prediction_ = false;
-    }
-
-    /// A new step size: order k of the held block scales with ratio^k.
-    void rescale(double ratio, int D) {
-        auto& block = state();
-        const std::size_t n = block.size() / (6 * D);
-        for (std::size_t i = 0; i < n; ++i) {
-            double f = 1.0;
-            for (int k = 1; k < 6; ++k) {
-                f *= ratio;
-                for (int d = 0; d < D; ++d) block[i * 6 * D + k * D + d] *= f;
-            }
-        }
-    }
-
-    /// The corrected block (empty once the 2D pass holds the prediction instead).
-    std::vector<double> block_;
-    /// The prediction of the coming step (fused 2D pass): the next pass starts from it; after the
-    /// first pass it is the only block kept (holds_prediction_).
-    std::vector<double> predicted_block_;
-    double dt_ = 0.0;
-    bool holds_prediction_ = false;
-    bool predicted_ = false;  ///< the system's predicted arrays hold the prediction of the held block
-};
-
-}  // namespace talus::integrate
-// ---- end talus/integrate/gear.hpp ----
-
-// ---- begin talus/integrate/odeint.hpp ----
-// Adaptors that run a DEM system with Boost.Odeint steppers, so the integrator is one template
-// argument. The state is flat: coordinates q (N x dof) then rates (N x dof).
-
-#include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
-#include <boost/numeric/odeint/stepper/velocity_verlet.hpp>
-
-namespace talus::integrate {
-
-using odeint_state = std::vector<double>;
-
-namespace detail {
-
-template <class System>
-void write_state(System& s, const double* q, const double* v, double t) {
-    constexpr int D = System::space_type::dof;
-    auto& p = s.particles();
-    for (std::size_t i = 0; i < p.size(); ++i)
-        for (int d = 0; d < D; ++d) {
-            coordinate(p, i, d) = q[i * D + d];
-            rate(p, i, d) = v[i * D + d];
-        }
-    drive::impose(s.driver(), p, t);
-}
-
-template <class System>
-void read_state(System& s, double* q, double* v) {
-    constexpr int D = System::space_type::dof;
-    auto& p = s.particles();
-    for (std::size_t i = 0; i < p.size(); ++i)
-        for (int d = 0; d < D; ++d) {
-            q[i * D + d] = coordinate(p, i, d);
-            v[i * D + d] = rate(p, i, d);
-        }
-}
-
-template <class System>
-void read_rates(System& s, double* v) {
-    constexpr int D = System::space_type::dof;
-    auto& p = s.particles();
-    for (std::size_t i = 0; i < p.size(); ++i)
-        for (int d = 0; d < D; ++d) v[i * D + d] = rate(p, i, d);
-}
-
-/// Accelerations at the particles' current state; prescribed dofs get the driver's.
-template <class System>
-void read_acceleration(System& s, double* a, double t) {
-    constexpr int D = System::space_type::dof;
-    auto& p = s.particles();
-    for (std::size_t i = 0; i < p.size(); ++i)
-        for (int d = 0; d < D; ++d) a[i * D + d] = acceleration(p, i, d);
-    const auto& drv = s.driver();
-    for (std::size_t k = 0; k < drv.constraint_count(); ++k) {
-        const auto c = drv.constraint(k);
-        a[c.particle * D + c.dof] = drv.kinematics(k, t)[2];
-    }
-}
-
-template <class System>
-void wrap_state(System& s, double* q) {
-    constexpr int D = System::space_type::dof;
-    const auto axes = s.periodicity();
-    if (!axes.any()) return;
-    auto& p = s.particles();
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        axes.wrap(p.position[i]);
-        for (int d = 0; d < System::space_type::dim; ++d) q[i * D + d] = p.position[i][d];
-    }
-}
-
-}  // namespace detail
-
-/// What the adaptors know of a Boost.Odeint stepper beyond its own `order_value`: the largest stable
-/// lambda dt for x'' = -lambda x' (`damping_stability_limit`, measured in integrate/test_gear.cpp) and
-/// whether it keeps nothing from one step to the next (`stateless`: then a checkpoint needs none
-/// of its state). Specialize for another stepper; without it, the time-step check reports the
-/// limit as not known and the adaptor has no checkpoint support.
-template <class Stepper>
-struct stepper_facts {};
-template <>
-struct stepper_facts<boost::numeric::odeint::runge_kutta4<odeint_state>> {
-    static constexpr double damping_stability_limit = 2.785;
-    static constexpr bool stateless = true;
-};
-/// It keeps the last acceleration (evaluated with the old velocity) inside, out of the adaptor's reach.
-template <>
-struct stepper_facts<boost::numeric::odeint::velocity_verlet<odeint_state>> {
-    static constexpr double damping_stability_limit = 2.0;
-    static constexpr bool stateless = false;
-};
-
-namespace detail {
-/// What both adaptors state of their stepper: its facts, its order and, for a stateless stepper,
-/// a checkpoint state of nothing (initialize reads the state vector from the particles, which is
-/// what the uninterrupted run holds after its step).
-template <class Stepper>
-struct odeint_adaptor_facts : stepper_facts<Stepper> {
-    static constexpr unsigned short order_value = Stepper::order_value;
-    template <class Writer>
-        requires(stepper_facts<Stepper>::stateless)
-    void save_checkpoint(Writer&) const {}
-    template <class Reader>
-        requires(stepper_facts<Stepper>::stateless)
-    void load_checkpoint(const Reader&, std::size_t) {}
-};
-}  // namespace detail
-
-/// Any odeint stepper for first-order systems dx/dt = f(x, t) on `std::vector<double>`:
-/// x = (q, v), f = (v, a(q, v, t)).
-template <class Stepper>
-class odeint_first_order : public detail::odeint_adaptor_facts<Stepper> {
-public:
-    static constexpr std::string_view name() { return "odeint_first_order"; }
-
-    template <class System>
-    void initialize(System& s, double t, double) {
-        const std::size_t n = s.particles().size() * System::space_type::dof;
-        x_.assign(2 * n, 0.0);
-        detail::read_state(s, x_.data(), x_.data() + n);
-        s.evaluate_forces(t);
-    }
-
-    template <class System>
-    void step(System& s, double t, double dt) {
-        const std::size_t n = s.particles().size() * System::space_type::dof;
-        if (x_.size() != 2 * n) initialize(s, t, dt);
-        auto rhs = [&s, n](const odeint_state& x, odeint_state& dxdt, double time) {
-            detail::write_state(s, x.data(), x.data() + n, time);
-            s.evaluate_forces(time);
-            detail::read_rates(s, dxdt.data());  // dq/dt = v, prescribed dofs included
-            detail::read_acceleration(s, dxdt.data() + n, time);
-        };
-        stepper_.do_step(rhs, x_, t, dt);
-        detail::write_state(s, x_.data(), x_.data() + n, t + dt);
-        detail::read_state(s, x_.data(), x_.data() + n);  // keep prescribed dofs exact
-        detail::wrap_state(s, x_.data());
-        s.end_step(t + dt);
-    }
-
-private:
-    Stepper stepper_{};
-    odeint_state x_;
-};
-
-/// Odeint steppers for second-order systems in the (q, v) / a(q, v, t) form, such as
-/// `velocity_verlet`. Note that odeint's velocity Verlet evaluates velocity-dependent forces
-/// with the start-of-step velocity, which makes it first order for the dissipative terms.
-template <class Stepper>
-class odeint_second_order : public detail::odeint_adaptor_facts<Stepper> {
-public:
-    static constexpr std::string_view name() { return "odeint_second_order"; }
-
-    template <class System>
-    void initialize(System& s, double t, double) {
-        const std::size_t n = s.particles().size() * System::space_type::dof;
-        q_.assign(n, 0.0);
-        v_.assign(n, 0.0);
-        detail::read_state(s, q_.data(), v_.data());
-        stepper_.reset();
-        s.evaluate_forces(t);
-    }
-
-    template <class System>
-    void step(System& s, double t, double dt) {
-        const std::size_t n = s.particles().size() * System::space_type::dof;
-        if (q_.size() != n) initialize(s, t, dt);
-        auto rhs = [&s](const odeint_state& q, const odeint_state& v, odeint_state& a, double time) {
-            detail::write_state(s, q.data(), v.data(), time);
-            s.evaluate_forces(time);
-            detail::read_acceleration(s, a.data(), time);
-        };
-        auto state = std::make_pair(std::ref(q_), std::ref(v_));
-        stepper_.do_step(rhs, state, t, dt);
-        detail::write_state(s, q_.data(), v_.data(), t + dt);
-        // Keep prescribed dofs exact in the stepper's own state as well.
-        detail::read_state(s, q_.data(), v_.data());
-        detail::wrap_state(s, q_.data());
-        s.end_step(t + dt);
-    }
-
-private:
-    Stepper stepper_{};
-    odeint_state q_;
-    odeint_state v_;
-};
-
-using odeint_rk4 = odeint_first_order<boost::numeric::odeint::runge_kutta4<odeint_state>>;
-using odeint_velocity_verlet = odeint_second_order<boost::numeric::odeint::velocity_verlet<odeint_state>>;
-
-}  // namespace talus::integrate
-// ---- end talus/integrate/odeint.hpp ----
-
-// ---- begin talus/integrate/verlet_implicit_friction.hpp ----
-// One header on purpose (over 400 lines): the step and its friction solve share buffers and invariants.
-// Position Verlet for the smooth forces (gravity, normal contact forces) with the viscous-Coulomb
-// tangential force taken implicitly: per contact the exact exponential relaxation of its slip,
-// the contacts coupled by projected Gauss-Seidel. Stable at any tangential damping; why and how
-// accurate: docs/model.md, "Implicit friction".
-
-#include <any>
-
-namespace talus::integrate {
-
-/// What the solve did in the last step and over the run (for the programs' summaries).
-struct friction_solve_statistics {
-    std::uint64_t steps = 0;             ///< steps solved
-    std::uint64_t sweeps = 0;            ///< Gauss-Seidel sweeps, all steps
-    std::uint64_t unconverged_steps = 0; ///< steps that stopped at max_sweeps
-    std::uint64_t contacts = 0;          ///< contacts solved, all steps
-    std::uint64_t updates = 0;           ///< contact updates in the sweeps, all steps (skipped ones not counted)
-    unsigned last_sweeps = 0;
-    unsigned most_sweeps = 0;
-    double mean_sweeps() const noexcept { return steps ? static_cast<double>(sweeps) / static_cast<double>(steps) : 0.0; }
-    /// Updates per contact and step: the sweeps' work in units of full sweeps.
-    double mean_updates() const noexcept { return contacts ? static_cast<double>(updates) / static_cast<double>(contacts) : 0.0; }
-};
-
-/// Convergence of the per-step solve: it stops when no sweep changed any contact's slip by more
-/// than `slip_tolerance` [m/s], or after `max_sweeps`. The default is a tenth of the speed of a disc
-/// at the paper's rest criterion (1e-15 J: about 1e-6 m/s); its energy scale, 1e-17 J, is far
-/// below that criterion.
-struct friction_solve_settings {
-    double slip_tolerance = 1e-7;
-    unsigned max_sweeps = 200;
-    void validate() const {
-        if (!(slip_tolerance > 0.0) || !std::isfinite(slip_tolerance))
-            throw invalid_parameter("slip tolerance", "must be positive and finite");
-        if (max_sweeps < 1 || max_sweeps > 10000) throw invalid_parameter("max sweeps", "must lie in 1..10000");
-    }
-};
-
-/// The integrator: position Verlet (drift-kick-drift) whose kick takes the tangential force
-/// implicitly. A step from t to t + h (x, v, w the particles' state, a the last step's mean
-/// acceleration):
-///   x' = x + h/2 v;  angle += h/2 w                                        (drift)
-///   F_s at x' and the predicted v + h/2 a          (evaluate_normal_forces: gravity, normal forces)
-///   (v, w) <- (v + h F_s / m, w) + M^-1 B^T J                               (kick)
-///   x = x' + h/2 v;  angle += h/2 w                                        (drift)
-/// J_c, the tangential impulse of contact c, gives its slip the exact solution of its own viscous
-/// relaxation over the step (the rest of the system's slip change held constant), capped at
-/// h mu F_n,c; the geometry and the normal force are the mid-step's. Gauss-Seidel over the contacts
-/// solves them together, from the last step's impulses extrapolated by their last change.
-/// Prescribed degrees of freedom take their exact values and count as infinite mass in the solve. Requires a system with evaluate_normal_forces() and contact_frames() (`simulation`
-/// in 2D) and an ImplicitTangentialLaw (contact::viscous_coulomb). Observers see the forces of
-/// the mid-step (smooth plus J / h).
-class verlet_implicit_friction {
-public:
-    static constexpr std::string_view name() { return "verlet-implicit-friction"; }
-    /// Order of the smooth part (position Verlet); see docs/model.md for the friction's.
-    static constexpr int order_value = 2;
-    /// Stable for any damping rate lambda: the tangential part is L-stable.
-    static constexpr double damping_stability_limit = 1e300;
-    /// Contact models whose tangential law it solves (integrate::integrator_for).
-    template <class Contact>
-    static constexpr bool accepts_contact = contact::implicit_tangential_law<typename Contact::tangential>;
-
-    friction_solve_settings& settings() noexcept { return settings_; }
-    const friction_solve_settings& settings() const noexcept { return settings_; }
-    const friction_solve_statistics& statistics() const noexcept { return stats_; }
-
-    template <class System>
-    void initialize(System& s, double t, double dt) {
-        check_system<System>();
-        settings_.validate();
-        auto& p = s.particles();
-        dt_ = dt;
-        impose(s, t, true);
-        bind_inverse_masses(s);
-        // The first mid-step velocity is predicted from the explicit force at this state (which
-        // observers see until the first step).
-        s.evaluate_forces(t);
-        acceleration_.resize(p.size());
-        angular_acceleration_.resize(p.size());
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            acceleration_[i] = p.inverse_mass[i] * p.force[i];
-            angular_acceleration_[i] = p.inverse_inertia[i] * p.torque[i];
-        }
-        warm_key_.clear();
-        warm_impulse_.clear();
-        warm_change_.clear();
-        warm_pairs_ = 0;
-    }
-
-    template <class System>
-    void step(System& s, double t, double h) {
-        auto& p = s.particles();
-        const std::size_t n = p.size();
-        if (acceleration_.size() != n || inverse_mass_x_.size() != n) initialize(s, t, h);
-        if (h != dt_) {
-            // An impulse is h times a force: the warm start follows the step.
-            for (double& j : warm_impulse_) j *= h / dt_;
-            for (double& j : warm_change_) j *= h / dt_;
-            dt_ = h;
-        }
-        const auto axes = s.periodicity();
-        start_velocity_.resize(n);
-        start_spin_.resize(n);
-        for (std::size_t i = 0; i < n; ++i) {
-            start_velocity_[i] = p.velocity[i];
-            start_spin_[i] = p.angular_velocity[i];
-            p.position[i] += (0.5 * h) * p.velocity[i];
-            p.angle[i] += 0.5 * h * p.angular_velocity[i];
-            if (axes.any()) axes.wrap(p.position[i]);
-            // The mid-step velocity the velocity-dependent normal force sees.
-            p.velocity[i] += (0.5 * h) * acceleration_[i];
-            p.angular_velocity[i] += 0.5 * h * angular_acceleration_[i];
-        }
-        impose(s, t + 0.5 * h, true);
-        s.evaluate_normal_forces(t + 0.5 * h);
-        for (std::size_t i = 0; i < n; ++i) {
-            p.velocity[i] = start_velocity_[i] + (h * p.inverse_mass[i]) * p.force[i];
-            p.angular_velocity[i] = start_spin_[i] + h * p.inverse_inertia[i] * p.torque[i];
-        }
-        impose(s, t + h, false);
-        solve_friction(s, h);
-        impose(s, t + h, false);
-        const double inv_h = 1.0 / h;
-        for (std::size_t i = 0; i < n; ++i) {
-            acceleration_[i] = inv_h * (p.velocity[i] - start_velocity_[i]);
-            angular_acceleration_[i] = inv_h * (p.angular_velocity[i] - start_spin_[i]);
-            p.position[i] += (0.5 * h) * p.velocity[i];
-            p.angle[i] += 0.5 * h * p.angular_velocity[i];
-            if (axes.any()) axes.wrap(p.position[i]);
-        }
-        impose(s, t + h, true);
-        s.end_step(t + h);
-    }
-
-    /// Checkpoint state: the last step's mean accelerations (the next mid-step prediction) and
-    /// the impulses that warm-start the next solve (by contact key, so they survive any neighbour
-    /// rebuild). Names are prefixed "integrator.verlet_if.".
-    template <class Writer>
-    void save_checkpoint(Writer& w) const {
-        std::vector<double> accelerations;
-        accelerations.reserve(3 * acceleration_.size());
-        for (std::size_t i = 0; i < acceleration_.size(); ++i) {
-            accelerations.push_back(acceleration_[i][0]);
-            accelerations.push_back(acceleration_[i][1]);
-            accelerations.push_back(angular_acceleration_[i]);
-        }
-        w.put("integrator.verlet_if.acceleration", accelerations);
-        w.put("integrator.verlet_if.warm_key", warm_key_);
-        w.put("integrator.verlet_if.warm_impulse", warm_impulse_);
-        w.put("integrator.verlet_if.warm_change", warm_change_);
-        w.put("integrator.verlet_if.warm_pairs", static_cast<std::uint64_t>(warm_pairs_));
-        w.put("integrator.verlet_if.dt", dt_);
-    }
-    /// `dof_count`: particles x 3 (2D).
-    template <class Reader>
-    void load_checkpoint(const Reader& r, std::size_t dof_count) {
-        const std::size_t particle_count = dof_count / 3;
-        const auto accelerations = r.template get_vector<double>("integrator.verlet_if.acceleration", 3 * particle_count);
-        acceleration_.resize(particle_count);
-        angular_acceleration_.resize(particle_count);
-        for (std::size_t i = 0; i < particle_count; ++i) {
-            acceleration_[i] = {accelerations[3 * i], accelerations[3 * i + 1]};
-            angular_acceleration_[i] = accelerations[3 * i + 2];
-        }
-        warm_key_ = r.template get_vector<std::uint64_t>("integrator.verlet_if.warm_key");
-        warm_impulse_ = r.template get_vector<double>("integrator.verlet_if.warm_impulse", warm_key_.size());
-        warm_change_ = r.template get_vector<double>("integrator.verlet_if.warm_change", warm_key_.size());
-        warm_pairs_ = static_cast<std::size_t>(r.template get<std::uint64_t>("integrator.verlet_if.warm_pairs"));
-        if (warm_pairs_ > warm_key_.size()) throw invalid_parameter("checkpoint", "inconsistent warm-start impulses");
-        dt_ = r.template get<double>("integrator.verlet_if.dt");
-    }
-
-private:
-    template <class System>
-    static constexpr void check_system() {
-        using law = typename System::contact_type::tangential;
-        static_assert(contact::implicit_tangential_law<law>,
-                      "verlet_implicit_friction: the tangential law must model contact::implicit_tangential_law "
-                      "(a memoryless law with implicit_impulse, e.g. viscous_coulomb); use gear<> or odeint_rk4 "
-                      "for laws with a tangential spring");
-        static_assert(System::space_type::dim == 2, "verlet_implicit_friction: implemented for 2D spaces");
-    }
-
-    /// Inverse masses per degree of freedom, zero where the driver prescribes it.
-    template <class System>
-    void bind_inverse_masses(System& s) {
-        const auto& p = s.particles();
-        inverse_mass_x_.assign(p.inverse_mass.begin(), p.inverse_mass.end());
-        inverse_mass_y_ = inverse_mass_x_;
-        inverse_inertia_.assign(p.inverse_inertia.begin(), p.inverse_inertia.end());
-        const auto& drv = s.driver();
-        for (std::size_t k = 0; k < drv.constraint_count(); ++k) {
-            const auto c = drv.constraint(k);
-            if (c.dof == 0) inverse_mass_x_[c.particle] = 0.0;
-            else if (c.dof == 1) inverse_mass_y_[c.particle] = 0.0;
-            else inverse_inertia_[c.particle] = 0.0;
-        }
-    }
-
-    /// The prescribed degrees of freedom at time t: velocities, and positions when `positions`.
-    template <class System>
-    static void impose(System& s, double t, bool positions) {
-        drive::impose(s.driver(), s.particles(), t, positions ? drive::imposed::coordinates_and_rates : drive::imposed::rates);
-    }
-
-    /// One particle as the solve sees it (one cache line): velocity and spin, and the inverse
-    /// masses of its three degrees of freedom (zero where prescribed). A wall is a body at rest
-    /// with zero inverse masses.
-    struct alignas(64) solve_body {
-        double vx, vy, w;
-        double inverse_mass_x, inverse_mass_y, inverse_inertia;
-    };
-    /// One contact of the step, as the sweeps read it.
-    template <class Relaxation>
-    struct solve_contact {
-        std::uint32_t i, j;  ///< j = the wall body for a wall
-        double tx, ty, arm_i, arm_j;
-        double slip_mass;    ///< k: slip change per unit impulse
-        double impulse;
-        Relaxation relaxation;
-    };
-    /// What the sweeps' skip test reads (compact: a sweep that skips most contacts stays in cache).
-    struct contact_bodies {
-        std::uint32_t i, j;
-    };
-
-    template <class System>
-    void solve_friction(System& s, double h) {
-        using law = typename System::contact_type::tangential;
-        using record = solve_contact<typename law::relaxation>;
-        auto& p = s.particles();
-        const auto frames = s.contact_frames();
-        const std::size_t n = p.size(), m = frames.size(), pairs = s.pair_frame_count();
-        keys_.resize(m);
-        impulse_.resize(m);
-        change_.resize(m);
-        bodies_.resize(n + 1);
-        solve_body* b = bodies_.data();
-        for (std::size_t i = 0; i < n; ++i)
-            b[i] = {p.velocity[i][0], p.velocity[i][1], p.angular_velocity[i], inverse_mass_x_[i], inverse_mass_y_[i],
-                    inverse_inertia_[i]};
-        b[n] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-        const auto wall = static_cast<std::uint32_t>(n);
-        auto& records = buffer<record>();
-        records.resize(m);
-        record* r = records.data();
-        const double* v0 = start_velocity_.empty() ? nullptr : start_velocity_[0].data();
-        const double* w0 = start_spin_.data();
-        exponent_.resize(m);
-        double* exponent = exponent_.data();
-        start_slip_.resize(m);
-        bodies_of_.resize(m);
-        contact_bodies* pair_of = bodies_of_.data();
-        // Per contact: its geometry, slip change per unit impulse and slip at the step's start; the
-        // warm impulse, the last step's extrapolated by its last change (matched by key: both lists
-        // are sorted by key within pairs and within walls), applied at once.
-        std::size_t warm = 0, warm_end = warm_pairs_;
-        for (std::size_t c = 0; c < m; ++c) {
-            const auto& f = frames[c];
-            if (c == pairs) warm = warm_pairs_, warm_end = warm_key_.size();
-            const std::uint64_t key = f.key;
-            keys_[c] = key;
-            while (warm < warm_end && warm_key_[warm] < key) ++warm;
-            const bool known = warm < warm_end && warm_key_[warm] == key;
-            const double last = known ? warm_impulse_[warm] : 0.0;
-            const double J = known ? last + warm_change_[warm] : 0.0;
-            change_[c] = last;  // for now: the last impulse, made the change at the end
-            const std::uint32_t i = f.i, j = c < pairs ? f.j : wall;
-            solve_body &bi = b[i], &bj = b[j];
-            const double tx = f.tangent_x, ty = f.tangent_y, ai = f.arm_i, aj = f.arm_j;
-            const double k = tx * tx * (bi.inverse_mass_x + bj.inverse_mass_x) + ty * ty * (bi.inverse_mass_y + bj.inverse_mass_y) +
-                             ai * ai * bi.inverse_inertia + aj * aj * bj.inverse_inertia;
-            double s0 = v0[2 * i] * tx + v0[2 * i + 1] * ty + w0[i] * ai;
-            if (j != wall) s0 += -(v0[2 * j] * tx + v0[2 * j + 1] * ty) + w0[j] * aj;
-            r[c] = {i, j, tx, ty, ai, aj, k, J, {}};
-            start_slip_[c] = s0;
-            pair_of[c] = {i, j};
-            exponent[c] = h * law::relaxation_rate(f.tangential, k);
-            if (J != 0.0) apply(b, r[c], J);
-        }
-        for (std::size_t c = 0; c < m; ++c) exponent[c] = exp_of_negative(exponent[c]);  // a loop that vectorises
-        for (std::size_t c = 0; c < m; ++c)
-            r[c].relaxation = law::relax(frames[c].tangential, frames[c].normal_force, r[c].slip_mass, h, exponent[c],
-                                         start_slip_[c]);
-        // Gauss-Seidel sweeps in contact order. The first visits every contact; later ones skip a
-        // contact whose two bodies no update has changed by more than the tolerance since its own
-        // last update (it still satisfies its equation to within it).
-        moved_at_.assign(n + 1, 0);
-        updated_at_.assign(m, 0);
-        std::uint32_t* moved_at = moved_at_.data();
-        std::uint32_t* updated_at = updated_at_.data();
-        const double tolerance = settings_.slip_tolerance;
-        std::uint32_t clock = 0;  // one tick an update: the sweeps allowed keep it below 2^32
-        const auto sweeps_allowed = static_cast<unsigned>(
-            std::min<std::uint64_t>(settings_.max_sweeps, 0xffffffffu / std::max<std::uint64_t>(m, 1)));
-        unsigned sweep = 0;
-        bool converged = m == 0;
-        while (!converged && sweep < sweeps_allowed) {
-            ++sweep;
-            double largest = 0.0;
-            for (std::size_t position = 0; position < m; ++position) {
-                const std::size_t c = sweep_order(position, m);
-                if (sweep > 1 && moved_at[pair_of[c].i] <= updated_at[c] && moved_at[pair_of[c].j] <= updated_at[c]) continue;
-                updated_at[c] = ++clock;
-                record& q = r[c];
-                const solve_body &bi = b[q.i], &bj = b[q.j];
-                const double slip = (bi.vx - bj.vx) * q.tx + (bi.vy - bj.vy) * q.ty + bi.w * q.arm_i + bj.w * q.arm_j;
-                const double fresh = law::implicit_impulse(q.relaxation, slip - q.slip_mass * q.impulse);
-                const double d = fresh - q.impulse;
-                q.impulse = fresh;
-                apply(b, q, d);  // also when d = 0: a branch here costs more than the six adds
-                const double moved = std::abs(d) * q.slip_mass;
-                largest = std::max(largest, moved);
-                if (moved > tolerance) {
-                    moved_at[q.i] = clock;
-                    if (q.j != wall) moved_at[q.j] = clock;  // a wall never moves
-                }
-            }
-            converged = largest <= tolerance;
-        }
-        const std::uint64_t updates = clock;
-        ++stats_.steps;
-        stats_.sweeps += sweep;
-        stats_.contacts += m;
-        stats_.updates += updates;
-        stats_.last_sweeps = sweep;
-        stats_.most_sweeps = std::max(stats_.most_sweeps, sweep);
-        if (!converged) ++stats_.unconverged_steps;
-
-        for (std::size_t i = 0; i < n; ++i) {
-            p.velocity[i] = {b[i].vx, b[i].vy};
-            p.angular_velocity[i] = b[i].w;
-        }
-        // The tangential forces J / h join the smooth ones for observers.
-        double* force = p.force[0].data();
-        double* torque = p.torque.data();
-        const double inv_h = 1.0 / h;
-        for (std::size_t c = 0; c < m; ++c) {
-            const record& q = r[c];
-            const double F = q.impulse * inv_h;
-            impulse_[c] = q.impulse;
-            change_[c] = q.impulse - change_[c];
-            force[2 * q.i] += F * q.tx;
-            force[2 * q.i + 1] += F * q.ty;
-            torque[q.i] += F * q.arm_i;
-            if (q.j != wall) {
-                force[2 * q.j] -= F * q.tx;
-                force[2 * q.j + 1] -= F * q.ty;
-                torque[q.j] += F * q.arm_j;
-            }
-        }
-        warm_key_.swap(keys_);
-        warm_impulse_.swap(impulse_);
-        warm_change_.swap(change_);
-        warm_pairs_ = pairs;
-    }
-
-    /// The contact a sweep visits at `position`: four interleaved runs of the contact list
-    /// (0, q, 2q, 3q, 1, q + 1, ...; q = m / 4, the rest at the end). Neighbouring contacts share a
-    /// body (the list is sorted by the first body), so in list order each update waits for the last
-    /// one's; four runs far apart rarely share one, and the core overlaps their updates.
-    static std::size_t sweep_order(std::size_t position, std::size_t m) noexcept {
-        const std::size_t quarter = m / 4;
-        if (position >= 4 * quarter) return position;
-        return (position & 3) * quarter + (position >> 2);
-    }
-
-    /// An impulse d along contact q's tangent: +d on i, -d on j.
-    template <class Record>
-    [[gnu::always_inline]] static void apply(solve_body* b, const Record& q, double d) {
-        solve_body &bi = b[q.i], &bj = b[q.j];
-        bi.vx += d * q.tx * bi.inverse_mass_x;
-        bi.vy += d * q.ty * bi.inverse_mass_y;
-        bi.w += d * q.arm_i * bi.inverse_inertia;
-        bj.vx -= d * q.tx * bj.inverse_mass_x;
-        bj.vy -= d * q.ty * bj.inverse_mass_y;
-        bj.w += d * q.arm_j * bj.inverse_inertia;
-    }
-
-    friction_solve_settings settings_{};
-    friction_solve_statistics stats_{};
-    double dt_ = 0.0;
-    std::vector<Eigen::Vector2d> acceleration_, start_velocity_;
-    std::vector<double> angular_acceleration_, start_spin_;
-    std::vector<double> inverse_mass_x_, inverse_mass_y_, inverse_inertia_;
-    std::vector<std::uint64_t> keys_, warm_key_;
-    std::vector<double> impulse_, warm_impulse_, change_, warm_change_, exponent_, start_slip_;
-    std::vector<contact_bodies> bodies_of_;
-    std::vector<std::uint32_t> moved_at_, updated_at_;  ///< the sweeps' clock: last change of a body, last update of a contact
-    std::vector<solve_body> bodies_;
-    std::any law_buffer_;  ///< std::vector<solve_contact<Law::relaxation>>, per contact of the step
-
-    /// The per-contact buffer of the law's type (kept between steps: no allocation per step).
-    template <class T>
-    std::vector<T>& buffer() {
-        if (auto* held = std::any_cast<std::vector<T>>(&law_buffer_)) return *held;
-        return law_buffer_.emplace<std::vector<T>>();
-    }
-    std::size_t warm_pairs_ = 0;
-};
-
-}  // namespace talus::integrate
-// ---- end talus/integrate/verlet_implicit_friction.hpp ----
-
-// ---- begin talus/io/archive.hpp ----
-// A small binary container for checkpoints: named records of raw numbers, a kind and a version
-// chosen by the application, and a checksum. Values are stored as their exact bytes, so a state
-// written and read back is bit-identical; the file is written atomically.
-//
-// Layout (little endian):
-//   "TALUSARC" | u32 container version | u32 length, kind | u32 application version |
-//   records: u32 length, name | u8 type | u64 count | count values |
-//   "END." | u64 record count | u64 FNV-1a 64 of every byte before it
-//
-// The reader checks the magic, container version, kind, application version, record structure
-// and checksum, and names the file and the problem in a talus::invalid_parameter when anything is
-// off (foreign, truncated, corrupt, or a checkpoint of another program or version).
-
-// ---- begin talus/core/hash.hpp ----
-// The one checksum of talus: FNV-1a, 64 bit (bed-file footers, archives, run keys, state hashes).
-// Cheap, and it catches truncation and flipped digits; not a cryptographic hash.
-
-namespace talus {
-
-inline constexpr std::uint64_t fnv1a64_offset_basis = 14695981039346656037ull;
-
-/// FNV-1a of `bytes`, continuing from `hash` (so a sequence of pieces hashes as their concatenation).
-inline std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t hash = fnv1a64_offset_basis) noexcept {
-    for (unsigned char c : bytes) {
-        hash ^= c;
-        hash *= 1099511628211ull;
-    }
-    return hash;
-}
-
-/// 16 lower-case hex digits.
-inline std::string hex16(std::uint64_t v) {
-    char buffer[17];
-    std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(v));
-    return buffer;
-}
-
-}  // namespace talus
-// ---- end talus/core/hash.hpp ----
-
-// ---- begin talus/io/atomic_file.hpp ----
-// Crash-safe output: every file talus writes appears complete or not at all.
-//
-// The bytes go to a temporary file in the target's directory (same file system, so the final
-// rename is atomic), which is flushed to disk (fsync) and then renamed over the target; the
-// directory is fsynced too so the rename itself survives a power cut. Until the rename the target
-// keeps its old contents; a failed or abandoned write removes the temporary file.
-
-#include <atomic>
-#include <cerrno>
-#include <exception>
-#include <filesystem>
-#include <memory>
-#include <ostream>
-#include <streambuf>
-
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-namespace talus::io {
-
-namespace detail {
-
-/// "<path>: <reason>[: <strerror(errno)>]" as std::runtime_error.
-inline std::runtime_error io_error(const std::filesystem::path& path, const std::string& reason, int error_number = 0) {
-    std::string message = path.string() + ": " + reason;
-    if (error_number != 0) message += ": " + std::string(std::strerror(error_number));
-    return std::runtime_error(message);
-}
-
-/// Writes through a POSIX file descriptor (std::filebuf cannot fsync). Remembers the first errno.
-class fd_streambuf : public std::streambuf {
-public:
-    explicit fd_streambuf(int fd) : fd_(fd) { setp(buffer_, buffer_ + sizeof buffer_); }
-    fd_streambuf(const fd_streambuf&) = delete;
-    fd_streambuf& operator=(const fd_streambuf&) = delete;
-
-    int error() const noexcept { return error_; }
-
-protected:
-    int_type overflow(int_type ch) override {
-        if (!flush_buffer()) return traits_type::eof();
-        if (!traits_type::eq_int_type(ch, traits_type::eof())) {
-            *pptr() = traits_type::to_char_type(ch);
-            pbump(1);
-        }
-        return traits_type::not_eof(ch);
-    }
-    std::streamsize xsputn(const char* s, std::streamsize n) override {
-        if (n >= static_cast<std::streamsize>(sizeof buffer_)) {  // large blocks bypass the buffer
-            if (!flush_buffer() || !write_all(s, static_cast<std::size_t>(n))) return 0;
-            return n;
-        }
-        return std::streambuf::xsputn(s, n);
-    }
-    int sync() override { return flush_buffer() ? 0 : -1; }
-
-private:
-    bool flush_buffer() {
-        const std::size_t n = static_cast<std::size_t>(pptr() - pbase());
-        const bool ok = write_all(pbase(), n);
-        setp(buffer_, buffer_ + sizeof buffer_);
-        return ok;
-    }
-    bool write_all(const char* data, std::size_t n) {
-        if (error_ != 0) return false;
-        while (n > 0) {
-            const ssize_t written = ::write(fd_, data, n);
-            if (written < 0) {
-                if (errno == EINTR) continue;
-                error_ = errno;
-                return false;
-            }
-            data += written;
-            n -= static_cast<std::size_t>(written);
-        }
-        return true;
-    }
-
-    int fd_;
-    int error_ = 0;
-    char buffer_[1 << 16];
-};
-
-/// A fresh, unique name next to `target`: ".<name>.tmp-<pid>-<counter>".
-inline std::filesystem::path temporary_sibling(const std::filesystem::path& target, unsigned attempt) {
-    static std::atomic<unsigned long> counter{0};
-    const auto n = counter.fetch_add(1, std::memory_order_relaxed);
-    std::string name = ".";  // built by appends: "const char* + string&&" trips a GCC 12 -Wrestrict false positive
-    name += target.filename().string();
-    name += ".tmp-";
-    name += std::to_string(::getpid());
-    name += '-';
-    name += std::to_string(n);
-    if (attempt) {
-        name += '-';
-        name += std::to_string(attempt);
-    }
-    return target.parent_path() / name;
-}
-
-/// Flushes a directory entry change (the rename) to disk. Failure here is not fatal: some file
-/// systems refuse fsync on directories, and the data itself is already safe.
-inline void sync_directory(const std::filesystem::path& directory) {
-    const std::string dir = directory.empty() ? std::string(".") : directory.string();
-    const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (fd >= 0) {
-        (void)::fsync(fd);
-        ::close(fd);
-    }
-}
-
-}  // namespace detail
-
-/// An output stream to `path` that replaces the file only on `commit()`.
-/// Destroying it uncommitted (or calling `discard()`) removes the temporary file and leaves the
-/// target as it was. Use it to stream large or long-running outputs (dumps, time series).
-///
-/// Long runs that checkpoint use the resumable form: the bytes go to the fixed name
-/// "<path>.partial", `durable_size()` (flush + fsync) gives the length to store in a checkpoint,
-/// and after a crash `resume(path, size)` reopens the partial file cut back to that length, so the
-/// resumed run's output is byte-identical to an uninterrupted one. A resumable file that is
-/// abandoned (destroyed uncommitted) keeps its partial file for that purpose.
-class atomic_output_file {
-public:
-    explicit atomic_output_file(std::filesystem::path path) : path_(std::move(path)) {
-        check_target();
-        for (unsigned attempt = 0; attempt < 100; ++attempt) {
-            temporary_ = detail::temporary_sibling(path_, attempt);
-            fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-            if (fd_ >= 0 || errno != EEXIST) break;
-        }
-        if (fd_ < 0) fail_open(errno);
-        attach();
-    }
-
-    /// A resumable output: writes "<path>.partial" (replacing any old one), renamed at commit().
-    static atomic_output_file resumable(std::filesystem::path path) {
-        atomic_output_file f(std::move(path), resumable_tag{});
-        f.fd_ = ::open(f.temporary_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-        if (f.fd_ < 0) f.fail_open(errno);
-        f.attach();
-        return f;
-    }
-
-    /// Reopens the resumable output of an interrupted run, cut back to `size` bytes (a value from
-    /// durable_size()). Throws std::runtime_error when the partial file is missing or shorter.
-    static atomic_output_file resume(std::filesystem::path path, std::uint64_t size) {
-        atomic_output_file f(std::move(path), resumable_tag{});
-        f.fd_ = ::open(f.temporary_.c_str(), O_WRONLY | O_CLOEXEC);
-        if (f.fd_ < 0) {
-            const int e = errno;
-            f.temporary_.clear();  // not ours to remove
-            throw detail::io_error(f.path_, "cannot resume: cannot open '" + f.partial_path().string() + "'", e);
-        }
-        struct stat info {};
-        if (::fstat(f.fd_, &info) != 0 || static_cast<std::uint64_t>(info.st_size) < size) {
-            ::close(std::exchange(f.fd_, -1));
-            f.temporary_.clear();
-            throw detail::io_error(f.path_, "cannot resume: '" + f.partial_path().string() + "' is shorter (" +
-                                                std::to_string(info.st_size) + " bytes) than the checkpoint says (" +
-                                                std::to_string(size) + ")");
-        }
-        if (::ftruncate(f.fd_, static_cast<off_t>(size)) != 0 || ::lseek(f.fd_, 0, SEEK_END) < 0) f.fail("cannot resume", errno);
-        f.attach();
-        return f;
-    }
-
-    atomic_output_file(atomic_output_file&& other) noexcept
-        : path_(std::move(other.path_)), temporary_(std::exchange(other.temporary_, {})),
-          fd_(std::exchange(other.fd_, -1)), resumable_(other.resumable_),
-          buffer_(std::move(other.buffer_)), stream_(std::move(other.stream_)) {}
-    /// Finishes with the current output as the destructor would, then takes over `other`'s.
-    atomic_output_file& operator=(atomic_output_file&& other) noexcept {
-        if (this != &other) {
-            release();
-            path_ = std::move(other.path_);
-            temporary_ = std::exchange(other.temporary_, {});
-            fd_ = std::exchange(other.fd_, -1);
-            resumable_ = other.resumable_;
-            buffer_ = std::move(other.buffer_);
-            stream_ = std::move(other.stream_);
-        }
-        return *this;
-    }
-    atomic_output_file(const atomic_output_file&) = delete;
-    atomic_output_file& operator=(const atomic_output_file&) = delete;
-    ~atomic_output_file() { release(); }
-
-    const std::filesystem::path& path() const noexcept { return path_; }
-    /// Where the bytes are until commit() (for diagnostics).
-    const std::filesystem::path& temporary_path() const noexcept { return temporary_; }
-    /// The fixed temporary name of a resumable output.
-    std::filesystem::path partial_path() const { return std::filesystem::path(path_.string() + ".partial"); }
-    bool is_open() const noexcept { return fd_ >= 0; }
-
-    std::ostream& stream() {
-        if (!is_open()) throw detail::io_error(path_, "output file already committed or discarded");
-        return *stream_;
-    }
-
-    /// Pushes buffered bytes to the temporary file (not to disk). Throws on a write error.
-    void flush() {
-        stream().flush();
-        check_stream("write failed");
-    }
-
-    /// Flushes and fsyncs; returns the number of bytes now safely on disk (for a checkpoint).
-    std::uint64_t durable_size() {
-        flush();
-        if (::fsync(fd_) != 0) fail("fsync failed", errno);
-        const off_t end = ::lseek(fd_, 0, SEEK_CUR);
-        if (end < 0) fail("cannot tell the file size", errno);
-        return static_cast<std::uint64_t>(end);
-    }
-
-    /// Flushes, fsyncs and renames the temporary file over the target. Throws std::runtime_error
-    /// ("<path>: <reason>") on any failure, after removing the temporary file.
-    void commit() {
-        if (!is_open()) throw detail::io_error(path_, "output file already committed or discarded");
-        stream_->flush();
-        check_stream("write failed");
-        if (::fsync(fd_) != 0) fail("fsync failed", errno);
-        const int fd = std::exchange(fd_, -1);
-        if (::close(fd) != 0) fail("close failed", errno);
-        if (std::rename(temporary_.c_str(), path_.c_str()) != 0) fail("cannot rename the temporary file over it", errno);
-        temporary_.clear();
-        detail::sync_directory(path_.parent_path());
-    }
-
-    /// Abandons the output: removes the temporary file (also a resumable one); the target is
-    /// untouched. Never throws.
-    void discard() noexcept {
-        close_quietly();
-        if (!temporary_.empty()) {
-            ::unlink(temporary_.c_str());
-            temporary_.clear();
-        }
-    }
-
-private:
-    struct resumable_tag {};
-    atomic_output_file(std::filesystem::path path, resumable_tag) : path_(std::move(path)), resumable_(true) {
-        check_target();
-        temporary_ = partial_path();
-    }
-    void release() noexcept {
-        if (resumable_) {
-            close_quietly();  // keep the partial file for resume()
-            temporary_.clear();
-        } else {
-            discard();
-        }
-    }
-    void check_target() const {
-        if (path_.empty()) throw detail::io_error(path_, "empty output path");
-        if (path_.filename().empty()) throw detail::io_error(path_, "output path names a directory, not a file");
-    }
-    void attach() {
-        buffer_ = std::make_unique<detail::fd_streambuf>(fd_);
-        stream_ = std::make_unique<std::ostream>(buffer_.get());
-    }
-    void close_quietly() noexcept {
-        if (fd_ >= 0) {
-            if (stream_) stream_->flush();
-            ::close(fd_);
-            fd_ = -1;
-        }
-    }
-    [[noreturn]] void fail_open(int error_number) {
-        temporary_.clear();
-        throw detail::io_error(path_, "cannot create a temporary file in '" +
-                                          (path_.parent_path().empty() ? std::string(".") : path_.parent_path().string()) + "'",
-                               error_number);
-    }
-    void check_stream(const char* reason) {
-        if (buffer_->error() != 0) fail(reason, buffer_->error());
-        if (!*stream_) fail(reason, 0);
-    }
-    [[noreturn]] void fail(const std::string& reason, int error_number) {
-        discard();
-        throw detail::io_error(path_, reason, error_number);
-    }
-
-    std::filesystem::path path_;
-    std::filesystem::path temporary_;
-    int fd_ = -1;
-    bool resumable_ = false;
-    std::unique_ptr<detail::fd_streambuf> buffer_;
-    std::unique_ptr<std::ostream> stream_;
-};
-
-/// Removes temporary files that writers of `target` left behind when they were killed (names
-/// ".<name>.tmp-<pid>-..." whose process no longer exists on this machine). Returns how many.
-/// Resumable ".partial" files are kept: resume() needs them.
-inline std::size_t remove_stale_temporaries(const std::filesystem::path& target) {
-    const std::string prefix = "." + target.filename().string() + ".tmp-";
-    const std::filesystem::path directory = target.parent_path().empty() ? std::filesystem::path(".") : target.parent_path();
-    std::size_t removed = 0;
-    std::error_code error;
-    for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
-        const std::string name = entry.path().filename().string();
-        if (name.compare(0, prefix.size(), prefix) != 0) continue;
-        const std::size_t dash = name.find('-', prefix.size());
-        long pid = 0;
-        try {
-            pid = std::stol(name.substr(prefix.size(), dash - prefix.size()));
-        } catch (const std::exception&) {
-            continue;
-        }
-        if (pid <= 0 || (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)) {
-            std::error_code ignored;
-            removed += std::filesystem::remove(entry.path(), ignored) ? 1 : 0;
-        }
-    }
-    return removed;
-}
-
-/// remove_stale_temporaries for every writer's temporaries in `directory` (".<any>.tmp-<pid>-...").
-inline std::size_t remove_stale_temporaries_in(const std::filesystem::path& directory) {
-    std::size_t removed = 0;
-    std::error_code error;
-    std::vector<std::filesystem::path> targets;
-    for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
-        const std::string name = entry.path().filename().string();
-        const std::size_t mark = name.find(".tmp-");
-        if (name.size() > 1 && name[0] == '.' && mark != std::string::npos && mark > 1)
-            targets.push_back(directory / name.substr(1, mark - 1));
-    }
-    for (const auto& target : targets) removed += remove_stale_temporaries(target);
-    return removed;
-}
-
-/// Writes `path` atomically: `write(std::ostream&)` fills a temporary file in the same directory,
-/// which is fsynced and renamed over `path`. On any failure the target is untouched and no
-/// temporary file is left: I/O failures throw std::runtime_error("<path>: <reason>"); an
-/// exception thrown by `write` itself propagates unchanged.
-template <class Writer>
-void write_atomically(const std::filesystem::path& path, Writer&& write) {
-    atomic_output_file file(path);
-    std::forward<Writer>(write)(file.stream());
-    file.commit();
-}
-
-/// Writes `contents` to `path` atomically (see write_atomically).
-inline void write_file_atomically(const std::filesystem::path& path, const std::string& contents) {
-    write_atomically(path, [&](std::ostream& out) { out.write(contents.data(), static_cast<std::streamsize>(contents.size())); });
-}
-
-}  // namespace talus::io
-// ---- end talus/io/atomic_file.hpp ----
-
-#include <fstream>
-#include <iterator>
-#include <map>
-
-namespace talus::io {
-
-namespace detail {
-
-static_assert(std::endian::native == std::endian::little, "talus::io archives assume a little-endian machine");
-
-inline constexpr std::string_view archive_magic = "TALUSARC";
-inline constexpr std::string_view archive_end = "END.";
-inline constexpr std::uint32_t archive_container_version = 1;
-
-/// Type codes of the record values.
-template <class T>
-constexpr std::uint8_t archive_type_code() {
-    if constexpr (std::is_same_v<T, double>) return 1;
-    else if constexpr (std::is_same_v<T, std::int64_t>) return 2;
-    else if constexpr (std::is_same_v<T, std::uint64_t>) return 3;
-    else if constexpr (std::is_same_v<T, std::uint32_t>) return 4;
-    else if constexpr (std::is_same_v<T, std::uint16_t>) return 5;
-    else if constexpr (std::is_same_v<T, std::uint8_t>) return 6;
-    else if constexpr (std::is_same_v<T, std::int32_t>) return 7;
-    else static_assert(sizeof(T) == 0, "talus::io::archive stores double, int32/64, uint8/16/32/64 only");
-}
-
-inline std::size_t archive_type_size(std::uint8_t code) {
-    switch (code) {
-        case 1: case 2: case 3: return 8;
-        case 4: case 7: return 4;
-        case 5: return 2;
-        case 6: return 1;
-        default: return 0;
-    }
-}
-
-inline const char* archive_type_name(std::uint8_t code) {
-    switch (code) {
-        case 1: return "double";
-        case 2: return "int64";
-        case 3: return "uint64";
-        case 4: return "uint32";
-        case 5: return "uint16";
-        case 6: return "uint8";
-        case 7: return "int32";
-        default: return "unknown";
-    }
-}
-
-inline std::uint64_t archive_checksum(std::string_view bytes) { return fnv1a64(bytes); }
-
-}  // namespace detail
-
-/// Collects records in memory, then writes them atomically with write(path).
-class archive_writer {
-public:
-    archive_writer(std::string kind, std::uint32_t version) : kind_(std::move(kind)), version_(version) {
-        append(detail::archive_magic.data(), detail::archive_magic.size());
-        put_raw(detail::archive_container_version);
-        put_string(kind_);
-        put_raw(version_);
-    }
-
-    /// Stores `values` under `name` (names must be unique).
-    template <class T>
-    void put(const std::string& name, std::span<const T> values) {
-        if (!names_.emplace(name, true).second) throw invalid_parameter("archive record '" + name + "'", "stored twice");
-        put_string(name);
-        put_raw(detail::archive_type_code<T>());
-        put_raw(static_cast<std::uint64_t>(values.size()));
-        if (!values.empty()) append(values.data(), values.size() * sizeof(T));
-        ++records_;
-    }
-    template <class T>
-    void put(const std::string& name, const std::vector<T>& values) {
-        put(name, std::span<const T>(values));
-    }
-    /// One value.
-    template <class T>
-        requires std::is_arithmetic_v<T>
-    void put(const std::string& name, T value) {
-        put(name, std::span<const T>(&value, 1));
-    }
-    void put(const std::string& name, const std::string& text) {
-        put(name, std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
-    }
-    /// Fixed-size Eigen vectors (positions, velocities): stored as their doubles, flat.
-    template <int Dim>
-    void put(const std::string& name, const std::vector<Eigen::Matrix<double, Dim, 1>>& vectors) {
-        std::vector<double> flat;
-        flat.reserve(vectors.size() * Dim);
-        for (const auto& v : vectors) flat.insert(flat.end(), v.data(), v.data() + Dim);
-        put(name, std::span<const double>(flat));
-    }
-
-    /// The complete file contents (header, records, footer with checksum).
-    std::string bytes() const {
-        std::string out = buffer_;
-        out.append(detail::archive_end.data(), detail::archive_end.size());
-        const std::uint64_t count = records_;
-        out.append(reinterpret_cast<const char*>(&count), sizeof count);
-        const std::uint64_t checksum = detail::archive_checksum(out);
-        out.append(reinterpret_cast<const char*>(&checksum), sizeof checksum);
-        return out;
-    }
-
-    /// Writes the archive atomically (temporary file, fsync, rename).
-    void write(const std::filesystem::path& path) const { write_file_atomically(path, bytes()); }
-
-private:
-    void append(const void* data, std::size_t n) { buffer_.append(static_cast<const char*>(data), n); }
-    template <class T>
-    void put_raw(T v) {
-        append(&v, sizeof v);
-    }
-    void put_string(const std::string& s) {
-        put_raw(static_cast<std::uint32_t>(s.size()));
-        append(s.data(), s.size());
-    }
-
-    std::string kind_;
-    std::uint32_t version_;
-    std::string buffer_;
-    std::uint64_t records_ = 0;
-    std::map<std::string, bool> names_;
-};
-
-/// Reads and verifies an archive; records are then fetched by name and type.
-class archive_reader {
-public:
-    /// Reads `path`, requiring kind == `kind` and version == `version`.
-    archive_reader(const std::filesystem::path& path, const std::string& kind, std::uint32_t version) : path_(path) {
-        std::ifstream in(path, std::ios::binary);
-        if (!in) fail("cannot open the file for reading");
-        bytes_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-        if (in.bad()) fail("read error");
-        if (bytes_.size() < detail::archive_magic.size() ||
-            std::string_view(bytes_).substr(0, detail::archive_magic.size()) != detail::archive_magic) {
-            fail(bytes_.empty() ? "empty file, not a " + kind : "not a " + kind + " (unknown file format)");
-        }
-        // Footer and checksum first: a truncated or corrupt file is reported as such.
-        constexpr std::size_t footer = 4 + 8 + 8;
-        if (bytes_.size() < detail::archive_magic.size() + footer ||
-            std::string_view(bytes_).substr(bytes_.size() - footer, 4) != detail::archive_end) {
-            fail("truncated (no end marker)");
-        }
-        std::uint64_t stored_checksum, record_count;
-        std::memcpy(&record_count, bytes_.data() + bytes_.size() - 16, 8);
-        std::memcpy(&stored_checksum, bytes_.data() + bytes_.size() - 8, 8);
-        if (detail::archive_checksum(std::string_view(bytes_).substr(0, bytes_.size() - 8)) != stored_checksum) {
-            fail("checksum mismatch: the file is corrupted");
-        }
-        position_ = detail::archive_magic.size();
-        const auto container = raw<std::uint32_t>();
-        if (container != detail::archive_container_version) {
-            fail("archive container version " + std::to_string(container) + ", this talus reads version " +
-                 std::to_string(detail::archive_container_version));
-        }
-        kind_ = string();
-        version_ = raw<std::uint32_t>();
-        if (kind_ != kind) fail("is a '" + kind_ + "', expected a '" + kind + "'");
-        if (version_ != version) {
-            fail(kind + " format version " + std::to_string(version_) + ", this program reads version " + std::to_string(version));
-        }
-        const std::size_t end = bytes_.size() - footer;
-        for (std::uint64_t r = 0; r < record_count; ++r) {
-            const std::string name = string();
-            const auto type = raw<std::uint8_t>();
-            const auto count = raw<std::uint64_t>();
-            const std::size_t size = detail::archive_type_size(type);
-            if (position_ > end) fail("malformed: record '" + name + "' overlaps the end marker");
-            if (size == 0) fail("record '" + name + "' has an unknown type code " + std::to_string(type));
-            if (count > (end - position_) / size) fail("record '" + name + "' runs past the end of the file");
-            records_[name] = record{type, static_cast<std::size_t>(count), position_};
-            position_ += static_cast<std::size_t>(count) * size;
-        }
-        if (position_ != end) fail("malformed: " + std::to_string(end - position_) + " stray bytes after the records");
-    }
-
-    const std::string& kind() const noexcept { return kind_; }
-    std::uint32_t version() const noexcept { return version_; }
-    bool contains(const std::string& name) const { return records_.count(name) != 0; }
-
-    /// All values of record `name`; throws talus::invalid_parameter when missing or of another type.
-    template <class T>
-    std::vector<T> get_vector(const std::string& name) const {
-        const record& r = find<T>(name);
-        std::vector<T> values(r.count);
-        if (r.count) std::memcpy(values.data(), bytes_.data() + r.offset, r.count * sizeof(T));
-        return values;
-    }
-    /// Record `name` of exactly `expected` values (a size check for per-particle arrays).
-    template <class T>
-    std::vector<T> get_vector(const std::string& name, std::size_t expected) const {
-        auto values = get_vector<T>(name);
-        if (values.size() != expected) {
-            fail_record(name, "has " + std::to_string(values.size()) + " values, expected " + std::to_string(expected));
-        }
-        return values;
-    }
-    /// A single value.
-    template <class T>
-    T get(const std::string& name) const {
-        return get_vector<T>(name, 1)[0];
-    }
-    std::string get_string(const std::string& name) const {
-        const auto chars = get_vector<std::uint8_t>(name);
-        return std::string(chars.begin(), chars.end());
-    }
-    /// Fixed-size Eigen vectors stored with archive_writer::put; `expected` vectors.
-    template <int Dim>
-    std::vector<Eigen::Matrix<double, Dim, 1>> get_vectors(const std::string& name, std::size_t expected) const {
-        const auto flat = get_vector<double>(name, expected * Dim);
-        std::vector<Eigen::Matrix<double, Dim, 1>> vectors(expected);
-        for (std::size_t i = 0; i < expected; ++i) std::memcpy(vectors[i].data(), flat.data() + i * Dim, Dim * sizeof(double));
-        return vectors;
-    }
-
-private:
-    struct record {
-        std::uint8_t type;
-        std::size_t count;
-        std::size_t offset;
-    };
-
-    template <class T>
-    const record& find(const std::string& name) const {
-        const auto it = records_.find(name);
-        if (it == records_.end()) fail_record(name, "is missing");
-        if (it->second.type != detail::archive_type_code<T>()) {
-            fail_record(name, std::string("holds ") + detail::archive_type_name(it->second.type) + ", expected " +
-                                  detail::archive_type_name(detail::archive_type_code<T>()));
-        }
-        return it->second;
-    }
-    template <class T>
-    T raw() {
-        if (bytes_.size() - position_ < sizeof(T)) fail("truncated");
-        T v;
-        std::memcpy(&v, bytes_.data() + position_, sizeof v);
-        position_ += sizeof v;
-        return v;
-    }
-    std::string string() {
-        const auto n = raw<std::uint32_t>();
-        if (bytes_.size() - position_ < n) fail("truncated");
-        std::string s = bytes_.substr(position_, n);
-        position_ += n;
-        return s;
-    }
-    [[noreturn]] void fail(const std::string& problem) const { throw invalid_parameter(path_.string(), problem); }
-    [[noreturn]] void fail_record(const std::string& name, const std::string& problem) const {
-        throw invalid_parameter(path_.string(), "record '" + name + "' " + problem);
-    }
-
-    std::filesystem::path path_;
-    std::string bytes_;
-    std::size_t position_ = 0;
-    std::string kind_;
-    std::uint32_t version_ = 0;
-    std::map<std::string, record> records_;
-};
-
-/// Stores every array of a particle set under "<prefix>.<array>" (exact bytes).
-template <class Space>
-void put_particles(archive_writer& w, const std::string& prefix, const particle_set<Space>& p) {
-    w.put(prefix + ".count", static_cast<std::uint64_t>(p.size()));
-    w.put(prefix + ".position", p.position);
-    w.put(prefix + ".velocity", p.velocity);
-    w.put(prefix + ".angle", p.angle);
-    w.put(prefix + ".angular_velocity", p.angular_velocity);
-    w.put(prefix + ".force", p.force);
-    w.put(prefix + ".torque", p.torque);
-    w.put(prefix + ".radius", p.radius);
-    w.put(prefix + ".mass", p.mass);
-    w.put(prefix + ".inverse_mass", p.inverse_mass);
-    w.put(prefix + ".inverse_inertia", p.inverse_inertia);
-    w.put(prefix + ".material", p.material);
-    w.put(prefix + ".id", p.id);
-}
-
-/// The particle set stored by put_particles under `prefix`, bit for bit.
-template <class Space>
-particle_set<Space> get_particles(const archive_reader& r, const std::string& prefix) {
-    using angular = typename Space::angular;
-    const auto n = static_cast<std::size_t>(r.get<std::uint64_t>(prefix + ".count"));
-    const auto angular_array = [&](const std::string& name) {
-        if constexpr (std::is_same_v<angular, double>) {
-            return r.get_vector<double>(name, n);
-        } else {
-            return r.get_vectors<3>(name, n);
-        }
-    };
-    particle_set<Space> p;
-    p.position = r.get_vectors<Space::dim>(prefix + ".position", n);
-    p.velocity = r.get_vectors<Space::dim>(prefix + ".velocity", n);
-    p.angle = angular_array(prefix + ".angle");
-    p.angular_velocity = angular_array(prefix + ".angular_velocity");
-    p.force = r.get_vectors<Space::dim>(prefix + ".force", n);
-    p.torque = angular_array(prefix + ".torque");
-    p.radius = r.get_vector<double>(prefix + ".radius", n);
-    p.mass = r.get_vector<double>(prefix + ".mass", n);
-    p.inverse_mass = r.get_vector<double>(prefix + ".inverse_mass", n);
-    p.inverse_inertia = r.get_vector<double>(prefix + ".inverse_inertia", n);
-    p.material = r.get_vector<std::uint16_t>(prefix + ".material", n);
-    p.id = r.get_vector<std::uint32_t>(prefix + ".id", n);
-    return p;
-}
-
-}  // namespace talus::io
-// ---- end talus/io/archive.hpp ----
-
-// ---- begin talus/io/checkpoint.hpp ----
-// Checkpoints of a simulation<>: the complete state, so that a run loaded from one continues
-// bit-identically to the run that wrote it (tests/io/test_checkpoint.cpp proves it).
-//
-// Stored (in an io::archive: format version, checksum, atomic write):
-//   the particles (every array, exact bytes); time, step count, dt, start time and the time the
-//   contact history was committed; committed pair history keyed by particle pair (i, j) and wall
-//   history keyed by (particle, wall), so it survives any neighbour rebuild; the integrator's own
-//   state (Gear: its block of scaled derivatives); the driver's state (prescribed_velocity: the
-//   reference coordinate and the profile); and the caller's named extra records (random-number
-//   state, output offsets, run parameters).
-// Checked on load, refused with one line naming the file when they differ: the simulation type
-// (contact model, integrator, boundary, driver, dimension), materials, pair parameters, boundary
-// geometry and gravity. The file itself is refused when it is foreign, truncated or corrupt.
-//
-// Why resuming is bit-identical although the resumed run rebuilds its neighbour list at other
-// moments: contacts are kept sorted by (i, j), candidates that do not touch contribute nothing,
-// so every particle sums the same touching pairs in the same order whatever the list's build time.
-
-namespace talus::io {
-
-inline constexpr std::string_view checkpoint_kind = "talus simulation checkpoint";
-inline constexpr std::uint32_t checkpoint_version = 1;
-
-/// Named records the caller stores beside the simulation (exact bytes, typed like archive records:
-/// double, int32/64, uint8/16/32/64, strings).
-class checkpoint_extra {
-public:
-    template <class T>
-    void put(const std::string& name, const std::vector<T>& values) {
-        check_name(name);
-        entries_[name] = {detail::archive_type_code<T>(),
-                          std::string(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T))};
-    }
-    template <class T>
-        requires std::is_arithmetic_v<T>
-    void put(const std::string& name, T value) {
-        put(name, std::vector<T>{value});
-    }
-    void put(const std::string& name, const std::string& text) {
-        put(name, std::vector<std::uint8_t>(text.begin(), text.end()));
-    }
-
-    bool contains(const std::string& name) const { return entries_.count(name) != 0; }
-    std::vector<std::string> names() const {
-        std::vector<std::string> out;
-        for (const auto& [name, entry] : entries_) out.push_back(name);
-        return out;
-    }
-    template <class T>
-    std::vector<T> get_vector(const std::string& name) const {
-        const entry& e = find(name, detail::archive_type_code<T>());
-        std::vector<T> values(e.bytes.size() / sizeof(T));
-        if (!values.empty()) std::memcpy(values.data(), e.bytes.data(), e.bytes.size());
-        return values;
-    }
-    template <class T>
-    T get(const std::string& name) const {
-        const auto values = get_vector<T>(name);
-        if (values.size() != 1)
-            throw invalid_parameter("checkpoint record '" + name + "'", "holds " + std::to_string(values.size()) + " values, expected 1");
-        return values[0];
-    }
-    std::string get_string(const std::string& name) const {
-        const auto chars = get_vector<std::uint8_t>(name);
-        return std::string(chars.begin(), chars.end());
-    }
-
-    /// Stores every entry as "extra.<name>" plus an index (for the archive writer).
-    void write_to(archive_writer& w) const {
-        std::string index;
-        std::vector<std::uint8_t> types;
-        for (const auto& [name, e] : entries_) {
-            index += name;
-            index += '\n';
-            types.push_back(e.type);
-            dispatch(e.type, [&]<class T>(T*) {
-                std::vector<T> values(e.bytes.size() / sizeof(T));
-                if (!values.empty()) std::memcpy(values.data(), e.bytes.data(), e.bytes.size());
-                w.put("extra." + name, std::span<const T>(values));
-            });
-        }
-        w.put("extra.index", index);
-        w.put("extra.types", types);
-    }
-    /// The entries stored by write_to.
-    static checkpoint_extra read_from(const archive_reader& r) {
-        checkpoint_extra out;
-        const std::string index = r.get_string("extra.index");
-        const auto types = r.get_vector<std::uint8_t>("extra.types");
-        std::size_t begin = 0, k = 0;
-        for (std::size_t end; (end = index.find('\n', begin)) != std::string::npos; begin = end + 1, ++k) {
-            const std::string name = index.substr(begin, end - begin);
-            if (k >= types.size()) throw invalid_parameter("checkpoint record 'extra.types'", "shorter than the index");
-            out.dispatch(types[k], [&]<class T>(T*) { out.put(name, r.get_vector<T>("extra." + name)); });
-        }
-        if (k != types.size()) throw invalid_parameter("checkpoint record 'extra.types'", "longer than the index");
-        return out;
-    }
-
-private:
-    struct entry {
-        std::uint8_t type;
-        std::string bytes;
-    };
-    static void check_name(const std::string& name) {
-        if (name.empty() || name.find('\n') != std::string::npos)
-            throw invalid_parameter("checkpoint record name", "must be non-empty and without newlines");
-    }
-    const entry& find(const std::string& name, std::uint8_t type) const {
-        const auto it = entries_.find(name);
-        if (it == entries_.end()) throw invalid_parameter("checkpoint record '" + name + "'", "is missing");
-        if (it->second.type != type)
-            throw invalid_parameter("checkpoint record '" + name + "'", std::string("holds ") + detail::archive_type_name(it->second.type) +
-                                                                          ", expected " + detail::archive_type_name(type));
-        return it->second;
-    }
-    template <class F>
-    static void dispatch(std::uint8_t type, F&& f) {
-        switch (type) {
-            case 1: f(static_cast<double*>(nullptr)); break;
-            case 2: f(static_cast<std::int64_t*>(nullptr)); break;
-            case 3: f(static_cast<std::uint64_t*>(nullptr)); break;
-            case 4: f(static_cast<std::uint32_t*>(nullptr)); break;
-            case 5: f(static_cast<std::uint16_t*>(nullptr)); break;
-            case 6: f(static_cast<std::uint8_t*>(nullptr)); break;
-            case 7: f(static_cast<std::int32_t*>(nullptr)); break;
-            default: throw invalid_parameter("checkpoint extra record", "unknown type code " + std::to_string(type));
-        }
-    }
-    std::map<std::string, entry> entries_;
-};
-
-namespace detail {
-
-/// The compiler's spelling of a type (GCC and Clang), to refuse a checkpoint of another model.
-template <class T>
-std::string type_name() {
-    const std::string_view f = __PRETTY_FUNCTION__;
-    const auto begin = f.find("T = ") + 4;
-    auto end = f.find_first_of(";]", begin);
-    return std::string(f.substr(begin, end - begin));
-}
-
-/// Values made of doubles (contact history, drive profiles, pair parameters: plain structs of
-/// doubles and fixed-size Eigen vectors) as flat doubles, byte for byte.
-template <class T>
-void append_doubles(std::vector<double>& out, const T& value) {
-    static_assert(std::is_standard_layout_v<T> && sizeof(T) % sizeof(double) == 0,
-                  "checkpoint: this value must be a plain struct of doubles");
-    const std::size_t at = out.size();
-    out.resize(at + sizeof(T) / sizeof(double));
-    std::memcpy(out.data() + at, static_cast<const void*>(&value), sizeof(T));
-}
-template <class T>
-T doubles_to(const double* data) {
-    T value{};
-    std::memcpy(static_cast<void*>(&value), data, sizeof(T));
-    return value;
-}
-template <class T>
-constexpr std::size_t double_count() {
-    return sizeof(T) / sizeof(double);
-}
-
-}  // namespace detail
-
-/// An integrator whose state between steps goes into a checkpoint: it carries
-/// `i.save_checkpoint(writer)` and `i.load_checkpoint(reader, dof_count)` (called after
-/// simulation::initialize, which primes it; `load_checkpoint` then overwrites its state).
-/// Models: gear<>, odeint_rk4, verlet_implicit_friction; not odeint_velocity_verlet, which keeps
-/// its last acceleration inside Boost's stepper.
-template <class Integrator>
-concept checkpointable_integrator = requires(const Integrator& ci, Integrator& i, archive_writer& w,
-                                             const archive_reader& r, std::size_t dof_count) {
-    ci.save_checkpoint(w);
-    i.load_checkpoint(r, dof_count);
-};
-
-/// How a driver's state goes into a checkpoint (specialize for your own driver).
-/// `none` has none; `fixed` re-binds to the saved positions, which hold its values exactly.
-template <class Driver>
-struct checkpoint_driver {
-    static constexpr bool supported = std::is_same_v<Driver, drive::none> || std::is_same_v<Driver, drive::fixed>;
-    static void save(archive_writer&, const Driver&) {}
-    static void load(const archive_reader&, Driver&) {}
-};
-
-/// prescribed_velocity: which degree of freedom, the reference coordinate and the profile.
-template <class Profile>
-struct checkpoint_driver<drive::prescribed_velocity<Profile>> {
-    static constexpr bool supported = true;
-    using driver = drive::prescribed_velocity<Profile>;
-    static void save(archive_writer& w, const driver& d) {
-        const auto c = d.constraint(0);
-        w.put("driver.particle", static_cast<std::uint64_t>(c.particle));
-        w.put("driver.dof", static_cast<std::int32_t>(c.dof));
-        w.put("driver.reference", d.reference());
-        std::vector<double> profile;
-        detail::append_doubles(profile, d.profile());
-        w.put("driver.profile", profile);
-    }
-    static void load(const archive_reader& r, driver& d) {
-        const auto c = d.constraint(0);
-        if (r.get<std::uint64_t>("driver.particle") != c.particle || r.get<std::int32_t>("driver.dof") != c.dof)
-            throw invalid_parameter("driver", "the checkpoint drives another particle or degree of freedom");
-        d.profile() = detail::doubles_to<Profile>(r.get_vector<double>("driver.profile", detail::double_count<Profile>()).data());
-        d.set_reference(r.get<double>("driver.reference"));
-    }
-};
-
-/// A simulation that save_checkpoint and load_checkpoint accept: its integrator is a
-/// checkpointable_integrator and its driver has checkpoint support (io::checkpoint_driver).
-template <class Simulation>
-concept checkpointable_simulation = checkpointable_integrator<typename Simulation::integrator_type> &&
-                                    checkpoint_driver<typename Simulation::driver_type>::supported;
-
-namespace detail {
-
-/// The configuration a checkpoint must match: types, materials, pair parameters, walls, gravity.
-template <class Sim>
-struct checkpoint_configuration {
-    std::string type;
-    std::vector<double> materials;  ///< E, nu, rho per material
-    std::vector<double> interactions;
-    std::vector<double> boundary;
-    std::vector<double> gravity;
-
-    static checkpoint_configuration of(const Sim& sim) {
-        checkpoint_configuration c;
-        c.type = "dim " + std::to_string(Sim::space_type::dim) + "; contact " + type_name<typename Sim::contact_type>() +
-                 "; integrator " + type_name<typename Sim::integrator_type>() + "; boundary " +
-                 type_name<typename Sim::boundary_type>() + "; driver " + type_name<typename Sim::driver_type>();
-        for (const auto& m : sim.materials()) c.materials.insert(c.materials.end(), {m.young_modulus, m.poisson_ratio, m.density});
-        const auto& table = sim.interactions();
-        for (std::size_t a = 0; a < table.size(); ++a)
-            for (std::size_t b = a; b < table.size(); ++b) append_doubles(c.interactions, table(a, b));
-        const auto& box = sim.boundary();
-        if constexpr (requires { box.lower(0); box.upper(0); box.face_of(0, 0); }) {
-            for (int a = 0; a < 3; ++a) {
-                c.boundary.insert(c.boundary.end(), {box.lower(a), box.upper(a)});
-                for (int side = 0; side < 2; ++side) c.boundary.push_back(box.face_of(a, side) == boundary::face::wall);
-                c.boundary.push_back(box.periodicity().periodic[a]);
-            }
-        }
-        c.boundary.push_back(box.wall_material());
-        c.gravity.assign(sim.gravity().data(), sim.gravity().data() + Sim::space_type::dim);
-        return c;
-    }
-    void save(archive_writer& w) const {
-        w.put("config.type", type);
-        w.put("config.materials", materials);
-        w.put("config.interactions", interactions);
-        w.put("config.boundary", boundary);
-        w.put("config.gravity", gravity);
-    }
-    /// Throws invalid_parameter(file, what differs) when the stored configuration is not this one.
-    void require_same(const archive_reader& r, const std::filesystem::path& path) const {
-        const auto refuse = [&](const std::string& what) {
-            throw invalid_parameter(path.string(), "checkpoint of a different " + what);
-        };
-        const std::string stored = r.get_string("config.type");
-        if (stored != type) refuse("simulation type (saved: " + stored + "; this program: " + type + ")");
-        const auto bits_equal = [](const std::vector<double>& a, const std::vector<double>& b) {
-            return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
-        };
-        if (!bits_equal(r.get_vector<double>("config.materials"), materials)) refuse("set of materials (E, nu, density)");
-        if (!bits_equal(r.get_vector<double>("config.interactions"), interactions)) refuse("set of contact parameters");
-        if (!bits_equal(r.get_vector<double>("config.boundary"), boundary)) refuse("container geometry");
-        if (!bits_equal(r.get_vector<double>("config.gravity"), gravity)) refuse("gravity");
-    }
-};
-
-}  // namespace detail
-
-/// Writes the complete state of `sim` (initialized, between steps) and `extra` to `path`
-/// atomically (temporary file, fsync, rename). Throws std::runtime_error("<path>: ...") on I/O
-/// failure. A simulation whose integrator or driver has no checkpoint support does not compile.
-template <checkpointable_simulation Sim>
-void save_checkpoint(const Sim& sim, const std::filesystem::path& path, const checkpoint_extra& extra = {}) {
-    if (!(sim.dt() > 0.0)) throw invalid_parameter("checkpoint", "the simulation is not initialized");
-    archive_writer w(std::string(checkpoint_kind), checkpoint_version);
-    detail::checkpoint_configuration<Sim>::of(sim).save(w);
-    put_particles(w, "particles", sim.particles());
-    const auto state = sim.export_run_state();
-    w.put("run.dt", state.dt);
-    w.put("run.start_time", state.start_time);
-    w.put("run.history_time", state.history_time);
-    w.put("run.steps", state.steps);
-    w.put("run.time", sim.time());  // for readers; recomputed from start_time + steps * dt on load
-    std::vector<double> pair_history, wall_history;
-    if constexpr (Sim::has_history) {
-        for (const auto& h : state.pair_history) detail::append_doubles(pair_history, h);
-        for (const auto& h : state.wall_history) detail::append_doubles(wall_history, h);
-    }
-    w.put("history.pair_first", state.pair_first);
-    w.put("history.pair_second", state.pair_second);
-    w.put("history.pair_values", pair_history);
-    w.put("history.wall_slot", state.wall_slot);
-    w.put("history.wall_values", wall_history);
-    sim.integrator().save_checkpoint(w);
-    checkpoint_driver<typename Sim::driver_type>::save(w, sim.driver());
-    extra.write_to(w);
-    w.write(path);
-}
-
-/// The extra records of a checkpoint, without loading its state: what a program needs to know of
-/// the run before it can build the simulation to load it into. Same refusals as load_checkpoint
-/// for a foreign, truncated or corrupt file.
-inline checkpoint_extra read_checkpoint_extra(const std::filesystem::path& path) {
-    const archive_reader r(path, std::string(checkpoint_kind), checkpoint_version);
-    try {
-        return checkpoint_extra::read_from(r);
-    } catch (const invalid_parameter& e) {
-        if (e.parameter() == path.string()) throw;
-        throw invalid_parameter(path.string(), e.what());
-    }
-}
-
-/// Loads a checkpoint written by save_checkpoint into `sim`, which must be constructed with the
-/// same configuration (materials, pair parameters, boundary, gravity, driver target); the
-/// particles, time, history, integrator and driver state are replaced, and the run continues with
-/// step() as the saved one would have. Returns the extra records. A foreign, truncated, corrupt or
-/// mismatching file throws talus::invalid_parameter (one line naming the file) and leaves `sim`
-/// untouched.
-template <checkpointable_simulation Sim>
-checkpoint_extra load_checkpoint(Sim& sim, const std::filesystem::path& path) {
-    using Space = typename Sim::space_type;
-    using H = typename Sim::history_type;
-    const archive_reader r(path, std::string(checkpoint_kind), checkpoint_version);
-    const auto in_file = [&](auto&& read) {  // record-level problems name the file too
-        try {
-            return read();
-        } catch (const invalid_parameter& e) {
-            if (e.parameter() == path.string()) throw;
-            throw invalid_parameter(path.string(), e.what());
-        }
-    };
-    detail::checkpoint_configuration<Sim>::of(sim).require_same(r, path);
-    // Read everything before touching `sim`.
-    auto particles = in_file([&] { return get_particles<Space>(r, "particles"); });
-    typename Sim::run_state state;
-    checkpoint_extra extra;
-    in_file([&] {
-        state.dt = r.get<double>("run.dt");
-        state.start_time = r.get<double>("run.start_time");
-        state.history_time = r.get<double>("run.history_time");
-        state.steps = r.get<std::uint64_t>("run.steps");
-        state.pair_first = r.get_vector<std::uint32_t>("history.pair_first");
-        state.pair_second = r.get_vector<std::uint32_t>("history.pair_second", state.pair_first.size());
-        state.wall_slot = r.get_vector<std::uint64_t>("history.wall_slot");
-        if constexpr (Sim::has_history) {
-            constexpr std::size_t words = detail::double_count<H>();
-            const auto pairs = r.get_vector<double>("history.pair_values", state.pair_first.size() * words);
-            const auto walls = r.get_vector<double>("history.wall_values", state.wall_slot.size() * words);
-            for (std::size_t k = 0; k < state.pair_first.size(); ++k) state.pair_history.push_back(detail::doubles_to<H>(&pairs[k * words]));
-            for (std::size_t k = 0; k < state.wall_slot.size(); ++k) state.wall_history.push_back(detail::doubles_to<H>(&walls[k * words]));
-        } else if (!state.pair_first.empty() || !state.wall_slot.empty()) {
-            throw invalid_parameter("history", "contact history stored for a memoryless contact law");
-        }
-        extra = checkpoint_extra::read_from(r);
-        return 0;
-    });
-    if (!(state.dt > 0.0) || !std::isfinite(state.start_time))
-        throw invalid_parameter(path.string(), "invalid time step or start time");
-    // A scratch copy takes the state first, so a late failure leaves `sim` as it was.
-    Sim restored = sim;
-    in_file([&] {
-        restored.particles() = particles;
-        restored.initialize(state.dt, state.start_time);  // validates, binds the driver, primes the integrator
-        restored.integrator().load_checkpoint(r, particles.size() * Space::dof);
-        checkpoint_driver<typename Sim::driver_type>::load(r, restored.driver());
-        restored.particles() = std::move(particles);  // initialize() imposed the driver and evaluated forces
-        restored.import_run_state(state);
-        return 0;
-    });
-    sim = std::move(restored);
-    return extra;
-}
-
-}  // namespace talus::io
-// ---- end talus/io/checkpoint.hpp ----
-
-// ---- begin talus/io/csv.hpp ----
-// Time series as CSV: a header row, then one row of numbers per sample, each number the shortest
-// text that parses back to the same double. The file appears (atomically) only at finish(); until
-// then the rows stream into a temporary file next to it.
-
-// ---- begin talus/io/number_format.hpp ----
-// Exact, locale-independent text for numbers in output files.
-
-#include <system_error>
-
-namespace talus::io {
-
-using talus::format_number;
-
-/// Appends format_number(value) to `out` without a temporary string.
-inline void write_number(std::ostream& out, double value) {
-    char buffer[32];
-    const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-    out.write(buffer, result.ptr - buffer);
-}
-
-inline void write_number(std::ostream& out, std::int64_t value) {
-    char buffer[24];
-    const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-    out.write(buffer, result.ptr - buffer);
-}
-
-/// Parses all of `text` as a double (locale-independent, correctly rounded). False on any junk.
-inline bool parse_number(std::string_view text, double& value) {
-    if (!text.empty() && text.front() == '+') text.remove_prefix(1);  // from_chars refuses '+'
-    const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
-    return result.ec == std::errc() && result.ptr == text.data() + text.size() && !text.empty();
-}
-
-/// Parses all of `text` as an integer. False on junk or overflow.
-template <class Integer>
-inline bool parse_integer(std::string_view text, Integer& value) {
-    if (!text.empty() && text.front() == '+') text.remove_prefix(1);
-    const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
-    return result.ec == std::errc() && result.ptr == text.data() + text.size() && !text.empty();
-}
-
-}  // namespace talus::io
-// ---- end talus/io/number_format.hpp ----
-
-#include <initializer_list>
-
-namespace talus::io {
-
-/// Streams a CSV time series to `path`. Rows must have exactly one value per column.
-/// Destroyed without finish(), the partial output is removed (or, for a resumable writer, kept for
-/// resume()) and `path` is untouched.
-class csv_writer {
-public:
-    csv_writer(const std::filesystem::path& path, std::vector<std::string> columns)
-        : csv_writer(atomic_output_file(path), std::move(columns), true, 0) {}
-
-    /// A writer whose rows go to "<path>.partial" and which can continue after a crash: store
-    /// durable_size() and rows() in the checkpoint, then call resume().
-    static csv_writer resumable(const std::filesystem::path& path, std::vector<std::string> columns) {
-        return csv_writer(atomic_output_file::resumable(path), std::move(columns), true, 0);
-    }
-    /// Continues a resumable writer's partial file, cut back to `size` bytes holding `rows` rows.
-    static csv_writer resume(const std::filesystem::path& path, std::vector<std::string> columns, std::uint64_t size,
-                             std::size_t rows) {
-        return csv_writer(atomic_output_file::resume(path, size), std::move(columns), false, rows);
-    }
-
-    const std::vector<std::string>& columns() const noexcept { return columns_; }
-    std::size_t rows() const noexcept { return rows_; }
-    const std::filesystem::path& path() const noexcept { return file_.path(); }
-
-    /// Appends one row. Throws talus::invalid_parameter when the count does not match the header.
-    void row(std::span<const double> values) {
-        if (values.size() != columns_.size()) {
-            throw invalid_parameter(file_.path().string() + ": row", "has " + std::to_string(values.size()) +
-                                                                         " values for " + std::to_string(columns_.size()) +
-                                                                         " columns");
-        }
-        std::ostream& out = file_.stream();
-        for (std::size_t c = 0; c < values.size(); ++c) {
-            if (c) out << ',';
-            write_number(out, values[c]);
-        }
-        out << '\n';
-        ++rows_;
-    }
-    void row(std::initializer_list<double> values) { row(std::span<const double>(values.begin(), values.size())); }
-
-    /// Pushes buffered rows to the temporary file, so that a crash loses at most the rows since.
-    void flush() { file_.flush(); }
-    /// Bytes safely on disk after flush + fsync (store with rows() in a checkpoint).
-    std::uint64_t durable_size() { return file_.durable_size(); }
-    /// Flushes, fsyncs and renames the series into place. Throws std::runtime_error on failure.
-    void finish() { file_.commit(); }
-    bool finished() const noexcept { return !file_.is_open(); }
-
-private:
-    csv_writer(atomic_output_file file, std::vector<std::string> columns, bool write_header, std::size_t rows)
-        : file_(std::move(file)), columns_(std::move(columns)), rows_(rows) {
-        if (columns_.empty()) throw invalid_parameter(file_.path().string() + ": columns", "needs at least one column");
-        for (const auto& c : columns_) {
-            if (c.empty() || c.find_first_of(",\"\n\r") != std::string::npos) {
-                throw invalid_parameter(file_.path().string() + ": column '" + c + "'",
-                                        "a column name must be non-empty, without commas, quotes or newlines");
-            }
-        }
-        if (write_header) {
-            std::ostream& out = file_.stream();
-            for (std::size_t c = 0; c < columns_.size(); ++c) out << (c ? "," : "") << columns_[c];
-            out << '\n';
-        }
-    }
-
-    atomic_output_file file_;
-    std::vector<std::string> columns_;
-    std::size_t rows_ = 0;
-};
-
-/// Writes a whole table at once, atomically.
-inline void write_csv(const std::filesystem::path& path, const std::vector<std::string>& columns,
-                      const std::vector<std::vector<double>>& rows) {
-    csv_writer w(path, columns);
-    for (const auto& r : rows) w.row(std::span<const double>(r));
-    w.finish();
-}
-
-/// A CSV table read back (for tests and post-processing): header and numeric rows.
-struct csv_table {
-    std::vector<std::string> columns;
-    std::vector<std::vector<double>> rows;
-
-    /// Index of a column by name; throws talus::invalid_parameter when absent.
-    std::size_t column(const std::string& name) const {
-        for (std::size_t c = 0; c < columns.size(); ++c) {
-            if (columns[c] == name) return c;
-        }
-        throw invalid_parameter("column '" + name + "'", "not in the CSV header");
-    }
-};
-
-/// Reads a numeric CSV with a header row. Throws talus::invalid_parameter naming file and line
-/// for a missing header, a wrong number of fields, or a field that is not a number.
-inline csv_table read_csv(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw invalid_parameter(path.string(), "cannot open the CSV file for reading");
-    csv_table table;
-    std::string line;
-    std::size_t line_number = 0;
-    const auto split = [](const std::string& s) {
-        std::vector<std::string> fields;
-        std::size_t start = 0;
-        while (true) {
-            const std::size_t comma = s.find(',', start);
-            fields.push_back(s.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-            if (comma == std::string::npos) break;
-            start = comma + 1;
-        }
-        return fields;
-    };
-    while (std::getline(in, line)) {
-        ++line_number;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        const std::string where = path.string() + ":" + std::to_string(line_number);
-        if (line_number == 1) {
-            table.columns = split(line);
-            if (line.empty()) throw invalid_parameter(where, "empty header row");
-            continue;
-        }
-        if (line.empty()) continue;
-        auto fields = split(line);
-        if (fields.size() != table.columns.size()) {
-            throw invalid_parameter(where, "has " + std::to_string(fields.size()) + " fields, the header " +
-                                               std::to_string(table.columns.size()));
-        }
-        std::vector<double> values(fields.size());
-        for (std::size_t c = 0; c < fields.size(); ++c) {
-            if (!parse_number(fields[c], values[c])) {
-                throw invalid_parameter(where, "field '" + table.columns[c] + "' is not a number: '" + fields[c] + "'");
-            }
-        }
-        table.rows.push_back(std::move(values));
-    }
-    if (line_number == 0) throw invalid_parameter(path.string(), "empty file, no CSV header");
-    return table;
-}
-
-}  // namespace talus::io
-// ---- end talus/io/csv.hpp ----
-
-// ---- begin talus/io/lammps_data.hpp ----
-// LAMMPS data files (atom_style sphere): how a settled bed is saved, reloaded, and handed to LAMMPS.
-// The layout and the mass convention: lammps_data_format.hpp; reading: lammps_data_read.hpp; here
-// writing, and the conversions to and from particles.
-
-// ---- begin talus/io/lammps_data_format.hpp ----
-// LAMMPS data files (atom_style sphere): how a settled bed is saved, reloaded, and handed to LAMMPS.
-//
-// Layout written (read by LAMMPS `read_data` with `atom_style sphere`):
-//
-//     <title>
-//     # talus lammps_data 1: atom_style sphere, units si
-//     <N> atoms
-//     <T> atom types
-//     <xlo> <xhi> xlo xhi
-//     <ylo> <yhi> ylo yhi
-//     <zlo> <zhi> zlo zhi
-//     Atoms # sphere
-//     <id> <type> <diameter> <density> <x> <y> <z> 0 0 0
-//     Velocities
-//     <id> <vx> <vy> <vz> <wx> <wy> <wz>
-//     # talus end: fnv1a64 <16 hex digits> over all bytes above this line
-//
-// Numbers are the shortest text that parses back to the same double, so a write/read round trip
-// is bit-identical. The two "# talus" comment lines (ignored by LAMMPS) mark the file as ours: when
-// the first is present the reader insists on the second and its checksum, which catches truncation
-// and corruption anywhere in the file. Files without them (e.g. from LAMMPS `write_data`) are read
-// with the structural checks alone.
-//
-// Mass convention. LAMMPS (checked with Debian's lmp 20220106, units si, dimension 2, atom_style
-// sphere) sets mass = density * 4/3 pi r^3 from a data file, also in 2D: a 2D simulation does not
-// switch to the disc area. talus's body::sphere uses the same m = 4/3 pi r^3 rho and I = 2/5 m r^2,
-// so the density column is a real density and LAMMPS computes the same masses.
-//
-// Reading: lammps_data_read.hpp; writing and the conversions to and from particles: lammps_data.hpp.
-
-#include <limits>
-
-namespace talus::io {
-
-/// One atom of a LAMMPS atom_style sphere data file (SI units). `id` >= 1, `type` in 1..atom_types.
-struct lammps_atom {
-    std::uint32_t id;
-    int type;
-    double diameter;
-    double density;
-    Eigen::Vector3d position;
-    Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
-    Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();
-    std::array<int, 3> image{};  ///< LAMMPS image flags (periodic wraps); 0 for talus beds
-    std::size_t line = 0;        ///< its line in the file read (for messages); 0 when not read
-};
-
-/// A LAMMPS data file: title line, orthogonal box [lower, upper), atom types, atoms.
-struct lammps_data {
-    std::string title;
-    std::array<double, 3> lower{}, upper{};
-    int atom_types = 2;
-    std::vector<lammps_atom> atoms;
-};
-
-/// The talus convention for types in beds: 1 = bed disc, 2 = intruder.
-inline constexpr int lammps_type_bed = 1;
-inline constexpr int lammps_type_intruder = 2;
-
-namespace detail {
-
-inline constexpr std::string_view lammps_data_marker = "# talus lammps_data 1";
-inline constexpr std::string_view lammps_data_footer = "# talus end: fnv1a64 ";
-inline constexpr std::string_view lammps_data_footer_tail = " over all bytes above this line";
-
-/// Sphere volume exactly as body_model{body::sphere}.mass evaluates it (same operation order), so
-/// that density * volume reproduces a mass bit for bit.
-inline double sphere_mass(double radius, double density) { return body_model{}.mass(radius, density); }
-
-/// A density d for which sphere_mass(radius, d) == mass exactly when one exists near mass/V
-/// (always, for a mass that was computed as sphere_mass(radius, rho)); else the nearest.
-inline double density_for_mass(double radius, double mass) {
-    const double estimate = mass / sphere_mass(radius, 1.0);
-    double best = estimate;
-    double best_error = std::abs(sphere_mass(radius, estimate) - mass);
-    double up = estimate, down = estimate;
-    for (int step = 0; step < 64 && best_error != 0.0; ++step) {
-        up = std::nextafter(up, std::numeric_limits<double>::infinity());
-        down = std::nextafter(down, 0.0);
-        for (double candidate : {up, down}) {
-            const double error = std::abs(sphere_mass(radius, candidate) - mass);
-            if (error < best_error) {
-                best = candidate;
-                best_error = error;
-            }
-        }
-    }
-    return best;
-}
-
-inline void check_box(const lammps_data& d, const std::string& where) {
-    for (int c = 0; c < 3; ++c) {
-        if (!std::isfinite(d.lower[c]) || !std::isfinite(d.upper[c]) || !(d.lower[c] < d.upper[c])) {
-            throw invalid_parameter(where, std::string("box bounds ") + "xyz"[c] + "lo < " + "xyz"[c] +
-                                               "hi must be finite and increasing, got " + format_number(d.lower[c]) +
-                                               " " + format_number(d.upper[c]));
-        }
-    }
-}
-
-inline bool inside_box(const lammps_data& d, const Eigen::Vector3d& x) {
-    for (int c = 0; c < 3; ++c) {
-        if (!(x[c] >= d.lower[c] && x[c] <= d.upper[c])) return false;
-    }
-    return true;
-}
-
-}  // namespace detail
-
-}  // namespace talus::io
-// ---- end talus/io/lammps_data_format.hpp ----
-
-// ---- begin talus/io/lammps_data_read.hpp ----
-// Reading LAMMPS data files (atom_style sphere; the layout: lammps_data_format.hpp), strictly: every
-// problem is reported with its file and line.
-
-#include <sstream>
-#include <unordered_map>
-
-namespace talus::io {
-
-namespace detail {
-
-/// Reader state: the file's lines and where we are, for messages "<file>:<line>: <problem>".
-class line_reader {
-public:
-    line_reader(std::filesystem::path path, std::string text) : path_(std::move(path)), text_(std::move(text)) {}
-
-    /// Next line without its newline; false at the end of the file.
-    bool next(std::string_view& line) {
-        if (position_ >= text_.size()) return false;
-        const std::size_t end = text_.find('\n', position_);
-        const std::size_t stop = end == std::string::npos ? text_.size() : end;
-        line_start_ = position_;
-        line = std::string_view(text_).substr(position_, stop - position_);
-        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-        position_ = end == std::string::npos ? text_.size() : end + 1;
-        ++line_number_;
-        return true;
-    }
-    /// Next line that is not blank once its comment is stripped; its content (comment removed,
-    /// trimmed) goes to `content`, the raw line to `raw`.
-    bool next_content(std::string_view& content, std::string_view& raw) {
-        while (next(raw)) {
-            content = trim(strip_comment(raw));
-            if (!content.empty()) return true;
-        }
-        return false;
-    }
-    /// Puts the last line back (one line of look-ahead).
-    void unread() {
-        position_ = line_start_;
-        --line_number_;
-    }
-    std::size_t line_number() const noexcept { return line_number_; }
-    std::size_t offset() const noexcept { return position_; }
-    const std::string& text() const noexcept { return text_; }
-
-    [[noreturn]] void fail(const std::string& problem) const {
-        throw invalid_parameter(path_.string() + ":" + std::to_string(line_number_), problem);
-    }
-    [[noreturn]] void fail_file(const std::string& problem) const { throw invalid_parameter(path_.string(), problem); }
-    [[noreturn]] void fail_at(std::size_t line, const std::string& problem) const {
-        throw invalid_parameter(path_.string() + ":" + std::to_string(line), problem);
-    }
-
-    static std::string_view strip_comment(std::string_view line) {
-        const std::size_t hash = line.find('#');
-        return hash == std::string_view::npos ? line : line.substr(0, hash);
-    }
-    static std::string_view trim(std::string_view s) {
-        const auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; };
-        while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
-        while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
-        return s;
-    }
-    static std::vector<std::string_view> split(std::string_view s) {
-        std::vector<std::string_view> words;
-        std::size_t i = 0;
-        while (i < s.size()) {
-            while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
-            const std::size_t start = i;
-            while (i < s.size() && s[i] != ' ' && s[i] != '\t') ++i;
-            if (i > start) words.push_back(s.substr(start, i - start));
-        }
-        return words;
-    }
-
-    double real(std::string_view word, const char* what) const {
-        double v;
-        if (!parse_number(word, v)) fail(std::string("bad ") + what + " '" + std::string(word) + "' (not a number)");
-        if (!std::isfinite(v)) fail(std::string(what) + " is not finite");
-        return v;
-    }
-    template <class Integer>
-    Integer integer(std::string_view word, const char* what) const {
-        Integer v;
-        if (!parse_integer(word, v)) fail(std::string("bad ") + what + " '" + std::string(word) + "' (not an integer)");
-        return v;
-    }
-
-private:
-    std::filesystem::path path_;
-    std::string text_;
-    std::size_t position_ = 0, line_start_ = 0, line_number_ = 0;
-};
-
-inline bool is_section_keyword(std::string_view content) {
-    const auto words = line_reader::split(content);
-    if (words.empty()) return false;
-    static constexpr std::string_view sections[] = {
-        "Atoms", "Velocities", "Masses", "Ellipsoids", "Lines", "Triangles", "Bodies", "Bonds", "Angles",
-        "Dihedrals", "Impropers", "Pair", "PairIJ", "Bond", "Angle", "Dihedral", "Improper", "BondBond",
-        "BondAngle", "MiddleBondTorsion", "EndBondTorsion", "AngleTorsion", "AngleAngleTorsion", "BondBond13",
-        "AngleAngle"};
-    return std::find(std::begin(sections), std::end(sections), words.front()) != std::end(sections);
-}
-
-}  // namespace detail
-
-/// Reads a LAMMPS atom_style sphere data file (orthogonal box; header keywords `atoms`,
-/// `atom types`, `xlo xhi`, `ylo yhi`, `zlo zhi`; sections Atoms and optional Velocities).
-/// Strict: anything corrupt, truncated, inconsistent or of another atom style throws
-/// talus::invalid_parameter whose message names the file and line ("<file>:<line>: <problem>").
-inline lammps_data read_lammps_data(const std::filesystem::path& path) {
-    std::string text;
-    {
-        std::ifstream in(path, std::ios::binary);
-        if (!in) throw invalid_parameter(path.string(), "cannot open the LAMMPS data file for reading");
-        text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-        if (in.bad()) throw invalid_parameter(path.string(), "read error");
-    }
-    if (text.empty()) throw invalid_parameter(path.string(), "empty file, not a LAMMPS data file");
-    if (text.find('\0') != std::string::npos) throw invalid_parameter(path.string(), "binary data, not a LAMMPS data file");
-
-    detail::line_reader in(path, std::move(text));
-    lammps_data data;
-    std::string_view raw, content;
-    in.next(raw);
-    data.title = std::string(detail::line_reader::trim(raw));
-
-    // Our files carry a checksum of everything above the footer: verify it before parsing so that a
-    // corrupt file is reported as such rather than by whichever number happens to break.
-    bool talus_file = false;
-    if (in.next(raw)) {
-        talus_file = raw.substr(0, detail::lammps_data_marker.size()) == detail::lammps_data_marker;
-        in.unread();
-    }
-    if (talus_file) {
-        const std::string& all = in.text();
-        const std::size_t footer = all.rfind(detail::lammps_data_footer);
-        if (footer == std::string::npos || (footer > 0 && all[footer - 1] != '\n')) {
-            in.fail_file("truncated: this talus bed file lacks its final '# talus end' line");
-        }
-        const std::string_view rest =
-            detail::line_reader::trim(std::string_view(all).substr(footer + detail::lammps_data_footer.size()));
-        const std::string expected = hex16(fnv1a64(std::string_view(all).substr(0, footer)));
-        if (rest != expected + std::string(detail::lammps_data_footer_tail)) {
-            in.fail_file("checksum mismatch: the file is corrupted or was edited (for deliberate edits delete both "
-                         "'# talus' comment lines)");
-        }
-    }
-
-    // Header.
-    long long atom_count = -1;
-    bool have_types = false;
-    std::array<bool, 3> have_axis{};
-    while (in.next_content(content, raw)) {
-        if (detail::is_section_keyword(content)) {
-            in.unread();
-            break;
-        }
-        const auto w = detail::line_reader::split(content);
-        if (w.size() == 2 && w[1] == "atoms") {
-            atom_count = in.integer<long long>(w[0], "atom count");
-            if (atom_count < 0 || atom_count > std::numeric_limits<std::uint32_t>::max()) in.fail("atom count out of range");
-        } else if (w.size() == 3 && w[1] == "atom" && w[2] == "types") {
-            data.atom_types = in.integer<int>(w[0], "atom type count");
-            if (data.atom_types < 1) in.fail("atom type count must be at least 1");
-            have_types = true;
-        } else if (w.size() == 4 && (std::string(w[2]) + ' ' + std::string(w[3]) == "xlo xhi" ||
-                                     std::string(w[2]) + ' ' + std::string(w[3]) == "ylo yhi" ||
-                                     std::string(w[2]) + ' ' + std::string(w[3]) == "zlo zhi")) {
-            const int axis = w[2][0] - 'x';
-            data.lower[axis] = in.real(w[0], "box bound");
-            data.upper[axis] = in.real(w[1], "box bound");
-            if (!(data.lower[axis] < data.upper[axis])) in.fail("box bound lo must be below hi");
-            have_axis[axis] = true;
-        } else if (w.size() == 6 && w[3] == "xy") {
-            in.fail("triclinic boxes are not supported");
-        } else if (w.size() >= 2 && w[0] == "0") {
-            // "0 bonds", "0 extra bond per atom", ...: harmless zero counts LAMMPS may write.
-        } else {
-            in.fail("unexpected header line '" + std::string(content) +
-                    "' (not a LAMMPS atom_style sphere data file?)");
-        }
-    }
-    if (atom_count < 0) in.fail_file("not a LAMMPS data file: the header has no 'N atoms' line");
-    if (!have_types) in.fail_file("the header has no 'N atom types' line");
-    for (int c = 0; c < 3; ++c) {
-        if (!have_axis[c]) in.fail_file(std::string("the header has no '") + "xyz"[c] + "lo " + "xyz"[c] + "hi' line");
-    }
-
-    // Sections.
-    bool have_atoms = false, have_velocities = false;
-    std::unordered_map<std::uint32_t, std::size_t> index_of_id;
-    const auto count_mismatch = [&](const char* section, long long lines) {
-        return "the header says " + std::to_string(atom_count) + " atoms, the " + section + " section has " +
-               std::to_string(lines) + " lines";
-    };
-    const auto read_section_lines = [&](const char* section, auto&& parse_line) {
-        for (long long k = 0; k < atom_count; ++k) {
-            if (!in.next_content(content, raw)) {
-                in.fail(std::string("truncated: the ") + section + " section ends after " + std::to_string(k) + " of " +
-                        std::to_string(atom_count) + " lines");
-            }
-            if (detail::is_section_keyword(content)) in.fail(count_mismatch(section, k));
-            parse_line(detail::line_reader::split(content));
-        }
-        // More lines than the header's count: say so, not "unsupported section" at the first extra line.
-        if (!in.next_content(content, raw)) return;
-        if (detail::is_section_keyword(content)) {
-            in.unread();
-            return;
-        }
-        const std::size_t first_extra = in.line_number();
-        long long lines = atom_count + 1;
-        while (in.next_content(content, raw) && !detail::is_section_keyword(content)) ++lines;
-        in.fail_at(first_extra, count_mismatch(section, lines));
-    };
-    while (in.next_content(content, raw)) {
-        const auto w = detail::line_reader::split(content);
-        if (w[0] == "Atoms") {
-            if (have_atoms) in.fail("second Atoms section");
-            // The style comment is optional in LAMMPS; when present it must say sphere.
-            const std::string_view comment = raw.find('#') == std::string_view::npos
-                                                 ? std::string_view()
-                                                 : detail::line_reader::trim(raw.substr(raw.find('#') + 1));
-            if (!comment.empty() && detail::line_reader::split(comment).front() != "sphere") {
-                in.fail("the Atoms section is for atom_style '" + std::string(detail::line_reader::split(comment).front()) +
-                        "', expected 'sphere'");
-            }
-            have_atoms = true;
-            data.atoms.reserve(static_cast<std::size_t>(atom_count));
-            read_section_lines("Atoms", [&](const std::vector<std::string_view>& f) {
-                if (f.size() != 7 && f.size() != 10) {
-                    in.fail("an atom_style sphere Atoms line has 7 or 10 columns (id type diameter density x y z "
-                            "[ix iy iz]), got " + std::to_string(f.size()));
-                }
-                lammps_atom a{};
-                a.line = in.line_number();
-                a.id = in.integer<std::uint32_t>(f[0], "atom id");
-                if (a.id == 0) in.fail("atom id 0 (LAMMPS ids start at 1)");
-                a.type = in.integer<int>(f[1], "atom type");
-                if (a.type < 1 || a.type > data.atom_types) {
-                    in.fail("atom type " + std::to_string(a.type) + " outside 1.." + std::to_string(data.atom_types));
-                }
-                a.diameter = in.real(f[2], "diameter");
-                if (!(a.diameter > 0.0)) in.fail("diameter must be positive");
-                a.density = in.real(f[3], "density");
-                if (!(a.density > 0.0)) in.fail("density must be positive");
-                {  // LAMMPS derives the mass and inertia (sphere convention): they must be usable numbers
-                    const double r = 0.5 * a.diameter, m = detail::sphere_mass(r, a.density);
-                    const double inertia = body_model{}.inertia(m, r);
-                    if (!(r > 0.0 && m > 0.0 && std::isfinite(m) && inertia > 0.0 && std::isfinite(inertia) &&
-                          std::isfinite(1.0 / m) && std::isfinite(1.0 / inertia))) {
-                        in.fail("diameter " + format_number(a.diameter) + " and density " + format_number(a.density) +
-                                " give a mass " + format_number(m) + " and inertia " + format_number(inertia) +
-                                " that are not positive finite numbers");
-                    }
-                }
-                for (int c = 0; c < 3; ++c) a.position[c] = in.real(f[4 + c], "coordinate");
-                if (!detail::inside_box(data, a.position)) in.fail("atom " + std::to_string(a.id) + " lies outside the box");
-                if (f.size() == 10) {
-                    for (int c = 0; c < 3; ++c) a.image[c] = in.integer<int>(f[7 + c], "image flag");
-                }
-                if (!index_of_id.emplace(a.id, data.atoms.size()).second) in.fail("duplicate atom id " + std::to_string(a.id));
-                data.atoms.push_back(a);
-            });
-        } else if (w[0] == "Velocities") {
-            if (!have_atoms) in.fail("the Velocities section comes before the Atoms section");
-            if (have_velocities) in.fail("second Velocities section");
-            have_velocities = true;
-            std::vector<bool> seen(data.atoms.size(), false);
-            read_section_lines("Velocities", [&](const std::vector<std::string_view>& f) {
-                if (f.size() != 7) {
-                    in.fail("an atom_style sphere Velocities line has 7 columns (id vx vy vz wx wy wz), got " +
-                            std::to_string(f.size()));
-                }
-                const auto id = in.integer<std::uint32_t>(f[0], "atom id");
-                const auto it = index_of_id.find(id);
-                if (it == index_of_id.end()) in.fail("velocity for unknown atom id " + std::to_string(id));
-                if (seen[it->second]) in.fail("second velocity for atom id " + std::to_string(id));
-                seen[it->second] = true;
-                auto& a = data.atoms[it->second];
-                for (int c = 0; c < 3; ++c) a.velocity[c] = in.real(f[1 + c], "velocity");
-                for (int c = 0; c < 3; ++c) a.angular_velocity[c] = in.real(f[4 + c], "angular velocity");
-            });
-        } else {
-            in.fail("unsupported section '" + std::string(w[0]) + "' (expected Atoms or Velocities of atom_style sphere)");
-        }
-    }
-    if (!have_atoms && atom_count > 0) in.fail_file("truncated: no Atoms section");
-    return data;
-}
-
-}  // namespace talus::io
-// ---- end talus/io/lammps_data_read.hpp ----
-
-namespace talus::io {
-
-namespace detail {
-
-inline void write_vector(std::ostream& out, const Eigen::Vector3d& v) {
-    for (int c = 0; c < 3; ++c) {
-        out << ' ';
-        write_number(out, v[c]);
-    }
-}
-
-}  // namespace detail
-
-/// Writes `data` to `path` atomically (temporary file, fsync, rename) in the layout of
-/// lammps_data_format.hpp, with a Velocities section and the talus checksum. Throws
-/// talus::invalid_parameter naming the file for data LAMMPS would refuse (bad box, atom outside
-/// it, duplicate id, bad type, non-positive diameter or density, non-finite values) and
-/// std::runtime_error for I/O failures.
-inline void write_lammps_data(const std::filesystem::path& path, const lammps_data& data) {
-    const std::string where = path.string();
-    detail::check_box(data, where + ": box");
-    if (data.atom_types < 1) throw invalid_parameter(where + ": atom_types", "must be at least 1");
-    if (data.title.find('\n') != std::string::npos || data.title.find('\r') != std::string::npos) {
-        throw invalid_parameter(where + ": title", "must be one line");
-    }
-    {
-        std::vector<std::uint32_t> ids;
-        ids.reserve(data.atoms.size());
-        for (const auto& a : data.atoms) {
-            const std::string atom = where + ": atom " + std::to_string(a.id);
-            if (a.id == 0) throw invalid_parameter(where + ": atom id", "LAMMPS atom ids start at 1, got 0");
-            require_integer_in_range(atom + " type", a.type, 1, static_cast<long long>(data.atom_types));
-            require_positive(atom + " diameter", a.diameter);
-            require_positive(atom + " density", a.density);
-            if (!a.position.allFinite() || !a.velocity.allFinite() || !a.angular_velocity.allFinite()) {
-                throw invalid_parameter(atom, "position, velocity and angular velocity must be finite");
-            }
-            if (!detail::inside_box(data, a.position)) {
-                throw invalid_parameter(atom + " position", "lies outside the box (LAMMPS would lose the atom)");
-            }
-            ids.push_back(a.id);
-        }
-        std::sort(ids.begin(), ids.end());
-        const auto duplicate = std::adjacent_find(ids.begin(), ids.end());
-        if (duplicate != ids.end()) throw invalid_parameter(where + ": atom id", "duplicate id " + std::to_string(*duplicate));
-    }
-
-    std::ostringstream body;
-    body << (data.title.empty() ? std::string("LAMMPS data file written by talus") : data.title) << '\n'
-         << detail::lammps_data_marker << ": atom_style sphere, units si\n\n"
-         << data.atoms.size() << " atoms\n"
-         << data.atom_types << " atom types\n\n";
-    const char* axis_names[] = {"xlo xhi", "ylo yhi", "zlo zhi"};
-    for (int c = 0; c < 3; ++c) {
-        write_number(body, data.lower[c]);
-        body << ' ';
-        write_number(body, data.upper[c]);
-        body << ' ' << axis_names[c] << '\n';
-    }
-    body << "\nAtoms # sphere\n\n";
-    for (const auto& a : data.atoms) {
-        body << a.id << ' ' << a.type << ' ';
-        write_number(body, a.diameter);
-        body << ' ';
-        write_number(body, a.density);
-        detail::write_vector(body, a.position);
-        body << ' ' << a.image[0] << ' ' << a.image[1] << ' ' << a.image[2] << '\n';
-    }
-    body << "\nVelocities\n\n";
-    for (const auto& a : data.atoms) {
-        body << a.id;
-        detail::write_vector(body, a.velocity);
-        detail::write_vector(body, a.angular_velocity);
-        body << '\n';
-    }
-    body << '\n';
-    const std::string text = std::move(body).str();
-    const std::string footer = std::string(detail::lammps_data_footer) + hex16(fnv1a64(text)) +
-                               std::string(detail::lammps_data_footer_tail) + '\n';
-    write_atomically(path, [&](std::ostream& out) {
-        out.write(text.data(), static_cast<std::streamsize>(text.size()));
-        out.write(footer.data(), static_cast<std::streamsize>(footer.size()));
-    });
-}
-
-/// Converts particles to a data file: atom id = particle id + 1, type = type_of_material[material]
-/// (type_of_material[m] is the LAMMPS type of material index m; talus beds use 1 = bed disc,
-/// 2 = intruder). 2D vectors get z = 0 and the angular velocity becomes (0, 0, w). The density
-/// written is the one for which LAMMPS's (and talus's) m = 4/3 pi r^3 rho gives back exactly the
-/// particle's mass; the inertia is not stored (LAMMPS and append_particles use 2/5 m r^2), nor the
-/// integrated angle.
-template <class Space>
-lammps_data to_lammps_data(const particle_set<Space>& p, std::array<double, 3> lower, std::array<double, 3> upper,
-                           const std::vector<int>& type_of_material) {
-    lammps_data data;
-    data.lower = lower;
-    data.upper = upper;
-    data.atom_types = 0;
-    for (int t : type_of_material) {
-        if (t < 1) throw invalid_parameter("type_of_material", "LAMMPS atom types start at 1, got " + std::to_string(t));
-        data.atom_types = std::max(data.atom_types, t);
-    }
-    data.atom_types = std::max(data.atom_types, 1);
-    data.atoms.reserve(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        if (p.material[i] >= type_of_material.size()) {
-            throw invalid_parameter("type_of_material", "has no LAMMPS type for material " + std::to_string(p.material[i]) +
-                                                            " of particle " + std::to_string(i));
-        }
-        if (p.id[i] == std::numeric_limits<std::uint32_t>::max()) {
-            throw invalid_parameter("particle id", "too large for a LAMMPS atom id");
-        }
-        lammps_atom a{};
-        a.id = p.id[i] + 1;
-        a.type = type_of_material[p.material[i]];
-        a.diameter = 2.0 * p.radius[i];
-        a.density = detail::density_for_mass(p.radius[i], p.mass[i]);
-        if constexpr (Space::dim == 2) {
-            a.position = Eigen::Vector3d(p.position[i].x(), p.position[i].y(), 0.0);
-            a.velocity = Eigen::Vector3d(p.velocity[i].x(), p.velocity[i].y(), 0.0);
-            a.angular_velocity = Eigen::Vector3d(0.0, 0.0, p.angular_velocity[i]);
-        } else {
-            a.position = p.position[i];
-            a.velocity = p.velocity[i];
-            a.angular_velocity = p.angular_velocity[i];
-        }
-        data.atoms.push_back(a);
-    }
-    return data;
-}
-
-/// Appends the atoms of `data` to `p` in order of atom id: particle id = atom id - 1, material =
-/// material_of_type[type - 1] (material_of_type[0] is the material of type 1), radius = diameter/2,
-/// mass = 4/3 pi r^3 density, inertia = 2/5 m r^2 (body::sphere), velocity and angular velocity
-/// from the Velocities section (in 2D: x, y and the z spin; a nonzero z, vz, wx or wy is refused).
-template <class Space>
-void append_particles(const lammps_data& data, particle_set<Space>& p, const std::vector<std::uint16_t>& material_of_type) {
-    std::vector<const lammps_atom*> atoms;
-    atoms.reserve(data.atoms.size());
-    for (const auto& a : data.atoms) atoms.push_back(&a);
-    std::sort(atoms.begin(), atoms.end(), [](const lammps_atom* a, const lammps_atom* b) { return a->id < b->id; });
-    // Validate everything first so a refused file leaves `p` unchanged.
-    for (const lammps_atom* a : atoms) {
-        const std::string atom = "atom " + std::to_string(a->id);
-        if (a->id == 0) throw invalid_parameter("atom id", "LAMMPS atom ids start at 1, got 0");
-        if (a->type < 1 || static_cast<std::size_t>(a->type) > material_of_type.size()) {
-            throw invalid_parameter("material_of_type", "has no material for LAMMPS type " + std::to_string(a->type) + " of " + atom);
-        }
-        if constexpr (Space::dim == 2) {
-            if (a->position.z() != 0.0 || a->velocity.z() != 0.0 || a->angular_velocity.x() != 0.0 ||
-                a->angular_velocity.y() != 0.0) {
-                throw invalid_parameter(atom, "has out-of-plane position, velocity or spin in a 2D simulation");
-            }
-        }
-        require_positive(atom + " diameter", a->diameter);
-        require_positive(atom + " density", a->density);
-    }
-    for (std::size_t k = 1; k < atoms.size(); ++k) {
-        if (atoms[k]->id == atoms[k - 1]->id) throw invalid_parameter("atom id", "duplicate id " + std::to_string(atoms[k]->id));
-    }
-    p.reserve(p.size() + atoms.size());
-    const body_model sphere{};
-    for (const lammps_atom* a : atoms) {
-        const double radius = 0.5 * a->diameter;
-        const double mass = sphere.mass(radius, a->density);
-        typename Space::vector x, v;
-        if constexpr (Space::dim == 2) {
-            x = typename Space::vector(a->position.x(), a->position.y());
-            v = typename Space::vector(a->velocity.x(), a->velocity.y());
-        } else {
-            x = a->position;
-            v = a->velocity;
-        }
-        const std::size_t i = p.add(x, radius, mass, sphere.inertia(mass, radius), material_of_type[a->type - 1], v);
-        if constexpr (Space::dim == 2) {
-            p.angular_velocity[i] = a->angular_velocity.z();
-        } else {
-            p.angular_velocity[i] = a->angular_velocity;
-        }
-        p.id[i] = a->id - 1;
-    }
-}
-
-}  // namespace talus::io
-// ---- end talus/io/lammps_data.hpp ----
-
-// ---- begin talus/io/lammps_dump.hpp ----
-// LAMMPS text dumps ("dump custom" layout), readable by OVITO and by LAMMPS's `read_dump`/`rerun`:
-//
-//     ITEM: TIMESTEP
-//     <step>
-//     ITEM: TIME                      (optional: the simulated time in s)
-//     <t>
-//     ITEM: NUMBER OF ATOMS
-//     <N>
-//     ITEM: BOX BOUNDS ff fm pp
-//     <xlo> <xhi>
-//     <ylo> <yhi>
-//     <zlo> <zhi>
-//     ITEM: ATOMS id type x y z vx vy vz radius mass omegax omegay omegaz fx fy fz tqx tqy tqz
-//     ...
-//
-// Atom id = particle id + 1 and type = type_of_material[material], as in lammps_data.hpp, so a
-// dump lines up with a data file written from the same particles. Column names are the ones
-// LAMMPS and OVITO map to their properties (Position, Velocity, Radius, Mass, Angular Velocity,
-// Force, Torque). Numbers are exact (shortest round-trip text).
-
-// ---- begin talus/io/particle_fields.hpp ----
-// Particle quantities as 3-vectors for file formats that are always 3D (VTK, LAMMPS dumps):
-// a 2D vector gets z = 0, a 2D spin w becomes (0, 0, w).
-
-namespace talus::io::detail {
-
-inline Eigen::Vector3d as_3d(const Eigen::Vector2d& v) { return {v.x(), v.y(), 0.0}; }
-inline Eigen::Vector3d as_3d(const Eigen::Vector3d& v) { return v; }
-inline Eigen::Vector3d as_3d(double spin) { return {0.0, 0.0, spin}; }
-
-}  // namespace talus::io::detail
-// ---- end talus/io/particle_fields.hpp ----
-
-namespace talus::io {
-
-/// How a dump frame is labelled: boundary flags as LAMMPS prints them, and whether to add the
-/// `ITEM: TIME` block (LAMMPS's `dump_modify time yes`).
-struct lammps_dump_options {
-    std::string boundary = "ff fm pp";  ///< talus beds: fixed side walls, floor, free top, periodic z
-    bool write_time = false;  ///< off: Debian's LAMMPS (29 Sep 2021) read_dump refuses the TIME item
-};
-
-/// The ATOMS columns written, in order.
-inline const std::vector<std::string>& lammps_dump_columns() {
-    static const std::vector<std::string> columns = {"id", "type", "x", "y", "z", "vx", "vy", "vz", "radius", "mass",
-                                                     "omegax", "omegay", "omegaz", "fx", "fy", "fz", "tqx", "tqy", "tqz"};
-    return columns;
-}
-
-/// Writes one dump frame of `p` to `out`.
-template <class Space>
-void write_lammps_dump_frame(std::ostream& out, std::int64_t timestep, double time, const particle_set<Space>& p,
-                             const std::array<double, 3>& lower, const std::array<double, 3>& upper,
-                             const std::vector<int>& type_of_material, const lammps_dump_options& options = {}) {
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        if (p.material[i] >= type_of_material.size()) {
-            throw invalid_parameter("type_of_material", "has no LAMMPS type for material " + std::to_string(p.material[i]) +
-                                                            " of particle " + std::to_string(i));
-        }
-    }
-    out << "ITEM: TIMESTEP\n" << timestep << '\n';
-    if (options.write_time) {
-        out << "ITEM: TIME\n";
-        write_number(out, time);
-        out << '\n';
-    }
-    out << "ITEM: NUMBER OF ATOMS\n" << p.size() << "\nITEM: BOX BOUNDS " << options.boundary << '\n';
-    for (int c = 0; c < 3; ++c) {
-        write_number(out, lower[c]);
-        out << ' ';
-        write_number(out, upper[c]);
-        out << '\n';
-    }
-    out << "ITEM: ATOMS";
-    for (const auto& c : lammps_dump_columns()) out << ' ' << c;
-    out << '\n';
-    const auto put = [&out](const Eigen::Vector3d& v) {
-        for (int c = 0; c < 3; ++c) {
-            out << ' ';
-            write_number(out, v[c]);
-        }
-    };
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        out << static_cast<std::uint64_t>(p.id[i]) + 1 << ' ' << type_of_material[p.material[i]];
-        put(detail::as_3d(p.position[i]));
-        put(detail::as_3d(p.velocity[i]));
-        out << ' ';
-        write_number(out, p.radius[i]);
-        out << ' ';
-        write_number(out, p.mass[i]);
-        put(detail::as_3d(p.angular_velocity[i]));
-        put(detail::as_3d(p.force[i]));
-        put(detail::as_3d(p.torque[i]));
-        out << '\n';
-    }
-}
-
-/// Streams dump frames into one file that appears atomically at finish() (or stays as
-/// "<path>.partial" for a resumable writer; see atomic_output_file).
-class lammps_dump_writer {
-public:
-    lammps_dump_writer(const std::filesystem::path& path, std::vector<int> type_of_material,
-                       std::array<double, 3> lower, std::array<double, 3> upper, lammps_dump_options options = {})
-        : lammps_dump_writer(atomic_output_file(path), std::move(type_of_material), lower, upper, std::move(options), 0) {}
-
-    static lammps_dump_writer resumable(const std::filesystem::path& path, std::vector<int> type_of_material,
-                                        std::array<double, 3> lower, std::array<double, 3> upper,
-                                        lammps_dump_options options = {}) {
-        return lammps_dump_writer(atomic_output_file::resumable(path), std::move(type_of_material), lower, upper,
-                                  std::move(options), 0);
-    }
-    /// Continues an interrupted resumable dump cut back to `size` bytes holding `frames` frames.
-    static lammps_dump_writer resume(const std::filesystem::path& path, std::vector<int> type_of_material,
-                                     std::array<double, 3> lower, std::array<double, 3> upper, std::uint64_t size,
-                                     std::size_t frames, lammps_dump_options options = {}) {
-        return lammps_dump_writer(atomic_output_file::resume(path, size), std::move(type_of_material), lower, upper,
-                                  std::move(options), frames);
-    }
-
-    /// Appends a frame. The box may change between frames (pass it here) or stay the constructor's.
-    template <class Space>
-    void write_frame(std::int64_t timestep, double time, const particle_set<Space>& p) {
-        write_frame(timestep, time, p, lower_, upper_);
-    }
-    template <class Space>
-    void write_frame(std::int64_t timestep, double time, const particle_set<Space>& p, const std::array<double, 3>& lower,
-                     const std::array<double, 3>& upper) {
-        write_lammps_dump_frame(file_.stream(), timestep, time, p, lower, upper, type_of_material_, options_);
-        ++frames_;
-    }
-
-    std::size_t frames() const noexcept { return frames_; }
-    void flush() { file_.flush(); }
-    std::uint64_t durable_size() { return file_.durable_size(); }
-    void finish() { file_.commit(); }
-    bool finished() const noexcept { return !file_.is_open(); }
-
-private:
-    lammps_dump_writer(atomic_output_file file, std::vector<int> type_of_material, std::array<double, 3> lower,
-                       std::array<double, 3> upper, lammps_dump_options options, std::size_t frames)
-        : file_(std::move(file)), type_of_material_(std::move(type_of_material)), lower_(lower), upper_(upper),
-          options_(std::move(options)), frames_(frames) {}
-
-    atomic_output_file file_;
-    std::vector<int> type_of_material_;
-    std::array<double, 3> lower_, upper_;
-    lammps_dump_options options_;
-    std::size_t frames_ = 0;
-};
-
-}  // namespace talus::io
-// ---- end talus/io/lammps_dump.hpp ----
-
-// ---- begin talus/io/vtk.hpp ----
-// VTK XML output for ParaView: one PolyData file (.vtp) per frame, with each particle a vertex
-// carrying its diameter, radius, velocity, angular velocity, force, torque, mass, material and id,
-// plus a ParaView collection (.pvd) that lists the frames with their simulated times.
-//
-// ASCII (exact, shortest round-trip numbers) by default; `binary` stores the same doubles as
-// base64 inline data (about 11 characters a double instead of up to 24), equally exact. Every file is written
-// atomically; the .pvd is rewritten after each frame so it always lists complete frames only.
-
-namespace talus::io {
-
-struct vtk_options {
-    bool binary = false;  ///< base64 inline binary instead of ASCII
-};
-
-namespace detail {
-
-inline void write_base64(std::ostream& out, const unsigned char* data, std::size_t n) {
-    static constexpr char alphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    char quad[4];
-    std::size_t i = 0;
-    for (; i + 3 <= n; i += 3) {
-        const std::uint32_t v = (std::uint32_t(data[i]) << 16) | (std::uint32_t(data[i + 1]) << 8) | data[i + 2];
-        quad[0] = alphabet[(v >> 18) & 63], quad[1] = alphabet[(v >> 12) & 63];
-        quad[2] = alphabet[(v >> 6) & 63], quad[3] = alphabet[v & 63];
-        out.write(quad, 4);
-    }
-    if (i < n) {
-        const std::uint32_t v = (std::uint32_t(data[i]) << 16) | (i + 1 < n ? std::uint32_t(data[i + 1]) << 8 : 0u);
-        quad[0] = alphabet[(v >> 18) & 63], quad[1] = alphabet[(v >> 12) & 63];
-        quad[2] = i + 1 < n ? alphabet[(v >> 6) & 63] : '=';
-        quad[3] = '=';
-        out.write(quad, 4);
-    }
-}
-
-/// Writes one `<DataArray>`: `values` holds components * tuples numbers of type T.
-template <class T>
-void write_vtk_array(std::ostream& out, const char* vtk_type, const char* name, int components, const std::vector<T>& values,
-                     const vtk_options& options, const char* indent = "        ") {
-    out << indent << "<DataArray type=\"" << vtk_type << "\" Name=\"" << name << '"';
-    if (components != 1) out << " NumberOfComponents=\"" << components << '"';
-    out << " NumberOfTuples=\"" << values.size() / static_cast<std::size_t>(components) << '"';  // needed in FieldData
-    out << " format=\"" << (options.binary ? "binary" : "ascii") << "\">\n" << indent << "  ";
-    if (options.binary) {
-        // header_type UInt64: the byte count, then the raw little-endian values, base64 together.
-        const std::uint64_t bytes = values.size() * sizeof(T);
-        std::vector<unsigned char> block(sizeof bytes + bytes);
-        std::memcpy(block.data(), &bytes, sizeof bytes);
-        if (bytes) std::memcpy(block.data() + sizeof bytes, values.data(), bytes);
-        write_base64(out, block.data(), block.size());
-    } else {
-        for (std::size_t k = 0; k < values.size(); ++k) {
-            if (k) out << ((k % (components * 4)) == 0 ? "\n  " : " ");
-            if constexpr (std::is_floating_point_v<T>) {
-                write_number(out, static_cast<double>(values[k]));
-            } else {
-                write_number(out, static_cast<std::int64_t>(values[k]));
-            }
-        }
-    }
-    out << '\n' << indent << "</DataArray>\n";
-}
-
-inline std::string xml_escape(const std::string& s) {
-    std::string r;
-    for (char c : s) {
-        switch (c) {
-            case '&': r += "&amp;"; break;
-            case '<': r += "&lt;"; break;
-            case '>': r += "&gt;"; break;
-            case '"': r += "&quot;"; break;
-            default: r += c;
-        }
-    }
-    return r;
-}
-
-}  // namespace detail
-
-/// Writes the particles as a VTK XML PolyData frame to `out` (field data TimeValue = `time`).
-template <class Space>
-void write_vtp(std::ostream& out, const particle_set<Space>& p, double time, const vtk_options& options = {}) {
-    static_assert(std::endian::native == std::endian::little, "talus::io::write_vtp: binary VTK output assumes little endian");
-    const std::size_t n = p.size();
-    std::vector<double> points, velocity, spin, force, torque, diameter(n), radius(n), mass(n);
-    points.reserve(3 * n), velocity.reserve(3 * n), spin.reserve(3 * n), force.reserve(3 * n), torque.reserve(3 * n);
-    std::vector<std::int32_t> material(n);
-    std::vector<std::int64_t> id(n), connectivity(n), offsets(n);
-    const auto append = [](std::vector<double>& to, const Eigen::Vector3d& v) { to.insert(to.end(), v.data(), v.data() + 3); };
-    for (std::size_t i = 0; i < n; ++i) {
-        append(points, detail::as_3d(p.position[i]));
-        append(velocity, detail::as_3d(p.velocity[i]));
-        append(spin, detail::as_3d(p.angular_velocity[i]));
-        append(force, detail::as_3d(p.force[i]));
-        append(torque, detail::as_3d(p.torque[i]));
-        diameter[i] = 2.0 * p.radius[i];
-        radius[i] = p.radius[i];
-        mass[i] = p.mass[i];
-        material[i] = p.material[i];
-        id[i] = p.id[i];
-        connectivity[i] = static_cast<std::int64_t>(i);
-        offsets[i] = static_cast<std::int64_t>(i + 1);
-    }
-    out << "<?xml version=\"1.0\"?>\n"
-        << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
-        << "  <PolyData>\n    <FieldData>\n";
-    detail::write_vtk_array(out, "Float64", "TimeValue", 1, std::vector<double>{time}, options, "      ");
-    out << "    </FieldData>\n"
-        << "    <Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
-        << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
-        << "      <Points>\n";
-    detail::write_vtk_array(out, "Float64", "Points", 3, points, options);
-    out << "      </Points>\n      <PointData Scalars=\"diameter\" Vectors=\"velocity\">\n";
-    detail::write_vtk_array(out, "Float64", "diameter", 1, diameter, options);
-    detail::write_vtk_array(out, "Float64", "radius", 1, radius, options);
-    detail::write_vtk_array(out, "Float64", "velocity", 3, velocity, options);
-    detail::write_vtk_array(out, "Float64", "angular_velocity", 3, spin, options);
-    detail::write_vtk_array(out, "Float64", "force", 3, force, options);
-    detail::write_vtk_array(out, "Float64", "torque", 3, torque, options);
-    detail::write_vtk_array(out, "Float64", "mass", 1, mass, options);
-    detail::write_vtk_array(out, "Int32", "material", 1, material, options);
-    detail::write_vtk_array(out, "Int64", "id", 1, id, options);
-    out << "      </PointData>\n      <Verts>\n";
-    detail::write_vtk_array(out, "Int64", "connectivity", 1, connectivity, options);
-    detail::write_vtk_array(out, "Int64", "offsets", 1, offsets, options);
-    out << "      </Verts>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
-}
-
-/// Writes one .vtp frame file atomically.
-template <class Space>
-void write_vtp(const std::filesystem::path& path, const particle_set<Space>& p, double time, const vtk_options& options = {}) {
-    write_atomically(path, [&](std::ostream& out) { write_vtp(out, p, time, options); });
-}
-
-/// One entry of a ParaView collection: a frame file (relative to the .pvd) and its time.
-struct vtk_frame {
-    double time;
-    std::string file;
-};
-
-/// Writes a ParaView .pvd collection atomically.
-inline void write_pvd(const std::filesystem::path& path, const std::vector<vtk_frame>& frames) {
-    write_atomically(path, [&](std::ostream& out) {
-        out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
-            << "  <Collection>\n";
-        for (const auto& f : frames) {
-            out << "    <DataSet timestep=\"";
-            write_number(out, f.time);
-            out << "\" part=\"0\" file=\"" << detail::xml_escape(f.file) << "\"/>\n";
-        }
-        out << "  </Collection>\n</VTKFile>\n";
-    });
-}
-
-/// Reads the frames of a .pvd written by write_pvd (for resuming a series and for tests).
-/// Throws talus::invalid_parameter naming the file for anything else.
-inline std::vector<vtk_frame> read_pvd(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw invalid_parameter(path.string(), "cannot open the .pvd file for reading");
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (text.find("<VTKFile type=\"Collection\"") == std::string::npos || text.find("</VTKFile>") == std::string::npos) {
-        throw invalid_parameter(path.string(), "not a complete ParaView collection (.pvd) file");
-    }
-    std::vector<vtk_frame> frames;
-    const auto attribute = [&](std::size_t from, std::size_t to, const std::string& name) {
-        const std::size_t at = text.find(name + "=\"", from);
-        if (at == std::string::npos || at > to) throw invalid_parameter(path.string(), "DataSet without " + name);
-        const std::size_t start = at + name.size() + 2, stop = text.find('"', start);
-        return text.substr(start, stop - start);
-    };
-    for (std::size_t at = text.find("<DataSet"); at != std::string::npos; at = text.find("<DataSet", at + 1)) {
-        const std::size_t end = text.find("/>", at);
-        if (end == std::string::npos) throw invalid_parameter(path.string(), "unterminated DataSet element");
-        vtk_frame f{};
-        if (!parse_number(attribute(at, end, "timestep"), f.time)) throw invalid_parameter(path.string(), "bad timestep");
-        f.file = attribute(at, end, "file");
-        frames.push_back(std::move(f));
-    }
-    return frames;
-}
-
-/// A time series of frames for ParaView: `<dir>/vtk/<name>_<frame>.vtp` and `<dir>/<name>.pvd`.
-class vtk_series {
-public:
-    /// Starts a series (creates `<dir>/vtk/`). Pass the frames of an interrupted run (e.g. from
-    /// read_pvd or a checkpoint) to continue it; later frames are numbered after them.
-    explicit vtk_series(std::filesystem::path directory, std::string name = "particles", vtk_options options = {},
-                        std::vector<vtk_frame> existing = {})
-        : directory_(std::move(directory)), name_(std::move(name)), options_(options), frames_(std::move(existing)) {
-        std::error_code error;
-        std::filesystem::create_directories(directory_ / "vtk", error);
-        if (error) throw detail::io_error(directory_ / "vtk", "cannot create the VTK frame directory: " + error.message());
-    }
-
-    /// Writes the next frame and rewrites the collection; returns the frame's path.
-    template <class Space>
-    std::filesystem::path write_frame(const particle_set<Space>& p, double time) {
-        char number[32];
-        std::snprintf(number, sizeof number, "_%06zu.vtp", frames_.size());
-        const std::string relative = "vtk/" + name_ + number;
-        const auto path = directory_ / relative;
-        write_vtp(path, p, time, options_);
-        frames_.push_back({time, relative});
-        write_pvd(pvd_path(), frames_);
-        return path;
-    }
-
-    std::filesystem::path pvd_path() const { return directory_ / (name_ + ".pvd"); }
-    const std::vector<vtk_frame>& frames() const noexcept { return frames_; }
-
-private:
-    std::filesystem::path directory_;
-    std::string name_;
-    vtk_options options_;
-    std::vector<vtk_frame> frames_;
-};
-
-}  // namespace talus::io
-// ---- end talus/io/vtk.hpp ----
-
-// ---- begin talus/neighbor/brute_force.hpp ----
-// O(N^2) neighbour search: the reference every other search is tested against.
 
 // ---- begin talus/neighbor/concepts.hpp ----
 /// \file
@@ -5453,6 +2154,13 @@ concept neighbor_search = requires(N& n, const N& cn, const particle_set<space<2
 
 }  // namespace talus::neighbor
 // ---- end talus/neighbor/concepts.hpp ----
+
+// ---- begin talus/neighbor/verlet_list.hpp ----
+// Verlet list with skin, built from linked cells sized for the small particles.
+//
+// Particles much larger than the typical one (the intruder) are kept out of the cell grid:
+// they search the block of cells their reach overlaps, so one 6x particle never forces cells
+// of its size on everyone else. See docs/architecture.md.
 
 // ---- begin talus/neighbor/displacement_tracker.hpp ----
 // The half-skin rebuild criterion shared by all neighbour searches.
@@ -5526,50 +2234,6 @@ private:
 
 }  // namespace talus::neighbor
 // ---- end talus/neighbor/displacement_tracker.hpp ----
-
-namespace talus::neighbor {
-
-class brute_force {
-public:
-    brute_force() : brute_force(1e-3) {}
-    explicit brute_force(double skin) : skin_(skin) {}
-
-    template <class Space>
-    void build(const particle_set<Space>& p, const periodic_axes& axes) {
-        pairs_.clear();
-        const auto n = static_cast<std::uint32_t>(p.size());
-        for (std::uint32_t i = 0; i < n; ++i) {
-            for (std::uint32_t j = i + 1; j < n; ++j) {
-                typename Space::vector d = p.position[j] - p.position[i];
-                axes.minimum_image(d);
-                const double reach = p.radius[i] + p.radius[j] + skin_;
-                if (d.squaredNorm() < reach * reach) pairs_.push_back({i, j});
-            }
-        }
-        tracker_.remember(p);
-    }
-    template <class Space>
-    bool needs_rebuild(const particle_set<Space>& p, const periodic_axes& axes) const {
-        return tracker_.exceeded(p, axes, 0.5 * skin_);
-    }
-    std::span<const index_pair> pairs() const noexcept { return pairs_; }
-    double skin() const noexcept { return skin_; }
-
-private:
-    double skin_;
-    std::vector<index_pair> pairs_;
-    displacement_tracker tracker_;
-};
-
-}  // namespace talus::neighbor
-// ---- end talus/neighbor/brute_force.hpp ----
-
-// ---- begin talus/neighbor/verlet_list.hpp ----
-// Verlet list with skin, built from linked cells sized for the small particles.
-//
-// Particles much larger than the typical one (the intruder) are kept out of the cell grid:
-// they search the block of cells their reach overlaps, so one 6x particle never forces cells
-// of its size on everyone else. See docs/architecture.md.
 
 #include <optional>
 
@@ -5824,55 +2488,6 @@ void verlet_list::build(const particle_set<Space>& p, const periodic_axes& axes)
 }  // namespace talus::neighbor
 // ---- end talus/neighbor/verlet_list.hpp ----
 
-// ---- begin talus/core/spatial_sort.hpp ----
-// Reorders particles so that neighbours in space are neighbours in memory: the force loop then
-// reads positions and velocities from cache instead of memory. Identity survives in `id`.
-
-#include <numeric>
-
-namespace talus {
-
-/// Applies `order` (new slot k holds old particle order[k]) to every array of `p`.
-template <class Space>
-void permute(particle_set<Space>& p, const std::vector<std::uint32_t>& order) {
-    p.for_each_array([&order](auto& a) {
-        auto copy = a;
-        for (std::size_t k = 0; k < order.size(); ++k) a[k] = copy[order[k]];
-    });
-}
-
-/// Sorts particles into rows of height `row` (bottom to top), by x within a row, alternating
-/// direction row by row (boustrophedon) so consecutive rows join up. Returns the order applied
-/// (new slot k holds old particle order[k]). Deterministic: ties keep the old order.
-template <class Space>
-std::vector<std::uint32_t> sort_spatially(particle_set<Space>& p, double row) {
-    std::vector<std::uint32_t> order(p.size());
-    std::iota(order.begin(), order.end(), 0u);
-    if (p.empty() || !(row > 0.0)) return order;
-    double y0 = p.position[0][1];
-    for (const auto& x : p.position) y0 = std::min(y0, x[1]);
-    std::vector<std::int64_t> band(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i) band[i] = static_cast<std::int64_t>(std::floor((p.position[i][1] - y0) / row));
-    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-        if (band[a] != band[b]) return band[a] < band[b];
-        const bool reversed = band[a] % 2 != 0;
-        return reversed ? p.position[a][0] > p.position[b][0] : p.position[a][0] < p.position[b][0];
-    });
-    permute(p, order);
-    return order;
-}
-
-}  // namespace talus
-// ---- end talus/core/spatial_sort.hpp ----
-
-// ---- begin talus/engine/simulation.hpp ----
-// simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>: a DEM system composed from
-// compile-time policies. Each template parameter is constrained by its area's concept, so a wrong
-// policy is reported at the user's alias, naming the concept it does not model.
-// Here: configuration, state, stepping and the interface integrators drive. The work is defined
-// by concern in the headers included at the end: contact_list.hpp (candidate contacts),
-// contact_pass.hpp and range_pass.hpp (force passes), diagnostics.hpp, run_state.hpp.
-
 namespace talus {
 
 template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
@@ -5944,7 +2559,8 @@ public:
         for (const auto& m : materials_) m.validate();
         if (interactions_.size() != materials_.size())
             throw invalid_parameter("interactions", "pair table size " + std::to_string(interactions_.size()) +
-                                                        " differs from material count " + std::to_string(materials_.size()));
+                                                        " differs from material count " +
+                                                        std::to_string(materials_.size()));
         if (boundary_.wall_material() >= materials_.size())
             throw invalid_parameter("wall material", "index out of range");
         for (std::size_t i = 0; i < particles_.size(); ++i)
@@ -6003,8 +2619,8 @@ public:
     /// The first problem found, as one line naming the step, the time, the particle (id and
     /// index) and what is wrong; empty when the state is finite and no overlap exceeds the bound.
     std::string health_problem() const {
-        return engine::health_problem(particles_, std::span<const contact_entry>(contacts_), axes_, boundary_, dt_, steps_,
-                                      time_, max_overlap_fraction_);
+        return engine::health_problem(particles_, std::span<const contact_entry>(contacts_), axes_, boundary_, dt_,
+                                      steps_, time_, max_overlap_fraction_);
     }
     /// Throws talus::simulation_failure with health_problem() when there is one.
     void check_health() const {
@@ -6072,8 +2688,8 @@ public:
     /// along t changes v_i by J t / m_i, v_j by -J t / m_j and the spins by arm J / I.
     struct contact_frame {
         std::uint32_t i;
-        std::uint32_t j;          ///< wall_body for a wall (then arm_j = 0)
-        std::uint64_t key;        ///< (i, j) or (i, wall slot): the same contact in the next step
+        std::uint32_t j;    ///< wall_body for a wall (then arm_j = 0)
+        std::uint64_t key;  ///< (i, j) or (i, wall slot): the same contact in the next step
         double tangent_x, tangent_y;
         double arm_i, arm_j;
         double normal_force;
@@ -6160,8 +2776,8 @@ private:
         return contact::kernels::touching_contacts<Periodic>(contacts_.data(), a, from, to, touching);
     }
     template <bool Periodic, packed_output Output>
-    std::size_t packed_contacts(const flat_2d& a, std::size_t begin, std::size_t end, const std::uint32_t* index = nullptr,
-                                std::size_t j_end = 0) const {
+    std::size_t packed_contacts(const flat_2d& a, std::size_t begin, std::size_t end,
+                                const std::uint32_t* index = nullptr, std::size_t j_end = 0) const {
         return kernel::template contacts<Periodic, Output>(contacts_.data(), a, begin, end, index, j_end);
     }
 #endif
@@ -6239,108 +2855,6 @@ private:
 
 }  // namespace talus
 
-// ---- begin talus/engine/contact_list.hpp ----
-// simulation's candidate contacts: the neighbour list turned into contact entries with their law
-// constants, history carried over by pair, and the particles near a wall.
-
-namespace talus {
-
-template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
-          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
-    requires integrate::integrator_for<Integrator, Contact>
-inline bool simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::needs_rebuild() const {
-    if constexpr (requires { neighbors_.needs_rebuild(particles_, axes_, threads_); }) {
-        return neighbors_.needs_rebuild(particles_, axes_, threads_);
-    } else {
-        return neighbors_.needs_rebuild(particles_, axes_);
-    }
-}
-
-template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
-          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
-    requires integrate::integrator_for<Integrator, Contact>
-inline auto simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::make_pair_cache(
-    std::size_t i, std::size_t j) const -> pair_cache {
-    const auto& p = particles_;
-    const double ri = p.radius[i], rj = p.radius[j];
-    const double mi = p.mass[i], mj = p.mass[j];
-    const auto a = p.material[i], b = p.material[j];
-    return Contact::make_cache({materials_[a], materials_[b], ri * rj / (ri + rj), mi * mj / (mi + mj)},
-                               interactions_(a, b));
-}
-
-template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
-          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
-    requires integrate::integrator_for<Integrator, Contact>
-inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::build_wall_caches() {
-    const auto w = boundary_.wall_material();
-    wall_cache_.resize(particles_.size());
-    for (std::size_t i = 0; i < particles_.size(); ++i) {
-        const auto m = particles_.material[i];
-        wall_cache_[i] = Contact::make_cache({materials_[m], materials_[w], particles_.radius[i], particles_.mass[i]},
-                                             interactions_(m, w));
-    }
-}
-
-// A new candidate list from the neighbour search, history carried over by (i, j), and the
-// threads' share of it.
-template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
-          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
-    requires integrate::integrator_for<Integrator, Contact>
-inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::rebuild_contacts() {
-    neighbors_.build(particles_, axes_);
-    const auto pairs = neighbors_.pairs();
-    std::vector<contact_entry> fresh;
-    fresh.reserve(pairs.size());
-    std::vector<history_type> carried;
-    if constexpr (has_history) carried.assign(pairs.size(), history_type{});
-    std::size_t old = 0;
-    for (std::size_t k = 0; k < pairs.size(); ++k) {
-        const auto q = pairs[k];
-        fresh.push_back({q.i, q.j, make_pair_cache(q.i, q.j)});
-        if constexpr (has_history) {
-            // Both lists are sorted by (i, j): merge to carry history over.
-            while (old < contacts_.size() &&
-                   (contacts_[old].i < q.i || (contacts_[old].i == q.i && contacts_[old].j < q.j)))
-                ++old;
-            if (old < contacts_.size() && contacts_[old].i == q.i && contacts_[old].j == q.j) carried[k] = history_[old];
-        }
-    }
-    contacts_.swap(fresh);
-    if constexpr (has_history) {
-        history_.swap(carried);
-        pending_.assign(contacts_.size(), history_type{});
-    }
-    find_wall_candidates();
-    if (threads_ > 1) {
-        if constexpr (packed_kernel)
-            partition_.build(std::span<const contact_entry>(contacts_), particles_.size(),
-                             std::span<const std::uint32_t>(wall_candidates_), static_cast<std::size_t>(threads_));
-        else
-            incidence_.build(std::span<const contact_entry>(contacts_), particles_.size());
-    }
-    built_ = true;
-}
-
-// Particles within a skin of a wall at the last build: only they can touch one before the
-// next build (no particle moves more than skin / 2 in between).
-template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
-          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
-    requires integrate::integrator_for<Integrator, Contact>
-inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::find_wall_candidates() {
-    wall_candidates_.clear();
-    const double skin = neighbors_.skin();
-    for (std::size_t i = 0; i < particles_.size(); ++i) {
-        bool near = false;
-        boundary_.for_each_wall_contact(particles_.position[i], particles_.radius[i] + skin,
-                                        [&](std::size_t, double, const vector&) { near = true; });
-        if (near) wall_candidates_.push_back(static_cast<std::uint32_t>(i));
-    }
-}
-
-}  // namespace talus
-// ---- end talus/engine/contact_list.hpp ----
-
 // ---- begin talus/engine/contact_pass.hpp ----
 // simulation's force passes: gravity, then pair and wall contacts (one thread, or several through
 // a per-contact buffer and a per-particle gather that sums in the one-thread order). The packed
@@ -6359,9 +2873,8 @@ inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::
         throw invalid_parameter("particles", "count changed since initialize(); call initialize() again");
 #if defined(__SSE2__)
     const bool swap_after = double_buffered() && !std::is_same_v<std::decay_t<Update>, no_update>;
-    if constexpr (packed_kernel && requires {
-                      neighbors_.needs_rebuild_in(predicted_.position, axes_, std::size_t{}, std::size_t{});
-                  }) {
+    if constexpr (packed_kernel &&
+                  requires { neighbors_.needs_rebuild_in(predicted_.position, axes_, std::size_t{}, std::size_t{}); }) {
         if (threads_ > 1 && built_ && !particles_.empty() &&
             neighbors_.needs_rebuild_in(predicted_.position, axes_, 0, 0).has_value()) {
             if (axes_.any()) step_region<true>(t, update);
@@ -6397,7 +2910,7 @@ inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::
 #endif
     auto& p = particles_;
     const auto n = static_cast<std::ptrdiff_t>(p.size());
-TALUS_PARALLEL_FOR(threads_)
+    TALUS_PARALLEL_FOR(threads_)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
         p.force[i] = p.mass[i] * gravity_;
         p.torque[i] = angular_zero<angular>();
@@ -6534,7 +3047,7 @@ inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::
     double* buffer = pair_buffer_.data();
     std::uint8_t* touching = touching_.data();
     const auto signed_count = static_cast<std::ptrdiff_t>(count);
-TALUS_PARALLEL_FOR(threads_)
+    TALUS_PARALLEL_FOR(threads_)
     for (std::ptrdiff_t k = 0; k < signed_count; ++k) {
         double* out = buffer + 4 * k;
         Eigen::Vector2d fk;
@@ -6555,7 +3068,7 @@ inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::
     const auto n = static_cast<std::ptrdiff_t>(particles_.size());
     const std::uint32_t* start = incidence_.start.data();
     const std::uint32_t* incident = incidence_.incident.data();
-TALUS_PARALLEL_FOR(threads_)
+    TALUS_PARALLEL_FOR(threads_)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
         double fx = a.f[2 * i], fy = a.f[2 * i + 1], tq = a.tq[i];
         for (std::uint32_t m = start[i]; m < start[i + 1]; ++m) {
@@ -6581,11 +3094,12 @@ TALUS_PARALLEL_FOR(threads_)
 template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
           boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
     requires integrate::integrator_for<Integrator, Contact>
-inline auto simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::view_2d(
-    const kinematics_view& kin) -> flat_2d {
+inline auto simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::view_2d(const kinematics_view& kin)
+    -> flat_2d {
     auto& p = particles_;
-    return {kin.position[0].data(), kin.velocity[0].data(), kin.angular_velocity.data(), p.radius.data(),
-            p.force[0].data(), p.torque.data(), axes_.length[0]};
+    return {kin.position[0].data(), kin.velocity[0].data(), kin.angular_velocity.data(),
+            p.radius.data(),        p.force[0].data(),      p.torque.data(),
+            axes_.length[0]};
 }
 
 // One 2D contact: the same physics as pair_force on flat arrays. Returns false when the pair
@@ -6623,8 +3137,8 @@ inline bool simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::
     history_type scratch{};
     history_type* h_out = &scratch;
     if constexpr (has_history) h_out = &pending_[k];
-    const V ft = Contact::tangential::force(c.cache.tangential, fn, vt, n,
-                                            has_history ? history_[k] : history_type{}, history_dt, *h_out);
+    const V ft = Contact::tangential::force(c.cache.tangential, fn, vt, n, has_history ? history_[k] : history_type{},
+                                            history_dt, *h_out);
     force_i = ft - fn * n;
     const double n_cross_ft = n.x() * ft.y() - n.y() * ft.x();
     torque_i = arm_i * n_cross_ft;
@@ -6651,15 +3165,17 @@ inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::
     const std::size_t walls = boundary_.wall_count();
     for (std::size_t m = first; m < last; ++m) {
         const std::uint32_t i = wall_candidates_[m];
-        boundary_.for_each_wall_contact(kin.position[i], p.radius[i], [&](std::size_t w, double overlap, const vector& n) {
-            history_type* h_out = nullptr;
-            if constexpr (has_history) h_out = &wall_pending_[i * walls + w];
-            const auto r = pair_force(wall_cache_[i], n, overlap, p.radius[i], 0.0, kin.velocity[i], vector::Zero(),
-                                      kin.angular_velocity[i], angular_zero<angular>(),
-                                      has_history ? wall_history_[i * walls + w] : history_type{}, history_dt, h_out);
-            p.force[i] += r.force;
-            p.torque[i] += r.torque_first;
-        });
+        boundary_.for_each_wall_contact(
+            kin.position[i], p.radius[i], [&](std::size_t w, double overlap, const vector& n) {
+                history_type* h_out = nullptr;
+                if constexpr (has_history) h_out = &wall_pending_[i * walls + w];
+                const auto r =
+                    pair_force(wall_cache_[i], n, overlap, p.radius[i], 0.0, kin.velocity[i], vector::Zero(),
+                               kin.angular_velocity[i], angular_zero<angular>(),
+                               has_history ? wall_history_[i * walls + w] : history_type{}, history_dt, h_out);
+                p.force[i] += r.force;
+                p.torque[i] += r.torque_first;
+            });
     }
 }
 
@@ -6703,149 +3219,33 @@ inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::
         const double fn = Contact::normal::force(c.cache.normal, overlap, vn);
         f[2 * i] -= fn * nx, f[2 * i + 1] -= fn * ny;
         f[2 * j] += fn * nx, f[2 * j + 1] += fn * ny;
-        out[count++] = {c.i, c.j, (std::uint64_t{c.i} << 32) | c.j, -ny, nx, rad[i] - 0.5 * overlap,
-                        rad[j] - 0.5 * overlap, fn, c.cache.tangential};
+        out[count++] = {c.i,
+                        c.j,
+                        (std::uint64_t{c.i} << 32) | c.j,
+                        -ny,
+                        nx,
+                        rad[i] - 0.5 * overlap,
+                        rad[j] - 0.5 * overlap,
+                        fn,
+                        c.cache.tangential};
     }
     pair_frames_ = count;
     for (const std::uint32_t i : wall_candidates_) {
-        boundary_.for_each_wall_contact(p.position[i], p.radius[i], [&](std::size_t w, double overlap, const vector& nw) {
-            const double vn = p.velocity[i].dot(nw);
-            const double fn = Contact::normal::force(wall_cache_[i].normal, overlap, vn);
-            p.force[i] -= fn * nw;
-            out[count++] = {i, wall_body, (std::uint64_t{i} << 32) | w, -nw.y(), nw.x(), p.radius[i] - 0.5 * overlap,
-                            0.0, fn, wall_cache_[i].tangential};
-        });
+        boundary_.for_each_wall_contact(
+            p.position[i], p.radius[i], [&](std::size_t w, double overlap, const vector& nw) {
+                const double vn = p.velocity[i].dot(nw);
+                const double fn = Contact::normal::force(wall_cache_[i].normal, overlap, vn);
+                p.force[i] -= fn * nw;
+                out[count++] = {i,       wall_body, (std::uint64_t{i} << 32) | w,
+                                -nw.y(), nw.x(),    p.radius[i] - 0.5 * overlap,
+                                0.0,     fn,        wall_cache_[i].tangential};
+            });
     }
     frame_count_ = count;
 }
 
 }  // namespace talus
 // ---- end talus/engine/contact_pass.hpp ----
-
-// ---- begin talus/engine/range_pass.hpp ----
-// simulation's pair and wall forces for the packed kernel on several threads: each thread owns
-// contiguous particle ranges (engine/thread_partition.hpp) and sums their forces in the order of
-// the one-thread scatter, so the bits do not depend on the thread count.
-
-#if defined(__SSE2__)
-namespace talus {
-
-// evaluate_predicted_forces(t, update) on several threads in one parallel region: the skin
-// check per range, a barrier, the rebuild (one thread) when any range moved too far, then
-// owned_range_forces' work. Same decisions and sums as the separate passes: same bits.
-template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
-          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
-    requires integrate::integrator_for<Integrator, Contact>
-template <bool Periodic, class Update>
-inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::step_region(
-    double t, const Update& update) {
-    const double history_dt = t - history_time_;
-    const kinematics_view kin{predicted_.position, predicted_.velocity, predicted_.angular_velocity};
-    const flat_2d a = view_2d(kin);  // the loan swaps buffers and back: the pointers stay valid
-    const std::size_t ranges = partition_.ranges();
-    partition_.moved.assign(ranges, 0);
-    std::exception_ptr failure;
-TALUS_PARALLEL(threads_)
-    {
-        const auto stride = static_cast<std::size_t>(thread_count());
-        const auto own = static_cast<std::size_t>(thread_index());
-        for (std::size_t r = own; r < ranges; r += stride)
-            partition_.moved[r] = *neighbors_.needs_rebuild_in(predicted_.position, axes_, partition_.particle[r],
-                                                           partition_.particle[r + 1]);
-        TALUS_BARRIER
-        bool moved = false;
-        for (const std::uint8_t m : partition_.moved) moved = moved || m;
-        if (moved) {
-            TALUS_SINGLE
-            {
-                try {
-                    position_loan lent(particles_.position, predicted_.position);
-                    rebuild_contacts();
-                } catch (...) {
-                    failure = std::current_exception();
-                }
-            }  // implicit barrier: every thread sees the new contacts and ranges
-        }
-        if (!failure) {
-            for (std::size_t r = own; r < ranges; r += stride) range_forces<Periodic>(a, history_dt, kin, r);
-            if constexpr (!std::is_same_v<Update, no_update>) {
-                // The update writes the spare prediction buffer, which no range reads: it
-                // starts as soon as its own range's forces are complete.
-                if (!double_buffered()) {
-                    TALUS_BARRIER
-                }
-                for (std::size_t r = own; r < ranges; r += stride)
-                    update(partition_.particle[r], partition_.particle[r + 1], 1);
-            }
-        }
-    }
-    if (failure) std::rethrow_exception(failure);
-}
-
-// Several threads, the packed kernel: the particles are cut into contiguous ranges, one per
-// thread, with about equal work. A range's thread resets its particles' forces, adds the
-// shares of the contacts that reach into it from earlier ranges (j here, i before: their
-// indices precede all of this range's contacts), scatters its own contacts (i here; j's share
-// only when j is here too) and adds its wall contacts. So every particle's sum takes its terms
-// in increasing contact index, the order of the one-thread scatter: the same bits. A contact
-// that crosses ranges is evaluated twice (once for each side); no buffer, no barrier.
-// Then, after a barrier, update() on each range by the same thread (its forces are warm).
-template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
-          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
-    requires integrate::integrator_for<Integrator, Contact>
-template <bool Periodic, class Update>
-inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::owned_range_forces(
-    double history_dt, const kinematics_view& kin, const Update& update) {
-    const flat_2d a = view_2d(kin);
-    const std::size_t ranges = partition_.ranges();
-TALUS_PARALLEL(threads_)
-    {
-        const auto stride = static_cast<std::size_t>(thread_count());
-        const auto own = static_cast<std::size_t>(thread_index());
-        for (std::size_t r = own; r < ranges; r += stride) range_forces<Periodic>(a, history_dt, kin, r);
-        if constexpr (!std::is_same_v<Update, no_update>) {
-            if (!double_buffered()) {
-                TALUS_BARRIER
-            }
-            for (std::size_t r = own; r < ranges; r += stride) update(partition_.particle[r], partition_.particle[r + 1], 1);
-        }
-    }
-}
-
-template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
-          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
-    requires integrate::integrator_for<Integrator, Contact>
-template <bool Periodic>
-inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::range_forces(
-    const flat_2d& a, double history_dt, const kinematics_view& kin, std::size_t r) {
-    auto& p = particles_;
-    const std::size_t first = partition_.particle[r], last = partition_.particle[r + 1];
-    for (std::size_t i = first; i < last; ++i) {
-        p.force[i] = p.mass[i] * gravity_;
-        p.torque[i] = angular_zero<angular>();
-    }
-    packed_contacts<Periodic, packed_output::scatter_second>(a, partition_.incoming_start[r], partition_.incoming_start[r + 1],
-                                                              partition_.incoming.data());
-    const std::size_t begin = partition_.contact[r], end = partition_.contact[r + 1];
-    std::size_t touched = 0;
-    if (partition_.touching[r] > 0.85) {  // as add_pair_forces_2d: filter only when many do not touch
-        touched = packed_contacts<Periodic, packed_output::scatter_own>(a, begin, end, nullptr, last);
-    } else {
-        std::uint32_t touching[packed_chunk];
-        for (std::size_t from = begin; from < end; from += packed_chunk) {
-            const std::size_t to = std::min(from + packed_chunk, end);
-            const std::size_t m = touching_contacts<Periodic>(a, from, to, touching);
-            packed_contacts<Periodic, packed_output::scatter_own>(a, 0, m, touching, last);
-            touched += m;
-        }
-    }
-    partition_.touching[r] = end > begin ? static_cast<double>(touched) / static_cast<double>(end - begin) : 1.0;
-    add_wall_forces(history_dt, kin, partition_.wall[r], partition_.wall[r + 1]);
-}
-
-}  // namespace talus
-#endif
-// ---- end talus/engine/range_pass.hpp ----
 
 // ---- begin talus/engine/diagnostics.hpp ----
 // simulation's diagnostics: energies and the count of touching pairs, from the state alone.
@@ -6906,9 +3306,138 @@ inline std::size_t simulation<Space, Contact, Integrator, Boundary, Driver, Neig
 }  // namespace talus
 // ---- end talus/engine/diagnostics.hpp ----
 
+// ---- begin talus/engine/range_pass.hpp ----
+// simulation's pair and wall forces for the packed kernel on several threads: each thread owns
+// contiguous particle ranges (engine/thread_partition.hpp) and sums their forces in the order of
+// the one-thread scatter, so the bits do not depend on the thread count.
+
+#include <exception>
+
+#if defined(__SSE2__)
+namespace talus {
+
+// evaluate_predicted_forces(t, update) on several threads in one parallel region: the skin
+// check per range, a barrier, the rebuild (one thread) when any range moved too far, then
+// owned_range_forces' work. Same decisions and sums as the separate passes: same bits.
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+template <bool Periodic, class Update>
+inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::step_region(double t,
+                                                                                            const Update& update) {
+    const double history_dt = t - history_time_;
+    const kinematics_view kin{predicted_.position, predicted_.velocity, predicted_.angular_velocity};
+    const flat_2d a = view_2d(kin);  // the loan swaps buffers and back: the pointers stay valid
+    const std::size_t ranges = partition_.ranges();
+    partition_.moved.assign(ranges, 0);
+    std::exception_ptr failure;
+    TALUS_PARALLEL(threads_) {
+        const auto stride = static_cast<std::size_t>(thread_count());
+        const auto own = static_cast<std::size_t>(thread_index());
+        for (std::size_t r = own; r < ranges; r += stride)
+            partition_.moved[r] = *neighbors_.needs_rebuild_in(predicted_.position, axes_, partition_.particle[r],
+                                                               partition_.particle[r + 1]);
+        TALUS_BARRIER
+        bool moved = false;
+        for (const std::uint8_t m : partition_.moved) moved = moved || m;
+        if (moved) {
+            TALUS_SINGLE {
+                try {
+                    position_loan lent(particles_.position, predicted_.position);
+                    rebuild_contacts();
+                } catch (...) {
+                    failure = std::current_exception();
+                }
+            }  // implicit barrier: every thread sees the new contacts and ranges
+        }
+        if (!failure) {
+            for (std::size_t r = own; r < ranges; r += stride) range_forces<Periodic>(a, history_dt, kin, r);
+            if constexpr (!std::is_same_v<Update, no_update>) {
+                // The update writes the spare prediction buffer, which no range reads: it
+                // starts as soon as its own range's forces are complete.
+                if (!double_buffered()) {
+                    TALUS_BARRIER
+                }
+                for (std::size_t r = own; r < ranges; r += stride)
+                    update(partition_.particle[r], partition_.particle[r + 1], 1);
+            }
+        }
+    }
+    if (failure) std::rethrow_exception(failure);
+}
+
+// Several threads, the packed kernel: the particles are cut into contiguous ranges, one per
+// thread, with about equal work. A range's thread resets its particles' forces, adds the
+// shares of the contacts that reach into it from earlier ranges (j here, i before: their
+// indices precede all of this range's contacts), scatters its own contacts (i here; j's share
+// only when j is here too) and adds its wall contacts. So every particle's sum takes its terms
+// in increasing contact index, the order of the one-thread scatter: the same bits. A contact
+// that crosses ranges is evaluated twice (once for each side); no buffer, no barrier.
+// Then, after a barrier, update() on each range by the same thread (its forces are warm).
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+template <bool Periodic, class Update>
+inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::owned_range_forces(
+    double history_dt, const kinematics_view& kin, const Update& update) {
+    const flat_2d a = view_2d(kin);
+    const std::size_t ranges = partition_.ranges();
+    TALUS_PARALLEL(threads_) {
+        const auto stride = static_cast<std::size_t>(thread_count());
+        const auto own = static_cast<std::size_t>(thread_index());
+        for (std::size_t r = own; r < ranges; r += stride) range_forces<Periodic>(a, history_dt, kin, r);
+        if constexpr (!std::is_same_v<Update, no_update>) {
+            if (!double_buffered()) {
+                TALUS_BARRIER
+            }
+            for (std::size_t r = own; r < ranges; r += stride)
+                update(partition_.particle[r], partition_.particle[r + 1], 1);
+        }
+    }
+}
+
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+template <bool Periodic>
+inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::range_forces(const flat_2d& a,
+                                                                                             double history_dt,
+                                                                                             const kinematics_view& kin,
+                                                                                             std::size_t r) {
+    auto& p = particles_;
+    const std::size_t first = partition_.particle[r], last = partition_.particle[r + 1];
+    for (std::size_t i = first; i < last; ++i) {
+        p.force[i] = p.mass[i] * gravity_;
+        p.torque[i] = angular_zero<angular>();
+    }
+    packed_contacts<Periodic, packed_output::scatter_second>(
+        a, partition_.incoming_start[r], partition_.incoming_start[r + 1], partition_.incoming.data());
+    const std::size_t begin = partition_.contact[r], end = partition_.contact[r + 1];
+    std::size_t touched = 0;
+    if (partition_.touching[r] > 0.85) {  // as add_pair_forces_2d: filter only when many do not touch
+        touched = packed_contacts<Periodic, packed_output::scatter_own>(a, begin, end, nullptr, last);
+    } else {
+        std::uint32_t touching[packed_chunk];
+        for (std::size_t from = begin; from < end; from += packed_chunk) {
+            const std::size_t to = std::min(from + packed_chunk, end);
+            const std::size_t m = touching_contacts<Periodic>(a, from, to, touching);
+            packed_contacts<Periodic, packed_output::scatter_own>(a, 0, m, touching, last);
+            touched += m;
+        }
+    }
+    partition_.touching[r] = end > begin ? static_cast<double>(touched) / static_cast<double>(end - begin) : 1.0;
+    add_wall_forces(history_dt, kin, partition_.wall[r], partition_.wall[r + 1]);
+}
+
+}  // namespace talus
+#endif
+// ---- end talus/engine/range_pass.hpp ----
+
 // ---- begin talus/engine/run_state.hpp ----
 // simulation's run state for checkpoints (io/checkpoint.hpp): the clock and the contact history
 // that differs from a fresh one, keyed by particle pair and by wall slot.
+
+#include <cstring>
 
 namespace talus {
 
@@ -6938,7 +3467,8 @@ template <space_type Space, contact::contact_model Contact, integrate::integrato
     requires integrate::integrator_for<Integrator, Contact>
 inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::import_run_state(const run_state& s) {
     if (!initialized_) throw invalid_parameter("run state", "initialize(dt) must be called first");
-    if (s.dt != dt_ || s.start_time != start_time_) throw invalid_parameter("run state", "dt or start time differs from initialize()");
+    if (s.dt != dt_ || s.start_time != start_time_)
+        throw invalid_parameter("run state", "dt or start time differs from initialize()");
     const std::size_t n = particles_.size(), slots = n * boundary_.wall_count();
     if (s.pair_first.size() != s.pair_history.size() || s.pair_second.size() != s.pair_history.size() ||
         s.wall_slot.size() != s.wall_history.size())
@@ -6983,6 +3513,3678 @@ inline bool simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::
 
 // ---- end talus/engine/simulation.hpp ----
 
+namespace talus {
+
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+inline bool simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::needs_rebuild() const {
+    if constexpr (requires { neighbors_.needs_rebuild(particles_, axes_, threads_); }) {
+        return neighbors_.needs_rebuild(particles_, axes_, threads_);
+    } else {
+        return neighbors_.needs_rebuild(particles_, axes_);
+    }
+}
+
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+inline auto simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::make_pair_cache(std::size_t i,
+                                                                                                std::size_t j) const
+    -> pair_cache {
+    const auto& p = particles_;
+    const double ri = p.radius[i], rj = p.radius[j];
+    const double mi = p.mass[i], mj = p.mass[j];
+    const auto a = p.material[i], b = p.material[j];
+    return Contact::make_cache({materials_[a], materials_[b], ri * rj / (ri + rj), mi * mj / (mi + mj)},
+                               interactions_(a, b));
+}
+
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::build_wall_caches() {
+    const auto w = boundary_.wall_material();
+    wall_cache_.resize(particles_.size());
+    for (std::size_t i = 0; i < particles_.size(); ++i) {
+        const auto m = particles_.material[i];
+        wall_cache_[i] = Contact::make_cache({materials_[m], materials_[w], particles_.radius[i], particles_.mass[i]},
+                                             interactions_(m, w));
+    }
+}
+
+// A new candidate list from the neighbour search, history carried over by (i, j), and the
+// threads' share of it.
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::rebuild_contacts() {
+    neighbors_.build(particles_, axes_);
+    const auto pairs = neighbors_.pairs();
+    std::vector<contact_entry> fresh;
+    fresh.reserve(pairs.size());
+    std::vector<history_type> carried;
+    if constexpr (has_history) carried.assign(pairs.size(), history_type{});
+    std::size_t old = 0;
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+        const auto q = pairs[k];
+        fresh.push_back({q.i, q.j, make_pair_cache(q.i, q.j)});
+        if constexpr (has_history) {
+            // Both lists are sorted by (i, j): merge to carry history over.
+            while (old < contacts_.size() &&
+                   (contacts_[old].i < q.i || (contacts_[old].i == q.i && contacts_[old].j < q.j)))
+                ++old;
+            if (old < contacts_.size() && contacts_[old].i == q.i && contacts_[old].j == q.j)
+                carried[k] = history_[old];
+        }
+    }
+    contacts_.swap(fresh);
+    if constexpr (has_history) {
+        history_.swap(carried);
+        pending_.assign(contacts_.size(), history_type{});
+    }
+    find_wall_candidates();
+    if (threads_ > 1) {
+        if constexpr (packed_kernel)
+            partition_.build(std::span<const contact_entry>(contacts_), particles_.size(),
+                             std::span<const std::uint32_t>(wall_candidates_), static_cast<std::size_t>(threads_));
+        else incidence_.build(std::span<const contact_entry>(contacts_), particles_.size());
+    }
+    built_ = true;
+}
+
+// Particles within a skin of a wall at the last build: only they can touch one before the
+// next build (no particle moves more than skin / 2 in between).
+template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
+          boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
+    requires integrate::integrator_for<Integrator, Contact>
+inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::find_wall_candidates() {
+    wall_candidates_.clear();
+    const double skin = neighbors_.skin();
+    for (std::size_t i = 0; i < particles_.size(); ++i) {
+        bool near = false;
+        boundary_.for_each_wall_contact(particles_.position[i], particles_.radius[i] + skin,
+                                        [&](std::size_t, double, const vector&) { near = true; });
+        if (near) wall_candidates_.push_back(static_cast<std::uint32_t>(i));
+    }
+}
+
+}  // namespace talus
+// ---- end talus/engine/contact_list.hpp ----
+
+// ---- begin talus/integrate/gear.hpp ----
+// Gear predictor-corrector, 6 values (5th order), for second-order equations of motion.
+// Coefficients and the measured convergence order: docs/model.md. The arithmetic on one particle's
+// block (predictor, corrector, the packed 2D pass): gear_block.hpp.
+
+// ---- begin talus/integrate/gear_block.hpp ----
+// The arithmetic of integrate::gear on one particle's block of scaled derivatives: the predictor
+// (Pascal's triangle), the corrector, the stores into the particles and the predicted arrays, and
+// the fused 2D pass with x and y of each order in one SSE2 register. Stateless: gear.hpp holds the
+// blocks and decides which pass runs.
+
+namespace talus::integrate {
+
+/// Corrector weights for the scaled derivatives r_k = dt^k / k! d^k x / dt^k, k = 0..5.
+struct gear_coefficients {
+    std::array<double, 6> c;
+};
+/// Gear's values for velocity-dependent forces (c0 = 3/16).
+inline constexpr gear_coefficients gear_velocity_dependent{
+    {3.0 / 16.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0}};
+/// Gear's values for position-only forces (c0 = 3/20).
+inline constexpr gear_coefficients gear_position_only{
+    {3.0 / 20.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0}};
+
+namespace detail {
+
+/// gear's per-particle operations; one block is 6 x dof doubles, order-major.
+struct gear_ops {
+    // Flat views of the particle arrays: dof d < dim lives in position/velocity, the rest in
+    // angle/angular_velocity; the compile-time loops below unroll fully.
+    template <class Space>
+    struct flat_view {
+        static constexpr int dim = Space::dim;
+        static constexpr int rot = Space::rotation_dim;
+        double* x;
+        double* v;
+        double* th;
+        double* w;
+        const double* f;
+        const double* tq;
+        explicit flat_view(particle_set<Space>& p)
+            : x(p.position.empty() ? nullptr : p.position[0].data()),
+              v(p.velocity.empty() ? nullptr : p.velocity[0].data()),
+              th(p.angle.empty() ? nullptr : &angular_component(p.angle[0], 0)),
+              w(p.angular_velocity.empty() ? nullptr : &angular_component(p.angular_velocity[0], 0)),
+              f(p.force.empty() ? nullptr : p.force[0].data()),
+              tq(p.torque.empty() ? nullptr : &angular_component(p.torque[0], 0)) {}
+    };
+
+    /// The corrector on one particle's block r: its acceleration from force and torque, then
+    /// every order moved by c_k times the mismatch of the predicted second order.
+    template <const gear_coefficients& C, class Space>
+    [[gnu::always_inline]] static inline void correct(double* r, const flat_view<Space>& fv, std::ptrdiff_t i,
+                                                      const double* inv_m, const double* inv_i, double half_dt2) {
+        constexpr int D = Space::dof, dim = Space::dim, rot = Space::rotation_dim;
+        const auto& c = C.c;
+        double a[D];
+#pragma GCC unroll 3
+        for (int d = 0; d < dim; ++d) a[d] = fv.f[i * dim + d] * inv_m[i];
+#pragma GCC unroll 3
+        for (int d = 0; d < rot; ++d) a[dim + d] = fv.tq[i * rot + d] * inv_i[i];
+#pragma GCC unroll 6
+        for (int d = 0; d < D; ++d) {
+            const double delta = a[d] * half_dt2 - r[2 * D + d];
+#pragma GCC unroll 6
+            for (int k = 0; k < 6; ++k) r[k * D + d] += c[k] * delta;
+        }
+    }
+
+    /// The predictor on one particle's block: r <- P r (Pascal's triangle).
+    template <int D>
+    [[gnu::always_inline]] static inline void predict(double* r) {
+#pragma GCC unroll 6
+        for (int d = 0; d < D; ++d) {
+            double* q = r + d;
+            q[0] += q[D] + q[2 * D] + q[3 * D] + q[4 * D] + q[5 * D];
+            q[D] += 2 * q[2 * D] + 3 * q[3 * D] + 4 * q[4 * D] + 5 * q[5 * D];
+            q[2 * D] += 3 * q[3 * D] + 6 * q[4 * D] + 10 * q[5 * D];
+            q[3 * D] += 4 * q[4 * D] + 10 * q[5 * D];
+            q[4 * D] += 5 * q[5 * D];
+        }
+    }
+
+    /// axes.wrap on the position values r[0..dim) (same formula, so the same bits).
+    template <int dim>
+    [[gnu::always_inline]] static inline void wrap(double* r, const periodic_axes& axes) {
+        for (int a = 0; a < dim; ++a)
+            if (axes.periodic[a]) r[a] = axes.wrapped(a, r[a]);
+    }
+
+    /// Position, velocity and angular velocity of a (predicted) block into the predicted arrays.
+    template <class Space, class Predicted>
+    [[gnu::always_inline]] static inline void store_predicted(Predicted& q, std::size_t i, const double* r,
+                                                              double inv_dt) {
+        constexpr int D = Space::dof, dim = Space::dim, rot = Space::rotation_dim;
+        double* x = q.position[0].data() + i * dim;
+        double* v = q.velocity[0].data() + i * dim;
+        double* w = &angular_component(q.angular_velocity[0], 0) + i * rot;
+#pragma GCC unroll 3
+        for (int d = 0; d < dim; ++d) {
+            x[d] = r[d];
+            v[d] = r[D + d] * inv_dt;
+        }
+#pragma GCC unroll 3
+        for (int d = 0; d < rot; ++d) w[d] = r[D + dim + d] * inv_dt;
+    }
+
+    /// Two doubles in one SSE2 register (GCC vector extension): the x and y values of one order.
+    typedef double pair2 __attribute__((vector_size(16)));
+    static pair2 load2(const double* a) {
+        pair2 v;
+        std::memcpy(&v, a, sizeof v);
+        return v;
+    }
+    static void store2(double* a, pair2 v) { std::memcpy(a, &v, sizeof v); }
+    /// predict on the six orders of one degree of freedom (T = double) or two (T = pair2);
+    /// the same operations per value, so the same bits.
+    template <class T>
+    [[gnu::always_inline]] static inline void predict_orders(T* q) {
+        q[0] += q[1] + q[2] + q[3] + q[4] + q[5];
+        q[1] += 2.0 * q[2] + 3.0 * q[3] + 4.0 * q[4] + 5.0 * q[5];
+        q[2] += 3.0 * q[3] + 6.0 * q[4] + 10.0 * q[5];
+        q[3] += 4.0 * q[4] + 10.0 * q[5];
+        q[4] += 5.0 * q[5];
+    }
+    template <const gear_coefficients& C, class T>
+    [[gnu::always_inline]] static inline void correct_orders(T* q, T delta) {
+        const auto& c = C.c;
+#pragma GCC unroll 6
+        for (int k = 0; k < 6; ++k) q[k] += c[k] * delta;
+    }
+    /// wrap on a packed pair, in registers (going through memory stalls store forwarding).
+    [[gnu::always_inline]] static inline void wrap_pair(pair2& x, const periodic_axes& axes) {
+        double x0 = x[0], x1 = x[1];
+        if (axes.periodic[0]) x0 = axes.wrapped(0, x0);
+        if (axes.periodic[1]) x1 = axes.wrapped(1, x1);
+        x = pair2{x0, x1};
+    }
+
+    /// Spaces whose fused pass is correct_and_predict_2d (gear then holds the prediction only).
+    template <class Space>
+    static constexpr bool uses_2d_pass =
+        Space::dim == 2 && Space::rotation_dim == 1 && std::is_same_v<typename Space::angular, double>;
+
+    /// correct_and_predict for 2D (x, y, angle): x and y packed in one register per order.
+    /// `next_block`: the held prediction, 18 doubles per particle, read and replaced by the next one.
+    template <const gear_coefficients& C, class Space, class Predicted>
+    static void correct_and_predict_2d(particle_set<Space>& p, Predicted& q, double* next_block, double inv_dt,
+                                       double half_dt2, const periodic_axes& axes, [[maybe_unused]] int threads,
+                                       std::size_t first_particle, std::size_t last_particle) {
+        const auto first = static_cast<std::ptrdiff_t>(first_particle), n = static_cast<std::ptrdiff_t>(last_particle);
+        const double* f = p.force[0].data();
+        const double* tq = p.torque.data();
+        const double* inv_m = p.inverse_mass.data();
+        const double* inv_i = p.inverse_inertia.data();
+        double* x = p.position[0].data();
+        double* v = p.velocity[0].data();
+        double* th = p.angle.data();
+        double* w = p.angular_velocity.data();
+        double* qx = q.position[0].data();
+        double* qv = q.velocity[0].data();
+        double* qw = q.angular_velocity.data();
+        const bool periodic = axes.any();
+        TALUS_PARALLEL_FOR(threads)
+        for (std::ptrdiff_t i = first; i < n; ++i) {
+            double* pr = next_block + 18 * i;
+            pair2 xy[6];
+            double a[6];
+            // This step's prediction, as the forces saw it: stored by the last pass (the same
+            // values the predictor would derive from the block again).
+#pragma GCC unroll 6
+            for (int k = 0; k < 6; ++k) {
+                xy[k] = load2(pr + 3 * k);
+                a[k] = pr[3 * k + 2];
+            }
+            const pair2 delta_xy = load2(f + 2 * i) * inv_m[i] * half_dt2 - xy[2];
+            const double delta_a = tq[i] * inv_i[i] * half_dt2 - a[2];
+            correct_orders<C>(xy, delta_xy);
+            correct_orders<C>(a, delta_a);
+            if (periodic) wrap_pair(xy[0], axes);
+            store2(x + 2 * i, xy[0]);
+            store2(v + 2 * i, xy[1] * inv_dt);
+            th[i] = a[0];
+            w[i] = a[1] * inv_dt;
+            predict_orders(xy);  // the next step's prediction
+            predict_orders(a);
+            if (periodic) wrap_pair(xy[0], axes);
+            store2(qx + 2 * i, xy[0]);
+            store2(qv + 2 * i, xy[1] * inv_dt);
+            qw[i] = a[1] * inv_dt;
+#pragma GCC unroll 6
+            for (int k = 0; k < 6; ++k) {
+                store2(pr + 3 * k, xy[k]);
+                pr[3 * k + 2] = a[k];
+            }
+        }
+    }
+
+    /// Position, velocity, angle and angular velocity of a block into the particles.
+    template <class Space>
+    static void store(const flat_view<Space>& fv, std::size_t i, const double* r, double inv_dt) {
+        constexpr int D = Space::dof, dim = Space::dim, rot = Space::rotation_dim;
+#pragma GCC unroll 3
+        for (int d = 0; d < dim; ++d) {
+            fv.x[i * dim + d] = r[d];
+            fv.v[i * dim + d] = r[D + d] * inv_dt;
+        }
+#pragma GCC unroll 3
+        for (int d = 0; d < rot; ++d) {
+            fv.th[i * rot + d] = r[dim + d];
+            fv.w[i * rot + d] = r[D + dim + d] * inv_dt;
+        }
+    }
+};
+
+}  // namespace detail
+
+}  // namespace talus::integrate
+// ---- end talus/integrate/gear_block.hpp ----
+
+#include <utility>
+
+namespace talus::integrate {
+
+/// The Gear state of each particle is one contiguous block of 6 x dof doubles
+/// (order-major: r0[dof], r1[dof], ...), so one pass touches one cache-friendly block.
+template <const gear_coefficients& Coefficients = gear_velocity_dependent>
+class gear {
+public:
+    static constexpr std::string_view name() { return "gear6"; }
+    static constexpr const gear_coefficients& coefficients() { return Coefficients; }
+    /// The method's order (from an exact start; initialize's zero start gives 2): integrate/test_gear.cpp.
+    static constexpr int order_value = 5;
+    /// The largest stable lambda dt for x'' = -lambda x', both coefficient sets: integrate/test_gear.cpp.
+    static constexpr double damping_stability_limit = 0.164;
+
+    template <class System>
+    void initialize(System& s, double t, double dt) {
+        using space_t = typename System::space_type;
+        constexpr int D = space_t::dof;
+        auto& p = s.particles();
+        dt_ = dt;
+        s.evaluate_forces(t);
+        block_.assign(p.size() * 6 * D, 0.0);
+        predicted_block_.clear();
+        holds_prediction_ = false;
+        predicted_ = false;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            double* r = &block_[i * 6 * D];
+            for (int d = 0; d < D; ++d) {
+                r[d] = coordinate(p, i, d);
+                r[D + d] = rate(p, i, d) * dt;
+                r[2 * D + d] = acceleration(p, i, d) * dt * dt / 2.0;
+            }
+        }
+        impose(s, t);
+    }
+
+    template <class System>
+    void step(System& s, double t, double dt) {
+        using space_t = typename System::space_type;
+        constexpr int D = space_t::dof;
+        auto& p = s.particles();
+        if (std::as_const(*this).state().size() != p.size() * 6 * D) initialize(s, t, dt);
+        if (dt != dt_) {
+            // A held prediction is for t + dt_: back to the corrected values at t first.
+            if (holds_prediction_) release_prediction(D);
+            rescale(dt / dt_, D), dt_ = dt, predicted_ = false;
+        }
+        const auto axes = s.periodicity();
+        int threads = 1;
+        if constexpr (requires { s.threads(); }) threads = s.threads();
+        if constexpr (requires {
+                          s.predicted();
+                          s.evaluate_predicted_forces(t);
+                      }) {
+            // Fused: the corrector of this step and the predictor of the next share one pass over
+            // the block; the prediction goes to s.predicted(), so the particles always hold the
+            // corrected state. Same operations in the same order as the two-pass form: same bits.
+            auto& q = s.predicted();
+            if (!predicted_ || q.position.size() != p.size()) {
+                if (holds_prediction_) fill_predicted<space_t>(q, 1.0 / dt, threads);
+                else predict_only<space_t>(p, q, 1.0 / dt, axes, threads);
+            }
+            impose_predicted(s, q, t + dt);
+            const double inv_dt = 1.0 / dt, half_dt2 = 0.5 * dt * dt;
+            // The next prediction goes where the system asks (a spare buffer it swaps in, or q).
+            auto& q_next = [&]() -> decltype(q)& {
+                if constexpr (requires { s.next_predicted(); }) return s.next_predicted();
+                else return q;
+            }();
+            const auto pass = [&](std::size_t first, std::size_t last, int pass_threads) {
+                correct_and_predict<space_t>(p, q_next, inv_dt, half_dt2, axes, pass_threads, first, last);
+            };
+            if constexpr (requires { s.evaluate_predicted_forces(t, pass); }) {
+                // The system runs the pass per particle range once its forces are complete (one
+                // parallel region for forces and pass).
+                s.evaluate_predicted_forces(t + dt, pass);
+            } else {
+                s.evaluate_predicted_forces(t + dt);
+                pass(0, p.size(), threads);
+            }
+            predicted_ = true;
+            impose(s, t + dt);
+            s.end_step(t + dt);
+        } else {
+            if (holds_prediction_)
+                throw std::logic_error(
+                    "gear: holds the fused 2D pass's prediction; a system without predicted() cannot continue from it");
+            predict<space_t>(p, 1.0 / dt, axes, threads);
+            impose(s, t + dt);
+            s.evaluate_forces(t + dt);
+            correct<space_t>(p, 1.0 / dt, 0.5 * dt * dt, axes, threads);
+            impose(s, t + dt);
+            s.end_step(t + dt);
+        }
+    }
+
+    /// What the integrator carries from one step to the next: the corrected scaled derivatives
+    /// r_k = dt^k/k! x^(k) of every particle, or, once the fused 2D pass has run, the prediction
+    /// P r for the coming step (holds_prediction()). That pass uses the corrected values once and
+    /// does not store them (nothing reads them again: memory traffic saved, docs/performance.md);
+    /// the prediction continues the run bit for bit, which is why checkpoints save whichever is held.
+    bool holds_prediction() const noexcept { return holds_prediction_; }
+    /// The scaled derivative r_k of particle i, dof d, of the held block (see holds_prediction()).
+    double scaled_derivative(std::size_t i, int order, int d, int dof_count) const {
+        return state()[i * 6 * dof_count + order * dof_count + d];
+    }
+    const std::vector<double>& state() const noexcept { return holds_prediction_ ? predicted_block_ : block_; }
+    /// Mutable access (edits, checkpoint restore): the next step starts from the edited block.
+    std::vector<double>& state() noexcept {
+        predicted_ = false;
+        return holds_prediction_ ? predicted_block_ : block_;
+    }
+    /// Restores a held prediction (a checkpoint of a run whose fused 2D pass had run).
+    void restore_prediction(std::vector<double> prediction) {
+        predicted_block_ = std::move(prediction);
+        std::vector<double>().swap(block_);
+        holds_prediction_ = true;
+        predicted_ = false;
+    }
+
+    /// Checkpoint state: the held block, the corrected one ("integrator.gear_state") or the
+    /// prediction of the coming step ("integrator.gear_prediction"); either kind loads.
+    template <class Writer>
+    void save_checkpoint(Writer& w) const {
+        w.put(holds_prediction() ? "integrator.gear_prediction" : "integrator.gear_state", state());
+    }
+    /// `dof_count`: particles x dof; called after initialize, whose block it replaces.
+    template <class Reader>
+    void load_checkpoint(const Reader& r, std::size_t dof_count) {
+        if (r.contains("integrator.gear_prediction"))
+            restore_prediction(r.template get_vector<double>("integrator.gear_prediction", dof_count * 6));
+        else state() = r.template get_vector<double>("integrator.gear_state", dof_count * 6);
+    }
+
+private:
+    using ops = detail::gear_ops;  // the per-particle arithmetic (gear_block.hpp)
+
+    template <class Space>
+    void predict(particle_set<Space>& p, double inv_dt, const periodic_axes& axes, [[maybe_unused]] int threads) {
+        constexpr int D = Space::dof;
+        const ops::flat_view<Space> fv(p);
+        const auto n = static_cast<std::ptrdiff_t>(p.size());
+        double* block = block_.data();
+        TALUS_PARALLEL_FOR(threads)
+        for (std::ptrdiff_t i = 0; i < n; ++i) {
+            double* r = block + i * 6 * D;
+            ops::predict<D>(r);
+            ops::store<Space>(fv, i, r, inv_dt);
+        }
+        if (axes.any()) wrap_all(p, axes);
+    }
+
+    template <class Space>
+    void correct(particle_set<Space>& p, double inv_dt, double half_dt2, const periodic_axes& axes,
+                 [[maybe_unused]] int threads) {
+        constexpr int D = Space::dof;
+        const ops::flat_view<Space> fv(p);
+        const auto n = static_cast<std::ptrdiff_t>(p.size());
+        double* block = block_.data();
+        const double* inv_m = p.inverse_mass.data();
+        const double* inv_i = p.inverse_inertia.data();
+        TALUS_PARALLEL_FOR(threads)
+        for (std::ptrdiff_t i = 0; i < n; ++i) {
+            double* r = block + i * 6 * D;
+            ops::correct<Coefficients, Space>(r, fv, i, inv_m, inv_i, half_dt2);
+            ops::store<Space>(fv, i, r, inv_dt);
+        }
+        if (axes.any()) wrap_all(p, axes);
+    }
+
+    /// Particle i's prediction from its stored block into r (6 D values): P r, positions wrapped.
+    template <int D, int dim>
+    void predict_row(std::size_t i, const periodic_axes& axes, double* r) const {
+        for (int k = 0; k < 6 * D; ++k) r[k] = block_[i * 6 * D + k];
+        ops::predict<D>(r);
+        if (axes.any()) ops::wrap<dim>(r, axes);
+    }
+
+    /// The prediction from the corrected block (first step, or after it was edited). The 2D
+    /// pass predicts in place and from then on holds the prediction only (one block in memory).
+    template <class Space, class Predicted>
+    void predict_only(particle_set<Space>& p, Predicted& q, double inv_dt, const periodic_axes& axes,
+                      [[maybe_unused]] int threads) {
+        constexpr int D = Space::dof;
+        q.resize(p.size());
+        const auto n = static_cast<std::ptrdiff_t>(p.size());
+        TALUS_PARALLEL_FOR(threads)
+        for (std::ptrdiff_t i = 0; i < n; ++i) {
+            double r[6 * D];
+            predict_row<D, Space::dim>(static_cast<std::size_t>(i), axes, r);
+            ops::store_predicted<Space>(q, static_cast<std::size_t>(i), r, inv_dt);
+            if constexpr (ops::uses_2d_pass<Space>)
+                for (int k = 0; k < 6 * D; ++k) block_[i * 6 * D + k] = r[k];
+        }
+        if constexpr (ops::uses_2d_pass<Space>) {
+            predicted_block_.swap(block_);
+            std::vector<double>().swap(block_);
+            holds_prediction_ = true;
+        }
+    }
+
+    /// The predicted arrays from the held prediction (after an edit or a restore).
+    template <class Space, class Predicted>
+    void fill_predicted(Predicted& q, double inv_dt, [[maybe_unused]] int threads) {
+        constexpr int D = Space::dof;
+        const auto n = static_cast<std::ptrdiff_t>(predicted_block_.size() / (6 * D));
+        q.resize(static_cast<std::size_t>(n));
+        const double* pr = predicted_block_.data();
+        TALUS_PARALLEL_FOR(threads)
+        for (std::ptrdiff_t i = 0; i < n; ++i)
+            ops::store_predicted<Space>(q, static_cast<std::size_t>(i), pr + i * 6 * D, inv_dt);
+    }
+
+    /// Corrector of this step (forces at the prediction), stored in the block and the particles,
+    /// then the predictor of the next step from the corrected block, into the predicted arrays.
+    /// Particles [first_particle, last_particle).
+    template <class Space, class Predicted>
+    void correct_and_predict(particle_set<Space>& p, Predicted& q, double inv_dt, double half_dt2,
+                             const periodic_axes& axes, [[maybe_unused]] int threads, std::size_t first_particle,
+                             std::size_t last_particle) {
+        constexpr int D = Space::dof, dim = Space::dim;
+        if (first_particle >= last_particle) return;
+        if constexpr (ops::uses_2d_pass<Space>) {
+            return ops::correct_and_predict_2d<Coefficients>(p, q, predicted_block_.data(), inv_dt, half_dt2, axes,
+                                                             threads, first_particle, last_particle);
+        }
+        const ops::flat_view<Space> fv(p);
+        const auto first = static_cast<std::ptrdiff_t>(first_particle), n = static_cast<std::ptrdiff_t>(last_particle);
+        double* block = block_.data();
+        const double* inv_m = p.inverse_mass.data();
+        const double* inv_i = p.inverse_inertia.data();
+        const bool periodic = axes.any();
+        TALUS_PARALLEL_FOR(threads)
+        for (std::ptrdiff_t i = first; i < n; ++i) {
+            double* stored = block + i * 6 * D;
+            double r[6 * D];
+#pragma GCC unroll 18
+            for (int k = 0; k < 6 * D; ++k) r[k] = stored[k];
+            ops::predict<D>(r);  // this step's prediction, as the forces saw it
+            if (periodic) ops::wrap<dim>(r, axes);
+            ops::correct<Coefficients, Space>(r, fv, i, inv_m, inv_i, half_dt2);
+            if (periodic) ops::wrap<dim>(r, axes);
+#pragma GCC unroll 18
+            for (int k = 0; k < 6 * D; ++k) stored[k] = r[k];
+            ops::store<Space>(fv, static_cast<std::size_t>(i), r, inv_dt);
+            ops::predict<D>(r);  // the next step's prediction
+            if (periodic) ops::wrap<dim>(r, axes);
+            ops::store_predicted<Space>(q, static_cast<std::size_t>(i), r, inv_dt);
+        }
+    }
+
+    /// Prescribed degrees of freedom in the predicted arrays (as impose() does on the particles).
+    template <class System, class Predicted>
+    void impose_predicted(System& s, Predicted& q, double t) {
+        constexpr int dim = System::space_type::dim;
+        const auto& drv = s.driver();
+        for (std::size_t k = 0; k < drv.constraint_count(); ++k) {
+            const auto c = drv.constraint(k);
+            const auto x = drv.kinematics(k, t);
+            if (c.dof < dim) {
+                q.position[c.particle][c.dof] = x[0];
+                q.velocity[c.particle][c.dof] = x[1];
+            } else {
+                angular_component(q.angular_velocity[c.particle], c.dof - dim) = x[1];
+            }
+        }
+    }
+
+    /// Periodic axes: wrap positions and the Gear value r0 together.
+    template <class Space>
+    void wrap_all(particle_set<Space>& p, const periodic_axes& axes) {
+        constexpr int D = Space::dof;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            axes.wrap(p.position[i]);
+            for (int d = 0; d < Space::dim; ++d) block_[i * 6 * D + d] = p.position[i][d];
+        }
+    }
+
+    /// Overwrites prescribed degrees of freedom with their exact scaled derivatives.
+    /// With a held prediction, the imposed dof's column of it becomes P of the exact values (each
+    /// dof's orders are predicted on their own, so this is what predicting the whole imposed
+    /// block would give: the same bits as the two-pass form).
+    template <class System>
+    void impose(System& s, double t) {
+        constexpr int D = System::space_type::dof, dim = System::space_type::dim;
+        const auto& drv = s.driver();
+        auto& p = s.particles();
+        const auto axes = s.periodicity();
+        double factor[6] = {
+            1, dt_, dt_ * dt_ / 2, dt_ * dt_ * dt_ / 6, dt_ * dt_ * dt_ * dt_ / 24, dt_ * dt_ * dt_ * dt_ * dt_ / 120};
+        drive::impose(drv, p, t);
+        for (std::size_t k = 0; k < drv.constraint_count(); ++k) {
+            const auto c = drv.constraint(k);
+            const auto x = drv.kinematics(k, t);
+            double exact[6];
+            for (int o = 0; o < 6; ++o) exact[o] = x[o] * factor[o];
+            double* r = holds_prediction_ ? &predicted_block_[c.particle * 6 * D] : &block_[c.particle * 6 * D];
+            if (holds_prediction_) {
+                ops::predict_orders(exact);
+                if (c.dof < dim && axes.periodic[c.dof]) exact[0] = axes.wrapped(c.dof, exact[0]);
+            }
+            for (int o = 0; o < 6; ++o) r[o * D + c.dof] = exact[o];
+        }
+    }
+
+    /// The corrected block from the held prediction, r = P^-1 (P r): (P^-1)_kj = (-1)^(j-k) C(j, k).
+    /// Exact but for rounding (the step size changes, so no uninterrupted run to match bits with).
+    void release_prediction(int D) {
+        static constexpr double binomial[6][6] = {{1, 1, 1, 1, 1, 1},  {0, 1, 2, 3, 4, 5}, {0, 0, 1, 3, 6, 10},
+                                                  {0, 0, 0, 1, 4, 10}, {0, 0, 0, 0, 1, 5}, {0, 0, 0, 0, 0, 1}};
+        block_.assign(predicted_block_.size(), 0.0);
+        const std::size_t n = predicted_block_.size() / (6 * D);
+        for (std::size_t i = 0; i < n; ++i)
+            for (int d = 0; d < D; ++d)
+                for (int k = 0; k < 6; ++k) {
+                    double r = 0.0;
+                    for (int j = 5; j >= k; --j)
+                        r += ((j - k) % 2 ? -binomial[k][j] : binomial[k][j]) * predicted_block_[i * 6 * D + j * D + d];
+                    block_[i * 6 * D + k * D + d] = r;
+                }
+        std::vector<double>().swap(predicted_block_);
+        holds_prediction_ = false;
+    }
+
+    /// A new step size: order k of the held block scales with ratio^k.
+    void rescale(double ratio, int D) {
+        auto& block = state();
+        const std::size_t n = block.size() / (6 * D);
+        for (std::size_t i = 0; i < n; ++i) {
+            double f = 1.0;
+            for (int k = 1; k < 6; ++k) {
+                f *= ratio;
+                for (int d = 0; d < D; ++d) block[i * 6 * D + k * D + d] *= f;
+            }
+        }
+    }
+
+    /// The corrected block (empty once the 2D pass holds the prediction instead).
+    std::vector<double> block_;
+    /// The prediction of the coming step (fused 2D pass): the next pass starts from it; after the
+    /// first pass it is the only block kept (holds_prediction_).
+    std::vector<double> predicted_block_;
+    double dt_ = 0.0;
+    bool holds_prediction_ = false;
+    bool predicted_ = false;  ///< the system's predicted arrays hold the prediction of the held block
+};
+
+}  // namespace talus::integrate
+// ---- end talus/integrate/gear.hpp ----
+
+// ---- begin talus/integrate/odeint.hpp ----
+// Adaptors that run a DEM system with Boost.Odeint steppers, so the integrator is one template
+// argument. The state is flat: coordinates q (N x dof) then rates (N x dof).
+
+#include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
+#include <boost/numeric/odeint/stepper/velocity_verlet.hpp>
+
+namespace talus::integrate {
+
+using odeint_state = std::vector<double>;
+
+namespace detail {
+
+template <class System>
+void write_state(System& s, const double* q, const double* v, double t) {
+    constexpr int D = System::space_type::dof;
+    auto& p = s.particles();
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (int d = 0; d < D; ++d) {
+            coordinate(p, i, d) = q[i * D + d];
+            rate(p, i, d) = v[i * D + d];
+        }
+    drive::impose(s.driver(), p, t);
+}
+
+template <class System>
+void read_state(System& s, double* q, double* v) {
+    constexpr int D = System::space_type::dof;
+    auto& p = s.particles();
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (int d = 0; d < D; ++d) {
+            q[i * D + d] = coordinate(p, i, d);
+            v[i * D + d] = rate(p, i, d);
+        }
+}
+
+template <class System>
+void read_rates(System& s, double* v) {
+    constexpr int D = System::space_type::dof;
+    auto& p = s.particles();
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (int d = 0; d < D; ++d) v[i * D + d] = rate(p, i, d);
+}
+
+/// Accelerations at the particles' current state; prescribed dofs get the driver's.
+template <class System>
+void read_acceleration(System& s, double* a, double t) {
+    constexpr int D = System::space_type::dof;
+    auto& p = s.particles();
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (int d = 0; d < D; ++d) a[i * D + d] = acceleration(p, i, d);
+    const auto& drv = s.driver();
+    for (std::size_t k = 0; k < drv.constraint_count(); ++k) {
+        const auto c = drv.constraint(k);
+        a[c.particle * D + c.dof] = drv.kinematics(k, t)[2];
+    }
+}
+
+template <class System>
+void wrap_state(System& s, double* q) {
+    constexpr int D = System::space_type::dof;
+    const auto axes = s.periodicity();
+    if (!axes.any()) return;
+    auto& p = s.particles();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        axes.wrap(p.position[i]);
+        for (int d = 0; d < System::space_type::dim; ++d) q[i * D + d] = p.position[i][d];
+    }
+}
+
+}  // namespace detail
+
+/// What the adaptors know of a Boost.Odeint stepper beyond its own `order_value`: the largest stable
+/// lambda dt for x'' = -lambda x' (`damping_stability_limit`, measured in integrate/test_gear.cpp) and
+/// whether it keeps nothing from one step to the next (`stateless`: then a checkpoint needs none
+/// of its state). Specialize for another stepper; without it, the time-step check reports the
+/// limit as not known and the adaptor has no checkpoint support.
+template <class Stepper>
+struct stepper_facts {};
+template <>
+struct stepper_facts<boost::numeric::odeint::runge_kutta4<odeint_state>> {
+    static constexpr double damping_stability_limit = 2.785;
+    static constexpr bool stateless = true;
+};
+/// It keeps the last acceleration (evaluated with the old velocity) inside, out of the adaptor's reach.
+template <>
+struct stepper_facts<boost::numeric::odeint::velocity_verlet<odeint_state>> {
+    static constexpr double damping_stability_limit = 2.0;
+    static constexpr bool stateless = false;
+};
+
+namespace detail {
+/// What both adaptors state of their stepper: its facts, its order and, for a stateless stepper,
+/// a checkpoint state of nothing (initialize reads the state vector from the particles, which is
+/// what the uninterrupted run holds after its step).
+template <class Stepper>
+struct odeint_adaptor_facts : stepper_facts<Stepper> {
+    static constexpr unsigned short order_value = Stepper::order_value;
+    template <class Writer>
+        requires(stepper_facts<Stepper>::stateless)
+    void save_checkpoint(Writer&) const {}
+    template <class Reader>
+        requires(stepper_facts<Stepper>::stateless)
+    void load_checkpoint(const Reader&, std::size_t) {}
+};
+}  // namespace detail
+
+/// Any odeint stepper for first-order systems dx/dt = f(x, t) on `std::vector<double>`:
+/// x = (q, v), f = (v, a(q, v, t)).
+template <class Stepper>
+class odeint_first_order : public detail::odeint_adaptor_facts<Stepper> {
+public:
+    static constexpr std::string_view name() { return "odeint_first_order"; }
+
+    template <class System>
+    void initialize(System& s, double t, double) {
+        const std::size_t n = s.particles().size() * System::space_type::dof;
+        x_.assign(2 * n, 0.0);
+        detail::read_state(s, x_.data(), x_.data() + n);
+        s.evaluate_forces(t);
+    }
+
+    template <class System>
+    void step(System& s, double t, double dt) {
+        const std::size_t n = s.particles().size() * System::space_type::dof;
+        if (x_.size() != 2 * n) initialize(s, t, dt);
+        auto rhs = [&s, n](const odeint_state& x, odeint_state& dxdt, double time) {
+            detail::write_state(s, x.data(), x.data() + n, time);
+            s.evaluate_forces(time);
+            detail::read_rates(s, dxdt.data());  // dq/dt = v, prescribed dofs included
+            detail::read_acceleration(s, dxdt.data() + n, time);
+        };
+        stepper_.do_step(rhs, x_, t, dt);
+        detail::write_state(s, x_.data(), x_.data() + n, t + dt);
+        detail::read_state(s, x_.data(), x_.data() + n);  // keep prescribed dofs exact
+        detail::wrap_state(s, x_.data());
+        s.end_step(t + dt);
+    }
+
+private:
+    Stepper stepper_{};
+    odeint_state x_;
+};
+
+/// Odeint steppers for second-order systems in the (q, v) / a(q, v, t) form, such as
+/// `velocity_verlet`. Note that odeint's velocity Verlet evaluates velocity-dependent forces
+/// with the start-of-step velocity, which makes it first order for the dissipative terms.
+template <class Stepper>
+class odeint_second_order : public detail::odeint_adaptor_facts<Stepper> {
+public:
+    static constexpr std::string_view name() { return "odeint_second_order"; }
+
+    template <class System>
+    void initialize(System& s, double t, double) {
+        const std::size_t n = s.particles().size() * System::space_type::dof;
+        q_.assign(n, 0.0);
+        v_.assign(n, 0.0);
+        detail::read_state(s, q_.data(), v_.data());
+        stepper_.reset();
+        s.evaluate_forces(t);
+    }
+
+    template <class System>
+    void step(System& s, double t, double dt) {
+        const std::size_t n = s.particles().size() * System::space_type::dof;
+        if (q_.size() != n) initialize(s, t, dt);
+        auto rhs = [&s](const odeint_state& q, const odeint_state& v, odeint_state& a, double time) {
+            detail::write_state(s, q.data(), v.data(), time);
+            s.evaluate_forces(time);
+            detail::read_acceleration(s, a.data(), time);
+        };
+        auto state = std::make_pair(std::ref(q_), std::ref(v_));
+        stepper_.do_step(rhs, state, t, dt);
+        detail::write_state(s, q_.data(), v_.data(), t + dt);
+        // Keep prescribed dofs exact in the stepper's own state as well.
+        detail::read_state(s, q_.data(), v_.data());
+        detail::wrap_state(s, q_.data());
+        s.end_step(t + dt);
+    }
+
+private:
+    Stepper stepper_{};
+    odeint_state q_;
+    odeint_state v_;
+};
+
+using odeint_rk4 = odeint_first_order<boost::numeric::odeint::runge_kutta4<odeint_state>>;
+using odeint_velocity_verlet = odeint_second_order<boost::numeric::odeint::velocity_verlet<odeint_state>>;
+
+}  // namespace talus::integrate
+// ---- end talus/integrate/odeint.hpp ----
+
+// ---- begin talus/integrate/verlet_implicit_friction.hpp ----
+// One header on purpose (over 400 lines): the step and its friction solve share buffers and invariants.
+// Position Verlet for the smooth forces (gravity, normal contact forces) with the viscous-Coulomb
+// tangential force taken implicitly: per contact the exact exponential relaxation of its slip,
+// the contacts coupled by projected Gauss-Seidel. Stable at any tangential damping; why and how
+// accurate: docs/model.md, "Implicit friction".
+
+#include <any>
+
+namespace talus::integrate {
+
+/// What the solve did in the last step and over the run (for the programs' summaries).
+struct friction_solve_statistics {
+    std::uint64_t steps = 0;              ///< steps solved
+    std::uint64_t sweeps = 0;             ///< Gauss-Seidel sweeps, all steps
+    std::uint64_t unconverged_steps = 0;  ///< steps that stopped at max_sweeps
+    std::uint64_t contacts = 0;           ///< contacts solved, all steps
+    std::uint64_t updates = 0;            ///< contact updates in the sweeps, all steps (skipped ones not counted)
+    unsigned last_sweeps = 0;
+    unsigned most_sweeps = 0;
+    double mean_sweeps() const noexcept {
+        return steps ? static_cast<double>(sweeps) / static_cast<double>(steps) : 0.0;
+    }
+    /// Updates per contact and step: the sweeps' work in units of full sweeps.
+    double mean_updates() const noexcept {
+        return contacts ? static_cast<double>(updates) / static_cast<double>(contacts) : 0.0;
+    }
+};
+
+/// Convergence of the per-step solve: it stops when no sweep changed any contact's slip by more
+/// than `slip_tolerance` [m/s], or after `max_sweeps`. The default is a tenth of the speed of a disc
+/// at the paper's rest criterion (1e-15 J: about 1e-6 m/s); its energy scale, 1e-17 J, is far
+/// below that criterion.
+struct friction_solve_settings {
+    double slip_tolerance = 1e-7;
+    unsigned max_sweeps = 200;
+    void validate() const {
+        if (!(slip_tolerance > 0.0) || !std::isfinite(slip_tolerance))
+            throw invalid_parameter("slip tolerance", "must be positive and finite");
+        if (max_sweeps < 1 || max_sweeps > 10000) throw invalid_parameter("max sweeps", "must lie in 1..10000");
+    }
+};
+
+/// The integrator: position Verlet (drift-kick-drift) whose kick takes the tangential force
+/// implicitly. A step from t to t + h (x, v, w the particles' state, a the last step's mean
+/// acceleration):
+///   x' = x + h/2 v;  angle += h/2 w                                        (drift)
+///   F_s at x' and the predicted v + h/2 a          (evaluate_normal_forces: gravity, normal forces)
+///   (v, w) <- (v + h F_s / m, w) + M^-1 B^T J                               (kick)
+///   x = x' + h/2 v;  angle += h/2 w                                        (drift)
+/// J_c, the tangential impulse of contact c, gives its slip the exact solution of its own viscous
+/// relaxation over the step (the rest of the system's slip change held constant), capped at
+/// h mu F_n,c; the geometry and the normal force are the mid-step's. Gauss-Seidel over the contacts
+/// solves them together, from the last step's impulses extrapolated by their last change.
+/// Prescribed degrees of freedom take their exact values and count as infinite mass in the solve. Requires a system
+/// with evaluate_normal_forces() and contact_frames() (`simulation` in 2D) and an ImplicitTangentialLaw
+/// (contact::viscous_coulomb). Observers see the forces of the mid-step (smooth plus J / h).
+class verlet_implicit_friction {
+public:
+    static constexpr std::string_view name() { return "verlet-implicit-friction"; }
+    /// Order of the smooth part (position Verlet); see docs/model.md for the friction's.
+    static constexpr int order_value = 2;
+    /// Stable for any damping rate lambda: the tangential part is L-stable.
+    static constexpr double damping_stability_limit = 1e300;
+    /// Contact models whose tangential law it solves (integrate::integrator_for).
+    template <class Contact>
+    static constexpr bool accepts_contact = contact::implicit_tangential_law<typename Contact::tangential>;
+
+    friction_solve_settings& settings() noexcept { return settings_; }
+    const friction_solve_settings& settings() const noexcept { return settings_; }
+    const friction_solve_statistics& statistics() const noexcept { return stats_; }
+
+    template <class System>
+    void initialize(System& s, double t, double dt) {
+        check_system<System>();
+        settings_.validate();
+        auto& p = s.particles();
+        dt_ = dt;
+        impose(s, t, true);
+        bind_inverse_masses(s);
+        // The first mid-step velocity is predicted from the explicit force at this state (which
+        // observers see until the first step).
+        s.evaluate_forces(t);
+        acceleration_.resize(p.size());
+        angular_acceleration_.resize(p.size());
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            acceleration_[i] = p.inverse_mass[i] * p.force[i];
+            angular_acceleration_[i] = p.inverse_inertia[i] * p.torque[i];
+        }
+        warm_key_.clear();
+        warm_impulse_.clear();
+        warm_change_.clear();
+        warm_pairs_ = 0;
+    }
+
+    template <class System>
+    void step(System& s, double t, double h) {
+        auto& p = s.particles();
+        const std::size_t n = p.size();
+        if (acceleration_.size() != n || inverse_mass_x_.size() != n) initialize(s, t, h);
+        if (h != dt_) {
+            // An impulse is h times a force: the warm start follows the step.
+            for (double& j : warm_impulse_) j *= h / dt_;
+            for (double& j : warm_change_) j *= h / dt_;
+            dt_ = h;
+        }
+        const auto axes = s.periodicity();
+        start_velocity_.resize(n);
+        start_spin_.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            start_velocity_[i] = p.velocity[i];
+            start_spin_[i] = p.angular_velocity[i];
+            p.position[i] += (0.5 * h) * p.velocity[i];
+            p.angle[i] += 0.5 * h * p.angular_velocity[i];
+            if (axes.any()) axes.wrap(p.position[i]);
+            // The mid-step velocity the velocity-dependent normal force sees.
+            p.velocity[i] += (0.5 * h) * acceleration_[i];
+            p.angular_velocity[i] += 0.5 * h * angular_acceleration_[i];
+        }
+        impose(s, t + 0.5 * h, true);
+        s.evaluate_normal_forces(t + 0.5 * h);
+        for (std::size_t i = 0; i < n; ++i) {
+            p.velocity[i] = start_velocity_[i] + (h * p.inverse_mass[i]) * p.force[i];
+            p.angular_velocity[i] = start_spin_[i] + h * p.inverse_inertia[i] * p.torque[i];
+        }
+        impose(s, t + h, false);
+        solve_friction(s, h);
+        impose(s, t + h, false);
+        const double inv_h = 1.0 / h;
+        for (std::size_t i = 0; i < n; ++i) {
+            acceleration_[i] = inv_h * (p.velocity[i] - start_velocity_[i]);
+            angular_acceleration_[i] = inv_h * (p.angular_velocity[i] - start_spin_[i]);
+            p.position[i] += (0.5 * h) * p.velocity[i];
+            p.angle[i] += 0.5 * h * p.angular_velocity[i];
+            if (axes.any()) axes.wrap(p.position[i]);
+        }
+        impose(s, t + h, true);
+        s.end_step(t + h);
+    }
+
+    /// Checkpoint state: the last step's mean accelerations (the next mid-step prediction) and
+    /// the impulses that warm-start the next solve (by contact key, so they survive any neighbour
+    /// rebuild). Names are prefixed "integrator.verlet_if.".
+    template <class Writer>
+    void save_checkpoint(Writer& w) const {
+        std::vector<double> accelerations;
+        accelerations.reserve(3 * acceleration_.size());
+        for (std::size_t i = 0; i < acceleration_.size(); ++i) {
+            accelerations.push_back(acceleration_[i][0]);
+            accelerations.push_back(acceleration_[i][1]);
+            accelerations.push_back(angular_acceleration_[i]);
+        }
+        w.put("integrator.verlet_if.acceleration", accelerations);
+        w.put("integrator.verlet_if.warm_key", warm_key_);
+        w.put("integrator.verlet_if.warm_impulse", warm_impulse_);
+        w.put("integrator.verlet_if.warm_change", warm_change_);
+        w.put("integrator.verlet_if.warm_pairs", static_cast<std::uint64_t>(warm_pairs_));
+        w.put("integrator.verlet_if.dt", dt_);
+    }
+    /// `dof_count`: particles x 3 (2D).
+    template <class Reader>
+    void load_checkpoint(const Reader& r, std::size_t dof_count) {
+        const std::size_t particle_count = dof_count / 3;
+        const auto accelerations =
+            r.template get_vector<double>("integrator.verlet_if.acceleration", 3 * particle_count);
+        acceleration_.resize(particle_count);
+        angular_acceleration_.resize(particle_count);
+        for (std::size_t i = 0; i < particle_count; ++i) {
+            acceleration_[i] = {accelerations[3 * i], accelerations[3 * i + 1]};
+            angular_acceleration_[i] = accelerations[3 * i + 2];
+        }
+        warm_key_ = r.template get_vector<std::uint64_t>("integrator.verlet_if.warm_key");
+        warm_impulse_ = r.template get_vector<double>("integrator.verlet_if.warm_impulse", warm_key_.size());
+        warm_change_ = r.template get_vector<double>("integrator.verlet_if.warm_change", warm_key_.size());
+        warm_pairs_ = static_cast<std::size_t>(r.template get<std::uint64_t>("integrator.verlet_if.warm_pairs"));
+        if (warm_pairs_ > warm_key_.size()) throw invalid_parameter("checkpoint", "inconsistent warm-start impulses");
+        dt_ = r.template get<double>("integrator.verlet_if.dt");
+    }
+
+private:
+    template <class System>
+    static constexpr void check_system() {
+        using law = typename System::contact_type::tangential;
+        static_assert(contact::implicit_tangential_law<law>,
+                      "verlet_implicit_friction: the tangential law must model contact::implicit_tangential_law "
+                      "(a memoryless law with implicit_impulse, e.g. viscous_coulomb); use gear<> or odeint_rk4 "
+                      "for laws with a tangential spring");
+        static_assert(System::space_type::dim == 2, "verlet_implicit_friction: implemented for 2D spaces");
+    }
+
+    /// Inverse masses per degree of freedom, zero where the driver prescribes it.
+    template <class System>
+    void bind_inverse_masses(System& s) {
+        const auto& p = s.particles();
+        inverse_mass_x_.assign(p.inverse_mass.begin(), p.inverse_mass.end());
+        inverse_mass_y_ = inverse_mass_x_;
+        inverse_inertia_.assign(p.inverse_inertia.begin(), p.inverse_inertia.end());
+        const auto& drv = s.driver();
+        for (std::size_t k = 0; k < drv.constraint_count(); ++k) {
+            const auto c = drv.constraint(k);
+            if (c.dof == 0) inverse_mass_x_[c.particle] = 0.0;
+            else if (c.dof == 1) inverse_mass_y_[c.particle] = 0.0;
+            else inverse_inertia_[c.particle] = 0.0;
+        }
+    }
+
+    /// The prescribed degrees of freedom at time t: velocities, and positions when `positions`.
+    template <class System>
+    static void impose(System& s, double t, bool positions) {
+        drive::impose(s.driver(), s.particles(), t,
+                      positions ? drive::imposed::coordinates_and_rates : drive::imposed::rates);
+    }
+
+    /// One particle as the solve sees it (one cache line): velocity and spin, and the inverse
+    /// masses of its three degrees of freedom (zero where prescribed). A wall is a body at rest
+    /// with zero inverse masses.
+    struct alignas(64) solve_body {
+        double vx, vy, w;
+        double inverse_mass_x, inverse_mass_y, inverse_inertia;
+    };
+    /// One contact of the step, as the sweeps read it.
+    template <class Relaxation>
+    struct solve_contact {
+        std::uint32_t i, j;  ///< j = the wall body for a wall
+        double tx, ty, arm_i, arm_j;
+        double slip_mass;  ///< k: slip change per unit impulse
+        double impulse;
+        Relaxation relaxation;
+    };
+    /// What the sweeps' skip test reads (compact: a sweep that skips most contacts stays in cache).
+    struct contact_bodies {
+        std::uint32_t i, j;
+    };
+
+    template <class System>
+    void solve_friction(System& s, double h) {
+        using law = typename System::contact_type::tangential;
+        using record = solve_contact<typename law::relaxation>;
+        auto& p = s.particles();
+        const auto frames = s.contact_frames();
+        const std::size_t n = p.size(), m = frames.size(), pairs = s.pair_frame_count();
+        keys_.resize(m);
+        impulse_.resize(m);
+        change_.resize(m);
+        bodies_.resize(n + 1);
+        solve_body* b = bodies_.data();
+        for (std::size_t i = 0; i < n; ++i)
+            b[i] = {p.velocity[i][0],   p.velocity[i][1],   p.angular_velocity[i],
+                    inverse_mass_x_[i], inverse_mass_y_[i], inverse_inertia_[i]};
+        b[n] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+        const auto wall = static_cast<std::uint32_t>(n);
+        auto& records = buffer<record>();
+        records.resize(m);
+        record* r = records.data();
+        const double* v0 = start_velocity_.empty() ? nullptr : start_velocity_[0].data();
+        const double* w0 = start_spin_.data();
+        exponent_.resize(m);
+        double* exponent = exponent_.data();
+        start_slip_.resize(m);
+        bodies_of_.resize(m);
+        contact_bodies* pair_of = bodies_of_.data();
+        // Per contact: its geometry, slip change per unit impulse and slip at the step's start; the
+        // warm impulse, the last step's extrapolated by its last change (matched by key: both lists
+        // are sorted by key within pairs and within walls), applied at once.
+        std::size_t warm = 0, warm_end = warm_pairs_;
+        for (std::size_t c = 0; c < m; ++c) {
+            const auto& f = frames[c];
+            if (c == pairs) warm = warm_pairs_, warm_end = warm_key_.size();
+            const std::uint64_t key = f.key;
+            keys_[c] = key;
+            while (warm < warm_end && warm_key_[warm] < key) ++warm;
+            const bool known = warm < warm_end && warm_key_[warm] == key;
+            const double last = known ? warm_impulse_[warm] : 0.0;
+            const double J = known ? last + warm_change_[warm] : 0.0;
+            change_[c] = last;  // for now: the last impulse, made the change at the end
+            const std::uint32_t i = f.i, j = c < pairs ? f.j : wall;
+            solve_body &bi = b[i], &bj = b[j];
+            const double tx = f.tangent_x, ty = f.tangent_y, ai = f.arm_i, aj = f.arm_j;
+            const double k = tx * tx * (bi.inverse_mass_x + bj.inverse_mass_x) +
+                             ty * ty * (bi.inverse_mass_y + bj.inverse_mass_y) + ai * ai * bi.inverse_inertia +
+                             aj * aj * bj.inverse_inertia;
+            double s0 = v0[2 * i] * tx + v0[2 * i + 1] * ty + w0[i] * ai;
+            if (j != wall) s0 += -(v0[2 * j] * tx + v0[2 * j + 1] * ty) + w0[j] * aj;
+            r[c] = {i, j, tx, ty, ai, aj, k, J, {}};
+            start_slip_[c] = s0;
+            pair_of[c] = {i, j};
+            exponent[c] = h * law::relaxation_rate(f.tangential, k);
+            if (J != 0.0) apply(b, r[c], J);
+        }
+        for (std::size_t c = 0; c < m; ++c) exponent[c] = exp_of_negative(exponent[c]);  // a loop that vectorises
+        for (std::size_t c = 0; c < m; ++c)
+            r[c].relaxation = law::relax(frames[c].tangential, frames[c].normal_force, r[c].slip_mass, h, exponent[c],
+                                         start_slip_[c]);
+        // Gauss-Seidel sweeps in contact order. The first visits every contact; later ones skip a
+        // contact whose two bodies no update has changed by more than the tolerance since its own
+        // last update (it still satisfies its equation to within it).
+        moved_at_.assign(n + 1, 0);
+        updated_at_.assign(m, 0);
+        std::uint32_t* moved_at = moved_at_.data();
+        std::uint32_t* updated_at = updated_at_.data();
+        const double tolerance = settings_.slip_tolerance;
+        std::uint32_t clock = 0;  // one tick an update: the sweeps allowed keep it below 2^32
+        const auto sweeps_allowed = static_cast<unsigned>(
+            std::min<std::uint64_t>(settings_.max_sweeps, 0xffffffffu / std::max<std::uint64_t>(m, 1)));
+        unsigned sweep = 0;
+        bool converged = m == 0;
+        while (!converged && sweep < sweeps_allowed) {
+            ++sweep;
+            double largest = 0.0;
+            for (std::size_t position = 0; position < m; ++position) {
+                const std::size_t c = sweep_order(position, m);
+                if (sweep > 1 && moved_at[pair_of[c].i] <= updated_at[c] && moved_at[pair_of[c].j] <= updated_at[c])
+                    continue;
+                updated_at[c] = ++clock;
+                record& q = r[c];
+                const solve_body &bi = b[q.i], &bj = b[q.j];
+                const double slip = (bi.vx - bj.vx) * q.tx + (bi.vy - bj.vy) * q.ty + bi.w * q.arm_i + bj.w * q.arm_j;
+                const double fresh = law::implicit_impulse(q.relaxation, slip - q.slip_mass * q.impulse);
+                const double d = fresh - q.impulse;
+                q.impulse = fresh;
+                apply(b, q, d);  // also when d = 0: a branch here costs more than the six adds
+                const double moved = std::abs(d) * q.slip_mass;
+                largest = std::max(largest, moved);
+                if (moved > tolerance) {
+                    moved_at[q.i] = clock;
+                    if (q.j != wall) moved_at[q.j] = clock;  // a wall never moves
+                }
+            }
+            converged = largest <= tolerance;
+        }
+        const std::uint64_t updates = clock;
+        ++stats_.steps;
+        stats_.sweeps += sweep;
+        stats_.contacts += m;
+        stats_.updates += updates;
+        stats_.last_sweeps = sweep;
+        stats_.most_sweeps = std::max(stats_.most_sweeps, sweep);
+        if (!converged) ++stats_.unconverged_steps;
+
+        for (std::size_t i = 0; i < n; ++i) {
+            p.velocity[i] = {b[i].vx, b[i].vy};
+            p.angular_velocity[i] = b[i].w;
+        }
+        // The tangential forces J / h join the smooth ones for observers.
+        double* force = p.force[0].data();
+        double* torque = p.torque.data();
+        const double inv_h = 1.0 / h;
+        for (std::size_t c = 0; c < m; ++c) {
+            const record& q = r[c];
+            const double F = q.impulse * inv_h;
+            impulse_[c] = q.impulse;
+            change_[c] = q.impulse - change_[c];
+            force[2 * q.i] += F * q.tx;
+            force[2 * q.i + 1] += F * q.ty;
+            torque[q.i] += F * q.arm_i;
+            if (q.j != wall) {
+                force[2 * q.j] -= F * q.tx;
+                force[2 * q.j + 1] -= F * q.ty;
+                torque[q.j] += F * q.arm_j;
+            }
+        }
+        warm_key_.swap(keys_);
+        warm_impulse_.swap(impulse_);
+        warm_change_.swap(change_);
+        warm_pairs_ = pairs;
+    }
+
+    /// The contact a sweep visits at `position`: four interleaved runs of the contact list
+    /// (0, q, 2q, 3q, 1, q + 1, ...; q = m / 4, the rest at the end). Neighbouring contacts share a
+    /// body (the list is sorted by the first body), so in list order each update waits for the last
+    /// one's; four runs far apart rarely share one, and the core overlaps their updates.
+    static std::size_t sweep_order(std::size_t position, std::size_t m) noexcept {
+        const std::size_t quarter = m / 4;
+        if (position >= 4 * quarter) return position;
+        return (position & 3) * quarter + (position >> 2);
+    }
+
+    /// An impulse d along contact q's tangent: +d on i, -d on j.
+    template <class Record>
+    [[gnu::always_inline]] static void apply(solve_body* b, const Record& q, double d) {
+        solve_body &bi = b[q.i], &bj = b[q.j];
+        bi.vx += d * q.tx * bi.inverse_mass_x;
+        bi.vy += d * q.ty * bi.inverse_mass_y;
+        bi.w += d * q.arm_i * bi.inverse_inertia;
+        bj.vx -= d * q.tx * bj.inverse_mass_x;
+        bj.vy -= d * q.ty * bj.inverse_mass_y;
+        bj.w += d * q.arm_j * bj.inverse_inertia;
+    }
+
+    friction_solve_settings settings_{};
+    friction_solve_statistics stats_{};
+    double dt_ = 0.0;
+    std::vector<Eigen::Vector2d> acceleration_, start_velocity_;
+    std::vector<double> angular_acceleration_, start_spin_;
+    std::vector<double> inverse_mass_x_, inverse_mass_y_, inverse_inertia_;
+    std::vector<std::uint64_t> keys_, warm_key_;
+    std::vector<double> impulse_, warm_impulse_, change_, warm_change_, exponent_, start_slip_;
+    std::vector<contact_bodies> bodies_of_;
+    std::vector<std::uint32_t> moved_at_,
+        updated_at_;  ///< the sweeps' clock: last change of a body, last update of a contact
+    std::vector<solve_body> bodies_;
+    std::any law_buffer_;  ///< std::vector<solve_contact<Law::relaxation>>, per contact of the step
+
+    /// The per-contact buffer of the law's type (kept between steps: no allocation per step).
+    template <class T>
+    std::vector<T>& buffer() {
+        if (auto* held = std::any_cast<std::vector<T>>(&law_buffer_)) return *held;
+        return law_buffer_.emplace<std::vector<T>>();
+    }
+    std::size_t warm_pairs_ = 0;
+};
+
+}  // namespace talus::integrate
+// ---- end talus/integrate/verlet_implicit_friction.hpp ----
+
+// ---- begin talus/io/archive.hpp ----
+// A small binary container for checkpoints: named records of raw numbers, a kind and a version
+// chosen by the application, and a checksum. Values are stored as their exact bytes, so a state
+// written and read back is bit-identical; the file is written atomically.
+//
+// Layout (little endian):
+//   "TALUSARC" | u32 container version | u32 length, kind | u32 application version |
+//   records: u32 length, name | u8 type | u64 count | count values |
+//   "END." | u64 record count | u64 FNV-1a 64 of every byte before it
+//
+// The reader checks the magic, container version, kind, application version, record structure
+// and checksum, and names the file and the problem in a talus::invalid_parameter when anything is
+// off (foreign, truncated, corrupt, or a checkpoint of another program or version).
+
+// ---- begin talus/io/atomic_file.hpp ----
+// Crash-safe output: every file talus writes appears complete or not at all.
+//
+// The bytes go to a temporary file in the target's directory (same file system, so the final
+// rename is atomic), which is flushed to disk (fsync) and then renamed over the target; the
+// directory is fsynced too so the rename itself survives a power cut. Until the rename the target
+// keeps its old contents; a failed or abandoned write removes the temporary file.
+
+#include <atomic>
+#include <cerrno>
+#include <filesystem>
+#include <memory>
+#include <ostream>
+#include <streambuf>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace talus::io {
+
+namespace detail {
+
+/// "<path>: <reason>[: <strerror(errno)>]" as std::runtime_error.
+inline std::runtime_error io_error(const std::filesystem::path& path, const std::string& reason, int error_number = 0) {
+    std::string message = path.string() + ": " + reason;
+    if (error_number != 0) message += ": " + std::string(std::strerror(error_number));
+    return std::runtime_error(message);
+}
+
+/// Writes through a POSIX file descriptor (std::filebuf cannot fsync). Remembers the first errno.
+class fd_streambuf : public std::streambuf {
+public:
+    explicit fd_streambuf(int fd) : fd_(fd) { setp(buffer_, buffer_ + sizeof buffer_); }
+    fd_streambuf(const fd_streambuf&) = delete;
+    fd_streambuf& operator=(const fd_streambuf&) = delete;
+
+    int error() const noexcept { return error_; }
+
+protected:
+    int_type overflow(int_type ch) override {
+        if (!flush_buffer()) return traits_type::eof();
+        if (!traits_type::eq_int_type(ch, traits_type::eof())) {
+            *pptr() = traits_type::to_char_type(ch);
+            pbump(1);
+        }
+        return traits_type::not_eof(ch);
+    }
+    std::streamsize xsputn(const char* s, std::streamsize n) override {
+        if (n >= static_cast<std::streamsize>(sizeof buffer_)) {  // large blocks bypass the buffer
+            if (!flush_buffer() || !write_all(s, static_cast<std::size_t>(n))) return 0;
+            return n;
+        }
+        return std::streambuf::xsputn(s, n);
+    }
+    int sync() override { return flush_buffer() ? 0 : -1; }
+
+private:
+    bool flush_buffer() {
+        const std::size_t n = static_cast<std::size_t>(pptr() - pbase());
+        const bool ok = write_all(pbase(), n);
+        setp(buffer_, buffer_ + sizeof buffer_);
+        return ok;
+    }
+    bool write_all(const char* data, std::size_t n) {
+        if (error_ != 0) return false;
+        while (n > 0) {
+            const ssize_t written = ::write(fd_, data, n);
+            if (written < 0) {
+                if (errno == EINTR) continue;
+                error_ = errno;
+                return false;
+            }
+            data += written;
+            n -= static_cast<std::size_t>(written);
+        }
+        return true;
+    }
+
+    int fd_;
+    int error_ = 0;
+    char buffer_[1 << 16];
+};
+
+/// A fresh, unique name next to `target`: ".<name>.tmp-<pid>-<counter>".
+inline std::filesystem::path temporary_sibling(const std::filesystem::path& target, unsigned attempt) {
+    static std::atomic<unsigned long> counter{0};
+    const auto n = counter.fetch_add(1, std::memory_order_relaxed);
+    std::string name = ".";  // built by appends: "const char* + string&&" trips a GCC 12 -Wrestrict false positive
+    name += target.filename().string();
+    name += ".tmp-";
+    name += std::to_string(::getpid());
+    name += '-';
+    name += std::to_string(n);
+    if (attempt) {
+        name += '-';
+        name += std::to_string(attempt);
+    }
+    return target.parent_path() / name;
+}
+
+/// Flushes a directory entry change (the rename) to disk. Failure here is not fatal: some file
+/// systems refuse fsync on directories, and the data itself is already safe.
+inline void sync_directory(const std::filesystem::path& directory) {
+    const std::string dir = directory.empty() ? std::string(".") : directory.string();
+    const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd >= 0) {
+        (void)::fsync(fd);
+        ::close(fd);
+    }
+}
+
+}  // namespace detail
+
+/// An output stream to `path` that replaces the file only on `commit()`.
+/// Destroying it uncommitted (or calling `discard()`) removes the temporary file and leaves the
+/// target as it was. Use it to stream large or long-running outputs (dumps, time series).
+///
+/// Long runs that checkpoint use the resumable form: the bytes go to the fixed name
+/// "<path>.partial", `durable_size()` (flush + fsync) gives the length to store in a checkpoint,
+/// and after a crash `resume(path, size)` reopens the partial file cut back to that length, so the
+/// resumed run's output is byte-identical to an uninterrupted one. A resumable file that is
+/// abandoned (destroyed uncommitted) keeps its partial file for that purpose.
+class atomic_output_file {
+public:
+    explicit atomic_output_file(std::filesystem::path path) : path_(std::move(path)) {
+        check_target();
+        for (unsigned attempt = 0; attempt < 100; ++attempt) {
+            temporary_ = detail::temporary_sibling(path_, attempt);
+            fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+            if (fd_ >= 0 || errno != EEXIST) break;
+        }
+        if (fd_ < 0) fail_open(errno);
+        attach();
+    }
+
+    /// A resumable output: writes "<path>.partial" (replacing any old one), renamed at commit().
+    static atomic_output_file resumable(std::filesystem::path path) {
+        atomic_output_file f(std::move(path), resumable_tag{});
+        f.fd_ = ::open(f.temporary_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+        if (f.fd_ < 0) f.fail_open(errno);
+        f.attach();
+        return f;
+    }
+
+    /// Reopens the resumable output of an interrupted run, cut back to `size` bytes (a value from
+    /// durable_size()). Throws std::runtime_error when the partial file is missing or shorter.
+    static atomic_output_file resume(std::filesystem::path path, std::uint64_t size) {
+        atomic_output_file f(std::move(path), resumable_tag{});
+        f.fd_ = ::open(f.temporary_.c_str(), O_WRONLY | O_CLOEXEC);
+        if (f.fd_ < 0) {
+            const int e = errno;
+            f.temporary_.clear();  // not ours to remove
+            throw detail::io_error(f.path_, "cannot resume: cannot open '" + f.partial_path().string() + "'", e);
+        }
+        struct stat info {};
+        if (::fstat(f.fd_, &info) != 0 || static_cast<std::uint64_t>(info.st_size) < size) {
+            ::close(std::exchange(f.fd_, -1));
+            f.temporary_.clear();
+            throw detail::io_error(f.path_, "cannot resume: '" + f.partial_path().string() + "' is shorter (" +
+                                                std::to_string(info.st_size) + " bytes) than the checkpoint says (" +
+                                                std::to_string(size) + ")");
+        }
+        if (::ftruncate(f.fd_, static_cast<off_t>(size)) != 0 || ::lseek(f.fd_, 0, SEEK_END) < 0)
+            f.fail("cannot resume", errno);
+        f.attach();
+        return f;
+    }
+
+    atomic_output_file(atomic_output_file&& other) noexcept
+        : path_(std::move(other.path_)),
+          temporary_(std::exchange(other.temporary_, {})),
+          fd_(std::exchange(other.fd_, -1)),
+          resumable_(other.resumable_),
+          buffer_(std::move(other.buffer_)),
+          stream_(std::move(other.stream_)) {}
+    /// Finishes with the current output as the destructor would, then takes over `other`'s.
+    atomic_output_file& operator=(atomic_output_file&& other) noexcept {
+        if (this != &other) {
+            release();
+            path_ = std::move(other.path_);
+            temporary_ = std::exchange(other.temporary_, {});
+            fd_ = std::exchange(other.fd_, -1);
+            resumable_ = other.resumable_;
+            buffer_ = std::move(other.buffer_);
+            stream_ = std::move(other.stream_);
+        }
+        return *this;
+    }
+    atomic_output_file(const atomic_output_file&) = delete;
+    atomic_output_file& operator=(const atomic_output_file&) = delete;
+    ~atomic_output_file() { release(); }
+
+    const std::filesystem::path& path() const noexcept { return path_; }
+    /// Where the bytes are until commit() (for diagnostics).
+    const std::filesystem::path& temporary_path() const noexcept { return temporary_; }
+    /// The fixed temporary name of a resumable output.
+    std::filesystem::path partial_path() const { return std::filesystem::path(path_.string() + ".partial"); }
+    bool is_open() const noexcept { return fd_ >= 0; }
+
+    std::ostream& stream() {
+        if (!is_open()) throw detail::io_error(path_, "output file already committed or discarded");
+        return *stream_;
+    }
+
+    /// Pushes buffered bytes to the temporary file (not to disk). Throws on a write error.
+    void flush() {
+        stream().flush();
+        check_stream("write failed");
+    }
+
+    /// Flushes and fsyncs; returns the number of bytes now safely on disk (for a checkpoint).
+    std::uint64_t durable_size() {
+        flush();
+        if (::fsync(fd_) != 0) fail("fsync failed", errno);
+        const off_t end = ::lseek(fd_, 0, SEEK_CUR);
+        if (end < 0) fail("cannot tell the file size", errno);
+        return static_cast<std::uint64_t>(end);
+    }
+
+    /// Flushes, fsyncs and renames the temporary file over the target. Throws std::runtime_error
+    /// ("<path>: <reason>") on any failure, after removing the temporary file.
+    void commit() {
+        if (!is_open()) throw detail::io_error(path_, "output file already committed or discarded");
+        stream_->flush();
+        check_stream("write failed");
+        if (::fsync(fd_) != 0) fail("fsync failed", errno);
+        const int fd = std::exchange(fd_, -1);
+        if (::close(fd) != 0) fail("close failed", errno);
+        if (std::rename(temporary_.c_str(), path_.c_str()) != 0)
+            fail("cannot rename the temporary file over it", errno);
+        temporary_.clear();
+        detail::sync_directory(path_.parent_path());
+    }
+
+    /// Abandons the output: removes the temporary file (also a resumable one); the target is
+    /// untouched. Never throws.
+    void discard() noexcept {
+        close_quietly();
+        if (!temporary_.empty()) {
+            ::unlink(temporary_.c_str());
+            temporary_.clear();
+        }
+    }
+
+private:
+    struct resumable_tag {};
+    atomic_output_file(std::filesystem::path path, resumable_tag) : path_(std::move(path)), resumable_(true) {
+        check_target();
+        temporary_ = partial_path();
+    }
+    void release() noexcept {
+        if (resumable_) {
+            close_quietly();  // keep the partial file for resume()
+            temporary_.clear();
+        } else {
+            discard();
+        }
+    }
+    void check_target() const {
+        if (path_.empty()) throw detail::io_error(path_, "empty output path");
+        if (path_.filename().empty()) throw detail::io_error(path_, "output path names a directory, not a file");
+    }
+    void attach() {
+        buffer_ = std::make_unique<detail::fd_streambuf>(fd_);
+        stream_ = std::make_unique<std::ostream>(buffer_.get());
+    }
+    void close_quietly() noexcept {
+        if (fd_ >= 0) {
+            if (stream_) stream_->flush();
+            ::close(fd_);
+            fd_ = -1;
+        }
+    }
+    [[noreturn]] void fail_open(int error_number) {
+        temporary_.clear();
+        throw detail::io_error(path_,
+                               "cannot create a temporary file in '" +
+                                   (path_.parent_path().empty() ? std::string(".") : path_.parent_path().string()) +
+                                   "'",
+                               error_number);
+    }
+    void check_stream(const char* reason) {
+        if (buffer_->error() != 0) fail(reason, buffer_->error());
+        if (!*stream_) fail(reason, 0);
+    }
+    [[noreturn]] void fail(const std::string& reason, int error_number) {
+        discard();
+        throw detail::io_error(path_, reason, error_number);
+    }
+
+    std::filesystem::path path_;
+    std::filesystem::path temporary_;
+    int fd_ = -1;
+    bool resumable_ = false;
+    std::unique_ptr<detail::fd_streambuf> buffer_;
+    std::unique_ptr<std::ostream> stream_;
+};
+
+/// Removes temporary files that writers of `target` left behind when they were killed (names
+/// ".<name>.tmp-<pid>-..." whose process no longer exists on this machine). Returns how many.
+/// Resumable ".partial" files are kept: resume() needs them.
+inline std::size_t remove_stale_temporaries(const std::filesystem::path& target) {
+    const std::string prefix = "." + target.filename().string() + ".tmp-";
+    const std::filesystem::path directory =
+        target.parent_path().empty() ? std::filesystem::path(".") : target.parent_path();
+    std::size_t removed = 0;
+    std::error_code error;
+    for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
+        const std::string name = entry.path().filename().string();
+        if (name.compare(0, prefix.size(), prefix) != 0) continue;
+        const std::size_t dash = name.find('-', prefix.size());
+        long pid = 0;
+        try {
+            pid = std::stol(name.substr(prefix.size(), dash - prefix.size()));
+        } catch (const std::exception&) {
+            continue;
+        }
+        if (pid <= 0 || (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)) {
+            std::error_code ignored;
+            removed += std::filesystem::remove(entry.path(), ignored) ? 1 : 0;
+        }
+    }
+    return removed;
+}
+
+/// remove_stale_temporaries for every writer's temporaries in `directory` (".<any>.tmp-<pid>-...").
+inline std::size_t remove_stale_temporaries_in(const std::filesystem::path& directory) {
+    std::size_t removed = 0;
+    std::error_code error;
+    std::vector<std::filesystem::path> targets;
+    for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
+        const std::string name = entry.path().filename().string();
+        const std::size_t mark = name.find(".tmp-");
+        if (name.size() > 1 && name[0] == '.' && mark != std::string::npos && mark > 1)
+            targets.push_back(directory / name.substr(1, mark - 1));
+    }
+    for (const auto& target : targets) removed += remove_stale_temporaries(target);
+    return removed;
+}
+
+/// Writes `path` atomically: `write(std::ostream&)` fills a temporary file in the same directory,
+/// which is fsynced and renamed over `path`. On any failure the target is untouched and no
+/// temporary file is left: I/O failures throw std::runtime_error("<path>: <reason>"); an
+/// exception thrown by `write` itself propagates unchanged.
+template <class Writer>
+void write_atomically(const std::filesystem::path& path, Writer&& write) {
+    atomic_output_file file(path);
+    std::forward<Writer>(write)(file.stream());
+    file.commit();
+}
+
+/// Writes `contents` to `path` atomically (see write_atomically).
+inline void write_file_atomically(const std::filesystem::path& path, const std::string& contents) {
+    write_atomically(
+        path, [&](std::ostream& out) { out.write(contents.data(), static_cast<std::streamsize>(contents.size())); });
+}
+
+}  // namespace talus::io
+// ---- end talus/io/atomic_file.hpp ----
+
+#include <fstream>
+#include <iterator>
+#include <map>
+
+namespace talus::io {
+
+namespace detail {
+
+static_assert(std::endian::native == std::endian::little, "talus::io archives assume a little-endian machine");
+
+inline constexpr std::string_view archive_magic = "TALUSARC";
+inline constexpr std::string_view archive_end = "END.";
+inline constexpr std::uint32_t archive_container_version = 1;
+
+/// Type codes of the record values.
+template <class T>
+constexpr std::uint8_t archive_type_code() {
+    if constexpr (std::is_same_v<T, double>) return 1;
+    else if constexpr (std::is_same_v<T, std::int64_t>) return 2;
+    else if constexpr (std::is_same_v<T, std::uint64_t>) return 3;
+    else if constexpr (std::is_same_v<T, std::uint32_t>) return 4;
+    else if constexpr (std::is_same_v<T, std::uint16_t>) return 5;
+    else if constexpr (std::is_same_v<T, std::uint8_t>) return 6;
+    else if constexpr (std::is_same_v<T, std::int32_t>) return 7;
+    else static_assert(sizeof(T) == 0, "talus::io::archive stores double, int32/64, uint8/16/32/64 only");
+}
+
+inline std::size_t archive_type_size(std::uint8_t code) {
+    switch (code) {
+        case 1:
+        case 2:
+        case 3:
+            return 8;
+        case 4:
+        case 7:
+            return 4;
+        case 5:
+            return 2;
+        case 6:
+            return 1;
+        default:
+            return 0;
+    }
+}
+
+inline const char* archive_type_name(std::uint8_t code) {
+    switch (code) {
+        case 1:
+            return "double";
+        case 2:
+            return "int64";
+        case 3:
+            return "uint64";
+        case 4:
+            return "uint32";
+        case 5:
+            return "uint16";
+        case 6:
+            return "uint8";
+        case 7:
+            return "int32";
+        default:
+            return "unknown";
+    }
+}
+
+inline std::uint64_t archive_checksum(std::string_view bytes) {
+    return fnv1a64(bytes);
+}
+
+}  // namespace detail
+
+/// Collects records in memory, then writes them atomically with write(path).
+class archive_writer {
+public:
+    archive_writer(std::string kind, std::uint32_t version) : kind_(std::move(kind)), version_(version) {
+        append(detail::archive_magic.data(), detail::archive_magic.size());
+        put_raw(detail::archive_container_version);
+        put_string(kind_);
+        put_raw(version_);
+    }
+
+    /// Stores `values` under `name` (names must be unique).
+    template <class T>
+    void put(const std::string& name, std::span<const T> values) {
+        if (!names_.emplace(name, true).second)
+            throw invalid_parameter("archive record '" + name + "'", "stored twice");
+        put_string(name);
+        put_raw(detail::archive_type_code<T>());
+        put_raw(static_cast<std::uint64_t>(values.size()));
+        if (!values.empty()) append(values.data(), values.size() * sizeof(T));
+        ++records_;
+    }
+    template <class T>
+    void put(const std::string& name, const std::vector<T>& values) {
+        put(name, std::span<const T>(values));
+    }
+    /// One value.
+    template <class T>
+        requires std::is_arithmetic_v<T>
+    void put(const std::string& name, T value) {
+        put(name, std::span<const T>(&value, 1));
+    }
+    void put(const std::string& name, const std::string& text) {
+        put(name, std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+    }
+    /// Fixed-size Eigen vectors (positions, velocities): stored as their doubles, flat.
+    template <int Dim>
+    void put(const std::string& name, const std::vector<Eigen::Matrix<double, Dim, 1>>& vectors) {
+        std::vector<double> flat;
+        flat.reserve(vectors.size() * Dim);
+        for (const auto& v : vectors) flat.insert(flat.end(), v.data(), v.data() + Dim);
+        put(name, std::span<const double>(flat));
+    }
+
+    /// The complete file contents (header, records, footer with checksum).
+    std::string bytes() const {
+        std::string out = buffer_;
+        out.append(detail::archive_end.data(), detail::archive_end.size());
+        const std::uint64_t count = records_;
+        out.append(reinterpret_cast<const char*>(&count), sizeof count);
+        const std::uint64_t checksum = detail::archive_checksum(out);
+        out.append(reinterpret_cast<const char*>(&checksum), sizeof checksum);
+        return out;
+    }
+
+    /// Writes the archive atomically (temporary file, fsync, rename).
+    void write(const std::filesystem::path& path) const { write_file_atomically(path, bytes()); }
+
+private:
+    void append(const void* data, std::size_t n) { buffer_.append(static_cast<const char*>(data), n); }
+    template <class T>
+    void put_raw(T v) {
+        append(&v, sizeof v);
+    }
+    void put_string(const std::string& s) {
+        put_raw(static_cast<std::uint32_t>(s.size()));
+        append(s.data(), s.size());
+    }
+
+    std::string kind_;
+    std::uint32_t version_;
+    std::string buffer_;
+    std::uint64_t records_ = 0;
+    std::map<std::string, bool> names_;
+};
+
+/// Reads and verifies an archive; records are then fetched by name and type.
+class archive_reader {
+public:
+    /// Reads `path`, requiring kind == `kind` and version == `version`.
+    archive_reader(const std::filesystem::path& path, const std::string& kind, std::uint32_t version) : path_(path) {
+        std::ifstream in(path, std::ios::binary);
+        if (!in) fail("cannot open the file for reading");
+        bytes_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+        if (in.bad()) fail("read error");
+        if (bytes_.size() < detail::archive_magic.size() ||
+            std::string_view(bytes_).substr(0, detail::archive_magic.size()) != detail::archive_magic) {
+            fail(bytes_.empty() ? "empty file, not a " + kind : "not a " + kind + " (unknown file format)");
+        }
+        // Footer and checksum first: a truncated or corrupt file is reported as such.
+        constexpr std::size_t footer = 4 + 8 + 8;
+        if (bytes_.size() < detail::archive_magic.size() + footer ||
+            std::string_view(bytes_).substr(bytes_.size() - footer, 4) != detail::archive_end) {
+            fail("truncated (no end marker)");
+        }
+        std::uint64_t stored_checksum, record_count;
+        std::memcpy(&record_count, bytes_.data() + bytes_.size() - 16, 8);
+        std::memcpy(&stored_checksum, bytes_.data() + bytes_.size() - 8, 8);
+        if (detail::archive_checksum(std::string_view(bytes_).substr(0, bytes_.size() - 8)) != stored_checksum) {
+            fail("checksum mismatch: the file is corrupted");
+        }
+        position_ = detail::archive_magic.size();
+        const auto container = raw<std::uint32_t>();
+        if (container != detail::archive_container_version) {
+            fail("archive container version " + std::to_string(container) + ", this talus reads version " +
+                 std::to_string(detail::archive_container_version));
+        }
+        kind_ = string();
+        version_ = raw<std::uint32_t>();
+        if (kind_ != kind) fail("is a '" + kind_ + "', expected a '" + kind + "'");
+        if (version_ != version) {
+            fail(kind + " format version " + std::to_string(version_) + ", this program reads version " +
+                 std::to_string(version));
+        }
+        const std::size_t end = bytes_.size() - footer;
+        for (std::uint64_t r = 0; r < record_count; ++r) {
+            const std::string name = string();
+            const auto type = raw<std::uint8_t>();
+            const auto count = raw<std::uint64_t>();
+            const std::size_t size = detail::archive_type_size(type);
+            if (position_ > end) fail("malformed: record '" + name + "' overlaps the end marker");
+            if (size == 0) fail("record '" + name + "' has an unknown type code " + std::to_string(type));
+            if (count > (end - position_) / size) fail("record '" + name + "' runs past the end of the file");
+            records_[name] = record{type, static_cast<std::size_t>(count), position_};
+            position_ += static_cast<std::size_t>(count) * size;
+        }
+        if (position_ != end) fail("malformed: " + std::to_string(end - position_) + " stray bytes after the records");
+    }
+
+    const std::string& kind() const noexcept { return kind_; }
+    std::uint32_t version() const noexcept { return version_; }
+    bool contains(const std::string& name) const { return records_.count(name) != 0; }
+
+    /// All values of record `name`; throws talus::invalid_parameter when missing or of another type.
+    template <class T>
+    std::vector<T> get_vector(const std::string& name) const {
+        const record& r = find<T>(name);
+        std::vector<T> values(r.count);
+        if (r.count) std::memcpy(values.data(), bytes_.data() + r.offset, r.count * sizeof(T));
+        return values;
+    }
+    /// Record `name` of exactly `expected` values (a size check for per-particle arrays).
+    template <class T>
+    std::vector<T> get_vector(const std::string& name, std::size_t expected) const {
+        auto values = get_vector<T>(name);
+        if (values.size() != expected) {
+            fail_record(name, "has " + std::to_string(values.size()) + " values, expected " + std::to_string(expected));
+        }
+        return values;
+    }
+    /// A single value.
+    template <class T>
+    T get(const std::string& name) const {
+        return get_vector<T>(name, 1)[0];
+    }
+    std::string get_string(const std::string& name) const {
+        const auto chars = get_vector<std::uint8_t>(name);
+        return std::string(chars.begin(), chars.end());
+    }
+    /// Fixed-size Eigen vectors stored with archive_writer::put; `expected` vectors.
+    template <int Dim>
+    std::vector<Eigen::Matrix<double, Dim, 1>> get_vectors(const std::string& name, std::size_t expected) const {
+        const auto flat = get_vector<double>(name, expected * Dim);
+        std::vector<Eigen::Matrix<double, Dim, 1>> vectors(expected);
+        for (std::size_t i = 0; i < expected; ++i)
+            std::memcpy(vectors[i].data(), flat.data() + i * Dim, Dim * sizeof(double));
+        return vectors;
+    }
+
+private:
+    struct record {
+        std::uint8_t type;
+        std::size_t count;
+        std::size_t offset;
+    };
+
+    template <class T>
+    const record& find(const std::string& name) const {
+        const auto it = records_.find(name);
+        if (it == records_.end()) fail_record(name, "is missing");
+        if (it->second.type != detail::archive_type_code<T>()) {
+            fail_record(name, std::string("holds ") + detail::archive_type_name(it->second.type) + ", expected " +
+                                  detail::archive_type_name(detail::archive_type_code<T>()));
+        }
+        return it->second;
+    }
+    template <class T>
+    T raw() {
+        if (bytes_.size() - position_ < sizeof(T)) fail("truncated");
+        T v;
+        std::memcpy(&v, bytes_.data() + position_, sizeof v);
+        position_ += sizeof v;
+        return v;
+    }
+    std::string string() {
+        const auto n = raw<std::uint32_t>();
+        if (bytes_.size() - position_ < n) fail("truncated");
+        std::string s = bytes_.substr(position_, n);
+        position_ += n;
+        return s;
+    }
+    [[noreturn]] void fail(const std::string& problem) const { throw invalid_parameter(path_.string(), problem); }
+    [[noreturn]] void fail_record(const std::string& name, const std::string& problem) const {
+        throw invalid_parameter(path_.string(), "record '" + name + "' " + problem);
+    }
+
+    std::filesystem::path path_;
+    std::string bytes_;
+    std::size_t position_ = 0;
+    std::string kind_;
+    std::uint32_t version_ = 0;
+    std::map<std::string, record> records_;
+};
+
+/// Stores every array of a particle set under "<prefix>.<array>" (exact bytes).
+template <class Space>
+void put_particles(archive_writer& w, const std::string& prefix, const particle_set<Space>& p) {
+    w.put(prefix + ".count", static_cast<std::uint64_t>(p.size()));
+    w.put(prefix + ".position", p.position);
+    w.put(prefix + ".velocity", p.velocity);
+    w.put(prefix + ".angle", p.angle);
+    w.put(prefix + ".angular_velocity", p.angular_velocity);
+    w.put(prefix + ".force", p.force);
+    w.put(prefix + ".torque", p.torque);
+    w.put(prefix + ".radius", p.radius);
+    w.put(prefix + ".mass", p.mass);
+    w.put(prefix + ".inverse_mass", p.inverse_mass);
+    w.put(prefix + ".inverse_inertia", p.inverse_inertia);
+    w.put(prefix + ".material", p.material);
+    w.put(prefix + ".id", p.id);
+}
+
+/// The particle set stored by put_particles under `prefix`, bit for bit.
+template <class Space>
+particle_set<Space> get_particles(const archive_reader& r, const std::string& prefix) {
+    using angular = typename Space::angular;
+    const auto n = static_cast<std::size_t>(r.get<std::uint64_t>(prefix + ".count"));
+    const auto angular_array = [&](const std::string& name) {
+        if constexpr (std::is_same_v<angular, double>) {
+            return r.get_vector<double>(name, n);
+        } else {
+            return r.get_vectors<3>(name, n);
+        }
+    };
+    particle_set<Space> p;
+    p.position = r.get_vectors<Space::dim>(prefix + ".position", n);
+    p.velocity = r.get_vectors<Space::dim>(prefix + ".velocity", n);
+    p.angle = angular_array(prefix + ".angle");
+    p.angular_velocity = angular_array(prefix + ".angular_velocity");
+    p.force = r.get_vectors<Space::dim>(prefix + ".force", n);
+    p.torque = angular_array(prefix + ".torque");
+    p.radius = r.get_vector<double>(prefix + ".radius", n);
+    p.mass = r.get_vector<double>(prefix + ".mass", n);
+    p.inverse_mass = r.get_vector<double>(prefix + ".inverse_mass", n);
+    p.inverse_inertia = r.get_vector<double>(prefix + ".inverse_inertia", n);
+    p.material = r.get_vector<std::uint16_t>(prefix + ".material", n);
+    p.id = r.get_vector<std::uint32_t>(prefix + ".id", n);
+    return p;
+}
+
+}  // namespace talus::io
+// ---- end talus/io/archive.hpp ----
+
+// ---- begin talus/io/checkpoint.hpp ----
+// Checkpoints of a simulation<>: the complete state, so that a run loaded from one continues
+// bit-identically to the run that wrote it (tests/io/test_checkpoint.cpp proves it).
+//
+// Stored (in an io::archive: format version, checksum, atomic write):
+//   the particles (every array, exact bytes); time, step count, dt, start time and the time the
+//   contact history was committed; committed pair history keyed by particle pair (i, j) and wall
+//   history keyed by (particle, wall), so it survives any neighbour rebuild; the integrator's own
+//   state (Gear: its block of scaled derivatives); the driver's state (prescribed_velocity: the
+//   reference coordinate and the profile); and the caller's named extra records (random-number
+//   state, output offsets, run parameters).
+// Checked on load, refused with one line naming the file when they differ: the simulation type
+// (contact model, integrator, boundary, driver, dimension), materials, pair parameters, boundary
+// geometry and gravity. The file itself is refused when it is foreign, truncated or corrupt.
+//
+// Why resuming is bit-identical although the resumed run rebuilds its neighbour list at other
+// moments: contacts are kept sorted by (i, j), candidates that do not touch contribute nothing,
+// so every particle sums the same touching pairs in the same order whatever the list's build time.
+
+namespace talus::io {
+
+inline constexpr std::string_view checkpoint_kind = "talus simulation checkpoint";
+inline constexpr std::uint32_t checkpoint_version = 1;
+
+/// Named records the caller stores beside the simulation (exact bytes, typed like archive records:
+/// double, int32/64, uint8/16/32/64, strings).
+class checkpoint_extra {
+public:
+    template <class T>
+    void put(const std::string& name, const std::vector<T>& values) {
+        check_name(name);
+        entries_[name] = {detail::archive_type_code<T>(),
+                          std::string(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T))};
+    }
+    template <class T>
+        requires std::is_arithmetic_v<T>
+    void put(const std::string& name, T value) {
+        put(name, std::vector<T>{value});
+    }
+    void put(const std::string& name, const std::string& text) {
+        put(name, std::vector<std::uint8_t>(text.begin(), text.end()));
+    }
+
+    bool contains(const std::string& name) const { return entries_.count(name) != 0; }
+    std::vector<std::string> names() const {
+        std::vector<std::string> out;
+        for (const auto& [name, entry] : entries_) out.push_back(name);
+        return out;
+    }
+    template <class T>
+    std::vector<T> get_vector(const std::string& name) const {
+        const entry& e = find(name, detail::archive_type_code<T>());
+        std::vector<T> values(e.bytes.size() / sizeof(T));
+        if (!values.empty()) std::memcpy(values.data(), e.bytes.data(), e.bytes.size());
+        return values;
+    }
+    template <class T>
+    T get(const std::string& name) const {
+        const auto values = get_vector<T>(name);
+        if (values.size() != 1)
+            throw invalid_parameter("checkpoint record '" + name + "'",
+                                    "holds " + std::to_string(values.size()) + " values, expected 1");
+        return values[0];
+    }
+    std::string get_string(const std::string& name) const {
+        const auto chars = get_vector<std::uint8_t>(name);
+        return std::string(chars.begin(), chars.end());
+    }
+
+    /// Stores every entry as "extra.<name>" plus an index (for the archive writer).
+    void write_to(archive_writer& w) const {
+        std::string index;
+        std::vector<std::uint8_t> types;
+        for (const auto& [name, e] : entries_) {
+            index += name;
+            index += '\n';
+            types.push_back(e.type);
+            dispatch(e.type, [&]<class T>(T*) {
+                std::vector<T> values(e.bytes.size() / sizeof(T));
+                if (!values.empty()) std::memcpy(values.data(), e.bytes.data(), e.bytes.size());
+                w.put("extra." + name, std::span<const T>(values));
+            });
+        }
+        w.put("extra.index", index);
+        w.put("extra.types", types);
+    }
+    /// The entries stored by write_to.
+    static checkpoint_extra read_from(const archive_reader& r) {
+        checkpoint_extra out;
+        const std::string index = r.get_string("extra.index");
+        const auto types = r.get_vector<std::uint8_t>("extra.types");
+        std::size_t begin = 0, k = 0;
+        for (std::size_t end; (end = index.find('\n', begin)) != std::string::npos; begin = end + 1, ++k) {
+            const std::string name = index.substr(begin, end - begin);
+            if (k >= types.size()) throw invalid_parameter("checkpoint record 'extra.types'", "shorter than the index");
+            out.dispatch(types[k], [&]<class T>(T*) { out.put(name, r.get_vector<T>("extra." + name)); });
+        }
+        if (k != types.size()) throw invalid_parameter("checkpoint record 'extra.types'", "longer than the index");
+        return out;
+    }
+
+private:
+    struct entry {
+        std::uint8_t type;
+        std::string bytes;
+    };
+    static void check_name(const std::string& name) {
+        if (name.empty() || name.find('\n') != std::string::npos)
+            throw invalid_parameter("checkpoint record name", "must be non-empty and without newlines");
+    }
+    const entry& find(const std::string& name, std::uint8_t type) const {
+        const auto it = entries_.find(name);
+        if (it == entries_.end()) throw invalid_parameter("checkpoint record '" + name + "'", "is missing");
+        if (it->second.type != type)
+            throw invalid_parameter("checkpoint record '" + name + "'",
+                                    std::string("holds ") + detail::archive_type_name(it->second.type) + ", expected " +
+                                        detail::archive_type_name(type));
+        return it->second;
+    }
+    template <class F>
+    static void dispatch(std::uint8_t type, F&& f) {
+        switch (type) {
+            case 1:
+                f(static_cast<double*>(nullptr));
+                break;
+            case 2:
+                f(static_cast<std::int64_t*>(nullptr));
+                break;
+            case 3:
+                f(static_cast<std::uint64_t*>(nullptr));
+                break;
+            case 4:
+                f(static_cast<std::uint32_t*>(nullptr));
+                break;
+            case 5:
+                f(static_cast<std::uint16_t*>(nullptr));
+                break;
+            case 6:
+                f(static_cast<std::uint8_t*>(nullptr));
+                break;
+            case 7:
+                f(static_cast<std::int32_t*>(nullptr));
+                break;
+            default:
+                throw invalid_parameter("checkpoint extra record", "unknown type code " + std::to_string(type));
+        }
+    }
+    std::map<std::string, entry> entries_;
+};
+
+namespace detail {
+
+/// The compiler's spelling of a type (GCC and Clang), to refuse a checkpoint of another model.
+template <class T>
+std::string type_name() {
+    const std::string_view f = __PRETTY_FUNCTION__;
+    const auto begin = f.find("T = ") + 4;
+    auto end = f.find_first_of(";]", begin);
+    return std::string(f.substr(begin, end - begin));
+}
+
+/// Values made of doubles (contact history, drive profiles, pair parameters: plain structs of
+/// doubles and fixed-size Eigen vectors) as flat doubles, byte for byte.
+template <class T>
+void append_doubles(std::vector<double>& out, const T& value) {
+    static_assert(std::is_standard_layout_v<T> && sizeof(T) % sizeof(double) == 0,
+                  "checkpoint: this value must be a plain struct of doubles");
+    const std::size_t at = out.size();
+    out.resize(at + sizeof(T) / sizeof(double));
+    std::memcpy(out.data() + at, static_cast<const void*>(&value), sizeof(T));
+}
+template <class T>
+T doubles_to(const double* data) {
+    T value{};
+    std::memcpy(static_cast<void*>(&value), data, sizeof(T));
+    return value;
+}
+template <class T>
+constexpr std::size_t double_count() {
+    return sizeof(T) / sizeof(double);
+}
+
+}  // namespace detail
+
+/// An integrator whose state between steps goes into a checkpoint: it carries
+/// `i.save_checkpoint(writer)` and `i.load_checkpoint(reader, dof_count)` (called after
+/// simulation::initialize, which primes it; `load_checkpoint` then overwrites its state).
+/// Models: gear<>, odeint_rk4, verlet_implicit_friction; not odeint_velocity_verlet, which keeps
+/// its last acceleration inside Boost's stepper.
+template <class Integrator>
+concept checkpointable_integrator =
+    requires(const Integrator& ci, Integrator& i, archive_writer& w, const archive_reader& r, std::size_t dof_count) {
+        ci.save_checkpoint(w);
+        i.load_checkpoint(r, dof_count);
+    };
+
+/// How a driver's state goes into a checkpoint (specialize for your own driver).
+/// `none` has none; `fixed` re-binds to the saved positions, which hold its values exactly.
+template <class Driver>
+struct checkpoint_driver {
+    static constexpr bool supported = std::is_same_v<Driver, drive::none> || std::is_same_v<Driver, drive::fixed>;
+    static void save(archive_writer&, const Driver&) {}
+    static void load(const archive_reader&, Driver&) {}
+};
+
+/// prescribed_velocity: which degree of freedom, the reference coordinate and the profile.
+template <class Profile>
+struct checkpoint_driver<drive::prescribed_velocity<Profile>> {
+    static constexpr bool supported = true;
+    using driver = drive::prescribed_velocity<Profile>;
+    static void save(archive_writer& w, const driver& d) {
+        const auto c = d.constraint(0);
+        w.put("driver.particle", static_cast<std::uint64_t>(c.particle));
+        w.put("driver.dof", static_cast<std::int32_t>(c.dof));
+        w.put("driver.reference", d.reference());
+        std::vector<double> profile;
+        detail::append_doubles(profile, d.profile());
+        w.put("driver.profile", profile);
+    }
+    static void load(const archive_reader& r, driver& d) {
+        const auto c = d.constraint(0);
+        if (r.get<std::uint64_t>("driver.particle") != c.particle || r.get<std::int32_t>("driver.dof") != c.dof)
+            throw invalid_parameter("driver", "the checkpoint drives another particle or degree of freedom");
+        d.profile() =
+            detail::doubles_to<Profile>(r.get_vector<double>("driver.profile", detail::double_count<Profile>()).data());
+        d.set_reference(r.get<double>("driver.reference"));
+    }
+};
+
+/// A simulation that save_checkpoint and load_checkpoint accept: its integrator is a
+/// checkpointable_integrator and its driver has checkpoint support (io::checkpoint_driver).
+template <class Simulation>
+concept checkpointable_simulation = checkpointable_integrator<typename Simulation::integrator_type> &&
+                                    checkpoint_driver<typename Simulation::driver_type>::supported;
+
+namespace detail {
+
+/// The configuration a checkpoint must match: types, materials, pair parameters, walls, gravity.
+template <class Sim>
+struct checkpoint_configuration {
+    std::string type;
+    std::vector<double> materials;  ///< E, nu, rho per material
+    std::vector<double> interactions;
+    std::vector<double> boundary;
+    std::vector<double> gravity;
+
+    static checkpoint_configuration of(const Sim& sim) {
+        checkpoint_configuration c;
+        c.type = "dim " + std::to_string(Sim::space_type::dim) + "; contact " +
+                 type_name<typename Sim::contact_type>() + "; integrator " +
+                 type_name<typename Sim::integrator_type>() + "; boundary " + type_name<typename Sim::boundary_type>() +
+                 "; driver " + type_name<typename Sim::driver_type>();
+        for (const auto& m : sim.materials())
+            c.materials.insert(c.materials.end(), {m.young_modulus, m.poisson_ratio, m.density});
+        const auto& table = sim.interactions();
+        for (std::size_t a = 0; a < table.size(); ++a)
+            for (std::size_t b = a; b < table.size(); ++b) append_doubles(c.interactions, table(a, b));
+        const auto& box = sim.boundary();
+        if constexpr (requires {
+                          box.lower(0);
+                          box.upper(0);
+                          box.face_of(0, 0);
+                      }) {
+            for (int a = 0; a < 3; ++a) {
+                c.boundary.insert(c.boundary.end(), {box.lower(a), box.upper(a)});
+                for (int side = 0; side < 2; ++side) c.boundary.push_back(box.face_of(a, side) == boundary::face::wall);
+                c.boundary.push_back(box.periodicity().periodic[a]);
+            }
+        }
+        c.boundary.push_back(box.wall_material());
+        c.gravity.assign(sim.gravity().data(), sim.gravity().data() + Sim::space_type::dim);
+        return c;
+    }
+    void save(archive_writer& w) const {
+        w.put("config.type", type);
+        w.put("config.materials", materials);
+        w.put("config.interactions", interactions);
+        w.put("config.boundary", boundary);
+        w.put("config.gravity", gravity);
+    }
+    /// Throws invalid_parameter(file, what differs) when the stored configuration is not this one.
+    void require_same(const archive_reader& r, const std::filesystem::path& path) const {
+        const auto refuse = [&](const std::string& what) {
+            throw invalid_parameter(path.string(), "checkpoint of a different " + what);
+        };
+        const std::string stored = r.get_string("config.type");
+        if (stored != type) refuse("simulation type (saved: " + stored + "; this program: " + type + ")");
+        const auto bits_equal = [](const std::vector<double>& a, const std::vector<double>& b) {
+            return a.size() == b.size() &&
+                   (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+        };
+        if (!bits_equal(r.get_vector<double>("config.materials"), materials))
+            refuse("set of materials (E, nu, density)");
+        if (!bits_equal(r.get_vector<double>("config.interactions"), interactions)) refuse("set of contact parameters");
+        if (!bits_equal(r.get_vector<double>("config.boundary"), boundary)) refuse("container geometry");
+        if (!bits_equal(r.get_vector<double>("config.gravity"), gravity)) refuse("gravity");
+    }
+};
+
+}  // namespace detail
+
+/// Writes the complete state of `sim` (initialized, between steps) and `extra` to `path`
+/// atomically (temporary file, fsync, rename). Throws std::runtime_error("<path>: ...") on I/O
+/// failure. A simulation whose integrator or driver has no checkpoint support does not compile.
+template <checkpointable_simulation Sim>
+void save_checkpoint(const Sim& sim, const std::filesystem::path& path, const checkpoint_extra& extra = {}) {
+    if (!(sim.dt() > 0.0)) throw invalid_parameter("checkpoint", "the simulation is not initialized");
+    archive_writer w(std::string(checkpoint_kind), checkpoint_version);
+    detail::checkpoint_configuration<Sim>::of(sim).save(w);
+    put_particles(w, "particles", sim.particles());
+    const auto state = sim.export_run_state();
+    w.put("run.dt", state.dt);
+    w.put("run.start_time", state.start_time);
+    w.put("run.history_time", state.history_time);
+    w.put("run.steps", state.steps);
+    w.put("run.time", sim.time());  // for readers; recomputed from start_time + steps * dt on load
+    std::vector<double> pair_history, wall_history;
+    if constexpr (Sim::has_history) {
+        for (const auto& h : state.pair_history) detail::append_doubles(pair_history, h);
+        for (const auto& h : state.wall_history) detail::append_doubles(wall_history, h);
+    }
+    w.put("history.pair_first", state.pair_first);
+    w.put("history.pair_second", state.pair_second);
+    w.put("history.pair_values", pair_history);
+    w.put("history.wall_slot", state.wall_slot);
+    w.put("history.wall_values", wall_history);
+    sim.integrator().save_checkpoint(w);
+    checkpoint_driver<typename Sim::driver_type>::save(w, sim.driver());
+    extra.write_to(w);
+    w.write(path);
+}
+
+/// The extra records of a checkpoint, without loading its state: what a program needs to know of
+/// the run before it can build the simulation to load it into. Same refusals as load_checkpoint
+/// for a foreign, truncated or corrupt file.
+inline checkpoint_extra read_checkpoint_extra(const std::filesystem::path& path) {
+    const archive_reader r(path, std::string(checkpoint_kind), checkpoint_version);
+    try {
+        return checkpoint_extra::read_from(r);
+    } catch (const invalid_parameter& e) {
+        if (e.parameter() == path.string()) throw;
+        throw invalid_parameter(path.string(), e.what());
+    }
+}
+
+/// Loads a checkpoint written by save_checkpoint into `sim`, which must be constructed with the
+/// same configuration (materials, pair parameters, boundary, gravity, driver target); the
+/// particles, time, history, integrator and driver state are replaced, and the run continues with
+/// step() as the saved one would have. Returns the extra records. A foreign, truncated, corrupt or
+/// mismatching file throws talus::invalid_parameter (one line naming the file) and leaves `sim`
+/// untouched.
+template <checkpointable_simulation Sim>
+checkpoint_extra load_checkpoint(Sim& sim, const std::filesystem::path& path) {
+    using Space = typename Sim::space_type;
+    using H = typename Sim::history_type;
+    const archive_reader r(path, std::string(checkpoint_kind), checkpoint_version);
+    const auto in_file = [&](auto&& read) {  // record-level problems name the file too
+        try {
+            return read();
+        } catch (const invalid_parameter& e) {
+            if (e.parameter() == path.string()) throw;
+            throw invalid_parameter(path.string(), e.what());
+        }
+    };
+    detail::checkpoint_configuration<Sim>::of(sim).require_same(r, path);
+    // Read everything before touching `sim`.
+    auto particles = in_file([&] { return get_particles<Space>(r, "particles"); });
+    typename Sim::run_state state;
+    checkpoint_extra extra;
+    in_file([&] {
+        state.dt = r.get<double>("run.dt");
+        state.start_time = r.get<double>("run.start_time");
+        state.history_time = r.get<double>("run.history_time");
+        state.steps = r.get<std::uint64_t>("run.steps");
+        state.pair_first = r.get_vector<std::uint32_t>("history.pair_first");
+        state.pair_second = r.get_vector<std::uint32_t>("history.pair_second", state.pair_first.size());
+        state.wall_slot = r.get_vector<std::uint64_t>("history.wall_slot");
+        if constexpr (Sim::has_history) {
+            constexpr std::size_t words = detail::double_count<H>();
+            const auto pairs = r.get_vector<double>("history.pair_values", state.pair_first.size() * words);
+            const auto walls = r.get_vector<double>("history.wall_values", state.wall_slot.size() * words);
+            for (std::size_t k = 0; k < state.pair_first.size(); ++k)
+                state.pair_history.push_back(detail::doubles_to<H>(&pairs[k * words]));
+            for (std::size_t k = 0; k < state.wall_slot.size(); ++k)
+                state.wall_history.push_back(detail::doubles_to<H>(&walls[k * words]));
+        } else if (!state.pair_first.empty() || !state.wall_slot.empty()) {
+            throw invalid_parameter("history", "contact history stored for a memoryless contact law");
+        }
+        extra = checkpoint_extra::read_from(r);
+        return 0;
+    });
+    if (!(state.dt > 0.0) || !std::isfinite(state.start_time))
+        throw invalid_parameter(path.string(), "invalid time step or start time");
+    // A scratch copy takes the state first, so a late failure leaves `sim` as it was.
+    Sim restored = sim;
+    in_file([&] {
+        restored.particles() = particles;
+        restored.initialize(state.dt, state.start_time);  // validates, binds the driver, primes the integrator
+        restored.integrator().load_checkpoint(r, particles.size() * Space::dof);
+        checkpoint_driver<typename Sim::driver_type>::load(r, restored.driver());
+        restored.particles() = std::move(particles);  // initialize() imposed the driver and evaluated forces
+        restored.import_run_state(state);
+        return 0;
+    });
+    sim = std::move(restored);
+    return extra;
+}
+
+}  // namespace talus::io
+// ---- end talus/io/checkpoint.hpp ----
+
+// ---- begin talus/io/csv.hpp ----
+// Time series as CSV: a header row, then one row of numbers per sample, each number the shortest
+// text that parses back to the same double. The file appears (atomically) only at finish(); until
+// then the rows stream into a temporary file next to it.
+
+// ---- begin talus/io/number_format.hpp ----
+// Exact, locale-independent text for numbers in output files.
+
+#include <system_error>
+
+namespace talus::io {
+
+using talus::format_number;
+
+/// Appends format_number(value) to `out` without a temporary string.
+inline void write_number(std::ostream& out, double value) {
+    char buffer[32];
+    const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+    out.write(buffer, result.ptr - buffer);
+}
+
+inline void write_number(std::ostream& out, std::int64_t value) {
+    char buffer[24];
+    const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+    out.write(buffer, result.ptr - buffer);
+}
+
+/// Parses all of `text` as a double (locale-independent, correctly rounded). False on any junk.
+inline bool parse_number(std::string_view text, double& value) {
+    if (!text.empty() && text.front() == '+') text.remove_prefix(1);  // from_chars refuses '+'
+    const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
+    return result.ec == std::errc() && result.ptr == text.data() + text.size() && !text.empty();
+}
+
+/// Parses all of `text` as an integer. False on junk or overflow.
+template <class Integer>
+inline bool parse_integer(std::string_view text, Integer& value) {
+    if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+    const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
+    return result.ec == std::errc() && result.ptr == text.data() + text.size() && !text.empty();
+}
+
+}  // namespace talus::io
+// ---- end talus/io/number_format.hpp ----
+
+#include <initializer_list>
+
+namespace talus::io {
+
+/// Streams a CSV time series to `path`. Rows must have exactly one value per column.
+/// Destroyed without finish(), the partial output is removed (or, for a resumable writer, kept for
+/// resume()) and `path` is untouched.
+class csv_writer {
+public:
+    csv_writer(const std::filesystem::path& path, std::vector<std::string> columns)
+        : csv_writer(atomic_output_file(path), std::move(columns), true, 0) {}
+
+    /// A writer whose rows go to "<path>.partial" and which can continue after a crash: store
+    /// durable_size() and rows() in the checkpoint, then call resume().
+    static csv_writer resumable(const std::filesystem::path& path, std::vector<std::string> columns) {
+        return csv_writer(atomic_output_file::resumable(path), std::move(columns), true, 0);
+    }
+    /// Continues a resumable writer's partial file, cut back to `size` bytes holding `rows` rows.
+    static csv_writer resume(const std::filesystem::path& path, std::vector<std::string> columns, std::uint64_t size,
+                             std::size_t rows) {
+        return csv_writer(atomic_output_file::resume(path, size), std::move(columns), false, rows);
+    }
+
+    const std::vector<std::string>& columns() const noexcept { return columns_; }
+    std::size_t rows() const noexcept { return rows_; }
+    const std::filesystem::path& path() const noexcept { return file_.path(); }
+
+    /// Appends one row. Throws talus::invalid_parameter when the count does not match the header.
+    void row(std::span<const double> values) {
+        if (values.size() != columns_.size()) {
+            throw invalid_parameter(
+                file_.path().string() + ": row",
+                "has " + std::to_string(values.size()) + " values for " + std::to_string(columns_.size()) + " columns");
+        }
+        std::ostream& out = file_.stream();
+        for (std::size_t c = 0; c < values.size(); ++c) {
+            if (c) out << ',';
+            write_number(out, values[c]);
+        }
+        out << '\n';
+        ++rows_;
+    }
+    void row(std::initializer_list<double> values) { row(std::span<const double>(values.begin(), values.size())); }
+
+    /// Pushes buffered rows to the temporary file, so that a crash loses at most the rows since.
+    void flush() { file_.flush(); }
+    /// Bytes safely on disk after flush + fsync (store with rows() in a checkpoint).
+    std::uint64_t durable_size() { return file_.durable_size(); }
+    /// Flushes, fsyncs and renames the series into place. Throws std::runtime_error on failure.
+    void finish() { file_.commit(); }
+    bool finished() const noexcept { return !file_.is_open(); }
+
+private:
+    csv_writer(atomic_output_file file, std::vector<std::string> columns, bool write_header, std::size_t rows)
+        : file_(std::move(file)), columns_(std::move(columns)), rows_(rows) {
+        if (columns_.empty()) throw invalid_parameter(file_.path().string() + ": columns", "needs at least one column");
+        for (const auto& c : columns_) {
+            if (c.empty() || c.find_first_of(",\"\n\r") != std::string::npos) {
+                throw invalid_parameter(file_.path().string() + ": column '" + c + "'",
+                                        "a column name must be non-empty, without commas, quotes or newlines");
+            }
+        }
+        if (write_header) {
+            std::ostream& out = file_.stream();
+            for (std::size_t c = 0; c < columns_.size(); ++c) out << (c ? "," : "") << columns_[c];
+            out << '\n';
+        }
+    }
+
+    atomic_output_file file_;
+    std::vector<std::string> columns_;
+    std::size_t rows_ = 0;
+};
+
+/// Writes a whole table at once, atomically.
+inline void write_csv(const std::filesystem::path& path, const std::vector<std::string>& columns,
+                      const std::vector<std::vector<double>>& rows) {
+    csv_writer w(path, columns);
+    for (const auto& r : rows) w.row(std::span<const double>(r));
+    w.finish();
+}
+
+/// A CSV table read back (for tests and post-processing): header and numeric rows.
+struct csv_table {
+    std::vector<std::string> columns;
+    std::vector<std::vector<double>> rows;
+
+    /// Index of a column by name; throws talus::invalid_parameter when absent.
+    std::size_t column(const std::string& name) const {
+        for (std::size_t c = 0; c < columns.size(); ++c) {
+            if (columns[c] == name) return c;
+        }
+        throw invalid_parameter("column '" + name + "'", "not in the CSV header");
+    }
+};
+
+/// Reads a numeric CSV with a header row. Throws talus::invalid_parameter naming file and line
+/// for a missing header, a wrong number of fields, or a field that is not a number.
+inline csv_table read_csv(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw invalid_parameter(path.string(), "cannot open the CSV file for reading");
+    csv_table table;
+    std::string line;
+    std::size_t line_number = 0;
+    const auto split = [](const std::string& s) {
+        std::vector<std::string> fields;
+        std::size_t start = 0;
+        while (true) {
+            const std::size_t comma = s.find(',', start);
+            fields.push_back(s.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+            if (comma == std::string::npos) break;
+            start = comma + 1;
+        }
+        return fields;
+    };
+    while (std::getline(in, line)) {
+        ++line_number;
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        const std::string where = path.string() + ":" + std::to_string(line_number);
+        if (line_number == 1) {
+            table.columns = split(line);
+            if (line.empty()) throw invalid_parameter(where, "empty header row");
+            continue;
+        }
+        if (line.empty()) continue;
+        auto fields = split(line);
+        if (fields.size() != table.columns.size()) {
+            throw invalid_parameter(where, "has " + std::to_string(fields.size()) + " fields, the header " +
+                                               std::to_string(table.columns.size()));
+        }
+        std::vector<double> values(fields.size());
+        for (std::size_t c = 0; c < fields.size(); ++c) {
+            if (!parse_number(fields[c], values[c])) {
+                throw invalid_parameter(where, "field '" + table.columns[c] + "' is not a number: '" + fields[c] + "'");
+            }
+        }
+        table.rows.push_back(std::move(values));
+    }
+    if (line_number == 0) throw invalid_parameter(path.string(), "empty file, no CSV header");
+    return table;
+}
+
+}  // namespace talus::io
+// ---- end talus/io/csv.hpp ----
+
+// ---- begin talus/io/lammps_data.hpp ----
+// LAMMPS data files (atom_style sphere): how a settled bed is saved, reloaded, and handed to LAMMPS.
+// The layout and the mass convention: lammps_data_format.hpp; reading: lammps_data_read.hpp; here
+// writing, and the conversions to and from particles.
+
+// ---- begin talus/io/lammps_data_format.hpp ----
+// LAMMPS data files (atom_style sphere): how a settled bed is saved, reloaded, and handed to LAMMPS.
+//
+// Layout written (read by LAMMPS `read_data` with `atom_style sphere`):
+//
+//     <title>
+//     # talus lammps_data 1: atom_style sphere, units si
+//     <N> atoms
+//     <T> atom types
+//     <xlo> <xhi> xlo xhi
+//     <ylo> <yhi> ylo yhi
+//     <zlo> <zhi> zlo zhi
+//     Atoms # sphere
+//     <id> <type> <diameter> <density> <x> <y> <z> 0 0 0
+//     Velocities
+//     <id> <vx> <vy> <vz> <wx> <wy> <wz>
+//     # talus end: fnv1a64 <16 hex digits> over all bytes above this line
+//
+// Numbers are the shortest text that parses back to the same double, so a write/read round trip
+// is bit-identical. The two "# talus" comment lines (ignored by LAMMPS) mark the file as ours: when
+// the first is present the reader insists on the second and its checksum, which catches truncation
+// and corruption anywhere in the file. Files without them (e.g. from LAMMPS `write_data`) are read
+// with the structural checks alone.
+//
+// Mass convention. LAMMPS (checked with Debian's lmp 20220106, units si, dimension 2, atom_style
+// sphere) sets mass = density * 4/3 pi r^3 from a data file, also in 2D: a 2D simulation does not
+// switch to the disc area. talus's body::sphere uses the same m = 4/3 pi r^3 rho and I = 2/5 m r^2,
+// so the density column is a real density and LAMMPS computes the same masses.
+//
+// Reading: lammps_data_read.hpp; writing and the conversions to and from particles: lammps_data.hpp.
+
+#include <limits>
+
+namespace talus::io {
+
+/// One atom of a LAMMPS atom_style sphere data file (SI units). `id` >= 1, `type` in 1..atom_types.
+struct lammps_atom {
+    std::uint32_t id;
+    int type;
+    double diameter;
+    double density;
+    Eigen::Vector3d position;
+    Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+    Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();
+    std::array<int, 3> image{};  ///< LAMMPS image flags (periodic wraps); 0 for talus beds
+    std::size_t line = 0;        ///< its line in the file read (for messages); 0 when not read
+};
+
+/// A LAMMPS data file: title line, orthogonal box [lower, upper), atom types, atoms.
+struct lammps_data {
+    std::string title;
+    std::array<double, 3> lower{}, upper{};
+    int atom_types = 2;
+    std::vector<lammps_atom> atoms;
+};
+
+/// The talus convention for types in beds: 1 = bed disc, 2 = intruder.
+inline constexpr int lammps_type_bed = 1;
+inline constexpr int lammps_type_intruder = 2;
+
+namespace detail {
+
+inline constexpr std::string_view lammps_data_marker = "# talus lammps_data 1";
+inline constexpr std::string_view lammps_data_footer = "# talus end: fnv1a64 ";
+inline constexpr std::string_view lammps_data_footer_tail = " over all bytes above this line";
+
+/// Sphere volume exactly as body_model{body::sphere}.mass evaluates it (same operation order), so
+/// that density * volume reproduces a mass bit for bit.
+inline double sphere_mass(double radius, double density) {
+    return body_model{}.mass(radius, density);
+}
+
+/// A density d for which sphere_mass(radius, d) == mass exactly when one exists near mass/V
+/// (always, for a mass that was computed as sphere_mass(radius, rho)); else the nearest.
+inline double density_for_mass(double radius, double mass) {
+    const double estimate = mass / sphere_mass(radius, 1.0);
+    double best = estimate;
+    double best_error = std::abs(sphere_mass(radius, estimate) - mass);
+    double up = estimate, down = estimate;
+    for (int step = 0; step < 64 && best_error != 0.0; ++step) {
+        up = std::nextafter(up, std::numeric_limits<double>::infinity());
+        down = std::nextafter(down, 0.0);
+        for (double candidate : {up, down}) {
+            const double error = std::abs(sphere_mass(radius, candidate) - mass);
+            if (error < best_error) {
+                best = candidate;
+                best_error = error;
+            }
+        }
+    }
+    return best;
+}
+
+inline void check_box(const lammps_data& d, const std::string& where) {
+    for (int c = 0; c < 3; ++c) {
+        if (!std::isfinite(d.lower[c]) || !std::isfinite(d.upper[c]) || !(d.lower[c] < d.upper[c])) {
+            throw invalid_parameter(where, std::string("box bounds ") + "xyz"[c] + "lo < " + "xyz"[c] +
+                                               "hi must be finite and increasing, got " + format_number(d.lower[c]) +
+                                               " " + format_number(d.upper[c]));
+        }
+    }
+}
+
+inline bool inside_box(const lammps_data& d, const Eigen::Vector3d& x) {
+    for (int c = 0; c < 3; ++c) {
+        if (!(x[c] >= d.lower[c] && x[c] <= d.upper[c])) return false;
+    }
+    return true;
+}
+
+}  // namespace detail
+
+}  // namespace talus::io
+// ---- end talus/io/lammps_data_format.hpp ----
+
+// ---- begin talus/io/lammps_data_read.hpp ----
+// Reading LAMMPS data files (atom_style sphere; the layout: lammps_data_format.hpp), strictly: every
+// problem is reported with its file and line.
+
+#include <sstream>
+#include <unordered_map>
+
+namespace talus::io {
+
+namespace detail {
+
+/// Reader state: the file's lines and where we are, for messages "<file>:<line>: <problem>".
+class line_reader {
+public:
+    line_reader(std::filesystem::path path, std::string text) : path_(std::move(path)), text_(std::move(text)) {}
+
+    /// Next line without its newline; false at the end of the file.
+    bool next(std::string_view& line) {
+        if (position_ >= text_.size()) return false;
+        const std::size_t end = text_.find('\n', position_);
+        const std::size_t stop = end == std::string::npos ? text_.size() : end;
+        line_start_ = position_;
+        line = std::string_view(text_).substr(position_, stop - position_);
+        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+        position_ = end == std::string::npos ? text_.size() : end + 1;
+        ++line_number_;
+        return true;
+    }
+    /// Next line that is not blank once its comment is stripped; its content (comment removed,
+    /// trimmed) goes to `content`, the raw line to `raw`.
+    bool next_content(std::string_view& content, std::string_view& raw) {
+        while (next(raw)) {
+            content = trim(strip_comment(raw));
+            if (!content.empty()) return true;
+        }
+        return false;
+    }
+    /// Puts the last line back (one line of look-ahead).
+    void unread() {
+        position_ = line_start_;
+        --line_number_;
+    }
+    std::size_t line_number() const noexcept { return line_number_; }
+    std::size_t offset() const noexcept { return position_; }
+    const std::string& text() const noexcept { return text_; }
+
+    [[noreturn]] void fail(const std::string& problem) const {
+        throw invalid_parameter(path_.string() + ":" + std::to_string(line_number_), problem);
+    }
+    [[noreturn]] void fail_file(const std::string& problem) const { throw invalid_parameter(path_.string(), problem); }
+    [[noreturn]] void fail_at(std::size_t line, const std::string& problem) const {
+        throw invalid_parameter(path_.string() + ":" + std::to_string(line), problem);
+    }
+
+    static std::string_view strip_comment(std::string_view line) {
+        const std::size_t hash = line.find('#');
+        return hash == std::string_view::npos ? line : line.substr(0, hash);
+    }
+    static std::string_view trim(std::string_view s) {
+        const auto is_space = [](char c) {
+            return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
+        };
+        while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
+        while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
+        return s;
+    }
+    static std::vector<std::string_view> split(std::string_view s) {
+        std::vector<std::string_view> words;
+        std::size_t i = 0;
+        while (i < s.size()) {
+            while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
+            const std::size_t start = i;
+            while (i < s.size() && s[i] != ' ' && s[i] != '\t') ++i;
+            if (i > start) words.push_back(s.substr(start, i - start));
+        }
+        return words;
+    }
+
+    double real(std::string_view word, const char* what) const {
+        double v;
+        if (!parse_number(word, v)) fail(std::string("bad ") + what + " '" + std::string(word) + "' (not a number)");
+        if (!std::isfinite(v)) fail(std::string(what) + " is not finite");
+        return v;
+    }
+    template <class Integer>
+    Integer integer(std::string_view word, const char* what) const {
+        Integer v;
+        if (!parse_integer(word, v)) fail(std::string("bad ") + what + " '" + std::string(word) + "' (not an integer)");
+        return v;
+    }
+
+private:
+    std::filesystem::path path_;
+    std::string text_;
+    std::size_t position_ = 0, line_start_ = 0, line_number_ = 0;
+};
+
+inline bool is_section_keyword(std::string_view content) {
+    const auto words = line_reader::split(content);
+    if (words.empty()) return false;
+    static constexpr std::string_view sections[] = {"Atoms",
+                                                    "Velocities",
+                                                    "Masses",
+                                                    "Ellipsoids",
+                                                    "Lines",
+                                                    "Triangles",
+                                                    "Bodies",
+                                                    "Bonds",
+                                                    "Angles",
+                                                    "Dihedrals",
+                                                    "Impropers",
+                                                    "Pair",
+                                                    "PairIJ",
+                                                    "Bond",
+                                                    "Angle",
+                                                    "Dihedral",
+                                                    "Improper",
+                                                    "BondBond",
+                                                    "BondAngle",
+                                                    "MiddleBondTorsion",
+                                                    "EndBondTorsion",
+                                                    "AngleTorsion",
+                                                    "AngleAngleTorsion",
+                                                    "BondBond13",
+                                                    "AngleAngle"};
+    return std::find(std::begin(sections), std::end(sections), words.front()) != std::end(sections);
+}
+
+}  // namespace detail
+
+/// Reads a LAMMPS atom_style sphere data file (orthogonal box; header keywords `atoms`,
+/// `atom types`, `xlo xhi`, `ylo yhi`, `zlo zhi`; sections Atoms and optional Velocities).
+/// Strict: anything corrupt, truncated, inconsistent or of another atom style throws
+/// talus::invalid_parameter whose message names the file and line ("<file>:<line>: <problem>").
+inline lammps_data read_lammps_data(const std::filesystem::path& path) {
+    std::string text;
+    {
+        std::ifstream in(path, std::ios::binary);
+        if (!in) throw invalid_parameter(path.string(), "cannot open the LAMMPS data file for reading");
+        text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+        if (in.bad()) throw invalid_parameter(path.string(), "read error");
+    }
+    if (text.empty()) throw invalid_parameter(path.string(), "empty file, not a LAMMPS data file");
+    if (text.find('\0') != std::string::npos)
+        throw invalid_parameter(path.string(), "binary data, not a LAMMPS data file");
+
+    detail::line_reader in(path, std::move(text));
+    lammps_data data;
+    std::string_view raw, content;
+    in.next(raw);
+    data.title = std::string(detail::line_reader::trim(raw));
+
+    // Our files carry a checksum of everything above the footer: verify it before parsing so that a
+    // corrupt file is reported as such rather than by whichever number happens to break.
+    bool talus_file = false;
+    if (in.next(raw)) {
+        talus_file = raw.substr(0, detail::lammps_data_marker.size()) == detail::lammps_data_marker;
+        in.unread();
+    }
+    if (talus_file) {
+        const std::string& all = in.text();
+        const std::size_t footer = all.rfind(detail::lammps_data_footer);
+        if (footer == std::string::npos || (footer > 0 && all[footer - 1] != '\n')) {
+            in.fail_file("truncated: this talus bed file lacks its final '# talus end' line");
+        }
+        const std::string_view rest =
+            detail::line_reader::trim(std::string_view(all).substr(footer + detail::lammps_data_footer.size()));
+        const std::string expected = hex16(fnv1a64(std::string_view(all).substr(0, footer)));
+        if (rest != expected + std::string(detail::lammps_data_footer_tail)) {
+            in.fail_file(
+                "checksum mismatch: the file is corrupted or was edited (for deliberate edits delete both "
+                "'# talus' comment lines)");
+        }
+    }
+
+    // Header.
+    long long atom_count = -1;
+    bool have_types = false;
+    std::array<bool, 3> have_axis{};
+    while (in.next_content(content, raw)) {
+        if (detail::is_section_keyword(content)) {
+            in.unread();
+            break;
+        }
+        const auto w = detail::line_reader::split(content);
+        if (w.size() == 2 && w[1] == "atoms") {
+            atom_count = in.integer<long long>(w[0], "atom count");
+            if (atom_count < 0 || atom_count > std::numeric_limits<std::uint32_t>::max())
+                in.fail("atom count out of range");
+        } else if (w.size() == 3 && w[1] == "atom" && w[2] == "types") {
+            data.atom_types = in.integer<int>(w[0], "atom type count");
+            if (data.atom_types < 1) in.fail("atom type count must be at least 1");
+            have_types = true;
+        } else if (w.size() == 4 && (std::string(w[2]) + ' ' + std::string(w[3]) == "xlo xhi" ||
+                                     std::string(w[2]) + ' ' + std::string(w[3]) == "ylo yhi" ||
+                                     std::string(w[2]) + ' ' + std::string(w[3]) == "zlo zhi")) {
+            const int axis = w[2][0] - 'x';
+            data.lower[axis] = in.real(w[0], "box bound");
+            data.upper[axis] = in.real(w[1], "box bound");
+            if (!(data.lower[axis] < data.upper[axis])) in.fail("box bound lo must be below hi");
+            have_axis[axis] = true;
+        } else if (w.size() == 6 && w[3] == "xy") {
+            in.fail("triclinic boxes are not supported");
+        } else if (w.size() >= 2 && w[0] == "0") {
+            // "0 bonds", "0 extra bond per atom", ...: harmless zero counts LAMMPS may write.
+        } else {
+            in.fail("unexpected header line '" + std::string(content) +
+                    "' (not a LAMMPS atom_style sphere data file?)");
+        }
+    }
+    if (atom_count < 0) in.fail_file("not a LAMMPS data file: the header has no 'N atoms' line");
+    if (!have_types) in.fail_file("the header has no 'N atom types' line");
+    for (int c = 0; c < 3; ++c) {
+        if (!have_axis[c]) in.fail_file(std::string("the header has no '") + "xyz"[c] + "lo " + "xyz"[c] + "hi' line");
+    }
+
+    // Sections.
+    bool have_atoms = false, have_velocities = false;
+    std::unordered_map<std::uint32_t, std::size_t> index_of_id;
+    const auto count_mismatch = [&](const char* section, long long lines) {
+        return "the header says " + std::to_string(atom_count) + " atoms, the " + section + " section has " +
+               std::to_string(lines) + " lines";
+    };
+    const auto read_section_lines = [&](const char* section, auto&& parse_line) {
+        for (long long k = 0; k < atom_count; ++k) {
+            if (!in.next_content(content, raw)) {
+                in.fail(std::string("truncated: the ") + section + " section ends after " + std::to_string(k) + " of " +
+                        std::to_string(atom_count) + " lines");
+            }
+            if (detail::is_section_keyword(content)) in.fail(count_mismatch(section, k));
+            parse_line(detail::line_reader::split(content));
+        }
+        // More lines than the header's count: say so, not "unsupported section" at the first extra line.
+        if (!in.next_content(content, raw)) return;
+        if (detail::is_section_keyword(content)) {
+            in.unread();
+            return;
+        }
+        const std::size_t first_extra = in.line_number();
+        long long lines = atom_count + 1;
+        while (in.next_content(content, raw) && !detail::is_section_keyword(content)) ++lines;
+        in.fail_at(first_extra, count_mismatch(section, lines));
+    };
+    while (in.next_content(content, raw)) {
+        const auto w = detail::line_reader::split(content);
+        if (w[0] == "Atoms") {
+            if (have_atoms) in.fail("second Atoms section");
+            // The style comment is optional in LAMMPS; when present it must say sphere.
+            const std::string_view comment = raw.find('#') == std::string_view::npos
+                                                 ? std::string_view()
+                                                 : detail::line_reader::trim(raw.substr(raw.find('#') + 1));
+            if (!comment.empty() && detail::line_reader::split(comment).front() != "sphere") {
+                in.fail("the Atoms section is for atom_style '" +
+                        std::string(detail::line_reader::split(comment).front()) + "', expected 'sphere'");
+            }
+            have_atoms = true;
+            data.atoms.reserve(static_cast<std::size_t>(atom_count));
+            read_section_lines("Atoms", [&](const std::vector<std::string_view>& f) {
+                if (f.size() != 7 && f.size() != 10) {
+                    in.fail(
+                        "an atom_style sphere Atoms line has 7 or 10 columns (id type diameter density x y z "
+                        "[ix iy iz]), got " +
+                        std::to_string(f.size()));
+                }
+                lammps_atom a{};
+                a.line = in.line_number();
+                a.id = in.integer<std::uint32_t>(f[0], "atom id");
+                if (a.id == 0) in.fail("atom id 0 (LAMMPS ids start at 1)");
+                a.type = in.integer<int>(f[1], "atom type");
+                if (a.type < 1 || a.type > data.atom_types) {
+                    in.fail("atom type " + std::to_string(a.type) + " outside 1.." + std::to_string(data.atom_types));
+                }
+                a.diameter = in.real(f[2], "diameter");
+                if (!(a.diameter > 0.0)) in.fail("diameter must be positive");
+                a.density = in.real(f[3], "density");
+                if (!(a.density > 0.0)) in.fail("density must be positive");
+                {  // LAMMPS derives the mass and inertia (sphere convention): they must be usable numbers
+                    const double r = 0.5 * a.diameter, m = detail::sphere_mass(r, a.density);
+                    const double inertia = body_model{}.inertia(m, r);
+                    if (!(r > 0.0 && m > 0.0 && std::isfinite(m) && inertia > 0.0 && std::isfinite(inertia) &&
+                          std::isfinite(1.0 / m) && std::isfinite(1.0 / inertia))) {
+                        in.fail("diameter " + format_number(a.diameter) + " and density " + format_number(a.density) +
+                                " give a mass " + format_number(m) + " and inertia " + format_number(inertia) +
+                                " that are not positive finite numbers");
+                    }
+                }
+                for (int c = 0; c < 3; ++c) a.position[c] = in.real(f[4 + c], "coordinate");
+                if (!detail::inside_box(data, a.position))
+                    in.fail("atom " + std::to_string(a.id) + " lies outside the box");
+                if (f.size() == 10) {
+                    for (int c = 0; c < 3; ++c) a.image[c] = in.integer<int>(f[7 + c], "image flag");
+                }
+                if (!index_of_id.emplace(a.id, data.atoms.size()).second)
+                    in.fail("duplicate atom id " + std::to_string(a.id));
+                data.atoms.push_back(a);
+            });
+        } else if (w[0] == "Velocities") {
+            if (!have_atoms) in.fail("the Velocities section comes before the Atoms section");
+            if (have_velocities) in.fail("second Velocities section");
+            have_velocities = true;
+            std::vector<bool> seen(data.atoms.size(), false);
+            read_section_lines("Velocities", [&](const std::vector<std::string_view>& f) {
+                if (f.size() != 7) {
+                    in.fail("an atom_style sphere Velocities line has 7 columns (id vx vy vz wx wy wz), got " +
+                            std::to_string(f.size()));
+                }
+                const auto id = in.integer<std::uint32_t>(f[0], "atom id");
+                const auto it = index_of_id.find(id);
+                if (it == index_of_id.end()) in.fail("velocity for unknown atom id " + std::to_string(id));
+                if (seen[it->second]) in.fail("second velocity for atom id " + std::to_string(id));
+                seen[it->second] = true;
+                auto& a = data.atoms[it->second];
+                for (int c = 0; c < 3; ++c) a.velocity[c] = in.real(f[1 + c], "velocity");
+                for (int c = 0; c < 3; ++c) a.angular_velocity[c] = in.real(f[4 + c], "angular velocity");
+            });
+        } else {
+            in.fail("unsupported section '" + std::string(w[0]) +
+                    "' (expected Atoms or Velocities of atom_style sphere)");
+        }
+    }
+    if (!have_atoms && atom_count > 0) in.fail_file("truncated: no Atoms section");
+    return data;
+}
+
+}  // namespace talus::io
+// ---- end talus/io/lammps_data_read.hpp ----
+
+namespace talus::io {
+
+namespace detail {
+
+inline void write_vector(std::ostream& out, const Eigen::Vector3d& v) {
+    for (int c = 0; c < 3; ++c) {
+        out << ' ';
+        write_number(out, v[c]);
+    }
+}
+
+}  // namespace detail
+
+/// Writes `data` to `path` atomically (temporary file, fsync, rename) in the layout of
+/// lammps_data_format.hpp, with a Velocities section and the talus checksum. Throws
+/// talus::invalid_parameter naming the file for data LAMMPS would refuse (bad box, atom outside
+/// it, duplicate id, bad type, non-positive diameter or density, non-finite values) and
+/// std::runtime_error for I/O failures.
+inline void write_lammps_data(const std::filesystem::path& path, const lammps_data& data) {
+    const std::string where = path.string();
+    detail::check_box(data, where + ": box");
+    if (data.atom_types < 1) throw invalid_parameter(where + ": atom_types", "must be at least 1");
+    if (data.title.find('\n') != std::string::npos || data.title.find('\r') != std::string::npos) {
+        throw invalid_parameter(where + ": title", "must be one line");
+    }
+    {
+        std::vector<std::uint32_t> ids;
+        ids.reserve(data.atoms.size());
+        for (const auto& a : data.atoms) {
+            const std::string atom = where + ": atom " + std::to_string(a.id);
+            if (a.id == 0) throw invalid_parameter(where + ": atom id", "LAMMPS atom ids start at 1, got 0");
+            require_integer_in_range(atom + " type", a.type, 1, static_cast<long long>(data.atom_types));
+            require_positive(atom + " diameter", a.diameter);
+            require_positive(atom + " density", a.density);
+            if (!a.position.allFinite() || !a.velocity.allFinite() || !a.angular_velocity.allFinite()) {
+                throw invalid_parameter(atom, "position, velocity and angular velocity must be finite");
+            }
+            if (!detail::inside_box(data, a.position)) {
+                throw invalid_parameter(atom + " position", "lies outside the box (LAMMPS would lose the atom)");
+            }
+            ids.push_back(a.id);
+        }
+        std::sort(ids.begin(), ids.end());
+        const auto duplicate = std::adjacent_find(ids.begin(), ids.end());
+        if (duplicate != ids.end())
+            throw invalid_parameter(where + ": atom id", "duplicate id " + std::to_string(*duplicate));
+    }
+
+    std::ostringstream body;
+    body << (data.title.empty() ? std::string("LAMMPS data file written by talus") : data.title) << '\n'
+         << detail::lammps_data_marker << ": atom_style sphere, units si\n\n"
+         << data.atoms.size() << " atoms\n"
+         << data.atom_types << " atom types\n\n";
+    const char* axis_names[] = {"xlo xhi", "ylo yhi", "zlo zhi"};
+    for (int c = 0; c < 3; ++c) {
+        write_number(body, data.lower[c]);
+        body << ' ';
+        write_number(body, data.upper[c]);
+        body << ' ' << axis_names[c] << '\n';
+    }
+    body << "\nAtoms # sphere\n\n";
+    for (const auto& a : data.atoms) {
+        body << a.id << ' ' << a.type << ' ';
+        write_number(body, a.diameter);
+        body << ' ';
+        write_number(body, a.density);
+        detail::write_vector(body, a.position);
+        body << ' ' << a.image[0] << ' ' << a.image[1] << ' ' << a.image[2] << '\n';
+    }
+    body << "\nVelocities\n\n";
+    for (const auto& a : data.atoms) {
+        body << a.id;
+        detail::write_vector(body, a.velocity);
+        detail::write_vector(body, a.angular_velocity);
+        body << '\n';
+    }
+    body << '\n';
+    const std::string text = std::move(body).str();
+    const std::string footer = std::string(detail::lammps_data_footer) + hex16(fnv1a64(text)) +
+                               std::string(detail::lammps_data_footer_tail) + '\n';
+    write_atomically(path, [&](std::ostream& out) {
+        out.write(text.data(), static_cast<std::streamsize>(text.size()));
+        out.write(footer.data(), static_cast<std::streamsize>(footer.size()));
+    });
+}
+
+/// Converts particles to a data file: atom id = particle id + 1, type = type_of_material[material]
+/// (type_of_material[m] is the LAMMPS type of material index m; talus beds use 1 = bed disc,
+/// 2 = intruder). 2D vectors get z = 0 and the angular velocity becomes (0, 0, w). The density
+/// written is the one for which LAMMPS's (and talus's) m = 4/3 pi r^3 rho gives back exactly the
+/// particle's mass; the inertia is not stored (LAMMPS and append_particles use 2/5 m r^2), nor the
+/// integrated angle.
+template <class Space>
+lammps_data to_lammps_data(const particle_set<Space>& p, std::array<double, 3> lower, std::array<double, 3> upper,
+                           const std::vector<int>& type_of_material) {
+    lammps_data data;
+    data.lower = lower;
+    data.upper = upper;
+    data.atom_types = 0;
+    for (int t : type_of_material) {
+        if (t < 1)
+            throw invalid_parameter("type_of_material", "LAMMPS atom types start at 1, got " + std::to_string(t));
+        data.atom_types = std::max(data.atom_types, t);
+    }
+    data.atom_types = std::max(data.atom_types, 1);
+    data.atoms.reserve(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p.material[i] >= type_of_material.size()) {
+            throw invalid_parameter("type_of_material", "has no LAMMPS type for material " +
+                                                            std::to_string(p.material[i]) + " of particle " +
+                                                            std::to_string(i));
+        }
+        if (p.id[i] == std::numeric_limits<std::uint32_t>::max()) {
+            throw invalid_parameter("particle id", "too large for a LAMMPS atom id");
+        }
+        lammps_atom a{};
+        a.id = p.id[i] + 1;
+        a.type = type_of_material[p.material[i]];
+        a.diameter = 2.0 * p.radius[i];
+        a.density = detail::density_for_mass(p.radius[i], p.mass[i]);
+        if constexpr (Space::dim == 2) {
+            a.position = Eigen::Vector3d(p.position[i].x(), p.position[i].y(), 0.0);
+            a.velocity = Eigen::Vector3d(p.velocity[i].x(), p.velocity[i].y(), 0.0);
+            a.angular_velocity = Eigen::Vector3d(0.0, 0.0, p.angular_velocity[i]);
+        } else {
+            a.position = p.position[i];
+            a.velocity = p.velocity[i];
+            a.angular_velocity = p.angular_velocity[i];
+        }
+        data.atoms.push_back(a);
+    }
+    return data;
+}
+
+/// Appends the atoms of `data` to `p` in order of atom id: particle id = atom id - 1, material =
+/// material_of_type[type - 1] (material_of_type[0] is the material of type 1), radius = diameter/2,
+/// mass = 4/3 pi r^3 density, inertia = 2/5 m r^2 (body::sphere), velocity and angular velocity
+/// from the Velocities section (in 2D: x, y and the z spin; a nonzero z, vz, wx or wy is refused).
+template <class Space>
+void append_particles(const lammps_data& data, particle_set<Space>& p,
+                      const std::vector<std::uint16_t>& material_of_type) {
+    std::vector<const lammps_atom*> atoms;
+    atoms.reserve(data.atoms.size());
+    for (const auto& a : data.atoms) atoms.push_back(&a);
+    std::sort(atoms.begin(), atoms.end(), [](const lammps_atom* a, const lammps_atom* b) { return a->id < b->id; });
+    // Validate everything first so a refused file leaves `p` unchanged.
+    for (const lammps_atom* a : atoms) {
+        const std::string atom = "atom " + std::to_string(a->id);
+        if (a->id == 0) throw invalid_parameter("atom id", "LAMMPS atom ids start at 1, got 0");
+        if (a->type < 1 || static_cast<std::size_t>(a->type) > material_of_type.size()) {
+            throw invalid_parameter("material_of_type",
+                                    "has no material for LAMMPS type " + std::to_string(a->type) + " of " + atom);
+        }
+        if constexpr (Space::dim == 2) {
+            if (a->position.z() != 0.0 || a->velocity.z() != 0.0 || a->angular_velocity.x() != 0.0 ||
+                a->angular_velocity.y() != 0.0) {
+                throw invalid_parameter(atom, "has out-of-plane position, velocity or spin in a 2D simulation");
+            }
+        }
+        require_positive(atom + " diameter", a->diameter);
+        require_positive(atom + " density", a->density);
+    }
+    for (std::size_t k = 1; k < atoms.size(); ++k) {
+        if (atoms[k]->id == atoms[k - 1]->id)
+            throw invalid_parameter("atom id", "duplicate id " + std::to_string(atoms[k]->id));
+    }
+    p.reserve(p.size() + atoms.size());
+    const body_model sphere{};
+    for (const lammps_atom* a : atoms) {
+        const double radius = 0.5 * a->diameter;
+        const double mass = sphere.mass(radius, a->density);
+        typename Space::vector x, v;
+        if constexpr (Space::dim == 2) {
+            x = typename Space::vector(a->position.x(), a->position.y());
+            v = typename Space::vector(a->velocity.x(), a->velocity.y());
+        } else {
+            x = a->position;
+            v = a->velocity;
+        }
+        const std::size_t i = p.add(x, radius, mass, sphere.inertia(mass, radius), material_of_type[a->type - 1], v);
+        if constexpr (Space::dim == 2) {
+            p.angular_velocity[i] = a->angular_velocity.z();
+        } else {
+            p.angular_velocity[i] = a->angular_velocity;
+        }
+        p.id[i] = a->id - 1;
+    }
+}
+
+}  // namespace talus::io
+// ---- end talus/io/lammps_data.hpp ----
+
+// ---- begin talus/io/lammps_dump.hpp ----
+// LAMMPS text dumps ("dump custom" layout), readable by OVITO and by LAMMPS's `read_dump`/`rerun`:
+//
+//     ITEM: TIMESTEP
+//     <step>
+//     ITEM: TIME                      (optional: the simulated time in s)
+//     <t>
+//     ITEM: NUMBER OF ATOMS
+//     <N>
+//     ITEM: BOX BOUNDS ff fm pp
+//     <xlo> <xhi>
+//     <ylo> <yhi>
+//     <zlo> <zhi>
+//     ITEM: ATOMS id type x y z vx vy vz radius mass omegax omegay omegaz fx fy fz tqx tqy tqz
+//     ...
+//
+// Atom id = particle id + 1 and type = type_of_material[material], as in lammps_data.hpp, so a
+// dump lines up with a data file written from the same particles. Column names are the ones
+// LAMMPS and OVITO map to their properties (Position, Velocity, Radius, Mass, Angular Velocity,
+// Force, Torque). Numbers are exact (shortest round-trip text).
+
+// ---- begin talus/io/particle_fields.hpp ----
+// Particle quantities as 3-vectors for file formats that are always 3D (VTK, LAMMPS dumps):
+// a 2D vector gets z = 0, a 2D spin w becomes (0, 0, w).
+
+namespace talus::io::detail {
+
+inline Eigen::Vector3d as_3d(const Eigen::Vector2d& v) {
+    return {v.x(), v.y(), 0.0};
+}
+inline Eigen::Vector3d as_3d(const Eigen::Vector3d& v) {
+    return v;
+}
+inline Eigen::Vector3d as_3d(double spin) {
+    return {0.0, 0.0, spin};
+}
+
+}  // namespace talus::io::detail
+// ---- end talus/io/particle_fields.hpp ----
+
+namespace talus::io {
+
+/// How a dump frame is labelled: boundary flags as LAMMPS prints them, and whether to add the
+/// `ITEM: TIME` block (LAMMPS's `dump_modify time yes`).
+struct lammps_dump_options {
+    std::string boundary = "ff fm pp";  ///< talus beds: fixed side walls, floor, free top, periodic z
+    bool write_time = false;            ///< off: Debian's LAMMPS (29 Sep 2021) read_dump refuses the TIME item
+};
+
+/// The ATOMS columns written, in order.
+inline const std::vector<std::string>& lammps_dump_columns() {
+    static const std::vector<std::string> columns = {"id", "type",   "x",    "y",      "z",      "vx",     "vy",
+                                                     "vz", "radius", "mass", "omegax", "omegay", "omegaz", "fx",
+                                                     "fy", "fz",     "tqx",  "tqy",    "tqz"};
+    return columns;
+}
+
+/// Writes one dump frame of `p` to `out`.
+template <class Space>
+void write_lammps_dump_frame(std::ostream& out, std::int64_t timestep, double time, const particle_set<Space>& p,
+                             const std::array<double, 3>& lower, const std::array<double, 3>& upper,
+                             const std::vector<int>& type_of_material, const lammps_dump_options& options = {}) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p.material[i] >= type_of_material.size()) {
+            throw invalid_parameter("type_of_material", "has no LAMMPS type for material " +
+                                                            std::to_string(p.material[i]) + " of particle " +
+                                                            std::to_string(i));
+        }
+    }
+    out << "ITEM: TIMESTEP\n" << timestep << '\n';
+    if (options.write_time) {
+        out << "ITEM: TIME\n";
+        write_number(out, time);
+        out << '\n';
+    }
+    out << "ITEM: NUMBER OF ATOMS\n" << p.size() << "\nITEM: BOX BOUNDS " << options.boundary << '\n';
+    for (int c = 0; c < 3; ++c) {
+        write_number(out, lower[c]);
+        out << ' ';
+        write_number(out, upper[c]);
+        out << '\n';
+    }
+    out << "ITEM: ATOMS";
+    for (const auto& c : lammps_dump_columns()) out << ' ' << c;
+    out << '\n';
+    const auto put = [&out](const Eigen::Vector3d& v) {
+        for (int c = 0; c < 3; ++c) {
+            out << ' ';
+            write_number(out, v[c]);
+        }
+    };
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        out << static_cast<std::uint64_t>(p.id[i]) + 1 << ' ' << type_of_material[p.material[i]];
+        put(detail::as_3d(p.position[i]));
+        put(detail::as_3d(p.velocity[i]));
+        out << ' ';
+        write_number(out, p.radius[i]);
+        out << ' ';
+        write_number(out, p.mass[i]);
+        put(detail::as_3d(p.angular_velocity[i]));
+        put(detail::as_3d(p.force[i]));
+        put(detail::as_3d(p.torque[i]));
+        out << '\n';
+    }
+}
+
+/// Streams dump frames into one file that appears atomically at finish() (or stays as
+/// "<path>.partial" for a resumable writer; see atomic_output_file).
+class lammps_dump_writer {
+public:
+    lammps_dump_writer(const std::filesystem::path& path, std::vector<int> type_of_material,
+                       std::array<double, 3> lower, std::array<double, 3> upper, lammps_dump_options options = {})
+        : lammps_dump_writer(atomic_output_file(path), std::move(type_of_material), lower, upper, std::move(options),
+                             0) {}
+
+    static lammps_dump_writer resumable(const std::filesystem::path& path, std::vector<int> type_of_material,
+                                        std::array<double, 3> lower, std::array<double, 3> upper,
+                                        lammps_dump_options options = {}) {
+        return lammps_dump_writer(atomic_output_file::resumable(path), std::move(type_of_material), lower, upper,
+                                  std::move(options), 0);
+    }
+    /// Continues an interrupted resumable dump cut back to `size` bytes holding `frames` frames.
+    static lammps_dump_writer resume(const std::filesystem::path& path, std::vector<int> type_of_material,
+                                     std::array<double, 3> lower, std::array<double, 3> upper, std::uint64_t size,
+                                     std::size_t frames, lammps_dump_options options = {}) {
+        return lammps_dump_writer(atomic_output_file::resume(path, size), std::move(type_of_material), lower, upper,
+                                  std::move(options), frames);
+    }
+
+    /// Appends a frame. The box may change between frames (pass it here) or stay the constructor's.
+    template <class Space>
+    void write_frame(std::int64_t timestep, double time, const particle_set<Space>& p) {
+        write_frame(timestep, time, p, lower_, upper_);
+    }
+    template <class Space>
+    void write_frame(std::int64_t timestep, double time, const particle_set<Space>& p,
+                     const std::array<double, 3>& lower, const std::array<double, 3>& upper) {
+        write_lammps_dump_frame(file_.stream(), timestep, time, p, lower, upper, type_of_material_, options_);
+        ++frames_;
+    }
+
+    std::size_t frames() const noexcept { return frames_; }
+    void flush() { file_.flush(); }
+    std::uint64_t durable_size() { return file_.durable_size(); }
+    void finish() { file_.commit(); }
+    bool finished() const noexcept { return !file_.is_open(); }
+
+private:
+    lammps_dump_writer(atomic_output_file file, std::vector<int> type_of_material, std::array<double, 3> lower,
+                       std::array<double, 3> upper, lammps_dump_options options, std::size_t frames)
+        : file_(std::move(file)),
+          type_of_material_(std::move(type_of_material)),
+          lower_(lower),
+          upper_(upper),
+          options_(std::move(options)),
+          frames_(frames) {}
+
+    atomic_output_file file_;
+    std::vector<int> type_of_material_;
+    std::array<double, 3> lower_, upper_;
+    lammps_dump_options options_;
+    std::size_t frames_ = 0;
+};
+
+}  // namespace talus::io
+// ---- end talus/io/lammps_dump.hpp ----
+
+// ---- begin talus/io/vtk.hpp ----
+// VTK XML output for ParaView: one PolyData file (.vtp) per frame, with each particle a vertex
+// carrying its diameter, radius, velocity, angular velocity, force, torque, mass, material and id,
+// plus a ParaView collection (.pvd) that lists the frames with their simulated times.
+//
+// ASCII (exact, shortest round-trip numbers) by default; `binary` stores the same doubles as
+// base64 inline data (about 11 characters a double instead of up to 24), equally exact. Every file is written
+// atomically; the .pvd is rewritten after each frame so it always lists complete frames only.
+
+namespace talus::io {
+
+struct vtk_options {
+    bool binary = false;  ///< base64 inline binary instead of ASCII
+};
+
+namespace detail {
+
+inline void write_base64(std::ostream& out, const unsigned char* data, std::size_t n) {
+    static constexpr char alphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    char quad[4];
+    std::size_t i = 0;
+    for (; i + 3 <= n; i += 3) {
+        const std::uint32_t v = (std::uint32_t(data[i]) << 16) | (std::uint32_t(data[i + 1]) << 8) | data[i + 2];
+        quad[0] = alphabet[(v >> 18) & 63], quad[1] = alphabet[(v >> 12) & 63];
+        quad[2] = alphabet[(v >> 6) & 63], quad[3] = alphabet[v & 63];
+        out.write(quad, 4);
+    }
+    if (i < n) {
+        const std::uint32_t v = (std::uint32_t(data[i]) << 16) | (i + 1 < n ? std::uint32_t(data[i + 1]) << 8 : 0u);
+        quad[0] = alphabet[(v >> 18) & 63], quad[1] = alphabet[(v >> 12) & 63];
+        quad[2] = i + 1 < n ? alphabet[(v >> 6) & 63] : '=';
+        quad[3] = '=';
+        out.write(quad, 4);
+    }
+}
+
+/// Writes one `<DataArray>`: `values` holds components * tuples numbers of type T.
+template <class T>
+void write_vtk_array(std::ostream& out, const char* vtk_type, const char* name, int components,
+                     const std::vector<T>& values, const vtk_options& options, const char* indent = "        ") {
+    out << indent << "<DataArray type=\"" << vtk_type << "\" Name=\"" << name << '"';
+    if (components != 1) out << " NumberOfComponents=\"" << components << '"';
+    out << " NumberOfTuples=\"" << values.size() / static_cast<std::size_t>(components) << '"';  // needed in FieldData
+    out << " format=\"" << (options.binary ? "binary" : "ascii") << "\">\n" << indent << "  ";
+    if (options.binary) {
+        // header_type UInt64: the byte count, then the raw little-endian values, base64 together.
+        const std::uint64_t bytes = values.size() * sizeof(T);
+        std::vector<unsigned char> block(sizeof bytes + bytes);
+        std::memcpy(block.data(), &bytes, sizeof bytes);
+        if (bytes) std::memcpy(block.data() + sizeof bytes, values.data(), bytes);
+        write_base64(out, block.data(), block.size());
+    } else {
+        for (std::size_t k = 0; k < values.size(); ++k) {
+            if (k) out << ((k % (components * 4)) == 0 ? "\n  " : " ");
+            if constexpr (std::is_floating_point_v<T>) {
+                write_number(out, static_cast<double>(values[k]));
+            } else {
+                write_number(out, static_cast<std::int64_t>(values[k]));
+            }
+        }
+    }
+    out << '\n' << indent << "</DataArray>\n";
+}
+
+inline std::string xml_escape(const std::string& s) {
+    std::string r;
+    for (char c : s) {
+        switch (c) {
+            case '&':
+                r += "&amp;";
+                break;
+            case '<':
+                r += "&lt;";
+                break;
+            case '>':
+                r += "&gt;";
+                break;
+            case '"':
+                r += "&quot;";
+                break;
+            default:
+                r += c;
+        }
+    }
+    return r;
+}
+
+}  // namespace detail
+
+/// Writes the particles as a VTK XML PolyData frame to `out` (field data TimeValue = `time`).
+template <class Space>
+void write_vtp(std::ostream& out, const particle_set<Space>& p, double time, const vtk_options& options = {}) {
+    static_assert(std::endian::native == std::endian::little,
+                  "talus::io::write_vtp: binary VTK output assumes little endian");
+    const std::size_t n = p.size();
+    std::vector<double> points, velocity, spin, force, torque, diameter(n), radius(n), mass(n);
+    points.reserve(3 * n), velocity.reserve(3 * n), spin.reserve(3 * n), force.reserve(3 * n), torque.reserve(3 * n);
+    std::vector<std::int32_t> material(n);
+    std::vector<std::int64_t> id(n), connectivity(n), offsets(n);
+    const auto append = [](std::vector<double>& to, const Eigen::Vector3d& v) {
+        to.insert(to.end(), v.data(), v.data() + 3);
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+        append(points, detail::as_3d(p.position[i]));
+        append(velocity, detail::as_3d(p.velocity[i]));
+        append(spin, detail::as_3d(p.angular_velocity[i]));
+        append(force, detail::as_3d(p.force[i]));
+        append(torque, detail::as_3d(p.torque[i]));
+        diameter[i] = 2.0 * p.radius[i];
+        radius[i] = p.radius[i];
+        mass[i] = p.mass[i];
+        material[i] = p.material[i];
+        id[i] = p.id[i];
+        connectivity[i] = static_cast<std::int64_t>(i);
+        offsets[i] = static_cast<std::int64_t>(i + 1);
+    }
+    out << "<?xml version=\"1.0\"?>\n"
+        << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+        << "  <PolyData>\n    <FieldData>\n";
+    detail::write_vtk_array(out, "Float64", "TimeValue", 1, std::vector<double>{time}, options, "      ");
+    out << "    </FieldData>\n"
+        << "    <Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
+        << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
+        << "      <Points>\n";
+    detail::write_vtk_array(out, "Float64", "Points", 3, points, options);
+    out << "      </Points>\n      <PointData Scalars=\"diameter\" Vectors=\"velocity\">\n";
+    detail::write_vtk_array(out, "Float64", "diameter", 1, diameter, options);
+    detail::write_vtk_array(out, "Float64", "radius", 1, radius, options);
+    detail::write_vtk_array(out, "Float64", "velocity", 3, velocity, options);
+    detail::write_vtk_array(out, "Float64", "angular_velocity", 3, spin, options);
+    detail::write_vtk_array(out, "Float64", "force", 3, force, options);
+    detail::write_vtk_array(out, "Float64", "torque", 3, torque, options);
+    detail::write_vtk_array(out, "Float64", "mass", 1, mass, options);
+    detail::write_vtk_array(out, "Int32", "material", 1, material, options);
+    detail::write_vtk_array(out, "Int64", "id", 1, id, options);
+    out << "      </PointData>\n      <Verts>\n";
+    detail::write_vtk_array(out, "Int64", "connectivity", 1, connectivity, options);
+    detail::write_vtk_array(out, "Int64", "offsets", 1, offsets, options);
+    out << "      </Verts>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
+}
+
+/// Writes one .vtp frame file atomically.
+template <class Space>
+void write_vtp(const std::filesystem::path& path, const particle_set<Space>& p, double time,
+               const vtk_options& options = {}) {
+    write_atomically(path, [&](std::ostream& out) { write_vtp(out, p, time, options); });
+}
+
+/// One entry of a ParaView collection: a frame file (relative to the .pvd) and its time.
+struct vtk_frame {
+    double time;
+    std::string file;
+};
+
+/// Writes a ParaView .pvd collection atomically.
+inline void write_pvd(const std::filesystem::path& path, const std::vector<vtk_frame>& frames) {
+    write_atomically(path, [&](std::ostream& out) {
+        out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
+            << "  <Collection>\n";
+        for (const auto& f : frames) {
+            out << "    <DataSet timestep=\"";
+            write_number(out, f.time);
+            out << "\" part=\"0\" file=\"" << detail::xml_escape(f.file) << "\"/>\n";
+        }
+        out << "  </Collection>\n</VTKFile>\n";
+    });
+}
+
+/// Reads the frames of a .pvd written by write_pvd (for resuming a series and for tests).
+/// Throws talus::invalid_parameter naming the file for anything else.
+inline std::vector<vtk_frame> read_pvd(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw invalid_parameter(path.string(), "cannot open the .pvd file for reading");
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (text.find("<VTKFile type=\"Collection\"") == std::string::npos ||
+        text.find("</VTKFile>") == std::string::npos) {
+        throw invalid_parameter(path.string(), "not a complete ParaView collection (.pvd) file");
+    }
+    std::vector<vtk_frame> frames;
+    const auto attribute = [&](std::size_t from, std::size_t to, const std::string& name) {
+        const std::size_t at = text.find(name + "=\"", from);
+        if (at == std::string::npos || at > to) throw invalid_parameter(path.string(), "DataSet without " + name);
+        const std::size_t start = at + name.size() + 2, stop = text.find('"', start);
+        return text.substr(start, stop - start);
+    };
+    for (std::size_t at = text.find("<DataSet"); at != std::string::npos; at = text.find("<DataSet", at + 1)) {
+        const std::size_t end = text.find("/>", at);
+        if (end == std::string::npos) throw invalid_parameter(path.string(), "unterminated DataSet element");
+        vtk_frame f{};
+        if (!parse_number(attribute(at, end, "timestep"), f.time))
+            throw invalid_parameter(path.string(), "bad timestep");
+        f.file = attribute(at, end, "file");
+        frames.push_back(std::move(f));
+    }
+    return frames;
+}
+
+/// A time series of frames for ParaView: `<dir>/vtk/<name>_<frame>.vtp` and `<dir>/<name>.pvd`.
+class vtk_series {
+public:
+    /// Starts a series (creates `<dir>/vtk/`). Pass the frames of an interrupted run (e.g. from
+    /// read_pvd or a checkpoint) to continue it; later frames are numbered after them.
+    explicit vtk_series(std::filesystem::path directory, std::string name = "particles", vtk_options options = {},
+                        std::vector<vtk_frame> existing = {})
+        : directory_(std::move(directory)), name_(std::move(name)), options_(options), frames_(std::move(existing)) {
+        std::error_code error;
+        std::filesystem::create_directories(directory_ / "vtk", error);
+        if (error)
+            throw detail::io_error(directory_ / "vtk", "cannot create the VTK frame directory: " + error.message());
+    }
+
+    /// Writes the next frame and rewrites the collection; returns the frame's path.
+    template <class Space>
+    std::filesystem::path write_frame(const particle_set<Space>& p, double time) {
+        char number[32];
+        std::snprintf(number, sizeof number, "_%06zu.vtp", frames_.size());
+        const std::string relative = "vtk/" + name_ + number;
+        const auto path = directory_ / relative;
+        write_vtp(path, p, time, options_);
+        frames_.push_back({time, relative});
+        write_pvd(pvd_path(), frames_);
+        return path;
+    }
+
+    std::filesystem::path pvd_path() const { return directory_ / (name_ + ".pvd"); }
+    const std::vector<vtk_frame>& frames() const noexcept { return frames_; }
+
+private:
+    std::filesystem::path directory_;
+    std::string name_;
+    vtk_options options_;
+    std::vector<vtk_frame> frames_;
+};
+
+}  // namespace talus::io
+// ---- end talus/io/vtk.hpp ----
+
+// ---- begin talus/neighbor/brute_force.hpp ----
+// O(N^2) neighbour search: the reference every other search is tested against.
+
+namespace talus::neighbor {
+
+class brute_force {
+public:
+    brute_force() : brute_force(1e-3) {}
+    explicit brute_force(double skin) : skin_(skin) {}
+
+    template <class Space>
+    void build(const particle_set<Space>& p, const periodic_axes& axes) {
+        pairs_.clear();
+        const auto n = static_cast<std::uint32_t>(p.size());
+        for (std::uint32_t i = 0; i < n; ++i) {
+            for (std::uint32_t j = i + 1; j < n; ++j) {
+                typename Space::vector d = p.position[j] - p.position[i];
+                axes.minimum_image(d);
+                const double reach = p.radius[i] + p.radius[j] + skin_;
+                if (d.squaredNorm() < reach * reach) pairs_.push_back({i, j});
+            }
+        }
+        tracker_.remember(p);
+    }
+    template <class Space>
+    bool needs_rebuild(const particle_set<Space>& p, const periodic_axes& axes) const {
+        return tracker_.exceeded(p, axes, 0.5 * skin_);
+    }
+    std::span<const index_pair> pairs() const noexcept { return pairs_; }
+    double skin() const noexcept { return skin_; }
+
+private:
+    double skin_;
+    std::vector<index_pair> pairs_;
+    displacement_tracker tracker_;
+};
+
+}  // namespace talus::neighbor
+// ---- end talus/neighbor/brute_force.hpp ----
+
 // ---- begin talus/run/concepts.hpp ----
 // What the runner (run/runner.hpp) asks of an observer, stated as Boost.Odeint states its
 // concepts: associated types, valid expressions, models.
@@ -6992,9 +7194,9 @@ namespace talus::run {
 /// The steps at which an observer is called: a union of the fields below. Step 0 counts as a
 /// multiple of `every`, so a fresh run calls the observer before its first step.
 struct schedule {
-    std::uint64_t every = 0;            ///< at every multiple of this step count (0: none)
-    std::vector<std::uint64_t> at{};    ///< and at these steps
-    bool at_end = false;                ///< and at the run's last step
+    std::uint64_t every = 0;          ///< at every multiple of this step count (0: none)
+    std::vector<std::uint64_t> at{};  ///< and at these steps
+    bool at_end = false;              ///< and at the run's last step
     /// And at the end of every chunk of steps (at most run_options::max_chunk apart). It does not
     /// end chunks, so a check that runs this way costs nothing in chunking.
     bool every_chunk = false;
@@ -7059,13 +7261,16 @@ namespace detail {
 /// One short error per broken observer; true when `O` is one.
 template <class O, class Simulation>
 constexpr bool check_observer() {
-    static_assert(requires(const O& c) {
-        { c.when() } -> std::convertible_to<schedule>;
-    }, "talus::run observer: needs `talus::run::schedule when() const` (the steps it is called at)");
-    static_assert(requires(O& o, const Simulation& sim) { o(sim); },
-                  "talus::run observer: needs a call operator taking the simulation (`void operator()(const Simulation&)`)");
-    static_assert(observer_with_save<O> == observer_with_load<O>,
-                  "talus::run observer: `save(io::checkpoint_extra&)` and `load(const io::checkpoint_extra&)` go together");
+    static_assert(
+        requires(const O& c) {
+            { c.when() } -> std::convertible_to<schedule>;
+        }, "talus::run observer: needs `talus::run::schedule when() const` (the steps it is called at)");
+    static_assert(
+        requires(O& o, const Simulation& sim) { o(sim); },
+        "talus::run observer: needs a call operator taking the simulation (`void operator()(const Simulation&)`)");
+    static_assert(
+        observer_with_save<O> == observer_with_load<O>,
+        "talus::run observer: `save(io::checkpoint_extra&)` and `load(const io::checkpoint_extra&)` go together");
     return observer<O, Simulation>;
 }
 }  // namespace detail
@@ -7087,7 +7292,11 @@ class vtk_series_observer {
 public:
     vtk_series_observer(std::filesystem::path directory, std::uint64_t every, std::string name = "particles",
                         io::vtk_options options = {}, std::string record = "vtk.times")
-        : directory_(std::move(directory)), name_(std::move(name)), record_(std::move(record)), options_(options), every_(every) {}
+        : directory_(std::move(directory)),
+          name_(std::move(name)),
+          record_(std::move(record)),
+          options_(options),
+          every_(every) {}
 
     schedule when() const { return schedule::every_n(every_); }
     /// A fresh series, unless load() continued one.
@@ -7132,16 +7341,23 @@ private:
 /// `every` = 0: it writes nothing (its records are zeros).
 class lammps_dump_observer {
 public:
-    lammps_dump_observer(std::filesystem::path file, std::uint64_t every, std::vector<int> type_of_material, std::array<double, 3> lower,
-                         std::array<double, 3> upper, std::string record = "dump", io::lammps_dump_options options = {})
-        : file_(std::move(file)), record_(std::move(record)), types_(std::move(type_of_material)), lower_(lower), upper_(upper),
-          options_(std::move(options)), every_(every) {}
+    lammps_dump_observer(std::filesystem::path file, std::uint64_t every, std::vector<int> type_of_material,
+                         std::array<double, 3> lower, std::array<double, 3> upper, std::string record = "dump",
+                         io::lammps_dump_options options = {})
+        : file_(std::move(file)),
+          record_(std::move(record)),
+          types_(std::move(type_of_material)),
+          lower_(lower),
+          upper_(upper),
+          options_(std::move(options)),
+          every_(every) {}
 
     schedule when() const { return schedule::every_n(every_); }
     /// A fresh dump, unless load() continued one.
     template <class Simulation>
     void start(const Simulation&) {
-        if (every_ != 0 && !writer_) writer_.emplace(io::lammps_dump_writer::resumable(file_, types_, lower_, upper_, options_));
+        if (every_ != 0 && !writer_)
+            writer_.emplace(io::lammps_dump_writer::resumable(file_, types_, lower_, upper_, options_));
     }
     template <class Simulation>
     void operator()(const Simulation& sim) {
@@ -7162,7 +7378,8 @@ public:
         const auto bytes = x.get<std::uint64_t>(record_ + "_bytes");
         const auto frames = x.get<std::uint64_t>(record_ + "_frames");
         if (every_ != 0)
-            writer_.emplace(io::lammps_dump_writer::resume(file_, types_, lower_, upper_, bytes, static_cast<std::size_t>(frames), options_));
+            writer_.emplace(io::lammps_dump_writer::resume(file_, types_, lower_, upper_, bytes,
+                                                           static_cast<std::size_t>(frames), options_));
     }
 
 private:
@@ -7226,20 +7443,20 @@ namespace talus::run {
 /// Where a run keeps its state, so that an interrupted run continues instead of starting over.
 /// Only for an io::checkpointable_simulation: run_to refuses a checkpoint of any other with one line.
 struct checkpoint_options {
-    std::filesystem::path file;          ///< saves go here (atomically); empty: no checkpoints, no stop requests
-    std::uint64_t every = 0;             ///< save at every multiple of this step count before the last (0: none)
-    double every_wall_seconds = 0.0;     ///< and after this much wall time since the last save (0: never)
-    bool at_end = false;                 ///< and at the last step
+    std::filesystem::path file;       ///< saves go here (atomically); empty: no checkpoints, no stop requests
+    std::uint64_t every = 0;          ///< save at every multiple of this step count before the last (0: none)
+    double every_wall_seconds = 0.0;  ///< and after this much wall time since the last save (0: never)
+    bool at_end = false;              ///< and at the last step
     /// Continue from `file` when it holds this run (the same fingerprint); a file of another run,
     /// or one that does not load into this simulation, is ignored and later overwritten.
     bool resume = false;
-    bool remove_at_end = false;          ///< remove `file` when the run completes
-    std::string fingerprint;             ///< identifies the run's inputs
-    std::string prefix = "run";          ///< the runner's records: `<prefix>.fingerprint`, `<prefix>.wall_seconds`
+    bool remove_at_end = false;  ///< remove `file` when the run completes
+    std::string fingerprint;     ///< identifies the run's inputs
+    std::string prefix = "run";  ///< the runner's records: `<prefix>.fingerprint`, `<prefix>.wall_seconds`
     /// Store the wall time so far, so that a resumed run reports the whole run's. Off, the file is
     /// a function of the state alone (two runs' final checkpoints compare byte for byte).
     bool keep_wall_seconds = true;
-    io::checkpoint_extra records;        ///< stored as they are in every checkpoint (observers' records win)
+    io::checkpoint_extra records;  ///< stored as they are in every checkpoint (observers' records win)
     /// Asked after every chunk before the last step: true saves a checkpoint and throws run::stopped
     /// (a program's signal handler sets what it reads; the run resumes from the file).
     std::function<bool()> stop_requested{};
@@ -7255,7 +7472,7 @@ struct options {
     checkpoint_options checkpoint{};
     /// Called with (t, step, last step) at the start and after every chunk.
     std::function<void(double, std::uint64_t, std::uint64_t)> progress{};
-    std::uint64_t max_chunk = 1000;        ///< the most steps between two calls of progress or stop_requested
+    std::uint64_t max_chunk = 1000;         ///< the most steps between two calls of progress or stop_requested
     bool check_health_every_chunk = false;  ///< sim.check_health() after every chunk (a failure: see failure_file)
     /// The program restored the simulation and the observers (run::load_observers) from a
     /// checkpoint itself: the calls at its step were made before it was saved.
@@ -7264,10 +7481,10 @@ struct options {
 
 /// What run_to reports.
 struct report {
-    std::uint64_t first_step = 0;     ///< where this part of the run started (0, or where it resumed)
+    std::uint64_t first_step = 0;  ///< where this part of the run started (0, or where it resumed)
     std::uint64_t last_step = 0;
-    double wall_seconds = 0.0;        ///< the whole run's, across resumes (checkpoint_options::keep_wall_seconds)
-    double part_wall_seconds = 0.0;   ///< this part's
+    double wall_seconds = 0.0;       ///< the whole run's, across resumes (checkpoint_options::keep_wall_seconds)
+    double part_wall_seconds = 0.0;  ///< this part's
     /// Steps per wall second of this part (0 when too fast to time).
     double steps_per_second() const {
         return part_wall_seconds > 0.0 ? static_cast<double>(last_step - first_step) / part_wall_seconds : 0.0;
@@ -7277,8 +7494,10 @@ struct report {
 /// A run stopped on request (checkpoint_options::stop_requested), its state saved.
 struct stopped : std::runtime_error {
     stopped(double t, std::uint64_t step_count, const std::filesystem::path& file)
-        : std::runtime_error("stopped at t = " + format_number(t) + " s, step " + std::to_string(step_count) + "; saved in " + file.string()),
-          time(t), steps(step_count) {}
+        : std::runtime_error("stopped at t = " + format_number(t) + " s, step " + std::to_string(step_count) +
+                             "; saved in " + file.string()),
+          time(t),
+          steps(step_count) {}
     double time;
     std::uint64_t steps;
 };
@@ -7319,8 +7538,9 @@ report run_to(Simulation& sim, std::uint64_t last_step, const options& opt, Obse
         constexpr bool checkpointable = io::checkpointable_simulation<Simulation>;
         if constexpr (!checkpointable) {
             if (ck.enabled() || !ck.failure_file.empty())
-                throw invalid_parameter("checkpoint", "the run's integrator (" + std::string(Simulation::integrator_type::name()) +
-                                                          ") or driver has no checkpoint support (io::checkpointable_simulation)");
+                throw invalid_parameter("checkpoint",
+                                        "the run's integrator (" + std::string(Simulation::integrator_type::name()) +
+                                            ") or driver has no checkpoint support (io::checkpointable_simulation)");
         }
         if (opt.max_chunk == 0) throw invalid_parameter("max chunk", "must be at least 1 step");
         const std::array<schedule, sizeof...(Observers)> schedules{schedule(observers.when())...};
@@ -7355,7 +7575,9 @@ report run_to(Simulation& sim, std::uint64_t last_step, const options& opt, Obse
         const std::uint64_t first_step = sim.step_count();
         const auto wall_start = clock::now();
         auto last_save = wall_start;
-        const auto wall_so_far = [&] { return earlier_wall + std::chrono::duration<double>(clock::now() - wall_start).count(); };
+        const auto wall_so_far = [&] {
+            return earlier_wall + std::chrono::duration<double>(clock::now() - wall_start).count();
+        };
         const auto save = [&](const std::filesystem::path& file, const Simulation& state) {
             if constexpr (checkpointable) {
                 io::checkpoint_extra extra = ck.records;
@@ -7379,7 +7601,8 @@ report run_to(Simulation& sim, std::uint64_t last_step, const options& opt, Obse
         };
 
         [[maybe_unused]] const auto one_start = [&](auto& o) {
-            if constexpr (observer_with_start<std::remove_cvref_t<decltype(o)>, Simulation>) o.start(std::as_const(sim));
+            if constexpr (observer_with_start<std::remove_cvref_t<decltype(o)>, Simulation>)
+                o.start(std::as_const(sim));
         };
         (one_start(observers), ...);
         if (!resumed) observe(first_step, false);
@@ -7402,7 +7625,8 @@ report run_to(Simulation& sim, std::uint64_t last_step, const options& opt, Obse
                 if (last_good) {
                     if (!ck.failure_file.empty()) save(ck.failure_file, *last_good);
                     [[maybe_unused]] const auto one_failed = [&](auto& o) {
-                        if constexpr (observer_with_failure<std::remove_cvref_t<decltype(o)>, Simulation>) o.failed(std::as_const(*last_good));
+                        if constexpr (observer_with_failure<std::remove_cvref_t<decltype(o)>, Simulation>)
+                            o.failed(std::as_const(*last_good));
                     };
                     (one_failed(observers), ...);
                 }
@@ -7410,7 +7634,8 @@ report run_to(Simulation& sim, std::uint64_t last_step, const options& opt, Obse
             }
             observe(next, true);
             bool saved = false;
-            if (ck.enabled() && ((ck.every && next % ck.every == 0 && next < last_step) || (ck.at_end && next == last_step))) {
+            if (ck.enabled() &&
+                ((ck.every && next % ck.every == 0 && next < last_step) || (ck.at_end && next == last_step))) {
                 save(ck.file, sim);
                 saved = true;
                 last_save = clock::now();
@@ -7422,7 +7647,8 @@ report run_to(Simulation& sim, std::uint64_t last_step, const options& opt, Obse
                     if (!saved) save(ck.file, sim);
                     throw stopped(sim.time(), next, ck.file);
                 }
-                if (ck.every_wall_seconds > 0.0 && std::chrono::duration<double>(clock::now() - last_save).count() >= ck.every_wall_seconds) {
+                if (ck.every_wall_seconds > 0.0 &&
+                    std::chrono::duration<double>(clock::now() - last_save).count() >= ck.every_wall_seconds) {
                     save(ck.file, sim);
                     last_save = clock::now();
                 }
@@ -7430,7 +7656,8 @@ report run_to(Simulation& sim, std::uint64_t last_step, const options& opt, Obse
         }
 
         [[maybe_unused]] const auto one_finish = [&](auto& o) {
-            if constexpr (observer_with_finish<std::remove_cvref_t<decltype(o)>, Simulation>) o.finish(std::as_const(sim));
+            if constexpr (observer_with_finish<std::remove_cvref_t<decltype(o)>, Simulation>)
+                o.finish(std::as_const(sim));
         };
         (one_finish(observers), ...);
         if (ck.enabled() && ck.remove_at_end) {
@@ -7498,7 +7725,9 @@ inline double hertz_duration_per_overlap() {
 }
 
 /// The constant of t_c = C (m_eff^2 / (R_eff E*^2 v))^{1/5}: C = (15/16)^{2/5} (4/5) B(2/5, 1/2) = 2.86827...
-inline double hertz_duration_coefficient() { return std::pow(15.0 / 16.0, 0.4) * hertz_duration_per_overlap(); }
+inline double hertz_duration_coefficient() {
+    return std::pow(15.0 / 16.0, 0.4) * hertz_duration_per_overlap();
+}
 
 /// Maximum overlap of an elastic head-on collision at impact speed v [m/s]:
 /// d_max = (15 m_eff v^2 / (16 E* sqrt(R_eff)))^{2/5} = (5 m_eff v^2 / (4 k))^{2/5}.
@@ -7709,7 +7938,8 @@ inline double damping_for_restitution(double restitution, const head_on_contact&
 /// w0^2 = k / m, w^2 = w0^2 - b^2 (underdamped), x = (v / w) e^{-b t} sin(w t); the force reaches
 /// zero (before x does) at w t_f = pi - atan2(2 b w, w^2 - b^2), and e = -x'(t_f) / v
 /// (Schwager and Poeschel, PRE 75, 051304 (2007)). Restitution and time do not depend on v.
-inline collision_outcome linear_dashpot_collision(double effective_mass, const contact::linear_spring_dashpot::parameters& p,
+inline collision_outcome linear_dashpot_collision(double effective_mass,
+                                                  const contact::linear_spring_dashpot::parameters& p,
                                                   double impact_speed) {
     require_positive("effective mass", effective_mass);
     require_positive("impact speed", impact_speed);
@@ -7761,7 +7991,8 @@ inline constexpr double default_steps_per_contact = 50.0;
 /// Advice for the viscoelastic Hertz law. Give the pair with the shortest contact (the smallest
 /// particles: t_c grows like the radius) and the largest impact speed expected (t_c falls as v^{-1/5}).
 inline time_step_advice advise_time_step(const head_on_contact& c, const contact::hertz_viscoelastic::parameters& p,
-                                         double max_impact_speed, double steps_per_contact = default_steps_per_contact) {
+                                         double max_impact_speed,
+                                         double steps_per_contact = default_steps_per_contact) {
     require_positive("max impact speed", max_impact_speed);
     require_positive("steps per contact", steps_per_contact);
     const double tc = viscoelastic_collision(p.damping_time, c, max_impact_speed).contact_time;
@@ -7773,7 +8004,8 @@ inline time_step_advice advise_time_step(const head_on_contact& c, const contact
 /// elastic contact time, to where the force returns to zero (linear interpolation);
 /// e = -x'/v there, the peak overlap from the step where x' changes sign (parabola). Its error,
 /// halving the step, is below 1e-7 in e and t_c at the default (tests/contact/test_collision.cpp).
-inline collision_outcome hertz_dashpot_collision(const head_on_contact& c, double eta, double impact_speed, int steps = 20000) {
+inline collision_outcome hertz_dashpot_collision(const head_on_contact& c, double eta, double impact_speed,
+                                                 int steps = 20000) {
     require_positive("impact speed", impact_speed);
     require_non_negative("dashpot damping", eta);
     const double k = c.stiffness(), m = c.effective_mass;
@@ -7871,9 +8103,9 @@ struct time_step_report {
     double damping_rate = 0.0;       ///< lambda = 2 z gamma_t r^2 / I [1/s]; 0 without tangential damping
     double stability_limit = 0.0;    ///< the integrator's largest stable lambda dt (0: not known)
     double damping_limit_dt = std::numeric_limits<double>::infinity();  ///< stability_limit / lambda [s]
-    double tangential_damping = 0.0; ///< the largest gamma_t [N s/m]
-    double smallest_radius = 0.0;    ///< of the particle with the largest r^2 / I [m]
-    int loaded_contacts = 4;         ///< z
+    double tangential_damping = 0.0;                                    ///< the largest gamma_t [N s/m]
+    double smallest_radius = 0.0;  ///< of the particle with the largest r^2 / I [m]
+    int loaded_contacts = 4;       ///< z
     std::string integrator;
 
     /// dt resolves the shortest contact with fewer than steps_per_contact steps.
@@ -7890,8 +8122,10 @@ struct time_step_report {
     /// One line: the damping stability criterion and how dt compares with it.
     std::string warning() const {
         return integrator + " is unstable under the viscous tangential force for dt >= " + number(stability_limit) +
-               " / lambda = " + number(damping_limit_dt) + " s, lambda = 2 z gamma_t r^2 / I = " + number(damping_rate) +
-               " 1/s (z = " + std::to_string(loaded_contacts) + " loaded contacts, gamma_t = " + number(tangential_damping) +
+               " / lambda = " + number(damping_limit_dt) +
+               " s, lambda = 2 z gamma_t r^2 / I = " + number(damping_rate) +
+               " 1/s (z = " + std::to_string(loaded_contacts) +
+               " loaded contacts, gamma_t = " + number(tangential_damping) +
                " N s/m, smallest particle r = " + number(smallest_radius) + " m); dt = " + number(dt) +
                " s: expect spurious rotation (chatter bounded by the Coulomb cap)";
     }
@@ -7906,11 +8140,13 @@ template <class Sim>
 time_step_report assess_time_step(const Sim& sim, double dt, double max_impact_speed,
                                   double steps_per_contact = default_steps_per_contact, int loaded_contacts = 4) {
     using Normal = typename Sim::contact_type::normal;
-    static_assert(requires(const head_on_contact& c, const typename Normal::parameters& p, double v) {
-                      { advise_time_step(c, p, v, v) } -> std::same_as<time_step_advice>;
-                  }, "assess_time_step: the normal law has no advise_time_step(head_on_contact, parameters, impact speed, "
-                     "steps per contact) (theory/hertz.hpp has those of hertz_viscoelastic, hertz_dashpot and "
-                     "linear_spring_dashpot): write one for it");
+    static_assert(
+        requires(const head_on_contact& c, const typename Normal::parameters& p, double v) {
+            { advise_time_step(c, p, v, v) } -> std::same_as<time_step_advice>;
+        },
+        "assess_time_step: the normal law has no advise_time_step(head_on_contact, parameters, impact speed, "
+        "steps per contact) (theory/hertz.hpp has those of hertz_viscoelastic, hertz_dashpot and "
+        "linear_spring_dashpot): write one for it");
     require_positive("dt", dt);
     require_positive("max impact speed", max_impact_speed);
     require_positive("steps per contact", steps_per_contact);
@@ -7919,7 +8155,8 @@ time_step_report assess_time_step(const Sim& sim, double dt, double max_impact_s
     const auto& mats = sim.materials();
     const auto& table = sim.interactions();
     if (p.empty()) throw invalid_parameter("particles", "none to assess the time step for");
-    if (table.size() != mats.size()) throw invalid_parameter("interactions", "pair table size differs from the material count");
+    if (table.size() != mats.size())
+        throw invalid_parameter("interactions", "pair table size differs from the material count");
 
     // The smallest particle of each material present.
     std::vector<std::size_t> smallest(mats.size(), p.size());
@@ -7945,11 +8182,13 @@ time_step_report assess_time_step(const Sim& sim, double dt, double max_impact_s
         for (std::size_t b = a; b < mats.size(); ++b) {
             if (smallest[b] == p.size()) continue;
             const std::size_t j = smallest[b];
-            r.contact_time = std::min(r.contact_time, contact_time(pair_contact(mats[a], p.radius[i], p.mass[i], mats[b],
-                                                                                p.radius[j], p.mass[j]), a, b));
+            r.contact_time = std::min(
+                r.contact_time,
+                contact_time(pair_contact(mats[a], p.radius[i], p.mass[i], mats[b], p.radius[j], p.mass[j]), a, b));
         }
         if (sim.boundary().wall_count() > 0 && wall < mats.size())
-            r.contact_time = std::min(r.contact_time, contact_time(wall_contact(mats[a], p.radius[i], p.mass[i], mats[wall]), a, wall));
+            r.contact_time = std::min(r.contact_time,
+                                      contact_time(wall_contact(mats[a], p.radius[i], p.mass[i], mats[wall]), a, wall));
     }
     r.recommended_dt = r.contact_time / steps_per_contact;
 
@@ -7991,8 +8230,8 @@ inline constexpr int version_major = TALUS_VERSION_MAJOR;
 inline constexpr int version_minor = TALUS_VERSION_MINOR;
 inline constexpr int version_patch = TALUS_VERSION_PATCH;
 /// "MAJOR.MINOR.PATCH", from the macros above.
-inline constexpr const char* version_string =
-    TALUS_VERSION_STRINGIFY(TALUS_VERSION_MAJOR) "." TALUS_VERSION_STRINGIFY(TALUS_VERSION_MINOR) "." TALUS_VERSION_STRINGIFY(TALUS_VERSION_PATCH);
+inline constexpr const char* version_string = TALUS_VERSION_STRINGIFY(TALUS_VERSION_MAJOR) "." TALUS_VERSION_STRINGIFY(
+    TALUS_VERSION_MINOR) "." TALUS_VERSION_STRINGIFY(TALUS_VERSION_PATCH);
 }  // namespace talus
 // ---- end talus/version.hpp ----
 

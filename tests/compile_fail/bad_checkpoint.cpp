@@ -7,8 +7,9 @@
 #include <talus/io/checkpoint.hpp>
 #endif
 
-using verlet_sim = talus::simulation<compile_test::space, compile_test::contact, talus::integrate::odeint_velocity_verlet,
-                                     compile_test::boundary, compile_test::driver>;
+using verlet_sim =
+    talus::simulation<compile_test::space, compile_test::contact, talus::integrate::odeint_velocity_verlet,
+                      compile_test::boundary, compile_test::driver>;
 
 int main() {
     verlet_sim sim;

@@ -13,8 +13,8 @@ struct without_make_cache {
     static constexpr bool has_history = base::has_history;
 };
 
-using bad = talus::simulation<compile_test::space, without_make_cache, compile_test::integrator,
-                              compile_test::boundary, compile_test::driver>;
+using bad = talus::simulation<compile_test::space, without_make_cache, compile_test::integrator, compile_test::boundary,
+                              compile_test::driver>;
 
 int main() {
     bad sim;

@@ -12,7 +12,8 @@ struct ramp_and_hold {  // a velocity profile without an intruder_motion
     std::array<double, 6> derivatives(double) const { return {}; }
 };
 using bad = talus::intruder::intruder_simulation<talus::intruder::paper_contact, talus::integrate::gear<>,
-                                                 talus::neighbor::verlet_list, talus::drive::prescribed_velocity<ramp_and_hold>>;
+                                                 talus::neighbor::verlet_list,
+                                                 talus::drive::prescribed_velocity<ramp_and_hold>>;
 
 int main() {
     const auto result = talus::intruder::run_experiment<bad>({}, {}, {});

@@ -9,9 +9,9 @@
 #include <talus/contact/model.hpp>
 #include <talus/contact/viscous_coulomb.hpp>
 #include <talus/drive/drivers.hpp>
+#include <talus/engine/simulation.hpp>
 #include <talus/integrate/gear.hpp>
 #include <talus/neighbor/verlet_list.hpp>
-#include <talus/engine/simulation.hpp>
 #endif
 
 namespace compile_test {

@@ -20,8 +20,8 @@ int main() {
     const double a_min = intruder::minimal_amplitude(cavity);
     std::printf("intruder_mass=%.6g minimal_amplitude=%.6g gravity=%.6g\n", paper.intruder_mass(), a_min,
                 -sim.gravity().y());
-    const bool ok = std::abs(paper.intruder_mass() - mass) < 1e-12 && std::abs(a_min - std::sqrt(9.81 * 0.03)) < 1e-12 &&
-                    sim.gravity().y() == -9.81;
+    const bool ok = std::abs(paper.intruder_mass() - mass) < 1e-12 &&
+                    std::abs(a_min - std::sqrt(9.81 * 0.03)) < 1e-12 && sim.gravity().y() == -9.81;
     if (!ok) std::printf("FAILED: the paper's constants do not give the intruder's mass, A_min or gravity\n");
     return ok ? 0 : 1;
 }

@@ -25,14 +25,18 @@ struct ball {
     double density;
 };
 
-double sphere_mass(const ball& b) { return body_model{}.mass(b.radius, b.density); }
+double sphere_mass(const ball& b) {
+    return body_model{}.mass(b.radius, b.density);
+}
 
 theory::head_on_contact pair_of(const ball& a, const ball& b) {
     material second = glass;
     second.density = b.density;
     return theory::pair_contact(glass, a.radius, sphere_mass(a), second, b.radius, sphere_mass(b));
 }
-theory::head_on_contact wall_of(const ball& a) { return theory::wall_contact(glass, a.radius, sphere_mass(a), glass); }
+theory::head_on_contact wall_of(const ball& a) {
+    return theory::wall_contact(glass, a.radius, sphere_mass(a), glass);
+}
 
 /// Length of the periodic cell in collisions across the seam [m].
 constexpr double seam_period = 0.2;
@@ -99,19 +103,24 @@ theory::collision_outcome collide(const typename Normal::parameters& law, const 
     if (second && across_seam)
         return run(simulation<space2, model, integrate::gear<>, boundary::periodic_x, drive::none>(
             {glass, second_material}, table, boundary::periodic_x(0.0, seam_period, -1.0, 0)));
-    if (second) return run(simulation<space2, model, integrate::gear<>, boundary::open, drive::none>({glass, second_material}, table));
+    if (second)
+        return run(
+            simulation<space2, model, integrate::gear<>, boundary::open, drive::none>({glass, second_material}, table));
     return run(simulation<space2, model, integrate::gear<>, boundary::box_walls, drive::none>(
         {glass, second_material}, table, boundary::box_walls(-1.0, 1.0, 0.0, 0)));
 }
 
 theory::collision_outcome hertz_collision(double damping, const ball& first, const ball* second, double speed,
                                           double dt, bool across_seam = false) {
-    return collide<contact::hertz_viscoelastic>({damping}, first, second, speed, dt,
-                                                [damping](double d, double rate) { return d + damping * rate; }, across_seam);
+    return collide<contact::hertz_viscoelastic>(
+        {damping}, first, second, speed, dt, [damping](double d, double rate) { return d + damping * rate; },
+        across_seam);
 }
 
 /// Relative tolerance (doctest's Approx adds an absolute 1 * epsilon unless scale is 0).
-doctest::Approx approx(double value, double relative) { return doctest::Approx(value).epsilon(relative).scale(0.0); }
+doctest::Approx approx(double value, double relative) {
+    return doctest::Approx(value).epsilon(relative).scale(0.0);
+}
 
 const ball bed{0.005, 2500.0};          // the paper's mean disc
 const ball light_large{0.006, 1000.0};  // for unequal pairs
@@ -130,7 +139,8 @@ TEST_CASE("theory: the Hertz constants are the closed forms") {
     CHECK(theory::hertz_duration_per_overlap() == approx(2.0 * integral, 1e-8));
     CHECK(theory::hertz_duration_coefficient() == approx(2.868265699, 1e-9));
     // C1 = sqrt(pi) Gamma(3/5) / (2^{1/5} 5^{2/5} Gamma(21/10)) (Schwager and Poeschel 1998).
-    const double c1 = std::sqrt(std::numbers::pi) * std::tgamma(0.6) / (std::pow(2.0, 0.2) * std::pow(5.0, 0.4) * std::tgamma(2.1));
+    const double c1 =
+        std::sqrt(std::numbers::pi) * std::tgamma(0.6) / (std::pow(2.0, 0.2) * std::pow(5.0, 0.4) * std::tgamma(2.1));
     CHECK(-theory::restitution_series_coefficients[2] == approx(c1, 1e-15));
     CHECK(c1 == approx(1.15345, 1e-5));
 }
@@ -226,7 +236,8 @@ TEST_CASE("wall bounce: a sphere on the floor is a pair collision with infinite 
         const auto r = hertz_collision(paper_damping, bed, nullptr, v, tc / 2000.0);
         CHECK(r.restitution == approx(theory::restitution_series(paper_damping, wall, v), 5e-7));
         CHECK(r.contact_time == approx(theory::viscoelastic_collision(paper_damping, wall, v).contact_time, 1e-7));
-        CHECK(r.restitution > theory::restitution_series(paper_damping, pair_of(bed, bed), v));  // softer contact per mass
+        CHECK(r.restitution >
+              theory::restitution_series(paper_damping, pair_of(bed, bed), v));  // softer contact per mass
     }
     // Equal spheres of one material: beta_wall(v) = beta_pair(v / 2) exactly, so the simulated
     // wall bounce at 1 m/s must equal the simulated pair collision at 0.5 m/s.
@@ -256,13 +267,14 @@ TEST_CASE("linear spring-dashpot: the restitution equals its design e") {
         CHECK(r.max_overlap == approx(exact.max_overlap, 2e-4));
     }
     // The unclamped formula gamma = 2 sqrt(m k) (-ln e) / sqrt(pi^2 + ln^2 e) would give 0.8081 here.
-    CHECK(contact::clamped_dashpot_restitution(-std::log(0.8) / std::sqrt(std::numbers::pi * std::numbers::pi +
-                                                                           std::log(0.8) * std::log(0.8))) ==
+    CHECK(contact::clamped_dashpot_restitution(
+              -std::log(0.8) / std::sqrt(std::numbers::pi * std::numbers::pi + std::log(0.8) * std::log(0.8))) ==
           approx(0.80810, 1e-4));
     CHECK_THROWS_AS(contact::clamped_dashpot_damping_ratio(0.1), invalid_parameter);
 }
 
-TEST_CASE("Hertz with a constant dashpot (LAMMPS's damping velocity): the simulation against the reference integration") {
+TEST_CASE(
+    "Hertz with a constant dashpot (LAMMPS's damping velocity): the simulation against the reference integration") {
     const auto c = pair_of(bed, bed);
     // The reference: eta = 0 is the elastic Hertz collision (closed forms); halving its step changes
     // nothing that matters.
@@ -281,14 +293,16 @@ TEST_CASE("Hertz with a constant dashpot (LAMMPS's damping velocity): the simula
             CHECK(exact.restitution < 1.0);
             const contact::hertz_dashpot::parameters law{eta};
             const double k = c.stiffness();
-            const auto r = collide<contact::hertz_dashpot>(law, bed, &bed, v, exact.contact_time / 2000.0,
-                                                           [&](double d, double rate) { return k * d * std::sqrt(std::max(d, 0.0)) + eta * rate; });
+            const auto r = collide<contact::hertz_dashpot>(
+                law, bed, &bed, v, exact.contact_time / 2000.0,
+                [&](double d, double rate) { return k * d * std::sqrt(std::max(d, 0.0)) + eta * rate; });
             CHECK(r.restitution == approx(exact.restitution, 2e-4));
             CHECK(r.contact_time == approx(exact.contact_time, 2e-4));
         }
     }
     // A stronger dashpot dissipates more; the paper's law at its a is far from this one at slow impacts.
-    CHECK(theory::hertz_dashpot_collision(c, 0.05, 1.0).restitution < theory::hertz_dashpot_collision(c, 6.528e-3, 1.0).restitution);
+    CHECK(theory::hertz_dashpot_collision(c, 0.05, 1.0).restitution <
+          theory::hertz_dashpot_collision(c, 6.528e-3, 1.0).restitution);
 }
 
 TEST_CASE("time-step advisor: contact time at the fastest impact and a dt that resolves it") {
@@ -341,8 +355,10 @@ TEST_CASE("damping_for_restitution inverts the collision") {
     // The simulation agrees with the reference integration at that damping.
     const double dt = theory::elastic_contact_time(pair, 1.0) / 2000.0;
     CHECK(hertz_collision(a_pair, bed, &bed, 1.0, dt).restitution == approx(0.8, 5e-6));
-    CHECK_THROWS_WITH_AS(theory::damping_for_restitution(1.0, pair, 1.0), "restitution: must lie in [0.05, 1), got 1", invalid_parameter);
-    CHECK_THROWS_WITH_AS(theory::damping_for_restitution(0.04, pair, 1.0), "restitution: must lie in [0.05, 1), got 0.04", invalid_parameter);
+    CHECK_THROWS_WITH_AS(theory::damping_for_restitution(1.0, pair, 1.0), "restitution: must lie in [0.05, 1), got 1",
+                         invalid_parameter);
+    CHECK_THROWS_WITH_AS(theory::damping_for_restitution(0.04, pair, 1.0),
+                         "restitution: must lie in [0.05, 1), got 0.04", invalid_parameter);
     CHECK_THROWS_AS(theory::damping_for_restitution(0.8, pair, -1.0), invalid_parameter);
 }
 
@@ -401,9 +417,9 @@ TEST_CASE("periodic seam: a head-on collision through the seam of periodic_x is 
             const double dt = theory::elastic_contact_time(pair_of(bed, *second), v) / 2000.0;
             const auto open = hertz_collision(paper_damping, bed, second, v, dt);
             const auto seam = hertz_collision(paper_damping, bed, second, v, dt, true);
-            MESSAGE("v " << v << ": e open " << open.restitution << ", seam - open: e " << seam.restitution - open.restitution
-                         << ", t_c " << seam.contact_time - open.contact_time << ", d_max "
-                         << seam.max_overlap - open.max_overlap);
+            MESSAGE("v " << v << ": e open " << open.restitution << ", seam - open: e "
+                         << seam.restitution - open.restitution << ", t_c " << seam.contact_time - open.contact_time
+                         << ", d_max " << seam.max_overlap - open.max_overlap);
             CHECK(open.restitution < 0.999);  // a dissipative collision, so e is not trivially 1
             CHECK(seam.restitution == approx(open.restitution, 1e-10));
             CHECK(seam.contact_time == approx(open.contact_time, 1e-10));

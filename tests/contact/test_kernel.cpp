@@ -23,7 +23,8 @@ void fill(Sim& sim, unsigned seed) {
     const double d = 0.01;
     for (int row = 0; row < 12; ++row)
         for (int col = 0; col < 20; ++col) {
-            const Eigen::Vector2d x((col + 0.5 + 0.5 * (row % 2)) * 0.97 * d + 0.01 * d * u(rng), (0.5 + 0.84 * row) * d);
+            const Eigen::Vector2d x((col + 0.5 + 0.5 * (row % 2)) * 0.97 * d + 0.01 * d * u(rng),
+                                    (0.5 + 0.84 * row) * d);
             if ((x - Eigen::Vector2d(0.1, 0.06)).norm() < 0.035) continue;
             const std::size_t i = sim.particles().add(x, 0.5 * d * (0.8 + 0.4 * u(rng)), 2500, 0, sphere,
                                                       Eigen::Vector2d(u(rng) - 0.5, u(rng) - 0.5));
@@ -49,8 +50,15 @@ std::uint64_t hash_state(const particle_set<space2>& p) {
         h = (h ^ b) * 1099511628211ull;
     };
     for (std::size_t i = 0; i < p.size(); ++i) {
-        mix(p.position[i].x()); mix(p.position[i].y()); mix(p.velocity[i].x()); mix(p.velocity[i].y());
-        mix(p.angle[i]); mix(p.angular_velocity[i]); mix(p.force[i].x()); mix(p.force[i].y()); mix(p.torque[i]);
+        mix(p.position[i].x());
+        mix(p.position[i].y());
+        mix(p.velocity[i].x());
+        mix(p.velocity[i].y());
+        mix(p.angle[i]);
+        mix(p.angular_velocity[i]);
+        mix(p.force[i].x());
+        mix(p.force[i].y());
+        mix(p.torque[i]);
     }
     return h;
 }
@@ -69,7 +77,8 @@ static_assert(!contact::kernels::packed_2d_kernel<contact::kernels::generic>);
 static_assert(contact::kernels::packed_2d_kernel<contact::kernels::hertz_coulomb_2d>);
 #endif
 
-TEST_CASE_TEMPLATE("2D kernel equals the generic pair_force summed over all pairs", Contact, hertz_coulomb, linear_strack) {
+TEST_CASE_TEMPLATE("2D kernel equals the generic pair_force summed over all pairs", Contact, hertz_coulomb,
+                   linear_strack) {
     const std::vector<material> mats{{"bed", 5e6, 0.45, 2500}, {"intruder", 5e6, 0.45, 1000}};
     typename Contact::pair_parameters params{};
     using S = bed_sim<Contact, boundary::box_walls>;
@@ -104,14 +113,15 @@ TEST_CASE_TEMPLATE("2D kernel equals the generic pair_force summed over all pair
         // Walls are added by the same pair_force in both, so subtract nothing: compare pairs + walls.
         Eigen::Vector2d wall = Eigen::Vector2d::Zero();
         double wall_tq = 0.0;
-        sim.boundary().for_each_wall_contact(p.position[i], p.radius[i], [&](std::size_t, double overlap, const Eigen::Vector2d& n) {
-            const auto cache = Contact::make_cache({mats[p.material[i]], mats[0], p.radius[i], p.mass[i]}, params);
-            typename S::history_type h{}, out{};
-            const auto r = S::pair_force(cache, n, overlap, p.radius[i], 0.0, p.velocity[i], Eigen::Vector2d::Zero(),
-                                         p.angular_velocity[i], 0.0, h, 0.0, &out);
-            wall += r.force;
-            wall_tq += r.torque_first;
-        });
+        sim.boundary().for_each_wall_contact(
+            p.position[i], p.radius[i], [&](std::size_t, double overlap, const Eigen::Vector2d& n) {
+                const auto cache = Contact::make_cache({mats[p.material[i]], mats[0], p.radius[i], p.mass[i]}, params);
+                typename S::history_type h{}, out{};
+                const auto r = S::pair_force(cache, n, overlap, p.radius[i], 0.0, p.velocity[i],
+                                             Eigen::Vector2d::Zero(), p.angular_velocity[i], 0.0, h, 0.0, &out);
+                wall += r.force;
+                wall_tq += r.torque_first;
+            });
         worst = std::max(worst, (p.force[i] - f[i] - wall).norm());
         worst = std::max(worst, std::abs(p.torque[i] - tq[i] - wall_tq) / p.radius[i]);
         scale = std::max(scale, f[i].norm());

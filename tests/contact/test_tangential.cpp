@@ -29,7 +29,9 @@ const material glass{"glass", 5e6, 0.45, 2500};
 double uniform(std::mt19937_64& rng, double lo, double hi) {
     return lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1.0p-53);
 }
-Eigen::Vector2d perpendicular(const Eigen::Vector2d& n) { return {-n.y(), n.x()}; }
+Eigen::Vector2d perpendicular(const Eigen::Vector2d& n) {
+    return {-n.y(), n.x()};
+}
 
 /// One contact evaluated by the simulation's own pair_force.
 template <class Model>
@@ -63,11 +65,13 @@ TEST_CASE("viscous_coulomb: Coulomb cap, equality when sliding, viscous below it
         const double angle = uniform(rng, 0.0, 2.0 * std::numbers::pi);
         const Eigen::Vector2d n(std::cos(angle), std::sin(angle));
         const double overlap = uniform(rng, 1e-7, 2e-4);
-        const Eigen::Vector2d v1(uniform(rng, -1, 1), uniform(rng, -1, 1)), v2(uniform(rng, -1, 1), uniform(rng, -1, 1));
+        const Eigen::Vector2d v1(uniform(rng, -1, 1), uniform(rng, -1, 1)),
+            v2(uniform(rng, -1, 1), uniform(rng, -1, 1));
         // Small slip velocities too, so both regimes occur.
         const double scale = std::pow(10.0, uniform(rng, -4.0, 0.0));
         const double w1 = uniform(rng, -100, 100) * scale, w2 = uniform(rng, -100, 100) * scale;
-        const auto r = S::pair_force(cache, n, overlap, setup.r1, setup.r2, v1 * scale, v2 * scale, w1, w2, {}, 0.0, nullptr);
+        const auto r =
+            S::pair_force(cache, n, overlap, setup.r1, setup.r2, v1 * scale, v2 * scale, w1, w2, {}, 0.0, nullptr);
         const double fn = -r.force.dot(n);  // normal force magnitude on body 1 (pushed away from 2)
         const Eigen::Vector2d ft = r.force + fn * n;
         REQUIRE(fn >= 0.0);
@@ -147,7 +151,8 @@ TEST_CASE("Newton's third law and torque balance in the force loop") {
             // About another point too (it follows from the sum of forces, checked for clarity).
             const Eigen::Vector2d o(0.3, -0.7);
             double about_o = 0.0;
-            for (std::size_t i = 0; i < p.size(); ++i) about_o += cross(Eigen::Vector2d(p.position[i] - o), p.force[i]) + p.torque[i];
+            for (std::size_t i = 0; i < p.size(); ++i)
+                about_o += cross(Eigen::Vector2d(p.position[i] - o), p.force[i]) + p.torque[i];
             CHECK(std::abs(about_o) < 1e-11 * scale * 0.01);
         }
     };
@@ -241,7 +246,8 @@ rolling_result roll(const body_model& body, double v0) {
     while (s.time() < 0.08) {
         s.step();
         const double arm = radius - 0.5 * (radius - p.position[0].y());
-        if (out.slip_end < 0 && std::abs(p.velocity[0].x() + p.angular_velocity[0] * arm) < 1e-6 * v0) out.slip_end = s.time();
+        if (out.slip_end < 0 && std::abs(p.velocity[0].x() + p.angular_velocity[0] * arm) < 1e-6 * v0)
+            out.slip_end = s.time();
     }
     out.speed = p.velocity[0].x();
     out.spin = p.angular_velocity[0];
@@ -259,7 +265,7 @@ TEST_CASE("viscous_coulomb: a ball sliding on the floor ends rolling at 5/7 v0")
         MESSAGE("sphere: v/v0 = " << r.speed / v0 << ", slip ends at " << r.slip_end << " s");
         // Angular momentum about the contact line: v = v0 / (1 + I / (m a^2)), a the contact arm.
         CHECK(r.speed == doctest::Approx(v0 / (1.0 + r.inertia_ratio)).epsilon(1e-6));
-        CHECK(r.speed / v0 == doctest::Approx(5.0 / 7.0).epsilon(2e-3));  // a = r (1 - 1e-3)
+        CHECK(r.speed / v0 == doctest::Approx(5.0 / 7.0).epsilon(2e-3));                  // a = r (1 - 1e-3)
         CHECK(r.speed + r.spin * r.arm == doctest::Approx(0.0).epsilon(1e-9).scale(v0));  // rolling
         // Slipping lasts t = (v0 - v) / (mu g) at the Coulomb deceleration.
         CHECK(r.slip_end == doctest::Approx((v0 - r.speed) / (mu * g)).epsilon(0.02));
@@ -285,7 +291,8 @@ TEST_CASE("cundall_strack: history of the spring, stick below the cap, slip on i
     const double fn = contact::hertz_viscoelastic::force(cache.normal, overlap, 0.0);
     bool slid = false;
     for (int step = 1; step <= 400; ++step) {
-        const auto r = S::pair_force(cache, n, overlap, setup.r1, setup.r2, v1, Eigen::Vector2d::Zero(), 0.0, 0.0, h, dt, &next);
+        const auto r =
+            S::pair_force(cache, n, overlap, setup.r1, setup.r2, v1, Eigen::Vector2d::Zero(), 0.0, 0.0, h, dt, &next);
         const double ft = r.force.x();
         const double stretch = 0.05 * dt * step;
         if (2e4 * stretch <= 0.3 * fn) {  // stick: elastic spring, F = -k xi
@@ -301,12 +308,14 @@ TEST_CASE("cundall_strack: history of the spring, stick below the cap, slip on i
     }
     CHECK(slid);
     // Reversing the slip unloads the spring elastically from the cap.
-    const auto back = S::pair_force(cache, n, overlap, setup.r1, setup.r2, -v1, Eigen::Vector2d::Zero(), 0.0, 0.0, h, dt, &next);
+    const auto back =
+        S::pair_force(cache, n, overlap, setup.r1, setup.r2, -v1, Eigen::Vector2d::Zero(), 0.0, 0.0, h, dt, &next);
     CHECK(back.force.x() == doctest::Approx(-2e4 * (0.3 * fn / 2e4 - 0.05 * dt)).epsilon(1e-9));
     // A rotated contact normal carries the stretch into the new tangent plane at the same length.
     h.stretch = Eigen::Vector2d(3e-7, 0.0);  // below the cap
     const Eigen::Vector2d tilted(std::sin(0.1), std::cos(0.1));
-    S::pair_force(cache, tilted, overlap, setup.r1, setup.r2, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), 0.0, 0.0, h, dt, &next);
+    S::pair_force(cache, tilted, overlap, setup.r1, setup.r2, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), 0.0,
+                  0.0, h, dt, &next);
     CHECK(next.stretch.norm() == doctest::Approx(3e-7).epsilon(1e-12));
     CHECK(std::abs(next.stretch.dot(tilted)) < 1e-18);
 }
@@ -435,7 +444,8 @@ TEST_CASE("per-pair friction acts in a simulation: a sliding sphere decelerates 
         std::uint16_t material;
         double mu;
     };
-    for (const auto& c : {case_t{"bed disc on the bed floor", 0, 0.3}, case_t{"intruder disc on the bed floor", 1, 0.4}}) {
+    for (const auto& c :
+         {case_t{"bed disc on the bed floor", 0, 0.3}, case_t{"intruder disc on the bed floor", 1, 0.4}}) {
         const std::string name = c.name;
         CAPTURE(name);
         const auto r = slide_on_floor(c.material, v0);

@@ -3,8 +3,8 @@
 // simulation::initialize) refuse non-positive or non-finite moduli and densities and Poisson
 // ratios outside (-1, 0.5), with one message naming the parameter and the value as given; the
 // boundaries' neighbours pass. The paper's constants: intruder/test_constants.cpp.
-#include "talus_include.hpp"
 #include "refusal.hpp"
+#include "talus_include.hpp"
 
 #include <doctest/doctest.h>
 
@@ -24,9 +24,12 @@ using small_sim = simulation<space2, paper_contact, integrate::gear<>, boundary:
 
 }  // namespace
 
-TEST_CASE("require_in_interval: each end open or closed as asked, NaN never inside, the interval and value in the message") {
+TEST_CASE(
+    "require_in_interval: each end open or closed as asked, NaN never inside, the interval and value in the message") {
     using ends = interval_ends;
-    const auto message = [](double value, ends e) { return refusal([&] { require_in_interval("x", value, -1.0, 0.5, e); }); };
+    const auto message = [](double value, ends e) {
+        return refusal([&] { require_in_interval("x", value, -1.0, 0.5, e); });
+    };
     // The ends themselves: in exactly when that end is closed.
     CHECK(message(-1.0, ends::open).second == "x: must lie in (-1, 0.5), got -1");
     CHECK(message(0.5, ends::open).second == "x: must lie in (-1, 0.5), got 0.5");
@@ -46,7 +49,9 @@ TEST_CASE("require_in_interval: each end open or closed as asked, NaN never insi
 }
 
 TEST_CASE("require_integer_in_range: both ends included, the range and the value in the message") {
-    const auto message = [](long long value) { return refusal([&] { require_integer_in_range("threads", value, 1, 1024); }); };
+    const auto message = [](long long value) {
+        return refusal([&] { require_integer_in_range("threads", value, 1, 1024); });
+    };
     CHECK(message(1).first.empty());
     CHECK(message(1024).first.empty());
     CHECK(message(0).second == "threads: must lie in 1..1024, got 0");
@@ -61,17 +66,21 @@ TEST_CASE("material::validate: modulus and density must be positive and finite")
         CAPTURE(bad);
         material m = glass;
         m.young_modulus = bad;
-        CHECK_THROWS_WITH_AS(m.validate(), doctest::Contains("material 'glass' young_modulus: must be positive and finite"), invalid_parameter);
+        CHECK_THROWS_WITH_AS(m.validate(),
+                             doctest::Contains("material 'glass' young_modulus: must be positive and finite"),
+                             invalid_parameter);
         CHECK(refusal([&] { m.validate(); }).first == "material 'glass' young_modulus");
         m = glass;
         m.density = bad;
-        CHECK_THROWS_WITH_AS(m.validate(), doctest::Contains("material 'glass' density: must be positive and finite"), invalid_parameter);
+        CHECK_THROWS_WITH_AS(m.validate(), doctest::Contains("material 'glass' density: must be positive and finite"),
+                             invalid_parameter);
         CHECK(refusal([&] { m.validate(); }).first == "material 'glass' density");
     }
     material unnamed = glass;
     unnamed.name.clear();
     unnamed.density = -1.0;
-    CHECK_THROWS_WITH_AS(unnamed.validate(), doctest::Contains("material density: must be positive and finite, got -1"), invalid_parameter);
+    CHECK_THROWS_WITH_AS(unnamed.validate(), doctest::Contains("material density: must be positive and finite, got -1"),
+                         invalid_parameter);
 }
 
 TEST_CASE("material::validate: the Poisson ratio must lie in the open interval (-1, 0.5)") {
@@ -79,7 +88,8 @@ TEST_CASE("material::validate: the Poisson ratio must lie in the open interval (
     for (double bad : {0.5, -1.0, 0.75, -2.0, not_a_number}) {
         CAPTURE(bad);
         m.poisson_ratio = bad;
-        CHECK_THROWS_WITH_AS(m.validate(), doctest::Contains("material 'glass' poisson_ratio: must lie in (-1, 0.5)"), invalid_parameter);
+        CHECK_THROWS_WITH_AS(m.validate(), doctest::Contains("material 'glass' poisson_ratio: must lie in (-1, 0.5)"),
+                             invalid_parameter);
     }
     m.poisson_ratio = 0.5;
     CHECK(refusal([&] { m.validate(); }).second == "material 'glass' poisson_ratio: must lie in (-1, 0.5), got 0.5");
@@ -103,11 +113,14 @@ TEST_CASE("simulation::initialize refuses an invalid material") {
     CHECK_NOTHROW(initialized(good));
     auto bad = good;
     bad[1].poisson_ratio = 0.5;
-    CHECK_THROWS_WITH_AS(initialized(bad), doctest::Contains("material 'wall' poisson_ratio: must lie in (-1, 0.5)"), invalid_parameter);
+    CHECK_THROWS_WITH_AS(initialized(bad), doctest::Contains("material 'wall' poisson_ratio: must lie in (-1, 0.5)"),
+                         invalid_parameter);
     bad = good;
     bad[0].young_modulus = 0.0;
-    CHECK_THROWS_WITH_AS(initialized(bad), doctest::Contains("material 'glass' young_modulus: must be positive"), invalid_parameter);
+    CHECK_THROWS_WITH_AS(initialized(bad), doctest::Contains("material 'glass' young_modulus: must be positive"),
+                         invalid_parameter);
     bad = good;
     bad[0].density = -2500.0;
-    CHECK_THROWS_WITH_AS(initialized(bad), doctest::Contains("material 'glass' density: must be positive"), invalid_parameter);
+    CHECK_THROWS_WITH_AS(initialized(bad), doctest::Contains("material 'glass' density: must be positive"),
+                         invalid_parameter);
 }

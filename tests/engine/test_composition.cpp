@@ -31,7 +31,9 @@ struct scalar_tangential {
     static constexpr bool has_history = false;
     static pair_cache make_cache(const contact::pair_info&, const parameters&) { return {}; }
     static double force(const pair_cache&, double, const Eigen::Vector2d&, const Eigen::Vector2d&,
-                        const contact::no_history&, double, contact::no_history&) { return 0.0; }
+                        const contact::no_history&, double, contact::no_history&) {
+        return 0.0;
+    }
 };
 /// An integrator without name().
 struct unnamed_integrator {
@@ -166,7 +168,8 @@ TEST_CASE_TEMPLATE("composition: columns settle at the normal law's heights, a s
                    hertz_viscous_gear, linear_spring_gear, hertz_viscous_rk4, hertz_spring_verlet,
                    hertz_viscous_gear_periodic, linear_viscous_gear_brute) {
     const double g = 9.81, dt = 1e-5, gap = 3e-4;
-    typename C::sim sim({glass}, pair_table<typename C::model::pair_parameters>(1, C::parameters()), C::make_boundary());
+    typename C::sim sim({glass}, pair_table<typename C::model::pair_parameters>(1, C::parameters()),
+                        C::make_boundary());
     const body_model sphere;
     auto& p = sim.particles();
     // Columns (bottom, top) at x = 0.04 and x = 0.08.

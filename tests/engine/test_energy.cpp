@@ -94,8 +94,9 @@ energy_record run_bed(double dt, double t_end) {
 // with tens of pair and wall contacts open at any time.
 TEST_CASE("energy: an elastic frictionless bed in a box keeps its total energy") {
     const auto gear = run_bed<integrate::gear<>>(1e-5, 1.0);
-    MESSAGE("gear dt=1e-5: E0=" << gear.initial << " J, mean KE=" << gear.mean_kinetic << " J, max |dE|/E0="
-                                << gear.max_deviation / gear.initial << ", final drift/E0=" << gear.final_drift / gear.initial
+    MESSAGE("gear dt=1e-5: E0=" << gear.initial << " J, mean KE=" << gear.mean_kinetic
+                                << " J, max |dE|/E0=" << gear.max_deviation / gear.initial
+                                << ", final drift/E0=" << gear.final_drift / gear.initial
                                 << ", max |dE|/KE=" << gear.max_deviation / gear.mean_kinetic);
     // It is a real test: contacts (pairs and walls) store elastic energy throughout.
     CHECK(gear.max_contacts >= 20);

@@ -3,8 +3,8 @@
 // instruction) kernel of hertz_viscoelastic + viscous_coulomb against the generic 2D kernel.
 #include "talus_include.hpp"
 
-#include <cmath>
 #include <doctest/doctest.h>
+#include <cmath>
 
 #include <cstring>
 #include <random>
@@ -33,7 +33,8 @@ void fill(Sim& sim, unsigned seed) {
     sim.particles().add(Eigen::Vector2d(0.1, 0.06), 0.03, 1000, 1, sphere, Eigen::Vector2d(0.3, -0.1));
     for (int row = 0; row < 12; ++row)
         for (int col = 0; col < 20; ++col) {
-            const Eigen::Vector2d x((col + 0.5 + 0.5 * (row % 2)) * 0.97 * d + 0.01 * d * u(rng), (0.5 + 0.84 * row) * d);
+            const Eigen::Vector2d x((col + 0.5 + 0.5 * (row % 2)) * 0.97 * d + 0.01 * d * u(rng),
+                                    (0.5 + 0.84 * row) * d);
             if ((x - Eigen::Vector2d(0.1, 0.06)).norm() < 0.035) continue;
             const std::size_t i = sim.particles().add(x, 0.5 * d * (0.8 + 0.4 * u(rng)), 2500, 0, sphere,
                                                       Eigen::Vector2d(u(rng) - 0.5, u(rng) - 0.5));
@@ -130,7 +131,8 @@ TEST_CASE("fused Gear pass: bit-identical to predictor and corrector run apart")
 }
 
 TEST_CASE("fused Gear pass: it holds the prediction, and an edit of it between steps is honoured") {
-    bed_sim<paper_contact, boundary::box_walls> a(materials, table<paper_contact>(), boundary::box_walls(0.0, 0.2, 0.0, 0));
+    bed_sim<paper_contact, boundary::box_walls> a(materials, table<paper_contact>(),
+                                                  boundary::box_walls(0.0, 0.2, 0.0, 0));
     fill(a, 6);
     a.initialize(2e-6);
     CHECK_FALSE(a.integrator().holds_prediction());

@@ -18,17 +18,22 @@ using column_sim = simulation<space2, hertz_coulomb, integrate::gear<>, boundary
 /// A column of `rows` x 6 touching discs on the floor; particle ids are 1000 + index so that
 /// messages can be seen to name both.
 column_sim make_column(int rows) {
-    column_sim sim({material{"glass", 5e6, 0.45, 2500}}, pair_table<hertz_coulomb::pair_parameters>(1, {{1.5e-6}, {1.0, 0.3}}),
+    column_sim sim({material{"glass", 5e6, 0.45, 2500}},
+                   pair_table<hertz_coulomb::pair_parameters>(1, {{1.5e-6}, {1.0, 0.3}}),
                    boundary::box_walls(0.0, 0.06, 0.0));
     const double r = 0.005;
     for (int row = 0; row < rows; ++row)
         for (int col = 0; col < 6; ++col)
-            sim.particles().add(Eigen::Vector2d((2 * col + 1) * r, (2 * row + 1) * r * 0.999), r, 2500, 0, body_model{});
-    for (std::size_t i = 0; i < sim.particles().size(); ++i) sim.particles().id[i] = static_cast<std::uint32_t>(1000 + i);
+            sim.particles().add(Eigen::Vector2d((2 * col + 1) * r, (2 * row + 1) * r * 0.999), r, 2500, 0,
+                                body_model{});
+    for (std::size_t i = 0; i < sim.particles().size(); ++i)
+        sim.particles().id[i] = static_cast<std::uint32_t>(1000 + i);
     return sim;
 }
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool contains(const std::string& text, const std::string& part) {
+    return text.find(part) != std::string::npos;
+}
 
 }  // namespace
 
@@ -119,7 +124,7 @@ TEST_CASE("health: overlaps beyond the bound, pair and wall") {
                    boundary::box_walls(0.0, 0.1, 0.0));
     sim.gravity().setZero();
     auto& p = sim.particles();
-    p.add(Eigen::Vector2d(0.05, 0.05), 0.01, 2500, 0, body_model{});   // index 0, large
+    p.add(Eigen::Vector2d(0.05, 0.05), 0.01, 2500, 0, body_model{});    // index 0, large
     p.add(Eigen::Vector2d(0.065, 0.05), 0.008, 2500, 0, body_model{});  // index 1: overlap 3e-3 = 0.375 r
     sim.initialize(1e-7);
     CHECK(sim.health_problem().empty());

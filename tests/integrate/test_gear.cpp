@@ -10,9 +10,9 @@
 
 #include <cmath>
 #include <iomanip>
-#include <sstream>
 #include <numbers>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -219,7 +219,9 @@ struct pure_damping_system {
     particle_set<space2> p;
     double lambda;
     drive::none no_driver;
-    explicit pure_damping_system(double l) : lambda(l) { p.add(Eigen::Vector2d::Zero(), 0.5, 1.0, 1.0, 0, Eigen::Vector2d(1, 0)); }
+    explicit pure_damping_system(double l) : lambda(l) {
+        p.add(Eigen::Vector2d::Zero(), 0.5, 1.0, 1.0, 0, Eigen::Vector2d(1, 0));
+    }
     particle_set<space2>& particles() { return p; }
     void evaluate_forces(double) {
         p.force[0] = Eigen::Vector2d(-lambda * p.mass[0] * p.velocity[0].x(), 0.0);
@@ -247,7 +249,8 @@ bool stable_under_damping(double lambda_dt) {
 // Each integrator states its limit (damping_stability_limit, read by theory::assess_time_step):
 // stable 2 % below it, unstable 2 % above.
 TEST_CASE_TEMPLATE("integrators: the damping stability limit each states is the measured one", I, integrate::gear<>,
-                   integrate::gear<integrate::gear_position_only>, integrate::odeint_rk4, integrate::odeint_velocity_verlet) {
+                   integrate::gear<integrate::gear_position_only>, integrate::odeint_rk4,
+                   integrate::odeint_velocity_verlet) {
     const double limit = I::damping_stability_limit;
     CHECK(stable_under_damping<I>(0.98 * limit));
     CHECK_FALSE(stable_under_damping<I>(1.02 * limit));
@@ -381,7 +384,8 @@ TEST_CASE_TEMPLATE("prescribed_velocity drives v_x exactly, leaves y and rotatio
         sim.step();
         const double t = sim.time();
         max_vx_error = std::max(max_vx_error, std::abs(p.velocity[i].x() - amplitude * std::sin(w * t)));
-        max_x_error = std::max(max_x_error, std::abs(p.position[i].x() - (x0 + amplitude / w * (1.0 - std::cos(w * t)))));
+        max_x_error =
+            std::max(max_x_error, std::abs(p.position[i].x() - (x0 + amplitude / w * (1.0 - std::cos(w * t)))));
         if (t < 0.95 * fall_time) {  // free flight: y falls freely, rotation keeps its rate
             max_fall_error = std::max(max_fall_error, std::abs(p.position[i].y() - (y0 - 0.5 * g * t * t)));
             max_spin_error = std::max(max_spin_error, std::abs(p.angular_velocity[i] - w0));
@@ -456,7 +460,7 @@ TEST_CASE("gear: the paper's tangential damping makes dt = 1e-6 s unstable in a 
     const double gear_fine = packed_rotational_energy<integrate::gear<>>(5e-7);
     const double rk4 = packed_rotational_energy<integrate::odeint_rk4>(1e-6);
     MESSAGE("rotational KE per disc: gear dt=1e-6 " << gear_paper << " J, gear dt=5e-7 " << gear_fine
-                                                     << " J, rk4 dt=1e-6 " << rk4 << " J");
+                                                    << " J, rk4 dt=1e-6 " << rk4 << " J");
     CHECK(gear_fine == doctest::Approx(rk4).epsilon(0.1));
     CHECK(gear_paper > 100.0 * gear_fine);
 }

@@ -11,11 +11,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <string>
-#include <vector>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 using namespace talus;
 using vec = Eigen::Vector2d;
@@ -81,7 +81,8 @@ frictional_outcome collide(partner other, double speed, double angle, double dt,
             const vec d = p.position[1] - p.position[0];
             n = d.normalized();
             overlap = r1 + r2 - d.norm();
-            const double s = p.angular_velocity[0] * (r1 - 0.5 * overlap) + p.angular_velocity[1] * (r2 - 0.5 * overlap);
+            const double s =
+                p.angular_velocity[0] * (r1 - 0.5 * overlap) + p.angular_velocity[1] * (r2 - 0.5 * overlap);
             v_rel = p.velocity[0] - p.velocity[1] + s * vec(-n.y(), n.x());
         };
         double overlap;
@@ -110,17 +111,19 @@ frictional_outcome collide(partner other, double speed, double angle, double dt,
         // first contact up to the tiny rotation of the centre line, which both runs share).
         const double slip_in = vt + spin * r1 * (other == partner::wall ? -1.0 : 1.0);
         const double slip_sign = other == partner::wall ? -1.0 : 1.0;  // the wall's t is (1, 0): -x in body 1's frame
-        return frictional_outcome{-v_rel.dot(n_end) / vn,
-                                  slip_in != 0.0 ? -slip_sign * v_rel.dot(t) / slip_in : 0.0, end - start,
-                                  p.angular_velocity[0], w2};
+        return frictional_outcome{-v_rel.dot(n_end) / vn, slip_in != 0.0 ? -slip_sign * v_rel.dot(t) / slip_in : 0.0,
+                                  end - start, p.angular_velocity[0], w2};
     };
     if (other == partner::wall)
         return run(simulation<space2, paper_model, Integrator, boundary::box_walls, drive::none>(
             {glass, hollow}, paper_table(), boundary::box_walls(-1.0, 1.0, 0.0, 0)));
-    return run(simulation<space2, paper_model, Integrator, boundary::open, drive::none>({glass, hollow}, paper_table()));
+    return run(
+        simulation<space2, paper_model, Integrator, boundary::open, drive::none>({glass, hollow}, paper_table()));
 }
 
-doctest::Approx approx(double value, double relative) { return doctest::Approx(value).epsilon(relative).scale(0.0); }
+doctest::Approx approx(double value, double relative) {
+    return doctest::Approx(value).epsilon(relative).scale(0.0);
+}
 
 std::string describe(const frictional_outcome& o) {
     char text[160];
@@ -176,13 +179,15 @@ void check_collisions(double dt, double fastest, double beta_tolerance_fast) {
 
 }  // namespace
 
-TEST_CASE("verlet_implicit_friction at 1e-5 s (its step above 2 m/s): frictional collisions up to 4 m/s match Gear at 1e-7 s") {
+TEST_CASE(
+    "verlet_implicit_friction at 1e-5 s (its step above 2 m/s): frictional collisions up to 4 m/s match Gear at 1e-7 s") {
     // e within 1e-3, contact time and spins within 1 %; tangential restitution within 1e-3 up to
     // 2 m/s and 1.5e-3 at 4 m/s (measured: at most 1.2e-3 there, docs/model.md).
     check_collisions(1e-5, 4.0, 1.5e-3);
 }
 
-TEST_CASE("verlet_implicit_friction at 2e-5 s (its step up to 2 m/s): frictional collisions up to 2 m/s match Gear at 1e-7 s within 1e-3") {
+TEST_CASE(
+    "verlet_implicit_friction at 2e-5 s (its step up to 2 m/s): frictional collisions up to 2 m/s match Gear at 1e-7 s within 1e-3") {
     check_collisions(2e-5, 2.0, 1e-3);
 }
 
@@ -232,7 +237,8 @@ double rotational_energy_per_disc(double dt, double duration) {
         translational += 0.5 * p.mass[i] * p.velocity[i].squaredNorm();
     }
     MESSAGE(Integrator::name(), " dt ", dt, ": per disc after ", duration, " s: translational ",
-            translational / static_cast<double>(p.size()), " J, rotational ", rotational / static_cast<double>(p.size()), " J");
+            translational / static_cast<double>(p.size()), " J, rotational ",
+            rotational / static_cast<double>(p.size()), " J");
     CHECK(translational / static_cast<double>(p.size()) < 1e-15);
     return rotational / static_cast<double>(p.size());
 }

@@ -34,7 +34,9 @@ std::string slurp(const fs::path& p) {
     return s.str();
 }
 
-void spit(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+void spit(const fs::path& p, const std::string& text) {
+    std::ofstream(p, std::ios::binary) << text;
+}
 
 /// The tiny bed's text without the two "# talus" lines (an edited file), each line through `edit`.
 template <class Edit>
@@ -96,8 +98,10 @@ TEST_CASE("load_bed refuses coincident or overlapping discs naming the file and 
         const fs::path f = with_overlap("overlap60.data", 0.6);
         const std::string what = load_refusal(f);
         INFO(what);
-        CHECK(what.rfind(f.string() + ": atoms 1 and 2 overlap by 60 % of the smaller radius: not a settled bed (1 pair "
-                                      "overlaps by more than the 50 % a run allows)", 0) == 0);
+        CHECK(what.rfind(f.string() +
+                             ": atoms 1 and 2 overlap by 60 % of the smaller radius: not a settled bed (1 pair "
+                             "overlaps by more than the 50 % a run allows)",
+                         0) == 0);
     }
     // Below the bound a bed loads: deep soft beds are squeezed that much (see max_bed_overlap).
     CHECK(load_refusal(with_overlap("overlap40.data", 0.4)) == "");

@@ -12,8 +12,8 @@ using namespace talus::intruder;
 
 TEST_CASE("cavity model: the paper's f_c, A_min and the phi implied by g_c") {
     const cavity_parameters p;  // D = 0.06 m, g = 9.81, M = 0.113 kg, alpha = 2, epsilon = 1/2
-    CHECK(critical_frequency(p) == doctest::Approx(9.04).epsilon(1e-3));  // paper: 9.04 Hz
-    CHECK(minimal_amplitude(p) == doctest::Approx(0.542).epsilon(1e-3));  // paper: 0.54 m/s
+    CHECK(critical_frequency(p) == doctest::Approx(9.04).epsilon(1e-3));            // paper: 9.04 Hz
+    CHECK(minimal_amplitude(p) == doctest::Approx(0.542).epsilon(1e-3));            // paper: 0.54 m/s
     CHECK(mobilising_force_from(120.0, p) == doctest::Approx(3.39).epsilon(1e-3));  // paper: phi ~ 3 N
     CHECK(critical_acceleration({0.06, 9.81, 0.113, 2.0, 0.5, mobilising_force_from(120.0, p)}) ==
           doctest::Approx(120.0));
@@ -35,10 +35,10 @@ TEST_CASE("cavity model: the paper's f_c, A_min and the phi implied by g_c") {
     CHECK(critical_acceleration(heavy) == doctest::Approx(critical_acceleration(p) / 4));
     // The verdicts of the paper's phase diagram corners.
     CHECK(predict(2.0, 2.5, 120.0, p).may_rise);
-    CHECK_FALSE(predict(2.0, 2.5, 120.0, p).may_sink);  // A omega = 31 m/s^2
-    CHECK_FALSE(predict(0.5, 2.5, 120.0, p).may_rise);  // below A_min
+    CHECK_FALSE(predict(2.0, 2.5, 120.0, p).may_sink);   // A omega = 31 m/s^2
+    CHECK_FALSE(predict(0.5, 2.5, 120.0, p).may_rise);   // below A_min
     CHECK_FALSE(predict(4.0, 20.0, 120.0, p).may_rise);  // above f_c
-    CHECK(predict(4.0, 20.0, 120.0, p).may_sink);       // A omega = 503 m/s^2
+    CHECK(predict(4.0, 20.0, 120.0, p).may_sink);        // A omega = 503 m/s^2
 }
 
 TEST_CASE("g_c estimator recovers a known threshold with an honest uncertainty") {
@@ -72,7 +72,7 @@ TEST_CASE("g_c estimator recovers a known threshold with an honest uncertainty")
     // them, the interpolation uses their mean rate, and the order of the runs does not matter.
     std::vector<rise_sample> tied{{100, 0.004}, {150, 0.001}, {150, 0.003}, {150, -0.001}, {200, -0.002}};
     const auto e1 = estimate_critical_acceleration(tied);
-    CHECK(e1.misclassified == 1);                         // the sinking run at 150
+    CHECK(e1.misclassified == 1);                                      // the sinking run at 150
     CHECK(e1.value == doctest::Approx(150.0 + 50.0 * 0.001 / 0.003));  // mean rate at 150: +0.001
     CHECK(e1.uncertainty == doctest::Approx(25.0));
     std::reverse(tied.begin(), tied.end());

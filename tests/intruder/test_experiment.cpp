@@ -92,7 +92,8 @@ TEST_CASE("the paper's pair parameters and materials") {
     CHECK(ph.intruder_mass() == doctest::Approx(0.113).epsilon(1e-3));
     // A Cundall-Strack variant is one alias away and gets its stiffness from the physics.
     using variant = contact::model<contact::hertz_viscoelastic, contact::cundall_strack>;
-    CHECK(make_interactions<variant>(ph)(bed_material, intruder_material).tangential.stiffness == ph.tangential_stiffness);
+    CHECK(make_interactions<variant>(ph)(bed_material, intruder_material).tangential.stiffness ==
+          ph.tangential_stiffness);
     static_assert(intruder_system<paper_simulation>);
     static_assert(intruder_system<intruder_simulation<variant>>);
     static_assert(!intruder_system<undriven_t<paper_simulation>>);
@@ -179,7 +180,8 @@ TEST_CASE("bed protocol at 70 GPa: a settling collision loses what it loses at 5
     stiff.scale_to_young_modulus(7e10);
     const auto soft_hit = collision(5e6, paper), stiff_hit = collision(7e10, stiff);
     CHECK(stiff_hit.restitution == doctest::Approx(soft_hit.restitution).epsilon(1e-9));
-    CHECK(stiff_hit.contact_time / stiff.relax_dt == doctest::Approx(soft_hit.contact_time / paper.relax_dt).epsilon(1e-9));
+    CHECK(stiff_hit.contact_time / stiff.relax_dt ==
+          doctest::Approx(soft_hit.contact_time / paper.relax_dt).epsilon(1e-9));
     // Unscaled, the damping time would make the stiff collision far more dissipative (the failed
     // 70 GPa preparation of docs/figures/science/young_modulus/README.md).
     CHECK(soft_hit.restitution == doctest::Approx(0.608).epsilon(1e-2));
@@ -262,7 +264,8 @@ TEST_CASE("bed preparation: rest below the paper's 1e-15 J per particle, the int
     CHECK(sim.kinetic_energy() / static_cast<double>(b.particles.size()) < spec.rest_energy);
 }
 
-TEST_CASE("a bed made with the paper's law throughout: it never meets the relaxation's target, and a timed settle takes it as it is") {
+TEST_CASE(
+    "a bed made with the paper's law throughout: it never meets the relaxation's target, and a timed settle takes it as it is") {
     const constants ph;
     bed_spec spec = small_spec();
     spec.paper_law_throughout = true;
@@ -326,7 +329,8 @@ TEST_CASE("the intruder's hole is cut where the intruder goes, also when the rai
         }
         const double residual = base + cut_area / cover - hole.y;
         MESSAGE("box " << box / d << " d: hole at base + " << (hole.y - base) / d << " d, " << cut
-                       << " discs cut, closest kept disc " << closest / d << " d away, residual " << residual / d << " d");
+                       << " discs cut, closest kept disc " << closest / d << " d away, residual " << residual / d
+                       << " d");
         CHECK(closest >= 0.0);  // no kept disc overlaps the intruder
         CHECK(std::abs(residual) <= one_disc / cover + 1e-3 * d);
     }
@@ -352,7 +356,8 @@ TEST_CASE("bed preparation: a shallow bed in a narrow box (100 discs, 10 d, intr
     const auto& p = b.particles;
     for (std::size_t i = 0; i < p.size(); ++i)
         if (i != b.intruder)
-            CHECK(p.radius[i] + p.radius[b.intruder] - (p.position[i] - p.position[b.intruder]).norm() < 0.05 * p.radius[i]);
+            CHECK(p.radius[i] + p.radius[b.intruder] - (p.position[i] - p.position[b.intruder]).norm() <
+                  0.05 * p.radius[i]);
 }
 
 TEST_CASE("bed preparation: a last attempt outside the tolerance falls back on the closest earlier one inside it") {
@@ -375,7 +380,7 @@ TEST_CASE("bed preparation: a last attempt outside the tolerance falls back on t
     REQUIRE(e.size() == 3);
     REQUIRE(std::abs(e[1]) > 0.5 * tolerance);  // the case: attempt 2 inside the tolerance, outside the aim,
     REQUIRE(std::abs(e[1]) <= tolerance);
-    REQUIRE(std::abs(e[2]) > tolerance);        // the last attempt outside the tolerance
+    REQUIRE(std::abs(e[2]) > tolerance);  // the last attempt outside the tolerance
     CHECK(report.placement_attempts == 3);
     CHECK(std::abs(report.metrics.depth - s.depth * d - e[1]) < 0.01 * d);  // the rest check barely moves it
     CHECK(report.metrics.kinetic_energy_per_particle < s.rest_energy);
@@ -444,7 +449,8 @@ TEST_CASE("resize_intruder: D -> D' at the same mass in the same bed, the overla
     double rest_overlap = 0.0;
     for (std::size_t i = 0; i < b.particles.size(); ++i)
         if (i != k)
-            rest_overlap = std::max(rest_overlap, b.particles.radius[k] + b.particles.radius[i] - (b.particles.position[i] - centre).norm());
+            rest_overlap = std::max(rest_overlap, b.particles.radius[k] + b.particles.radius[i] -
+                                                      (b.particles.position[i] - centre).norm());
     CHECK(rest_overlap < 0.05 * d);
     std::vector<std::uint32_t> expected;
     for (std::size_t i = 0; i < b.particles.size(); ++i)
@@ -461,24 +467,30 @@ TEST_CASE("resize_intruder: D -> D' at the same mass in the same bed, the overla
     CHECK(r.particles.material[j] == intruder_material);
     CHECK(r.particles.radius[j] == radius);
     CHECK(r.particles.mass[j] == b.particles.mass[k]);
-    CHECK(1.0 / r.particles.inverse_inertia[j] == doctest::Approx(0.4 * b.particles.mass[k] * radius * radius).epsilon(1e-14));
+    CHECK(1.0 / r.particles.inverse_inertia[j] ==
+          doctest::Approx(0.4 * b.particles.mass[k] * radius * radius).epsilon(1e-14));
     // The kept discs are the bed's own, in order (ids renumbered): same radii, close to where they were.
     std::size_t w = 0;
     for (std::size_t i = 0; i < b.particles.size() && w < r.particles.size(); ++i) {
-        if (w == j) { ++w; continue; }
+        if (w == j) {
+            ++w;
+            continue;
+        }
         if (i == k || b.particles.id[i] != expected[w]) continue;
         CHECK(r.particles.radius[w] == b.particles.radius[i]);
         ++w;
     }
     CHECK(report.metrics.kinetic_energy_per_particle < spec.rest_energy);
     MESSAGE("resized 6 d -> 8 d: " << overlapped << " discs removed, intruder moved "
-                                   << (r.particles.position[j] - centre).norm() / d << " d, "
-                                   << report.settle_time << " s simulated (relaxations and rest check)");
+                                   << (r.particles.position[j] - centre).norm() / d << " d, " << report.settle_time
+                                   << " s simulated (relaxations and rest check)");
     // The relaxation closes the gaps around the larger disc with the intruder held; released, it hardly moves.
     CHECK((r.particles.position[j] - centre).norm() < 0.5 * d);
     // At rest, every contact of the intruder is a small Hertz overlap.
     for (std::size_t i = 0; i < r.particles.size(); ++i)
-        if (i != j) CHECK((r.particles.position[i] - r.particles.position[j]).norm() > radius + r.particles.radius[i] - 0.02 * d);
+        if (i != j)
+            CHECK((r.particles.position[i] - r.particles.position[j]).norm() >
+                  radius + r.particles.radius[i] - 0.02 * d);
 
     const auto [same, same_report] = resize_intruder<paper_simulation>(ph, b, b.particles.radius[k], spec);
     CHECK(same_report.moved_discs == 0);
@@ -486,10 +498,12 @@ TEST_CASE("resize_intruder: D -> D' at the same mass in the same bed, the overla
     CHECK((same.particles.position[same.intruder] - centre).norm() < 0.05 * d);
 
     CHECK_THROWS_AS(resize_intruder<paper_simulation>(ph, b, 0.0, spec), invalid_parameter);
-    CHECK_THROWS_AS(resize_intruder<paper_simulation>(ph, b, 0.7 * b.width, spec), invalid_parameter);  // crosses the walls
+    CHECK_THROWS_AS(resize_intruder<paper_simulation>(ph, b, 0.7 * b.width, spec),
+                    invalid_parameter);  // crosses the walls
 }
 
-TEST_CASE("use_disc_bodies: m = rho pi r^2 t and I = m r^2 / 2, a body of radius 3t/4 keeps its mass, and resettle comes to rest") {
+TEST_CASE(
+    "use_disc_bodies: m = rho pi r^2 t and I = m r^2 / 2, a body of radius 3t/4 keeps its mass, and resettle comes to rest") {
     const constants ph;
     bed b = small_bed();
     const bed before = b;
@@ -501,7 +515,8 @@ TEST_CASE("use_disc_bodies: m = rho pi r^2 t and I = m r^2 / 2, a body of radius
         const double rho = i == k ? ph.intruder_density : ph.bed_density;
         CHECK(b.particles.mass[i] == doctest::Approx(rho * std::numbers::pi * r * r * t).epsilon(1e-14));
         CHECK(b.particles.inverse_mass[i] == 1.0 / b.particles.mass[i]);
-        CHECK(1.0 / b.particles.inverse_inertia[i] == doctest::Approx(0.5 * b.particles.mass[i] * r * r).epsilon(1e-14));
+        CHECK(1.0 / b.particles.inverse_inertia[i] ==
+              doctest::Approx(0.5 * b.particles.mass[i] * r * r).epsilon(1e-14));
         // The sphere's mass times 3t / 4r: equal at r = 3t/4 = d/2, heavier below, lighter above.
         CHECK(b.particles.mass[i] == doctest::Approx(before.particles.mass[i] * 0.75 * t / r).epsilon(1e-14));
     }
@@ -537,17 +552,18 @@ TEST_CASE("use_disc_bodies: m = rho pi r^2 t and I = m r^2 / 2, a body of radius
     CHECK(report.settle_steps > 0);
     CHECK(settled.particles.size() == b.particles.size());
     CHECK(settled.particles.mass == b.particles.mass);
-    CHECK(settled.particles.inverse_mass[settled.intruder] == b.particles.inverse_mass[k]);  // released after the held stage
+    CHECK(settled.particles.inverse_mass[settled.intruder] ==
+          b.particles.inverse_mass[k]);  // released after the held stage
     std::vector<double> moved;
     for (std::size_t i = 0; i < b.particles.size(); ++i)
         moved.push_back((settled.particles.position[i] - b.particles.position[i]).norm());
     std::sort(moved.begin(), moved.end());
     const double median = moved[moved.size() / 2];
-    MESSAGE("disc bodies resettled: median displacement " << median / d << " d, largest " << moved.back() / d
-                                                          << " d, intruder "
-                                                          << (settled.particles.position[k] - b.particles.position[k]).norm() / d << " d");
-    CHECK(median > 0.0);       // the weights changed: the overlaps did
-    CHECK(median < 0.5 * d);   // and the packing stayed a packing (the frictionless relaxation lets it flow a little)
+    MESSAGE("disc bodies resettled: median displacement "
+            << median / d << " d, largest " << moved.back() / d << " d, intruder "
+            << (settled.particles.position[k] - b.particles.position[k]).norm() / d << " d");
+    CHECK(median > 0.0);      // the weights changed: the overlaps did
+    CHECK(median < 0.5 * d);  // and the packing stayed a packing (the frictionless relaxation lets it flow a little)
     CHECK(moved.back() < 2.0 * d);
 }
 
@@ -619,7 +635,8 @@ TEST_CASE("the drive imposes v_x = A sin(2 pi f t) exactly, y and the rotation s
     }
 }
 
-TEST_CASE("centred strokes: half speed over the first half period, then x = -A/w cos w t, continuous, its derivatives exact") {
+TEST_CASE(
+    "centred strokes: half speed over the first half period, then x = -A/w cos w t, continuous, its derivatives exact") {
     const double A = 0.8, f = 12.0, w = 2.0 * std::numbers::pi * f, T = 1.0 / f;
     const drive::sinusoid paper{A, f, 0.0}, centred{A, f, 0.0, 0.5};
     for (double t : {0.0, 0.1 * T, 0.3 * T, 0.49 * T}) {
@@ -672,7 +689,8 @@ TEST_CASE("centred strokes: half speed over the first half period, then x = -A/w
     CHECK(hi == doctest::Approx(reach).epsilon(1e-3));
 }
 
-TEST_CASE("a drag imposes the ramp to v_x = v exactly, y and the rotation stay free, and a drag into a wall is refused") {
+TEST_CASE(
+    "a drag imposes the ramp to v_x = v exactly, y and the rotation stay free, and a drag into a wall is refused") {
     const auto& b = small_bed();
     const constants ph;
     run_settings spec;
@@ -708,7 +726,8 @@ TEST_CASE("a drag imposes the ramp to v_x = v exactly, y and the rotation stay f
     const auto left = run_experiment<drag_simulation>(ph, b, spec);
     CHECK(left.stroke_upper == x0);
     CHECK(left.stroke_lower ==
-          doctest::Approx(x0 - 0.1 * (0.004 - std::sin(std::numbers::pi * 0.4) * 0.01 / std::numbers::pi)).epsilon(1e-14));
+          doctest::Approx(x0 - 0.1 * (0.004 - std::sin(std::numbers::pi * 0.4) * 0.01 / std::numbers::pi))
+              .epsilon(1e-14));
     CHECK(left.samples.back().x < x0);
     // Refusals name the drag's own fields.
     const auto refused = [&](run_settings bad) {
@@ -809,7 +828,8 @@ TEST_CASE("an interrupted run continues from its checkpoint and ends bit-identic
 
     // Checkpoints every 0.002 s (4000 steps); killed at step 9000: resumes at 8000.
     const run_checkpoint cp{dir / "run.checkpoint", 0.002, "case 1"};
-    CHECK_THROWS_WITH(run_experiment<paper_simulation>(constants{}, b, spec, interrupt_after{9000}, 2.0, cp), "interrupted");
+    CHECK_THROWS_WITH(run_experiment<paper_simulation>(constants{}, b, spec, interrupt_after{9000}, 2.0, cp),
+                      "interrupted");
     REQUIRE(fs::exists(cp.file));
     std::uint64_t resumed_from = 0;
     const auto resumed = run_experiment<paper_simulation>(constants{}, b, spec, first_step{&resumed_from}, 2.0, cp);
@@ -832,8 +852,9 @@ TEST_CASE("an interrupted run continues from its checkpoint and ends bit-identic
     const auto fresh = run_experiment<paper_simulation>(constants{}, b, spec, first_step{&resumed_from}, 2.0, other);
     CHECK(resumed_from == 0);
     CHECK(fresh.samples.back().y == whole.samples.back().y);
-    CHECK_THROWS_AS(run_experiment<paper_simulation>(constants{}, b, spec, null_observer{}, 2.0, run_checkpoint{cp.file, -1.0, ""}),
-                    invalid_parameter);
+    CHECK_THROWS_AS(
+        run_experiment<paper_simulation>(constants{}, b, spec, null_observer{}, 2.0, run_checkpoint{cp.file, -1.0, ""}),
+        invalid_parameter);
 }
 
 TEST_CASE("a run whose integrator has no checkpoint support runs without one and refuses a checkpoint") {
@@ -868,7 +889,8 @@ TEST_CASE("rise analysis: initial rise rate, final rise, status") {
         return s;
     };
     // Rising at 2 cm/s with a bob of 1 mm at the drive frequency (zero at t = 0 and 1.5 s).
-    const auto rising = series([](double t) { return 0.3 + 0.02 * t + 0.001 * std::sin(4 * std::numbers::pi * t); }, 3.0, 0.37);
+    const auto rising =
+        series([](double t) { return 0.3 + 0.02 * t + 0.001 * std::sin(4 * std::numbers::pi * t); }, 3.0, 0.37);
     auto a = analyse_rise(rising, spec, surface_reach, settled);
     CHECK(a.initial_window == doctest::Approx(1.5));
     CHECK(a.initial_rise_rate == doctest::Approx(0.02).epsilon(1e-9));

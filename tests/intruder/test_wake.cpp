@@ -63,7 +63,8 @@ TEST_CASE("wake: the grid error shrinks with the resolution") {
             auto p = intruder_alone();
             p.add(V(0.5 - R - 0.011 - 1.37e-4 * k, 0.4913 + 0.91e-4 * k), r, 2500, 0, disc_body);
             const auto m = measure_wake(p, 0, +1.0, {L, h, 0.02});
-            const double error = std::abs(m.region_area - m.void_area - pi * r * r) + std::abs(m.region_area - region_area);
+            const double error =
+                std::abs(m.region_area - m.void_area - pi * r * r) + std::abs(m.region_area - region_area);
             CHECK(error < 0.5 * perimeter * h);
             sum += error;
         }
@@ -80,7 +81,7 @@ TEST_CASE("wake: the base speed is the rms speed of the discs just under the int
     auto p = intruder_alone();
     const auto a = p.add(V(0.49, 0.5 - R - 0.005), 0.005, 2500, 0, disc_body);
     const auto b = p.add(V(0.53, 0.5 - R - 0.01), 0.005, 2500, 0, disc_body);
-    p.add(V(0.5, 0.5 - R - 0.05), 0.005, 2500, 0, disc_body);  // too deep
+    p.add(V(0.5, 0.5 - R - 0.05), 0.005, 2500, 0, disc_body);   // too deep
     p.add(V(0.5, 0.5 + R + 0.005), 0.005, 2500, 0, disc_body);  // above
     p.velocity[a] = V(3, 4);
     p.velocity[b] = V(0, 1);
@@ -102,8 +103,11 @@ TEST_CASE("wake: the region ends at the walls") {
 
 TEST_CASE("wake: bad arguments name the parameter") {
     const auto p = intruder_alone();
-    CHECK_THROWS_WITH_AS(measure_wake(p, 0, 1.0, {0.0, 1e-3, 0.02}), doctest::Contains("wake length"), invalid_parameter);
-    CHECK_THROWS_WITH_AS(measure_wake(p, 0, 1.0, {L, -1.0, 0.02}), doctest::Contains("wake resolution"), invalid_parameter);
-    CHECK_THROWS_WITH_AS(measure_wake(p, 0, 1.0, {L, 1e-9, 0.02}), doctest::Contains("wake resolution"), invalid_parameter);
+    CHECK_THROWS_WITH_AS(measure_wake(p, 0, 1.0, {0.0, 1e-3, 0.02}), doctest::Contains("wake length"),
+                         invalid_parameter);
+    CHECK_THROWS_WITH_AS(measure_wake(p, 0, 1.0, {L, -1.0, 0.02}), doctest::Contains("wake resolution"),
+                         invalid_parameter);
+    CHECK_THROWS_WITH_AS(measure_wake(p, 0, 1.0, {L, 1e-9, 0.02}), doctest::Contains("wake resolution"),
+                         invalid_parameter);
     CHECK_THROWS_AS(measure_wake(p, 3, 1.0), invalid_parameter);
 }

@@ -43,7 +43,8 @@ Sim make_sim() {
     const std::vector<material> mats{{"bed", 5e6, 0.45, 2500}, {"intruder", 5e6, 0.45, 1000}};
     pair_table<typename Sim::pair_parameters> table(2, parameters<typename Sim::contact_type>());
     typename Sim::boundary_type box(0.0, 0.16, 0.0, 0);
-    return Sim(mats, table, box, drive::oscillating(0, 0, drive::sinusoid{0.3, 40.0, 0.0}));  // particle 0: the intruder
+    return Sim(mats, table, box,
+               drive::oscillating(0, 0, drive::sinusoid{0.3, 40.0, 0.0}));  // particle 0: the intruder
 }
 template <class Sim>
 void fill(Sim& sim, unsigned seed) {
@@ -84,14 +85,16 @@ void require_identical(const Sim& a, const Sim& b) {
     CHECK(a.step_count() == b.step_count());
     const double ta = a.time(), tb = b.time();
     CHECK(std::memcmp(&ta, &tb, sizeof(double)) == 0);
-    if constexpr (requires { a.integrator().state(); }) CHECK(same_bits(a.integrator().state(), b.integrator().state()));
+    if constexpr (requires { a.integrator().state(); })
+        CHECK(same_bits(a.integrator().state(), b.integrator().state()));
     const auto sa = a.export_run_state(), sb = b.export_run_state();
     CHECK(same_bits(sa.pair_first, sb.pair_first));
     CHECK(same_bits(sa.pair_second, sb.pair_second));
     CHECK(same_bits(sa.wall_slot, sb.wall_slot));
     CHECK(sa.pair_history.size() == sb.pair_history.size());
     if (sa.pair_history.size() == sb.pair_history.size() && !sa.pair_history.empty())
-        CHECK(std::memcmp(sa.pair_history.data(), sb.pair_history.data(), sa.pair_history.size() * sizeof(sa.pair_history[0])) == 0);
+        CHECK(std::memcmp(sa.pair_history.data(), sb.pair_history.data(),
+                          sa.pair_history.size() * sizeof(sa.pair_history[0])) == 0);
     CHECK(std::memcmp(&sa.history_time, &sb.history_time, sizeof(double)) == 0);
 }
 
@@ -150,23 +153,32 @@ TEST_CASE("checkpoint: gear, linear + Cundall-Strack (history), box walls: resum
     check_resume_is_bit_identical<linear_strack, integrate::gear<>, boundary::box_walls>(1, 1, "gear_strack_walls");
 }
 TEST_CASE("checkpoint: gear, linear + Cundall-Strack, periodic x: bit-identical, saved on 1 thread, resumed on 2") {
-    check_resume_is_bit_identical<linear_strack, integrate::gear<>, boundary::periodic_x>(1, 2, "gear_strack_periodic_1_2");
+    check_resume_is_bit_identical<linear_strack, integrate::gear<>, boundary::periodic_x>(1, 2,
+                                                                                          "gear_strack_periodic_1_2");
 }
 TEST_CASE("checkpoint: gear, Hertz + viscous Coulomb, periodic x: bit-identical, saved on 2 threads, resumed on 1") {
-    check_resume_is_bit_identical<hertz_coulomb, integrate::gear<>, boundary::periodic_x>(2, 1, "gear_hertz_periodic_2_1");
+    check_resume_is_bit_identical<hertz_coulomb, integrate::gear<>, boundary::periodic_x>(2, 1,
+                                                                                          "gear_hertz_periodic_2_1");
 }
-TEST_CASE("checkpoint: odeint_rk4, linear + Cundall-Strack, box walls: bit-identical, saved on 1 thread, resumed on 2") {
-    check_resume_is_bit_identical<linear_strack, integrate::odeint_rk4, boundary::box_walls>(1, 2, "rk4_strack_walls_1_2");
-}
-
-TEST_CASE("checkpoint: verlet_implicit_friction, Hertz + viscous Coulomb, box walls: bit-identical, saved on 1 thread, resumed on 2") {
-    check_resume_is_bit_identical<hertz_coulomb, integrate::verlet_implicit_friction, boundary::box_walls>(1, 2, "vif_hertz_walls_1_2");
-}
-TEST_CASE("checkpoint: verlet_implicit_friction, Hertz + viscous Coulomb, periodic x: bit-identical, saved on 2 threads, resumed on 1") {
-    check_resume_is_bit_identical<hertz_coulomb, integrate::verlet_implicit_friction, boundary::periodic_x>(2, 1, "vif_hertz_periodic_2_1");
+TEST_CASE(
+    "checkpoint: odeint_rk4, linear + Cundall-Strack, box walls: bit-identical, saved on 1 thread, resumed on 2") {
+    check_resume_is_bit_identical<linear_strack, integrate::odeint_rk4, boundary::box_walls>(1, 2,
+                                                                                             "rk4_strack_walls_1_2");
 }
 
-TEST_CASE("checkpoint: Gear's corrected block (before the first step) and its held prediction (after) both resume bit-identically") {
+TEST_CASE(
+    "checkpoint: verlet_implicit_friction, Hertz + viscous Coulomb, box walls: bit-identical, saved on 1 thread, resumed on 2") {
+    check_resume_is_bit_identical<hertz_coulomb, integrate::verlet_implicit_friction, boundary::box_walls>(
+        1, 2, "vif_hertz_walls_1_2");
+}
+TEST_CASE(
+    "checkpoint: verlet_implicit_friction, Hertz + viscous Coulomb, periodic x: bit-identical, saved on 2 threads, resumed on 1") {
+    check_resume_is_bit_identical<hertz_coulomb, integrate::verlet_implicit_friction, boundary::periodic_x>(
+        2, 1, "vif_hertz_periodic_2_1");
+}
+
+TEST_CASE(
+    "checkpoint: Gear's corrected block (before the first step) and its held prediction (after) both resume bit-identically") {
     using Sim = driven_sim<hertz_coulomb, integrate::gear<>, boundary::box_walls>;
     scratch_dir dir("gear_blocks");
     Sim a = make_sim<Sim>();
@@ -180,7 +192,8 @@ TEST_CASE("checkpoint: Gear's corrected block (before the first step) and its he
     a.run(700);
     // Each file holds the block the integrator held; checkpoints of sweeps in flight hold the first.
     const auto holds = [&](const char* file, const char* record) {
-        return io::archive_reader(dir.path / file, std::string(io::checkpoint_kind), io::checkpoint_version).contains(record);
+        return io::archive_reader(dir.path / file, std::string(io::checkpoint_kind), io::checkpoint_version)
+            .contains(record);
     };
     CHECK(holds("corrected", "integrator.gear_state"));
     CHECK_FALSE(holds("corrected", "integrator.gear_prediction"));
@@ -215,11 +228,13 @@ TEST_CASE("checkpoint: the test can fail: resuming without the contact history g
 
 // Checkpoint support is a compile-time fact of the integrator (tests/compile_fail/bad_checkpoint.cpp:
 // save_checkpoint of velocity Verlet does not compile).
-static_assert(io::checkpointable_integrator<integrate::gear<>> && io::checkpointable_integrator<integrate::odeint_rk4> &&
+static_assert(io::checkpointable_integrator<integrate::gear<>> &&
+              io::checkpointable_integrator<integrate::odeint_rk4> &&
               io::checkpointable_integrator<integrate::verlet_implicit_friction>);
 static_assert(!io::checkpointable_integrator<integrate::odeint_velocity_verlet>);
 static_assert(io::checkpointable_simulation<driven_sim<hertz_coulomb, integrate::gear<>, boundary::box_walls>>);
-static_assert(!io::checkpointable_simulation<driven_sim<hertz_coulomb, integrate::odeint_velocity_verlet, boundary::box_walls>>);
+static_assert(
+    !io::checkpointable_simulation<driven_sim<hertz_coulomb, integrate::odeint_velocity_verlet, boundary::box_walls>>);
 
 TEST_CASE("checkpoint: corrupt, truncated, foreign and mismatching files are refused, the simulation is untouched") {
     using Sim = driven_sim<hertz_coulomb, integrate::gear<>, boundary::box_walls>;
@@ -271,19 +286,23 @@ TEST_CASE("checkpoint: corrupt, truncated, foreign and mismatching files are ref
     // Same file, other configurations.
     Sim stiffer = make_sim<Sim>();
     stiffer.materials()[0].young_modulus = 6e6;
-    CHECK_THROWS_WITH_AS(io::load_checkpoint(stiffer, good), doctest::Contains("different set of materials"), invalid_parameter);
+    CHECK_THROWS_WITH_AS(io::load_checkpoint(stiffer, good), doctest::Contains("different set of materials"),
+                         invalid_parameter);
     Sim wider = make_sim<Sim>();
     wider.boundary() = boundary::box_walls(0.0, 0.2, 0.0, 0);
-    CHECK_THROWS_WITH_AS(io::load_checkpoint(wider, good), doctest::Contains("different container geometry"), invalid_parameter);
+    CHECK_THROWS_WITH_AS(io::load_checkpoint(wider, good), doctest::Contains("different container geometry"),
+                         invalid_parameter);
     Sim damped = make_sim<Sim>();
     damped.interactions().set(0, 1, {{2e-6}, {1.0, 0.3}});
-    CHECK_THROWS_WITH_AS(io::load_checkpoint(damped, good), doctest::Contains("different set of contact parameters"), invalid_parameter);
+    CHECK_THROWS_WITH_AS(io::load_checkpoint(damped, good), doctest::Contains("different set of contact parameters"),
+                         invalid_parameter);
     Sim heavier = make_sim<Sim>();
     heavier.gravity()[1] = -10.0;
     CHECK_THROWS_WITH_AS(io::load_checkpoint(heavier, good), doctest::Contains("different gravity"), invalid_parameter);
     using other_model = driven_sim<linear_strack, integrate::gear<>, boundary::box_walls>;
     other_model linear = make_sim<other_model>();
-    CHECK_THROWS_WITH_AS(io::load_checkpoint(linear, good), doctest::Contains("different simulation type"), invalid_parameter);
+    CHECK_THROWS_WITH_AS(io::load_checkpoint(linear, good), doctest::Contains("different simulation type"),
+                         invalid_parameter);
     // And the good file loads.
     io::load_checkpoint(target, good);
     CHECK(target.step_count() == 50);

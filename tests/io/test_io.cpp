@@ -34,7 +34,8 @@ particle_set<space2> sample_bed(std::size_t n, unsigned seed = 7) {
     for (std::size_t i = 0; i < n; ++i) {
         const double r = 0.5 * d * (0.8 + 0.4 * unit(rng));
         const Eigen::Vector2d x(0.01 + 0.3 * unit(rng), 0.01 + 0.2 * unit(rng));
-        const std::size_t k = p.add(x, r, 2500.0, 0, sphere, Eigen::Vector2d(unit(rng) - 0.5, 1e-7 * (unit(rng) - 0.5)));
+        const std::size_t k =
+            p.add(x, r, 2500.0, 0, sphere, Eigen::Vector2d(unit(rng) - 0.5, 1e-7 * (unit(rng) - 0.5)));
         p.angular_velocity[k] = 10.0 * (unit(rng) - 0.5);
     }
     const std::size_t k = p.add(Eigen::Vector2d(0.15, 0.1), 3.0 * d, 1180.0, 1, sphere);
@@ -64,8 +65,9 @@ std::string find_lmp() {
 /// Runs LAMMPS on `input` inside `dir`; returns its exit status (output in dir/lmp.out).
 int run_lmp(const std::string& lmp, const fs::path& dir, const std::string& input) {
     spit(dir / "in.lmp", input);
-    const std::string command = "cd '" + dir.string() + "' && OMPI_MCA_plm=isolated OMPI_MCA_btl_vader_single_copy_mechanism=none " +
-                                lmp + " -in in.lmp -log none -screen lmp.out > /dev/null 2>&1";
+    const std::string command = "cd '" + dir.string() +
+                                "' && OMPI_MCA_plm=isolated OMPI_MCA_btl_vader_single_copy_mechanism=none " + lmp +
+                                " -in in.lmp -log none -screen lmp.out > /dev/null 2>&1";
     return std::system(command.c_str());
 }
 
@@ -131,7 +133,8 @@ TEST_CASE("write_atomically keeps the old file when the writer throws") {
     io::write_file_atomically(target, "good old contents\n");
     CHECK_THROWS_WITH_AS(io::write_atomically(target,
                                               [](std::ostream& out) {
-                                                  out << std::string(200000, 'x');  // past the buffer: bytes hit the temp file
+                                                  out << std::string(200000,
+                                                                     'x');  // past the buffer: bytes hit the temp file
                                                   throw std::logic_error("writer gave up");
                                               }),
                          "writer gave up", std::logic_error);
@@ -188,7 +191,7 @@ TEST_CASE("remove_stale_temporaries removes what killed writers left, nothing el
     scratch_dir dir("atomic_stale");
     const fs::path target = dir.path / "bed.data";
     spit(dir.path / ".bed.data.tmp-999999999-0", "left by a dead process");  // no such pid
-    io::atomic_output_file live(target);                                         // ours: alive
+    io::atomic_output_file live(target);                                     // ours: alive
     spit(dir.path / "bed.data.partial", "resumable");
     spit(dir.path / ".other.tmp-999999999-0", "another target");
     CHECK(io::remove_stale_temporaries(target) == 1);
@@ -277,7 +280,7 @@ TEST_CASE("LAMMPS data: atoms are appended in id order with the documented type-
     CHECK(p.mass[1] == doctest::Approx(4.0 / 3.0 * std::numbers::pi * 3.0).epsilon(1e-15));
     CHECK(1.0 / p.inverse_inertia[1] == doctest::Approx(0.4 * p.mass[1]).epsilon(1e-15));
     CHECK_THROWS_AS(io::append_particles(d, p, {7}), invalid_parameter);  // no material for type 2
-    CHECK(p.size() == 2);                                                  // refused before touching p
+    CHECK(p.size() == 2);                                                 // refused before touching p
     d.atoms[0].position.z() = 0.5;
     CHECK_THROWS_AS(io::append_particles(d, p, {7, 9}), invalid_parameter);
 }
@@ -314,18 +317,25 @@ TEST_CASE("LAMMPS data: corrupt, truncated and foreign files are refused naming 
     }
     SUBCASE("empty and binary") {
         refused("empty.data", "", "empty file");
-        refused("binary.data", std::string("\x7f" "ELF\0\1\2", 7), "binary");
+        refused("binary.data",
+                std::string("\x7f"
+                            "ELF\0\1\2",
+                            7),
+                "binary");
     }
     SUBCASE("foreign text") {
         refused("notes.data", "hello\nthis is not a data file\n", "unexpected header line");
-        refused("atomic.data",
-                "title\n\n2 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n-1 1 zlo zhi\n\nAtoms # atomic\n\n1 1 0.5 0.5 0\n2 1 0.2 0.2 0\n",
-                "atom_style 'atomic'");
+        refused(
+            "atomic.data",
+            "title\n\n2 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n-1 1 zlo zhi\n\nAtoms # atomic\n\n1 1 0.5 0.5 0\n2 1 0.2 0.2 0\n",
+            "atom_style 'atomic'");
         refused("masses.data",
-                "title\n\n1 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n-1 1 zlo zhi\n\nMasses\n\n1 1.0\n", "unsupported section 'Masses'");
+                "title\n\n1 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n-1 1 zlo zhi\n\nMasses\n\n1 1.0\n",
+                "unsupported section 'Masses'");
     }
     SUBCASE("structural errors in a file without the talus checksum") {
-        const std::string head = "title\n\n2 atoms\n2 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n-1 1 zlo zhi\n\nAtoms # sphere\n\n";
+        const std::string head =
+            "title\n\n2 atoms\n2 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n-1 1 zlo zhi\n\nAtoms # sphere\n\n";
         refused("short.data", head + "1 1 0.1 1000 0.5 0.5 0\n", "truncated: the Atoms section ends after 1 of 2");
         refused("columns.data", head + "1 1 0.1 1000 0.5 0.5\n2 1 0.1 1000 0.5 0.5 0\n", "7 or 10 columns");
         refused("number.data", head + "1 1 0.1 1o00 0.5 0.5 0\n2 1 0.1 1000 0.5 0.5 0\n", "bad density '1o00'");
@@ -338,17 +348,21 @@ TEST_CASE("LAMMPS data: corrupt, truncated and foreign files are refused naming 
         refused("noatoms.data", "title\n\n2 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n-1 1 zlo zhi\n", "no 'N atoms' line");
     }
     SUBCASE("the line number is named") {
-        const std::string head = "title\n\n2 atoms\n2 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n-1 1 zlo zhi\n\nAtoms # sphere\n\n";
-        refused("line.data", head + "1 1 0.1 1000 0.5 0.5 0\n2 1 0.1 -4 0.2 0.5 0\n", "line.data:12: density must be positive");
+        const std::string head =
+            "title\n\n2 atoms\n2 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n-1 1 zlo zhi\n\nAtoms # sphere\n\n";
+        refused("line.data", head + "1 1 0.1 1000 0.5 0.5 0\n2 1 0.1 -4 0.2 0.5 0\n",
+                "line.data:12: density must be positive");
     }
 }
 
 TEST_CASE("LAMMPS data: a file without the talus lines (as LAMMPS writes them) is read") {
     scratch_dir dir("lammps_plain");
     const fs::path f = dir.path / "plain.data";
-    spit(f, "LAMMPS data file via write_data, version 7 Jan 2022, timestep = 0\n\n2 atoms\n2 atom types\n\n"
-            "0 1 xlo xhi\n0 1 ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n"
-            "2 2 0.1 2000 0.7 0.7 0 0 0 0\n1 1 0.2 1000 0.3 0.3 0 0 0 0\n\nVelocities\n\n1 1.5 0 0 0 0 2\n2 0 0 0 0 0 0\n");
+    spit(
+        f,
+        "LAMMPS data file via write_data, version 7 Jan 2022, timestep = 0\n\n2 atoms\n2 atom types\n\n"
+        "0 1 xlo xhi\n0 1 ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n"
+        "2 2 0.1 2000 0.7 0.7 0 0 0 0\n1 1 0.2 1000 0.3 0.3 0 0 0 0\n\nVelocities\n\n1 1.5 0 0 0 0 2\n2 0 0 0 0 0 0\n");
     const auto d = io::read_lammps_data(f);
     REQUIRE(d.atoms.size() == 2);
     CHECK(d.atoms[1].id == 1);
@@ -373,24 +387,28 @@ TEST_CASE("write_lammps_data refuses what LAMMPS would refuse and leaves the old
     CHECK_THROWS_WITH_AS(io::write_lammps_data(f, d), doctest::Contains(bad_type.c_str()), invalid_parameter);
     CHECK(slurp(f) == "old\n");
     CHECK(dir.entries() == std::vector<std::string>{"bed.data"});
-    CHECK_THROWS_AS(io::to_lammps_data(sample_bed(5), box_lower, box_upper, {1}), invalid_parameter);  // no type for material 1
+    CHECK_THROWS_AS(io::to_lammps_data(sample_bed(5), box_lower, box_upper, {1}),
+                    invalid_parameter);  // no type for material 1
 }
 
 TEST_CASE("LAMMPS reads our data file with the same diameters, masses, positions and velocities") {
     const std::string lmp = find_lmp();
     if (lmp.empty()) {
-        WARN_MESSAGE(false, "LAMMPS (lmp) is NOT INSTALLED: skipping the check that real LAMMPS reads our data files "
-                            "(Debian package 'lammps'; CI installs it)");
+        WARN_MESSAGE(false,
+                     "LAMMPS (lmp) is NOT INSTALLED: skipping the check that real LAMMPS reads our data files "
+                     "(Debian package 'lammps'; CI installs it)");
         return;
     }
     scratch_dir dir("lammps_real");
     auto p = sample_bed(200);
     io::write_lammps_data(dir.path / "bed.data", io::to_lammps_data(p, box_lower, box_upper, {1, 2}));
-    REQUIRE_MESSAGE(run_lmp(lmp, dir.path,
-                    "units si\ndimension 2\natom_style sphere\nboundary f fm p\nread_data bed.data\n"
-                    "write_dump all custom lammps.dump id type mass diameter x y vx vy omegaz modify format float %.17g\n"
-                    "write_data lammps.data\n") == 0,
-                    "lmp failed:\n" << slurp(dir.path / "lmp.out"));
+    REQUIRE_MESSAGE(
+        run_lmp(lmp, dir.path,
+                "units si\ndimension 2\natom_style sphere\nboundary f fm p\nread_data bed.data\n"
+                "write_dump all custom lammps.dump id type mass diameter x y vx vy omegaz modify format float %.17g\n"
+                "write_data lammps.data\n") == 0,
+        "lmp failed:\n"
+            << slurp(dir.path / "lmp.out"));
     auto c = read_dump_columns(dir.path / "lammps.dump");
     REQUIRE(c["id"].size() == p.size());
     const auto relative = [](double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); };
@@ -440,8 +458,11 @@ TEST_CASE("LAMMPS dump: frames are well-formed and LAMMPS's read_dump accepts th
     }
     CHECK(dir.entries() == std::vector<std::string>{"particles.dump"});
     const std::string text = slurp(dump);
-    CHECK(text.rfind("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n51\nITEM: BOX BOUNDS ff fm pp\n0 0.32\n0 0.25\n-0.0025 0.0025\n"
-                     "ITEM: ATOMS id type x y z vx vy vz radius mass omegax omegay omegaz fx fy fz tqx tqy tqz\n", 0) == 0);
+    CHECK(
+        text.rfind(
+            "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n51\nITEM: BOX BOUNDS ff fm pp\n0 0.32\n0 0.25\n-0.0025 0.0025\n"
+            "ITEM: ATOMS id type x y z vx vy vz radius mass omegax omegay omegaz fx fy fz tqx tqy tqz\n",
+            0) == 0);
     CHECK(text.find("ITEM: TIMESTEP\n1000\n") != std::string::npos);
 
     // The last frame holds exactly our numbers.
@@ -469,17 +490,19 @@ TEST_CASE("LAMMPS dump: frames are well-formed and LAMMPS's read_dump accepts th
     auto start = sample_bed(50);
     io::write_lammps_data(dir.path / "bed.data", io::to_lammps_data(start, box_lower, box_upper, {1, 2}));
     REQUIRE_MESSAGE(run_lmp(lmp, dir.path,
-                    "units si\ndimension 2\natom_style sphere\nboundary f fm p\nread_data bed.data\n"
-                    "read_dump particles.dump 1000 x y vx vy box yes\n"
-                    "write_dump all custom after.dump id x y vx vy modify format float %.17g\n") == 0,
-                    "lmp failed:\n" << slurp(dir.path / "lmp.out"));
+                            "units si\ndimension 2\natom_style sphere\nboundary f fm p\nread_data bed.data\n"
+                            "read_dump particles.dump 1000 x y vx vy box yes\n"
+                            "write_dump all custom after.dump id x y vx vy modify format float %.17g\n") == 0,
+                    "lmp failed:\n"
+                        << slurp(dir.path / "lmp.out"));
     auto after = read_dump_columns(dir.path / "after.dump");
     REQUIRE(after["id"].size() == p.size());
     double worst = 0.0;
     for (std::size_t k = 0; k < p.size(); ++k) {
         const std::size_t i = static_cast<std::size_t>(after["id"][k]) - 1;
-        worst = std::max({worst, std::abs(after["x"][k] - p.position[i].x()), std::abs(after["y"][k] - p.position[i].y()),
-                          std::abs(after["vx"][k] - p.velocity[i].x()), std::abs(after["vy"][k] - p.velocity[i].y())});
+        worst =
+            std::max({worst, std::abs(after["x"][k] - p.position[i].x()), std::abs(after["y"][k] - p.position[i].y()),
+                      std::abs(after["vx"][k] - p.velocity[i].x()), std::abs(after["vy"][k] - p.velocity[i].y())});
     }
     MESSAGE("LAMMPS read_dump of frame 1000: worst absolute difference " << worst);
     CHECK(worst == 0.0);  // 17 significant digits both ways: exact
@@ -567,9 +590,15 @@ TEST_CASE("VTK: .vtp frames and the .pvd collection are well-formed and exact") 
     // Every opened element is closed.
     for (const std::string tag : {"DataArray", "PointData", "Points", "Verts", "Piece", "PolyData", "FieldData"}) {
         std::size_t opened = 0, closed = 0;
-        for (std::size_t at = xml.find("<" + tag + ">"); at != std::string::npos; at = xml.find("<" + tag + ">", at + 1)) ++opened;
-        for (std::size_t at = xml.find("<" + tag + " "); at != std::string::npos; at = xml.find("<" + tag + " ", at + 1)) ++opened;
-        for (std::size_t at = xml.find("</" + tag + ">"); at != std::string::npos; at = xml.find("</" + tag + ">", at + 1)) ++closed;
+        for (std::size_t at = xml.find("<" + tag + ">"); at != std::string::npos;
+             at = xml.find("<" + tag + ">", at + 1))
+            ++opened;
+        for (std::size_t at = xml.find("<" + tag + " "); at != std::string::npos;
+             at = xml.find("<" + tag + " ", at + 1))
+            ++opened;
+        for (std::size_t at = xml.find("</" + tag + ">"); at != std::string::npos;
+             at = xml.find("</" + tag + ">", at + 1))
+            ++closed;
         CHECK_MESSAGE(opened == closed, tag);
     }
     const auto points = vtp_array(xml, "Points");
@@ -605,7 +634,8 @@ TEST_CASE("VTK: binary frames hold the same bytes, base64 encoded") {
     const std::string xml = out.str();
     // Float64 diameter 0.25 = 0x3FD0000000000000 after an 8-byte count 8: base64 of
     // 08 00 00 00 00 00 00 00 | 00 00 00 00 00 00 D0 3F.
-    CHECK(xml.find("Name=\"diameter\" NumberOfTuples=\"1\" format=\"binary\">\n          CAAAAAAAAAAAAAAAAADQPw==\n") != std::string::npos);
+    CHECK(xml.find("Name=\"diameter\" NumberOfTuples=\"1\" format=\"binary\">\n          CAAAAAAAAAAAAAAAAADQPw==\n") !=
+          std::string::npos);
 }
 
 TEST_CASE("archive: checkpoint records round-trip bit for bit, foreign, corrupt, truncated files are refused") {
@@ -658,14 +688,17 @@ TEST_CASE("archive: checkpoint records round-trip bit for bit, foreign, corrupt,
         fs::remove(dir.path / "p3");
     }
     CHECK_THROWS_WITH_AS(r.get<double>("missing"), doctest::Contains("record 'missing' is missing"), invalid_parameter);
-    CHECK_THROWS_WITH_AS(r.get<std::int64_t>("time"), doctest::Contains("holds double, expected int64"), invalid_parameter);
-    CHECK_THROWS_WITH_AS(r.get_vector<double>("angular_velocity", 3), doctest::Contains("expected 3"), invalid_parameter);
+    CHECK_THROWS_WITH_AS(r.get<std::int64_t>("time"), doctest::Contains("holds double, expected int64"),
+                         invalid_parameter);
+    CHECK_THROWS_WITH_AS(r.get_vector<double>("angular_velocity", 3), doctest::Contains("expected 3"),
+                         invalid_parameter);
 
     const std::string bytes = slurp(file);
     const auto refused = [&](const std::string& name, const std::string& contents, const std::string& expected,
                              const std::string& kind = "intruder checkpoint", std::uint32_t version = 3) {
         spit(dir.path / name, contents);
-        CHECK_THROWS_WITH_AS(io::archive_reader(dir.path / name, kind, version), doctest::Contains(expected.c_str()), invalid_parameter);
+        CHECK_THROWS_WITH_AS(io::archive_reader(dir.path / name, kind, version), doctest::Contains(expected.c_str()),
+                             invalid_parameter);
     };
     refused("empty", "", "empty file");
     refused("text", "LAMMPS data file\n\n2 atoms\n", "unknown file format");
@@ -676,5 +709,6 @@ TEST_CASE("archive: checkpoint records round-trip bit for bit, foreign, corrupt,
     refused("flipped", flipped, "checksum mismatch");
     refused("kind", bytes, "is a 'intruder checkpoint', expected a 'bed'", "bed");
     refused("version", bytes, "format version 3, this program reads version 4", "intruder checkpoint", 4);
-    CHECK_THROWS_WITH_AS(io::archive_reader(dir.path / "none", "x", 1), doctest::Contains("cannot open"), invalid_parameter);
+    CHECK_THROWS_WITH_AS(io::archive_reader(dir.path / "none", "x", 1), doctest::Contains("cannot open"),
+                         invalid_parameter);
 }

@@ -41,7 +41,9 @@ particle_set<Space> random_set(std::uint64_t seed, std::size_t n, const typename
     return p;
 }
 
-periodic_axes open_axes() { return {}; }
+periodic_axes open_axes() {
+    return {};
+}
 periodic_axes periodic_x_axes() {
     periodic_axes axes;
     axes.periodic[0] = true;
@@ -90,9 +92,15 @@ TEST_CASE("verlet_list equals brute_force for random polydisperse sets with a 6:
     for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
         CAPTURE(seed);
         const auto p = random_set(seed, 600, Eigen::Vector2d(0.13, 0.09));
-        SUBCASE("open") { check_equal_to_brute_force(p, open_axes(), skin); }
-        SUBCASE("periodic x") { check_equal_to_brute_force(p, periodic_x_axes(), skin); }
-        SUBCASE("large skin") { check_equal_to_brute_force(p, periodic_x_axes(), 3.0 * small_radius); }
+        SUBCASE("open") {
+            check_equal_to_brute_force(p, open_axes(), skin);
+        }
+        SUBCASE("periodic x") {
+            check_equal_to_brute_force(p, periodic_x_axes(), skin);
+        }
+        SUBCASE("large skin") {
+            check_equal_to_brute_force(p, periodic_x_axes(), 3.0 * small_radius);
+        }
     }
 }
 

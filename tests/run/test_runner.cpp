@@ -29,8 +29,8 @@ using shaken_box = simulation<space2, shaken_contact, Integrator, boundary::box_
 template <class Sim = shaken_box<>>
 Sim make_pile() {
     const material glass{"glass", 5e6, 0.45, 2500.0};
-    Sim sim({glass}, pair_table<shaken_contact::pair_parameters>(1, {{1.5e-6}, {10.0, 0.5}}), boundary::box_walls(0.0, 0.1, 0.0),
-            drive::oscillating(0, 0, drive::sinusoid{0.2, 20.0, 0.0}));
+    Sim sim({glass}, pair_table<shaken_contact::pair_parameters>(1, {{1.5e-6}, {10.0, 0.5}}),
+            boundary::box_walls(0.0, 0.1, 0.0), drive::oscillating(0, 0, drive::sinusoid{0.2, 20.0, 0.0}));
     sim.gravity() = Eigen::Vector2d(0.0, -9.81);
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> size(0.4, 0.6);

@@ -21,18 +21,22 @@ using bed_sim = simulation<space2, Contact, Integrator, boundary::box_walls, dri
 /// The paper's materials and laws: bed discs 0.8 d .. 1.2 d (d = 1 cm), a 6 d intruder, walls.
 template <class Sim>
 Sim paper_bed() {
-    const std::vector<material> mats{{"glass", 5e6, 0.45, 2500}, {"hollow glass", 5e6, 0.45, 1000}, {"wall", 5e6, 0.45, 2500}};
+    const std::vector<material> mats{
+        {"glass", 5e6, 0.45, 2500}, {"hollow glass", 5e6, 0.45, 1000}, {"wall", 5e6, 0.45, 2500}};
     typename Sim::pair_parameters pp{};
     if constexpr (std::is_same_v<typename Sim::contact_type, hertz_coulomb>) pp = {{1.5e-6}, {10.0, 0.3}};
     pair_table<typename Sim::pair_parameters> table(3, pp);
     Sim sim(mats, table, boundary::box_walls(0.0, 0.5, 0.0, 2));
     const body_model sphere;
-    for (int k = 0; k < 5; ++k) sim.particles().add(Eigen::Vector2d(0.02 * (k + 1), 0.01), 0.004 + 0.001 * k, 2500, 0, sphere);
+    for (int k = 0; k < 5; ++k)
+        sim.particles().add(Eigen::Vector2d(0.02 * (k + 1), 0.01), 0.004 + 0.001 * k, 2500, 0, sphere);
     sim.particles().add(Eigen::Vector2d(0.3, 0.05), 0.03, 1000, 1, sphere);
     return sim;
 }
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool contains(const std::string& text, const std::string& part) {
+    return text.find(part) != std::string::npos;
+}
 
 }  // namespace
 
@@ -43,14 +47,17 @@ TEST_CASE("time step: the shortest contact is between the smallest discs, dt abo
     // integration for that pair.
     const material glass{"glass", 5e6, 0.45, 2500};
     const double m = 4.0 / 3.0 * std::numbers::pi * 0.004 * 0.004 * 0.004 * 2500;
-    const double tc = theory::viscoelastic_collision(1.5e-6, theory::pair_contact(glass, 0.004, m, glass, 0.004, m), 4.0).contact_time;
+    const double tc =
+        theory::viscoelastic_collision(1.5e-6, theory::pair_contact(glass, 0.004, m, glass, 0.004, m), 4.0)
+            .contact_time;
     CHECK(tc == doctest::Approx(7.73e-4).epsilon(1e-3));
     CHECK(report.contact_time == doctest::Approx(tc).epsilon(1e-12));
     CHECK(report.recommended_dt == doctest::Approx(tc / 50).epsilon(1e-12));
     CHECK_FALSE(report.too_large());
     CHECK_NOTHROW(theory::require_time_step(report));
     // Faster impacts shorten the contact (t_c ~ v^{-1/5}).
-    CHECK(theory::assess_time_step(sim, 1e-6, 8.0).contact_time == doctest::Approx(tc * std::pow(0.5, 0.2)).epsilon(0.01));
+    CHECK(theory::assess_time_step(sim, 1e-6, 8.0).contact_time ==
+          doctest::Approx(tc * std::pow(0.5, 0.2)).epsilon(0.01));
 
     const auto coarse = theory::assess_time_step(sim, 2e-5, 4.0);
     CHECK(coarse.too_large());
@@ -88,21 +95,25 @@ TEST_CASE("time step: Gear's stability limit under the paper's gamma_t = 10 N s/
     CHECK(report.beyond_damping_limit());
     const std::string warning = report.warning();
     CAPTURE(warning);
-    CHECK(contains(warning, "gear6 is unstable under the viscous tangential force for dt >= 0.164 / lambda = 5.5e-07 s"));
+    CHECK(
+        contains(warning, "gear6 is unstable under the viscous tangential force for dt >= 0.164 / lambda = 5.5e-07 s"));
     CHECK(contains(warning, "lambda = 2 z gamma_t r^2 / I = 2.98e+05 1/s (z = 4 loaded contacts, gamma_t = 10 N s/m"));
     CHECK_FALSE(theory::assess_time_step(sim, 5e-7, 4.0).beyond_damping_limit());
     // RK4's limit is 17 times wider; velocity Verlet's 12 times.
-    CHECK_FALSE(theory::assess_time_step(paper_bed<bed_sim<integrate::odeint_rk4>>(), 1e-6, 4.0).beyond_damping_limit());
+    CHECK_FALSE(
+        theory::assess_time_step(paper_bed<bed_sim<integrate::odeint_rk4>>(), 1e-6, 4.0).beyond_damping_limit());
     CHECK(theory::assess_time_step(paper_bed<bed_sim<integrate::odeint_rk4>>(), 1e-6, 4.0).damping_limit_dt ==
           doctest::Approx(report.damping_limit_dt * 2.785 / 0.164));
-    CHECK(theory::assess_time_step(paper_bed<bed_sim<integrate::odeint_velocity_verlet>>(), 1e-6, 4.0).damping_limit_dt ==
-          doctest::Approx(report.damping_limit_dt * 2.0 / 0.164));
+    CHECK(
+        theory::assess_time_step(paper_bed<bed_sim<integrate::odeint_velocity_verlet>>(), 1e-6, 4.0).damping_limit_dt ==
+        doctest::Approx(report.damping_limit_dt * 2.0 / 0.164));
 }
 
 TEST_CASE("time step: bad arguments name the parameter") {
     const auto sim = paper_bed<bed_sim<integrate::gear<>>>();
     CHECK_THROWS_WITH_AS(theory::assess_time_step(sim, -1.0, 4.0), doctest::Contains("dt"), invalid_parameter);
-    CHECK_THROWS_WITH_AS(theory::assess_time_step(sim, 1e-6, 0.0), doctest::Contains("max impact speed"), invalid_parameter);
+    CHECK_THROWS_WITH_AS(theory::assess_time_step(sim, 1e-6, 0.0), doctest::Contains("max impact speed"),
+                         invalid_parameter);
     bed_sim<integrate::gear<>> empty({material{}}, pair_table<hertz_coulomb::pair_parameters>(1));
     CHECK_THROWS_WITH_AS(theory::assess_time_step(empty, 1e-6, 1.0), doctest::Contains("particles"), invalid_parameter);
 }

@@ -59,7 +59,8 @@ public:
 private:
     std::array<double, 3> lower_{0, 0, 0};
     std::array<double, 3> upper_{0, 0, 0};
-    std::array<std::array<face, 2>, 3> faces_{{{face::open, face::open}, {face::open, face::open}, {face::open, face::open}}};
+    std::array<std::array<face, 2>, 3> faces_{
+        {{face::open, face::open}, {face::open, face::open}, {face::open, face::open}}};
     periodic_axes axes_{};
     std::uint16_t wall_material_ = 0;
 };
@@ -71,7 +72,8 @@ public:
     box_walls() = default;
     box_walls(double left, double right, double floor, std::uint16_t wall_material = 0, double depth = 0.0)
         : box({left, floor, 0.0}, {right, floor + 1.0, depth},
-              {{{face::wall, face::wall}, {face::wall, face::open},
+              {{{face::wall, face::wall},
+                {face::wall, face::open},
                 {depth > 0 ? face::wall : face::open, depth > 0 ? face::wall : face::open}}},
               {false, false, false}, wall_material) {}
 };

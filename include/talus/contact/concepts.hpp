@@ -82,13 +82,14 @@ struct pair_info {
 struct no_history {};
 
 template <class N>
-concept normal_law =
-    requires { typename N::parameters; typename N::pair_cache; } &&
-    requires(const pair_info& info, const typename N::parameters& p, const typename N::pair_cache& c, double d) {
-        { N::make_cache(info, p) } -> std::same_as<typename N::pair_cache>;
-        { N::force(c, d, d) } -> std::convertible_to<double>;
-        { N::elastic_energy(c, d) } -> std::convertible_to<double>;
-    };
+concept normal_law = requires {
+    typename N::parameters;
+    typename N::pair_cache;
+} && requires(const pair_info& info, const typename N::parameters& p, const typename N::pair_cache& c, double d) {
+    { N::make_cache(info, p) } -> std::same_as<typename N::pair_cache>;
+    { N::force(c, d, d) } -> std::convertible_to<double>;
+    { N::elastic_energy(c, d) } -> std::convertible_to<double>;
+};
 
 template <class T>
 concept tangential_law =
@@ -98,10 +99,9 @@ concept tangential_law =
         typename T::template history<Eigen::Vector2d>;
         { T::has_history } -> std::convertible_to<bool>;
         typename std::bool_constant<T::has_history>;  // a constant expression
-    } &&
-    requires(const pair_info& info, const typename T::parameters& p, const typename T::pair_cache& c, double fn,
-             const Eigen::Vector2d& v, const typename T::template history<Eigen::Vector2d>& h,
-             typename T::template history<Eigen::Vector2d>& h_out, double dt) {
+    } && requires(const pair_info& info, const typename T::parameters& p, const typename T::pair_cache& c, double fn,
+                  const Eigen::Vector2d& v, const typename T::template history<Eigen::Vector2d>& h,
+                  typename T::template history<Eigen::Vector2d>& h_out, double dt) {
         { T::make_cache(info, p) } -> std::same_as<typename T::pair_cache>;
         { T::force(c, fn, v, v, h, dt, h_out) } -> std::convertible_to<Eigen::Vector2d>;
     };
@@ -109,8 +109,7 @@ concept tangential_law =
 /// A tangential law an implicit integrator can solve contact by contact (ImplicitTangentialLaw).
 template <class T>
 concept implicit_tangential_law =
-    tangential_law<T> && !T::has_history &&
-    requires(const typename T::pair_cache& c, double x) {
+    tangential_law<T> && !T::has_history && requires(const typename T::pair_cache& c, double x) {
         { T::relaxation_rate(c, x) } -> std::convertible_to<double>;
         { T::relax(c, x, x, x, x, x) } -> std::same_as<typename T::relaxation>;
         { T::implicit_impulse(T::relax(c, x, x, x, x, x), x) } -> std::convertible_to<double>;

@@ -58,7 +58,8 @@ struct linear_spring_dashpot {
     };
 
     static pair_cache make_cache(const pair_info& info, const parameters& p) {
-        const double gamma = 2.0 * std::sqrt(info.effective_mass * p.stiffness) * clamped_dashpot_damping_ratio(p.restitution);
+        const double gamma =
+            2.0 * std::sqrt(info.effective_mass * p.stiffness) * clamped_dashpot_damping_ratio(p.restitution);
         return {p.stiffness, gamma};
     }
     static double force(const pair_cache& c, double overlap, double overlap_rate) {

@@ -61,7 +61,8 @@ struct viscous_coulomb {
     /// capped at h mu F_n (then the force is exactly mu F_n). `free_slip`: the slip at the end of
     /// the step without this contact's impulse. Derivation: docs/model.md, "Implicit friction".
     [[gnu::always_inline]] static double implicit_impulse(const relaxation& r, double free_slip) {
-        return std::min(std::max(r.offset + r.slope * free_slip, -r.cap), r.cap);  // branch-free: sweeps visit every contact
+        return std::min(std::max(r.offset + r.slope * free_slip, -r.cap),
+                        r.cap);  // branch-free: sweeps visit every contact
     }
 };
 

@@ -31,9 +31,8 @@ concept space_type =
         typename std::integral_constant<int, S::dim>;
         typename std::integral_constant<int, S::rotation_dim>;
         typename std::integral_constant<int, S::dof>;
-    } &&
-    (S::dim == 2 || S::dim == 3) && S::rotation_dim == (S::dim == 2 ? 1 : 3) && S::dof == S::dim + S::rotation_dim &&
-    std::same_as<typename S::vector, Eigen::Matrix<double, S::dim, 1>> &&
+    } && (S::dim == 2 || S::dim == 3) && S::rotation_dim == (S::dim == 2 ? 1 : 3) &&
+    S::dof == S::dim + S::rotation_dim && std::same_as<typename S::vector, Eigen::Matrix<double, S::dim, 1>> &&
     std::same_as<typename S::angular, std::conditional_t<S::dim == 2, double, Eigen::Vector3d>>;
 
 }  // namespace talus

@@ -46,8 +46,8 @@ inline void require_finite(const std::string& parameter, double value) {
 /// An integer count or index in lower..upper, both included ("must lie in 1..1024, got 0").
 inline void require_integer_in_range(const std::string& parameter, long long value, long long lower, long long upper) {
     if (value < lower || value > upper)
-        throw invalid_parameter(parameter, "must lie in " + std::to_string(lower) + ".." + std::to_string(upper) + ", got " +
-                                               std::to_string(value));
+        throw invalid_parameter(parameter, "must lie in " + std::to_string(lower) + ".." + std::to_string(upper) +
+                                               ", got " + std::to_string(value));
 }
 
 /// Which ends of an interval belong to it: `closed_open` is [lower, upper).
@@ -62,9 +62,9 @@ inline void require_in_interval(const std::string& parameter, double value, doub
     const bool above = lower_closed ? value >= lower : value > lower;
     const bool below = upper_closed ? value <= upper : value < upper;
     if (!(above && below))
-        throw invalid_parameter(parameter, std::string("must lie in ") + (lower_closed ? "[" : "(") + format_number(lower) +
-                                               ", " + format_number(upper) + (upper_closed ? "]" : ")") + ", got " +
-                                               format_number(value));
+        throw invalid_parameter(parameter, std::string("must lie in ") + (lower_closed ? "[" : "(") +
+                                               format_number(lower) + ", " + format_number(upper) +
+                                               (upper_closed ? "]" : ")") + ", got " + format_number(value));
 }
 
 }  // namespace talus

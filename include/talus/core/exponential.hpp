@@ -13,11 +13,11 @@ namespace talus {
     constexpr double log2e = 1.4426950408889634074;
     constexpr double ln2_hi = 6.93147180369123816490e-01;  // Cody-Waite split of ln 2
     constexpr double ln2_lo = 1.90821492927058770002e-10;
-    constexpr double round_magic = 6755399441055744.0;       // 1.5 2^52: adding it rounds to an integer
+    constexpr double round_magic = 6755399441055744.0;  // 1.5 2^52: adding it rounds to an integer
     const double x = a > 745.0 ? -745.0 : -a;
     const double shifted = x * log2e + round_magic;
-    const double n = shifted - round_magic;                  // nearest integer to x / ln 2
-    const double r = (x - n * ln2_hi) - n * ln2_lo;          // |r| <= ln 2 / 2
+    const double n = shifted - round_magic;          // nearest integer to x / ln 2
+    const double r = (x - n * ln2_hi) - n * ln2_lo;  // |r| <= ln 2 / 2
     // Taylor series of e^r to r^13 (the next term is below 2^-53 relative for |r| <= ln 2 / 2).
     double p = 1.0 / 6227020800.0;
     p = p * r + 1.0 / 479001600.0;

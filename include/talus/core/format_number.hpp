@@ -26,6 +26,8 @@ inline std::string format_significant(double value, int digits) {
 
 /// The messages' usual rounding: 6 significant digits (format_number gives every digit, for
 /// values the user typed).
-inline std::string format_rounded(double value) { return format_significant(value, 6); }
+inline std::string format_rounded(double value) {
+    return format_significant(value, 6);
+}
 
 }  // namespace talus

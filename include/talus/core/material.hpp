@@ -17,9 +17,9 @@ inline void require_poisson_ratio(const std::string& parameter, double poisson_r
 /// Bulk properties of a particle or wall material (SI units).
 struct material {
     std::string name;
-    double young_modulus = 5e6;  ///< E [Pa]
-    double poisson_ratio = 0.45; ///< nu, in (-1, 0.5)
-    double density = 2500.0;     ///< [kg/m^3]
+    double young_modulus = 5e6;   ///< E [Pa]
+    double poisson_ratio = 0.45;  ///< nu, in (-1, 0.5)
+    double density = 2500.0;      ///< [kg/m^3]
 
     void validate() const {
         const std::string p = name.empty() ? std::string("material") : "material '" + name + "'";
@@ -59,7 +59,8 @@ public:
 private:
     void check(std::size_t i, std::size_t j) const {
         if (i >= n_ || j >= n_) {
-            throw invalid_parameter("material index", "out of range of the pair table (" + std::to_string(n_) + " materials)");
+            throw invalid_parameter("material index",
+                                    "out of range of the pair table (" + std::to_string(n_) + " materials)");
         }
     }
     std::size_t n_ = 0;

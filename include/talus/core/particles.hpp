@@ -99,8 +99,18 @@ struct particle_set {
 
     template <class F>
     void for_each_array(F&& f) {
-        f(position); f(velocity); f(angle); f(angular_velocity); f(force); f(torque);
-        f(radius); f(mass); f(inverse_mass); f(inverse_inertia); f(material); f(id);
+        f(position);
+        f(velocity);
+        f(angle);
+        f(angular_velocity);
+        f(force);
+        f(torque);
+        f(radius);
+        f(mass);
+        f(inverse_mass);
+        f(inverse_inertia);
+        f(material);
+        f(id);
     }
 };
 

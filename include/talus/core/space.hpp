@@ -28,11 +28,17 @@ using space3 = space<3>;
 static_assert(space_type<space2> && space_type<space3>);
 
 /// w x r for an angular velocity w (scalar in 2D) and a position vector r.
-inline Eigen::Vector2d cross(double w, const Eigen::Vector2d& r) { return {-w * r.y(), w * r.x()}; }
-inline Eigen::Vector3d cross(const Eigen::Vector3d& w, const Eigen::Vector3d& r) { return w.cross(r); }
+inline Eigen::Vector2d cross(double w, const Eigen::Vector2d& r) {
+    return {-w * r.y(), w * r.x()};
+}
+inline Eigen::Vector3d cross(const Eigen::Vector3d& w, const Eigen::Vector3d& r) {
+    return w.cross(r);
+}
 
 /// a x b for two vectors: the scalar z-component in 2D.
-inline double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+inline double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() * b.y() - a.y() * b.x();
+}
 
 /// Zero of an angular quantity (double or 3-vector).
 template <class Angular>
@@ -45,13 +51,25 @@ inline Angular angular_zero() {
 }
 
 /// Component `c` of an angular quantity (only c == 0 exists in 2D).
-inline double& angular_component(double& w, int) { return w; }
-inline double angular_component(const double& w, int) { return w; }
-inline double& angular_component(Eigen::Vector3d& w, int c) { return w[c]; }
-inline double angular_component(const Eigen::Vector3d& w, int c) { return w[c]; }
+inline double& angular_component(double& w, int) {
+    return w;
+}
+inline double angular_component(const double& w, int) {
+    return w;
+}
+inline double& angular_component(Eigen::Vector3d& w, int c) {
+    return w[c];
+}
+inline double angular_component(const Eigen::Vector3d& w, int c) {
+    return w[c];
+}
 
 /// Squared magnitude of an angular quantity.
-inline double angular_squared_norm(double w) { return w * w; }
-inline double angular_squared_norm(const Eigen::Vector3d& w) { return w.squaredNorm(); }
+inline double angular_squared_norm(double w) {
+    return w * w;
+}
+inline double angular_squared_norm(const Eigen::Vector3d& w) {
+    return w.squaredNorm();
+}
 
 }  // namespace talus

@@ -32,7 +32,8 @@ std::vector<std::uint32_t> sort_spatially(particle_set<Space>& p, double row) {
     double y0 = p.position[0][1];
     for (const auto& x : p.position) y0 = std::min(y0, x[1]);
     std::vector<std::int64_t> band(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i) band[i] = static_cast<std::int64_t>(std::floor((p.position[i][1] - y0) / row));
+    for (std::size_t i = 0; i < p.size(); ++i)
+        band[i] = static_cast<std::int64_t>(std::floor((p.position[i][1] - y0) / row));
     std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
         if (band[a] != band[b]) return band[a] < band[b];
         const bool reversed = band[a] % 2 != 0;

@@ -1,8 +1,8 @@
 #pragma once
 // Drivers: none, fixed particles, prescribed velocity on chosen degrees of freedom.
 
-#include <talus/drive/concepts.hpp>
 #include <talus/core/error.hpp>
+#include <talus/drive/concepts.hpp>
 
 #include <cmath>
 #include <numbers>
@@ -23,7 +23,9 @@ struct none {
     template <class Space>
     void bind(const particle_set<Space>&, double) {}
     std::size_t constraint_count() const noexcept { return 0; }
-    drive::constraint constraint(std::size_t) const { throw invalid_parameter("constraint index", "driver none has none"); }
+    drive::constraint constraint(std::size_t) const {
+        throw invalid_parameter("constraint index", "driver none has none");
+    }
     std::array<double, 6> kinematics(std::size_t, double) const { return {}; }
 };
 
@@ -60,9 +62,9 @@ private:
 /// the strokes afterwards span [-A/w, A/w], centred on the start (x = -A/w cos w t).
 /// `derivatives(t)` returns displacement since t0 and d^k x/dt^k for k = 1..5.
 struct sinusoid {
-    double amplitude = 0.0;  ///< A [m/s]
-    double frequency = 0.0;  ///< f [Hz]
-    double start_time = 0.0; ///< t0 [s]
+    double amplitude = 0.0;          ///< A [m/s]
+    double frequency = 0.0;          ///< f [Hz]
+    double start_time = 0.0;         ///< t0 [s]
     double first_half_stroke = 1.0;  ///< the velocity's scale over the first half period
 
     std::array<double, 6> derivatives(double t) const {
@@ -73,12 +75,11 @@ struct sinusoid {
         if (w == 0.0) return {0, 0, 0, 0, 0, 0};
         double k = a, offset = 0.0;  // this half period's speed, and the first stroke's shortfall
         if (first_half_stroke != 1.0) {
-            if (w * (t - start_time) < std::numbers::pi)
-                k = first_half_stroke * a;
-            else
-                offset = (first_half_stroke - 1.0) * 2.0 * a / w;
+            if (w * (t - start_time) < std::numbers::pi) k = first_half_stroke * a;
+            else offset = (first_half_stroke - 1.0) * 2.0 * a / w;
         }
-        return {k / w * (1.0 - c) + offset, k * s, k * w * c, -k * w * w * s, -k * w * w * w * c, k * w * w * w * w * s};
+        return {k / w * (1.0 - c) + offset, k * s, k * w * c, -k * w * w * s, -k * w * w * w * c,
+                k * w * w * w * w * s};
     }
 };
 
@@ -97,7 +98,8 @@ struct constant_velocity {
         if (s <= 0.0) return {0, 0, 0, 0, 0, 0};
         if (s >= ramp_time) return {v * (s - 0.5 * ramp_time), v, 0, 0, 0, 0};
         const double k = std::numbers::pi / ramp_time, sn = std::sin(k * s), cs = std::cos(k * s), h = 0.5 * v;
-        return {h * (s - sn / k), h * (1.0 - cs), h * k * sn, h * k * k * cs, -h * k * k * k * sn, -h * k * k * k * k * cs};
+        return {h * (s - sn / k), h * (1.0 - cs),      h * k * sn,
+                h * k * k * cs,   -h * k * k * k * sn, -h * k * k * k * k * cs};
     }
 };
 

@@ -25,8 +25,9 @@ inline bool simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::
 template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
           boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
     requires integrate::integrator_for<Integrator, Contact>
-inline auto simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::make_pair_cache(
-    std::size_t i, std::size_t j) const -> pair_cache {
+inline auto simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::make_pair_cache(std::size_t i,
+                                                                                                std::size_t j) const
+    -> pair_cache {
     const auto& p = particles_;
     const double ri = p.radius[i], rj = p.radius[j];
     const double mi = p.mass[i], mj = p.mass[j];
@@ -69,7 +70,8 @@ inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::
             while (old < contacts_.size() &&
                    (contacts_[old].i < q.i || (contacts_[old].i == q.i && contacts_[old].j < q.j)))
                 ++old;
-            if (old < contacts_.size() && contacts_[old].i == q.i && contacts_[old].j == q.j) carried[k] = history_[old];
+            if (old < contacts_.size() && contacts_[old].i == q.i && contacts_[old].j == q.j)
+                carried[k] = history_[old];
         }
     }
     contacts_.swap(fresh);
@@ -82,8 +84,7 @@ inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::
         if constexpr (packed_kernel)
             partition_.build(std::span<const contact_entry>(contacts_), particles_.size(),
                              std::span<const std::uint32_t>(wall_candidates_), static_cast<std::size_t>(threads_));
-        else
-            incidence_.build(std::span<const contact_entry>(contacts_), particles_.size());
+        else incidence_.build(std::span<const contact_entry>(contacts_), particles_.size());
     }
     built_ = true;
 }

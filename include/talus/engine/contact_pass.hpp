@@ -25,9 +25,8 @@ inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::
         throw invalid_parameter("particles", "count changed since initialize(); call initialize() again");
 #if defined(__SSE2__)
     const bool swap_after = double_buffered() && !std::is_same_v<std::decay_t<Update>, no_update>;
-    if constexpr (packed_kernel && requires {
-                      neighbors_.needs_rebuild_in(predicted_.position, axes_, std::size_t{}, std::size_t{});
-                  }) {
+    if constexpr (packed_kernel &&
+                  requires { neighbors_.needs_rebuild_in(predicted_.position, axes_, std::size_t{}, std::size_t{}); }) {
         if (threads_ > 1 && built_ && !particles_.empty() &&
             neighbors_.needs_rebuild_in(predicted_.position, axes_, 0, 0).has_value()) {
             if (axes_.any()) step_region<true>(t, update);
@@ -63,7 +62,7 @@ inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::
 #endif
     auto& p = particles_;
     const auto n = static_cast<std::ptrdiff_t>(p.size());
-TALUS_PARALLEL_FOR(threads_)
+    TALUS_PARALLEL_FOR(threads_)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
         p.force[i] = p.mass[i] * gravity_;
         p.torque[i] = angular_zero<angular>();
@@ -200,7 +199,7 @@ inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::
     double* buffer = pair_buffer_.data();
     std::uint8_t* touching = touching_.data();
     const auto signed_count = static_cast<std::ptrdiff_t>(count);
-TALUS_PARALLEL_FOR(threads_)
+    TALUS_PARALLEL_FOR(threads_)
     for (std::ptrdiff_t k = 0; k < signed_count; ++k) {
         double* out = buffer + 4 * k;
         Eigen::Vector2d fk;
@@ -221,7 +220,7 @@ inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::
     const auto n = static_cast<std::ptrdiff_t>(particles_.size());
     const std::uint32_t* start = incidence_.start.data();
     const std::uint32_t* incident = incidence_.incident.data();
-TALUS_PARALLEL_FOR(threads_)
+    TALUS_PARALLEL_FOR(threads_)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
         double fx = a.f[2 * i], fy = a.f[2 * i + 1], tq = a.tq[i];
         for (std::uint32_t m = start[i]; m < start[i + 1]; ++m) {
@@ -247,11 +246,12 @@ TALUS_PARALLEL_FOR(threads_)
 template <space_type Space, contact::contact_model Contact, integrate::integrator Integrator,
           boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
     requires integrate::integrator_for<Integrator, Contact>
-inline auto simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::view_2d(
-    const kinematics_view& kin) -> flat_2d {
+inline auto simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::view_2d(const kinematics_view& kin)
+    -> flat_2d {
     auto& p = particles_;
-    return {kin.position[0].data(), kin.velocity[0].data(), kin.angular_velocity.data(), p.radius.data(),
-            p.force[0].data(), p.torque.data(), axes_.length[0]};
+    return {kin.position[0].data(), kin.velocity[0].data(), kin.angular_velocity.data(),
+            p.radius.data(),        p.force[0].data(),      p.torque.data(),
+            axes_.length[0]};
 }
 
 // One 2D contact: the same physics as pair_force on flat arrays. Returns false when the pair
@@ -289,8 +289,8 @@ inline bool simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::
     history_type scratch{};
     history_type* h_out = &scratch;
     if constexpr (has_history) h_out = &pending_[k];
-    const V ft = Contact::tangential::force(c.cache.tangential, fn, vt, n,
-                                            has_history ? history_[k] : history_type{}, history_dt, *h_out);
+    const V ft = Contact::tangential::force(c.cache.tangential, fn, vt, n, has_history ? history_[k] : history_type{},
+                                            history_dt, *h_out);
     force_i = ft - fn * n;
     const double n_cross_ft = n.x() * ft.y() - n.y() * ft.x();
     torque_i = arm_i * n_cross_ft;
@@ -317,15 +317,17 @@ inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::
     const std::size_t walls = boundary_.wall_count();
     for (std::size_t m = first; m < last; ++m) {
         const std::uint32_t i = wall_candidates_[m];
-        boundary_.for_each_wall_contact(kin.position[i], p.radius[i], [&](std::size_t w, double overlap, const vector& n) {
-            history_type* h_out = nullptr;
-            if constexpr (has_history) h_out = &wall_pending_[i * walls + w];
-            const auto r = pair_force(wall_cache_[i], n, overlap, p.radius[i], 0.0, kin.velocity[i], vector::Zero(),
-                                      kin.angular_velocity[i], angular_zero<angular>(),
-                                      has_history ? wall_history_[i * walls + w] : history_type{}, history_dt, h_out);
-            p.force[i] += r.force;
-            p.torque[i] += r.torque_first;
-        });
+        boundary_.for_each_wall_contact(
+            kin.position[i], p.radius[i], [&](std::size_t w, double overlap, const vector& n) {
+                history_type* h_out = nullptr;
+                if constexpr (has_history) h_out = &wall_pending_[i * walls + w];
+                const auto r =
+                    pair_force(wall_cache_[i], n, overlap, p.radius[i], 0.0, kin.velocity[i], vector::Zero(),
+                               kin.angular_velocity[i], angular_zero<angular>(),
+                               has_history ? wall_history_[i * walls + w] : history_type{}, history_dt, h_out);
+                p.force[i] += r.force;
+                p.torque[i] += r.torque_first;
+            });
     }
 }
 
@@ -369,18 +371,27 @@ inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::
         const double fn = Contact::normal::force(c.cache.normal, overlap, vn);
         f[2 * i] -= fn * nx, f[2 * i + 1] -= fn * ny;
         f[2 * j] += fn * nx, f[2 * j + 1] += fn * ny;
-        out[count++] = {c.i, c.j, (std::uint64_t{c.i} << 32) | c.j, -ny, nx, rad[i] - 0.5 * overlap,
-                        rad[j] - 0.5 * overlap, fn, c.cache.tangential};
+        out[count++] = {c.i,
+                        c.j,
+                        (std::uint64_t{c.i} << 32) | c.j,
+                        -ny,
+                        nx,
+                        rad[i] - 0.5 * overlap,
+                        rad[j] - 0.5 * overlap,
+                        fn,
+                        c.cache.tangential};
     }
     pair_frames_ = count;
     for (const std::uint32_t i : wall_candidates_) {
-        boundary_.for_each_wall_contact(p.position[i], p.radius[i], [&](std::size_t w, double overlap, const vector& nw) {
-            const double vn = p.velocity[i].dot(nw);
-            const double fn = Contact::normal::force(wall_cache_[i].normal, overlap, vn);
-            p.force[i] -= fn * nw;
-            out[count++] = {i, wall_body, (std::uint64_t{i} << 32) | w, -nw.y(), nw.x(), p.radius[i] - 0.5 * overlap,
-                            0.0, fn, wall_cache_[i].tangential};
-        });
+        boundary_.for_each_wall_contact(
+            p.position[i], p.radius[i], [&](std::size_t w, double overlap, const vector& nw) {
+                const double vn = p.velocity[i].dot(nw);
+                const double fn = Contact::normal::force(wall_cache_[i].normal, overlap, vn);
+                p.force[i] -= fn * nw;
+                out[count++] = {i,       wall_body, (std::uint64_t{i} << 32) | w,
+                                -nw.y(), nw.x(),    p.radius[i] - 0.5 * overlap,
+                                0.0,     fn,        wall_cache_[i].tangential};
+            });
     }
     frame_count_ = count;
 }

@@ -21,27 +21,25 @@ template <space_type Space, contact::contact_model Contact, integrate::integrato
           boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
     requires integrate::integrator_for<Integrator, Contact>
 template <bool Periodic, class Update>
-inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::step_region(
-    double t, const Update& update) {
+inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::step_region(double t,
+                                                                                            const Update& update) {
     const double history_dt = t - history_time_;
     const kinematics_view kin{predicted_.position, predicted_.velocity, predicted_.angular_velocity};
     const flat_2d a = view_2d(kin);  // the loan swaps buffers and back: the pointers stay valid
     const std::size_t ranges = partition_.ranges();
     partition_.moved.assign(ranges, 0);
     std::exception_ptr failure;
-TALUS_PARALLEL(threads_)
-    {
+    TALUS_PARALLEL(threads_) {
         const auto stride = static_cast<std::size_t>(thread_count());
         const auto own = static_cast<std::size_t>(thread_index());
         for (std::size_t r = own; r < ranges; r += stride)
             partition_.moved[r] = *neighbors_.needs_rebuild_in(predicted_.position, axes_, partition_.particle[r],
-                                                           partition_.particle[r + 1]);
+                                                               partition_.particle[r + 1]);
         TALUS_BARRIER
         bool moved = false;
         for (const std::uint8_t m : partition_.moved) moved = moved || m;
         if (moved) {
-            TALUS_SINGLE
-            {
+            TALUS_SINGLE {
                 try {
                     position_loan lent(particles_.position, predicted_.position);
                     rebuild_contacts();
@@ -82,8 +80,7 @@ inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::
     double history_dt, const kinematics_view& kin, const Update& update) {
     const flat_2d a = view_2d(kin);
     const std::size_t ranges = partition_.ranges();
-TALUS_PARALLEL(threads_)
-    {
+    TALUS_PARALLEL(threads_) {
         const auto stride = static_cast<std::size_t>(thread_count());
         const auto own = static_cast<std::size_t>(thread_index());
         for (std::size_t r = own; r < ranges; r += stride) range_forces<Periodic>(a, history_dt, kin, r);
@@ -91,7 +88,8 @@ TALUS_PARALLEL(threads_)
             if (!double_buffered()) {
                 TALUS_BARRIER
             }
-            for (std::size_t r = own; r < ranges; r += stride) update(partition_.particle[r], partition_.particle[r + 1], 1);
+            for (std::size_t r = own; r < ranges; r += stride)
+                update(partition_.particle[r], partition_.particle[r + 1], 1);
         }
     }
 }
@@ -100,16 +98,18 @@ template <space_type Space, contact::contact_model Contact, integrate::integrato
           boundary::boundary Boundary, drive::driver Driver, neighbor::neighbor_search Neighbor>
     requires integrate::integrator_for<Integrator, Contact>
 template <bool Periodic>
-inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::range_forces(
-    const flat_2d& a, double history_dt, const kinematics_view& kin, std::size_t r) {
+inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::range_forces(const flat_2d& a,
+                                                                                             double history_dt,
+                                                                                             const kinematics_view& kin,
+                                                                                             std::size_t r) {
     auto& p = particles_;
     const std::size_t first = partition_.particle[r], last = partition_.particle[r + 1];
     for (std::size_t i = first; i < last; ++i) {
         p.force[i] = p.mass[i] * gravity_;
         p.torque[i] = angular_zero<angular>();
     }
-    packed_contacts<Periodic, packed_output::scatter_second>(a, partition_.incoming_start[r], partition_.incoming_start[r + 1],
-                                                              partition_.incoming.data());
+    packed_contacts<Periodic, packed_output::scatter_second>(
+        a, partition_.incoming_start[r], partition_.incoming_start[r + 1], partition_.incoming.data());
     const std::size_t begin = partition_.contact[r], end = partition_.contact[r + 1];
     std::size_t touched = 0;
     if (partition_.touching[r] > 0.85) {  // as add_pair_forces_2d: filter only when many do not touch

@@ -38,7 +38,8 @@ template <space_type Space, contact::contact_model Contact, integrate::integrato
     requires integrate::integrator_for<Integrator, Contact>
 inline void simulation<Space, Contact, Integrator, Boundary, Driver, Neighbor>::import_run_state(const run_state& s) {
     if (!initialized_) throw invalid_parameter("run state", "initialize(dt) must be called first");
-    if (s.dt != dt_ || s.start_time != start_time_) throw invalid_parameter("run state", "dt or start time differs from initialize()");
+    if (s.dt != dt_ || s.start_time != start_time_)
+        throw invalid_parameter("run state", "dt or start time differs from initialize()");
     const std::size_t n = particles_.size(), slots = n * boundary_.wall_count();
     if (s.pair_first.size() != s.pair_history.size() || s.pair_second.size() != s.pair_history.size() ||
         s.wall_slot.size() != s.wall_history.size())

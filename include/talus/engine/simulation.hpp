@@ -101,7 +101,8 @@ public:
         for (const auto& m : materials_) m.validate();
         if (interactions_.size() != materials_.size())
             throw invalid_parameter("interactions", "pair table size " + std::to_string(interactions_.size()) +
-                                                        " differs from material count " + std::to_string(materials_.size()));
+                                                        " differs from material count " +
+                                                        std::to_string(materials_.size()));
         if (boundary_.wall_material() >= materials_.size())
             throw invalid_parameter("wall material", "index out of range");
         for (std::size_t i = 0; i < particles_.size(); ++i)
@@ -160,8 +161,8 @@ public:
     /// The first problem found, as one line naming the step, the time, the particle (id and
     /// index) and what is wrong; empty when the state is finite and no overlap exceeds the bound.
     std::string health_problem() const {
-        return engine::health_problem(particles_, std::span<const contact_entry>(contacts_), axes_, boundary_, dt_, steps_,
-                                      time_, max_overlap_fraction_);
+        return engine::health_problem(particles_, std::span<const contact_entry>(contacts_), axes_, boundary_, dt_,
+                                      steps_, time_, max_overlap_fraction_);
     }
     /// Throws talus::simulation_failure with health_problem() when there is one.
     void check_health() const {
@@ -229,8 +230,8 @@ public:
     /// along t changes v_i by J t / m_i, v_j by -J t / m_j and the spins by arm J / I.
     struct contact_frame {
         std::uint32_t i;
-        std::uint32_t j;          ///< wall_body for a wall (then arm_j = 0)
-        std::uint64_t key;        ///< (i, j) or (i, wall slot): the same contact in the next step
+        std::uint32_t j;    ///< wall_body for a wall (then arm_j = 0)
+        std::uint64_t key;  ///< (i, j) or (i, wall slot): the same contact in the next step
         double tangent_x, tangent_y;
         double arm_i, arm_j;
         double normal_force;
@@ -317,8 +318,8 @@ private:
         return contact::kernels::touching_contacts<Periodic>(contacts_.data(), a, from, to, touching);
     }
     template <bool Periodic, packed_output Output>
-    std::size_t packed_contacts(const flat_2d& a, std::size_t begin, std::size_t end, const std::uint32_t* index = nullptr,
-                                std::size_t j_end = 0) const {
+    std::size_t packed_contacts(const flat_2d& a, std::size_t begin, std::size_t end,
+                                const std::uint32_t* index = nullptr, std::size_t j_end = 0) const {
         return kernel::template contacts<Periodic, Output>(contacts_.data(), a, begin, end, index, j_end);
     }
 #endif
@@ -398,6 +399,6 @@ private:
 
 #include <talus/engine/contact_list.hpp>
 #include <talus/engine/contact_pass.hpp>
-#include <talus/engine/range_pass.hpp>
 #include <talus/engine/diagnostics.hpp>
+#include <talus/engine/range_pass.hpp>
 #include <talus/engine/run_state.hpp>

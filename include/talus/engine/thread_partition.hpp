@@ -32,8 +32,8 @@ struct thread_partition {
     /// Work per particle: its contacts as first body, plus a share for the reset, the walls and
     /// the integrator's pass.
     template <class Contact>
-    void build(std::span<const Contact> contacts, std::size_t particle_count, std::span<const std::uint32_t> wall_candidates,
-               std::size_t range_count) {
+    void build(std::span<const Contact> contacts, std::size_t particle_count,
+               std::span<const std::uint32_t> wall_candidates, std::size_t range_count) {
         const std::size_t n = particle_count, count = contacts.size();
         std::vector<std::uint32_t> run_start(n + 1, 0);
         for (const auto& c : contacts) ++run_start[c.i + 1];
@@ -51,11 +51,13 @@ struct thread_partition {
         wall.resize(range_count + 1);
         for (std::size_t r = 0; r <= range_count; ++r) {
             contact[r] = run_start[particle[r]];
-            wall[r] = static_cast<std::uint32_t>(std::lower_bound(wall_candidates.begin(), wall_candidates.end(), particle[r]) -
-                                                 wall_candidates.begin());
+            wall[r] = static_cast<std::uint32_t>(
+                std::lower_bound(wall_candidates.begin(), wall_candidates.end(), particle[r]) -
+                wall_candidates.begin());
         }
         const auto range_of = [&](std::uint32_t p) {
-            return static_cast<std::size_t>(std::upper_bound(particle.begin(), particle.end(), p) - particle.begin() - 1);
+            return static_cast<std::size_t>(std::upper_bound(particle.begin(), particle.end(), p) - particle.begin() -
+                                            1);
         };
         incoming_start.assign(range_count + 1, 0);
         std::vector<std::uint32_t> crossing;  // (contact, range of j) of contacts that cross

@@ -101,6 +101,7 @@ concept integrator = std::default_initializable<I> && requires(I& i, system_arch
 
 /// An integrator that can step systems with contact model C (see `accepts_contact` above).
 template <class I, class C>
-concept integrator_for = integrator<I> && (!requires { I::template accepts_contact<C>; } || I::template accepts_contact<C>);
+concept integrator_for =
+    integrator<I> && (!requires { I::template accepts_contact<C>; } || I::template accepts_contact<C>);
 
 }  // namespace talus::integrate

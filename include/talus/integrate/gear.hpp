@@ -13,9 +13,9 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <string_view>
 #include <type_traits>
 #include <utility>
-#include <string_view>
 #include <vector>
 
 namespace talus::integrate {
@@ -68,7 +68,10 @@ public:
         const auto axes = s.periodicity();
         int threads = 1;
         if constexpr (requires { s.threads(); }) threads = s.threads();
-        if constexpr (requires { s.predicted(); s.evaluate_predicted_forces(t); }) {
+        if constexpr (requires {
+                          s.predicted();
+                          s.evaluate_predicted_forces(t);
+                      }) {
             // Fused: the corrector of this step and the predictor of the next share one pass over
             // the block; the prediction goes to s.predicted(), so the particles always hold the
             // corrected state. Same operations in the same order as the two-pass form: same bits.
@@ -100,7 +103,8 @@ public:
             s.end_step(t + dt);
         } else {
             if (holds_prediction_)
-                throw std::logic_error("gear: holds the fused 2D pass's prediction; a system without predicted() cannot continue from it");
+                throw std::logic_error(
+                    "gear: holds the fused 2D pass's prediction; a system without predicted() cannot continue from it");
             predict<space_t>(p, 1.0 / dt, axes, threads);
             impose(s, t + dt);
             s.evaluate_forces(t + dt);
@@ -145,8 +149,7 @@ public:
     void load_checkpoint(const Reader& r, std::size_t dof_count) {
         if (r.contains("integrator.gear_prediction"))
             restore_prediction(r.template get_vector<double>("integrator.gear_prediction", dof_count * 6));
-        else
-            state() = r.template get_vector<double>("integrator.gear_state", dof_count * 6);
+        else state() = r.template get_vector<double>("integrator.gear_state", dof_count * 6);
     }
 
 private:
@@ -158,7 +161,7 @@ private:
         const ops::flat_view<Space> fv(p);
         const auto n = static_cast<std::ptrdiff_t>(p.size());
         double* block = block_.data();
-TALUS_PARALLEL_FOR(threads)
+        TALUS_PARALLEL_FOR(threads)
         for (std::ptrdiff_t i = 0; i < n; ++i) {
             double* r = block + i * 6 * D;
             ops::predict<D>(r);
@@ -176,7 +179,7 @@ TALUS_PARALLEL_FOR(threads)
         double* block = block_.data();
         const double* inv_m = p.inverse_mass.data();
         const double* inv_i = p.inverse_inertia.data();
-TALUS_PARALLEL_FOR(threads)
+        TALUS_PARALLEL_FOR(threads)
         for (std::ptrdiff_t i = 0; i < n; ++i) {
             double* r = block + i * 6 * D;
             ops::correct<Coefficients, Space>(r, fv, i, inv_m, inv_i, half_dt2);
@@ -201,7 +204,7 @@ TALUS_PARALLEL_FOR(threads)
         constexpr int D = Space::dof;
         q.resize(p.size());
         const auto n = static_cast<std::ptrdiff_t>(p.size());
-TALUS_PARALLEL_FOR(threads)
+        TALUS_PARALLEL_FOR(threads)
         for (std::ptrdiff_t i = 0; i < n; ++i) {
             double r[6 * D];
             predict_row<D, Space::dim>(static_cast<std::size_t>(i), axes, r);
@@ -223,7 +226,7 @@ TALUS_PARALLEL_FOR(threads)
         const auto n = static_cast<std::ptrdiff_t>(predicted_block_.size() / (6 * D));
         q.resize(static_cast<std::size_t>(n));
         const double* pr = predicted_block_.data();
-TALUS_PARALLEL_FOR(threads)
+        TALUS_PARALLEL_FOR(threads)
         for (std::ptrdiff_t i = 0; i < n; ++i)
             ops::store_predicted<Space>(q, static_cast<std::size_t>(i), pr + i * 6 * D, inv_dt);
     }
@@ -239,7 +242,7 @@ TALUS_PARALLEL_FOR(threads)
         if (first_particle >= last_particle) return;
         if constexpr (ops::uses_2d_pass<Space>) {
             return ops::correct_and_predict_2d<Coefficients>(p, q, predicted_block_.data(), inv_dt, half_dt2, axes,
-                                                               threads, first_particle, last_particle);
+                                                             threads, first_particle, last_particle);
         }
         const ops::flat_view<Space> fv(p);
         const auto first = static_cast<std::ptrdiff_t>(first_particle), n = static_cast<std::ptrdiff_t>(last_particle);
@@ -247,7 +250,7 @@ TALUS_PARALLEL_FOR(threads)
         const double* inv_m = p.inverse_mass.data();
         const double* inv_i = p.inverse_inertia.data();
         const bool periodic = axes.any();
-TALUS_PARALLEL_FOR(threads)
+        TALUS_PARALLEL_FOR(threads)
         for (std::ptrdiff_t i = first; i < n; ++i) {
             double* stored = block + i * 6 * D;
             double r[6 * D];
@@ -303,8 +306,8 @@ TALUS_PARALLEL_FOR(threads)
         const auto& drv = s.driver();
         auto& p = s.particles();
         const auto axes = s.periodicity();
-        double factor[6] = {1, dt_, dt_ * dt_ / 2, dt_ * dt_ * dt_ / 6, dt_ * dt_ * dt_ * dt_ / 24,
-                            dt_ * dt_ * dt_ * dt_ * dt_ / 120};
+        double factor[6] = {
+            1, dt_, dt_ * dt_ / 2, dt_ * dt_ * dt_ / 6, dt_ * dt_ * dt_ * dt_ / 24, dt_ * dt_ * dt_ * dt_ * dt_ / 120};
         drive::impose(drv, p, t);
         for (std::size_t k = 0; k < drv.constraint_count(); ++k) {
             const auto c = drv.constraint(k);
@@ -323,8 +326,8 @@ TALUS_PARALLEL_FOR(threads)
     /// The corrected block from the held prediction, r = P^-1 (P r): (P^-1)_kj = (-1)^(j-k) C(j, k).
     /// Exact but for rounding (the step size changes, so no uninterrupted run to match bits with).
     void release_prediction(int D) {
-        static constexpr double binomial[6][6] = {{1, 1, 1, 1, 1, 1},    {0, 1, 2, 3, 4, 5},   {0, 0, 1, 3, 6, 10},
-                                                  {0, 0, 0, 1, 4, 10},   {0, 0, 0, 0, 1, 5},   {0, 0, 0, 0, 0, 1}};
+        static constexpr double binomial[6][6] = {{1, 1, 1, 1, 1, 1},  {0, 1, 2, 3, 4, 5}, {0, 0, 1, 3, 6, 10},
+                                                  {0, 0, 0, 1, 4, 10}, {0, 0, 0, 0, 1, 5}, {0, 0, 0, 0, 0, 1}};
         block_.assign(predicted_block_.size(), 0.0);
         const std::size_t n = predicted_block_.size() / (6 * D);
         for (std::size_t i = 0; i < n; ++i)

@@ -21,9 +21,11 @@ struct gear_coefficients {
     std::array<double, 6> c;
 };
 /// Gear's values for velocity-dependent forces (c0 = 3/16).
-inline constexpr gear_coefficients gear_velocity_dependent{{3.0 / 16.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0}};
+inline constexpr gear_coefficients gear_velocity_dependent{
+    {3.0 / 16.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0}};
 /// Gear's values for position-only forces (c0 = 3/20).
-inline constexpr gear_coefficients gear_position_only{{3.0 / 20.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0}};
+inline constexpr gear_coefficients gear_position_only{
+    {3.0 / 20.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0}};
 
 namespace detail {
 
@@ -93,7 +95,8 @@ struct gear_ops {
 
     /// Position, velocity and angular velocity of a (predicted) block into the predicted arrays.
     template <class Space, class Predicted>
-    [[gnu::always_inline]] static inline void store_predicted(Predicted& q, std::size_t i, const double* r, double inv_dt) {
+    [[gnu::always_inline]] static inline void store_predicted(Predicted& q, std::size_t i, const double* r,
+                                                              double inv_dt) {
         constexpr int D = Space::dof, dim = Space::dim, rot = Space::rotation_dim;
         double* x = q.position[0].data() + i * dim;
         double* v = q.velocity[0].data() + i * dim;
@@ -163,7 +166,7 @@ struct gear_ops {
         double* qv = q.velocity[0].data();
         double* qw = q.angular_velocity.data();
         const bool periodic = axes.any();
-TALUS_PARALLEL_FOR(threads)
+        TALUS_PARALLEL_FOR(threads)
         for (std::ptrdiff_t i = first; i < n; ++i) {
             double* pr = next_block + 18 * i;
             pair2 xy[6];

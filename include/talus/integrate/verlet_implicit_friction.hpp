@@ -7,8 +7,8 @@
 
 #include <talus/contact/concepts.hpp>
 #include <talus/core/dof.hpp>
-#include <talus/core/exponential.hpp>
 #include <talus/core/error.hpp>
+#include <talus/core/exponential.hpp>
 #include <talus/drive/impose.hpp>
 #include <talus/integrate/concepts.hpp>
 
@@ -25,16 +25,20 @@ namespace talus::integrate {
 
 /// What the solve did in the last step and over the run (for the programs' summaries).
 struct friction_solve_statistics {
-    std::uint64_t steps = 0;             ///< steps solved
-    std::uint64_t sweeps = 0;            ///< Gauss-Seidel sweeps, all steps
-    std::uint64_t unconverged_steps = 0; ///< steps that stopped at max_sweeps
-    std::uint64_t contacts = 0;          ///< contacts solved, all steps
-    std::uint64_t updates = 0;           ///< contact updates in the sweeps, all steps (skipped ones not counted)
+    std::uint64_t steps = 0;              ///< steps solved
+    std::uint64_t sweeps = 0;             ///< Gauss-Seidel sweeps, all steps
+    std::uint64_t unconverged_steps = 0;  ///< steps that stopped at max_sweeps
+    std::uint64_t contacts = 0;           ///< contacts solved, all steps
+    std::uint64_t updates = 0;            ///< contact updates in the sweeps, all steps (skipped ones not counted)
     unsigned last_sweeps = 0;
     unsigned most_sweeps = 0;
-    double mean_sweeps() const noexcept { return steps ? static_cast<double>(sweeps) / static_cast<double>(steps) : 0.0; }
+    double mean_sweeps() const noexcept {
+        return steps ? static_cast<double>(sweeps) / static_cast<double>(steps) : 0.0;
+    }
     /// Updates per contact and step: the sweeps' work in units of full sweeps.
-    double mean_updates() const noexcept { return contacts ? static_cast<double>(updates) / static_cast<double>(contacts) : 0.0; }
+    double mean_updates() const noexcept {
+        return contacts ? static_cast<double>(updates) / static_cast<double>(contacts) : 0.0;
+    }
 };
 
 /// Convergence of the per-step solve: it stops when no sweep changed any contact's slip by more
@@ -62,9 +66,9 @@ struct friction_solve_settings {
 /// relaxation over the step (the rest of the system's slip change held constant), capped at
 /// h mu F_n,c; the geometry and the normal force are the mid-step's. Gauss-Seidel over the contacts
 /// solves them together, from the last step's impulses extrapolated by their last change.
-/// Prescribed degrees of freedom take their exact values and count as infinite mass in the solve. Requires a system with evaluate_normal_forces() and contact_frames() (`simulation`
-/// in 2D) and an ImplicitTangentialLaw (contact::viscous_coulomb). Observers see the forces of
-/// the mid-step (smooth plus J / h).
+/// Prescribed degrees of freedom take their exact values and count as infinite mass in the solve. Requires a system
+/// with evaluate_normal_forces() and contact_frames() (`simulation` in 2D) and an ImplicitTangentialLaw
+/// (contact::viscous_coulomb). Observers see the forces of the mid-step (smooth plus J / h).
 class verlet_implicit_friction {
 public:
     static constexpr std::string_view name() { return "verlet-implicit-friction"; }
@@ -171,7 +175,8 @@ public:
     template <class Reader>
     void load_checkpoint(const Reader& r, std::size_t dof_count) {
         const std::size_t particle_count = dof_count / 3;
-        const auto accelerations = r.template get_vector<double>("integrator.verlet_if.acceleration", 3 * particle_count);
+        const auto accelerations =
+            r.template get_vector<double>("integrator.verlet_if.acceleration", 3 * particle_count);
         acceleration_.resize(particle_count);
         angular_acceleration_.resize(particle_count);
         for (std::size_t i = 0; i < particle_count; ++i) {
@@ -216,7 +221,8 @@ private:
     /// The prescribed degrees of freedom at time t: velocities, and positions when `positions`.
     template <class System>
     static void impose(System& s, double t, bool positions) {
-        drive::impose(s.driver(), s.particles(), t, positions ? drive::imposed::coordinates_and_rates : drive::imposed::rates);
+        drive::impose(s.driver(), s.particles(), t,
+                      positions ? drive::imposed::coordinates_and_rates : drive::imposed::rates);
     }
 
     /// One particle as the solve sees it (one cache line): velocity and spin, and the inverse
@@ -231,7 +237,7 @@ private:
     struct solve_contact {
         std::uint32_t i, j;  ///< j = the wall body for a wall
         double tx, ty, arm_i, arm_j;
-        double slip_mass;    ///< k: slip change per unit impulse
+        double slip_mass;  ///< k: slip change per unit impulse
         double impulse;
         Relaxation relaxation;
     };
@@ -253,8 +259,8 @@ private:
         bodies_.resize(n + 1);
         solve_body* b = bodies_.data();
         for (std::size_t i = 0; i < n; ++i)
-            b[i] = {p.velocity[i][0], p.velocity[i][1], p.angular_velocity[i], inverse_mass_x_[i], inverse_mass_y_[i],
-                    inverse_inertia_[i]};
+            b[i] = {p.velocity[i][0],   p.velocity[i][1],   p.angular_velocity[i],
+                    inverse_mass_x_[i], inverse_mass_y_[i], inverse_inertia_[i]};
         b[n] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
         const auto wall = static_cast<std::uint32_t>(n);
         auto& records = buffer<record>();
@@ -284,8 +290,9 @@ private:
             const std::uint32_t i = f.i, j = c < pairs ? f.j : wall;
             solve_body &bi = b[i], &bj = b[j];
             const double tx = f.tangent_x, ty = f.tangent_y, ai = f.arm_i, aj = f.arm_j;
-            const double k = tx * tx * (bi.inverse_mass_x + bj.inverse_mass_x) + ty * ty * (bi.inverse_mass_y + bj.inverse_mass_y) +
-                             ai * ai * bi.inverse_inertia + aj * aj * bj.inverse_inertia;
+            const double k = tx * tx * (bi.inverse_mass_x + bj.inverse_mass_x) +
+                             ty * ty * (bi.inverse_mass_y + bj.inverse_mass_y) + ai * ai * bi.inverse_inertia +
+                             aj * aj * bj.inverse_inertia;
             double s0 = v0[2 * i] * tx + v0[2 * i + 1] * ty + w0[i] * ai;
             if (j != wall) s0 += -(v0[2 * j] * tx + v0[2 * j + 1] * ty) + w0[j] * aj;
             r[c] = {i, j, tx, ty, ai, aj, k, J, {}};
@@ -316,7 +323,8 @@ private:
             double largest = 0.0;
             for (std::size_t position = 0; position < m; ++position) {
                 const std::size_t c = sweep_order(position, m);
-                if (sweep > 1 && moved_at[pair_of[c].i] <= updated_at[c] && moved_at[pair_of[c].j] <= updated_at[c]) continue;
+                if (sweep > 1 && moved_at[pair_of[c].i] <= updated_at[c] && moved_at[pair_of[c].j] <= updated_at[c])
+                    continue;
                 updated_at[c] = ++clock;
                 record& q = r[c];
                 const solve_body &bi = b[q.i], &bj = b[q.j];
@@ -402,7 +410,8 @@ private:
     std::vector<std::uint64_t> keys_, warm_key_;
     std::vector<double> impulse_, warm_impulse_, change_, warm_change_, exponent_, start_slip_;
     std::vector<contact_bodies> bodies_of_;
-    std::vector<std::uint32_t> moved_at_, updated_at_;  ///< the sweeps' clock: last change of a body, last update of a contact
+    std::vector<std::uint32_t> moved_at_,
+        updated_at_;  ///< the sweeps' clock: last change of a body, last update of a contact
     std::vector<solve_body> bodies_;
     std::any law_buffer_;  ///< std::vector<solve_contact<Law::relaxation>>, per contact of the step
 

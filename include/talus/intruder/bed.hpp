@@ -32,10 +32,10 @@ namespace talus::intruder {
 /// Summary of a preparation.
 struct preparation_report {
     bed_metrics metrics;
-    double settle_time = 0.0;       ///< simulated time of all stages [s]
+    double settle_time = 0.0;  ///< simulated time of all stages [s]
     std::uint64_t settle_steps = 0;
     int placement_attempts = 0;
-    std::size_t moved_discs = 0;    ///< discs cut out for the intruder and poured back on top
+    std::size_t moved_discs = 0;       ///< discs cut out for the intruder and poured back on top
     std::vector<double> depth_errors;  ///< depth - target after each placement attempt's relaxation [m]
     double wall_seconds = 0.0;
 };
@@ -114,7 +114,8 @@ inline intruder_hole cut_hole(const particle_set<space2>& pile, double x_c, doub
 /// One settling stage of `b` in an undriven `Simulation` with contact law `law` and damping time
 /// `damping_time`: `stage(sim)` runs it and returns its steps; steps and simulated time go to `report`.
 template <class Simulation, class Stage>
-void settle_in(bed& b, const constants& law, double damping_time, int threads, preparation_report& report, Stage&& stage) {
+void settle_in(bed& b, const constants& law, double damping_time, int threads, preparation_report& report,
+               Stage&& stage) {
     auto sim = make_simulation<undriven_t<Simulation>>(law, b.width, drive::none{}, damping_time);
     sim.particles() = std::move(b.particles);
     sim.set_threads(threads);
@@ -168,7 +169,7 @@ std::pair<bed, preparation_report> prepare_bed(const constants& ph, const bed_sp
     const double surface0 = free_surface(pile.particles, width, column);
     if (spec.depth * d > surface0 - R - d)
         throw invalid_parameter("depth", "target " + format_rounded(spec.depth) + " d does not fit the settled bed (" +
-                                              format_rounded(surface0 / d) + " d high)");
+                                             format_rounded(surface0 / d) + " d high)");
     const double packing = [&] {
         double a = 0.0;
         for (double r : pile.particles.radius) a += std::numbers::pi * r * r;
@@ -185,7 +186,8 @@ std::pair<bed, preparation_report> prepare_bed(const constants& ph, const bed_sp
     std::size_t fallback_moved = 0;
     for (int attempt = 1;; ++attempt) {
         report.placement_attempts = attempt;
-        const auto [y_c, cut] = detail::cut_hole(pile.particles, x_c, surface0 - target + offset, R, packing * width, d);
+        const auto [y_c, cut] =
+            detail::cut_hole(pile.particles, x_c, surface0 - target + offset, R, packing * width, d);
         std::vector<double> moved;
         std::vector<char> keep(cut.size());
         for (std::size_t i = 0; i < cut.size(); ++i) {
@@ -199,8 +201,8 @@ std::pair<bed, preparation_report> prepare_bed(const constants& ph, const bed_sp
         report.moved_discs = moved.size();
         // Above the intruder too: in a shallow bed it can stand out of the pile.
         detail::deposit_lattice(placed.particles, moved, ph, width,
-                                std::max(detail::highest_top(pile.particles), y_c + R), spacing,
-                                spec.deposit_speed, rng);
+                                std::max(detail::highest_top(pile.particles), y_c + R), spacing, spec.deposit_speed,
+                                rng);
         placed.intruder =
             placed.particles.add(Eigen::Vector2d(x_c, y_c), R, ph.intruder_density, intruder_material, ph.body);
         relax(placed);
@@ -231,11 +233,11 @@ std::pair<bed, preparation_report> prepare_bed(const constants& ph, const bed_sp
         if (last) {
             std::string errors;
             for (double e : report.depth_errors) errors += (errors.empty() ? "" : ", ") + format_rounded(e / d);
-            throw simulation_failure("bed preparation: intruder depth " +
-                                     format_rounded(measure(placed, column).depth / d) + " d misses the target " +
-                                     format_rounded(spec.depth) + " +- " + format_rounded(spec.depth_tolerance) +
-                                     " d after " + format_rounded(attempt) + " attempts (relaxed depth errors " + errors +
-                                     " d; in a shallow bed they scatter by ~1 d: another seed or a deeper target may fit)");
+            throw simulation_failure(
+                "bed preparation: intruder depth " + format_rounded(measure(placed, column).depth / d) +
+                " d misses the target " + format_rounded(spec.depth) + " +- " + format_rounded(spec.depth_tolerance) +
+                " d after " + format_rounded(attempt) + " attempts (relaxed depth errors " + errors +
+                " d; in a shallow bed they scatter by ~1 d: another seed or a deeper target may fit)");
         }
         offset += measure(placed, column).depth - target;
     }
@@ -323,7 +325,8 @@ std::pair<bed, preparation_report> resize_intruder(const constants& ph, bed b, d
     const std::size_t k = b.intruder;
     const Eigen::Vector2d centre = b.particles.position[k];
     if (centre.x() - radius < 0.0 || centre.x() + radius > b.width || centre.y() - radius < 0.0)
-        throw invalid_parameter("intruder radius", format_rounded(radius) + " m: the intruder would cross a wall or the floor");
+        throw invalid_parameter("intruder radius",
+                                format_rounded(radius) + " m: the intruder would cross a wall or the floor");
     // A disc goes when the new disc would overlap it by more than the deepest contact the intruder
     // has at rest (Hertz overlaps; so the same radius removes nothing).
     double rest_overlap = 0.0;
@@ -334,7 +337,8 @@ std::pair<bed, preparation_report> resize_intruder(const constants& ph, bed b, d
     std::vector<char> keep(b.particles.size(), 1);
     std::size_t removed = 0, removed_before = 0;
     for (std::size_t i = 0; i < b.particles.size(); ++i) {
-        if (i == k || radius + b.particles.radius[i] - (b.particles.position[i] - centre).norm() <= rest_overlap) continue;
+        if (i == k || radius + b.particles.radius[i] - (b.particles.position[i] - centre).norm() <= rest_overlap)
+            continue;
         keep[i] = 0;
         ++removed;
         removed_before += i < k;

@@ -5,9 +5,9 @@
 
 #include <talus/core/error.hpp>
 #include <talus/core/format_number.hpp>
-#include <talus/io/lammps_data.hpp>
 #include <talus/intruder/bed.hpp>
 #include <talus/intruder/system.hpp>
+#include <talus/io/lammps_data.hpp>
 
 #include <algorithm>
 #include <array>
@@ -82,7 +82,8 @@ inline overlap_summary disc_overlaps(const particle_set<space2>& p, double thres
     for (std::size_t a = 0; a < entries.size();) {
         std::size_t b = a;
         while (b < entries.size() && entries[b].first == entries[a].first) ++b;
-        const auto cx = static_cast<std::uint32_t>(entries[a].first >> 32), cy = static_cast<std::uint32_t>(entries[a].first);
+        const auto cx = static_cast<std::uint32_t>(entries[a].first >> 32),
+                   cy = static_cast<std::uint32_t>(entries[a].first);
         for (std::size_t u = a; u < b; ++u)
             for (std::size_t v = u + 1; v < b; ++v) {
                 const std::size_t i = entries[u].second, j = entries[v].second;
@@ -126,16 +127,19 @@ inline void save_bed(const std::filesystem::path& path, const bed& b, const std:
 inline bed load_bed(const std::filesystem::path& path) {
     const auto data = io::read_lammps_data(path);
     const std::string where = path.string();
-    if (data.atom_types > 2) throw invalid_parameter(where, "has " + std::to_string(data.atom_types) + " atom types; a bed has 2 (1 = disc, 2 = intruder)");
+    if (data.atom_types > 2)
+        throw invalid_parameter(
+            where, "has " + std::to_string(data.atom_types) + " atom types; a bed has 2 (1 = disc, 2 = intruder)");
     const auto at = [&](std::uint32_t id) {  // "<file>:<line>" of atom `id`
         for (const auto& a : data.atoms)
             if (a.id == id && a.line > 0) return where + ":" + std::to_string(a.line);
         return where;
     };
     for (const auto& a : data.atoms)
-        if (a.position.z() != 0.0 || a.velocity.z() != 0.0 || a.angular_velocity.x() != 0.0 || a.angular_velocity.y() != 0.0)
-            throw invalid_parameter(at(a.id), "atom " + std::to_string(a.id) +
-                                                  " has a z, vz, wx or wy that is not 0 (a bed is 2D)");
+        if (a.position.z() != 0.0 || a.velocity.z() != 0.0 || a.angular_velocity.x() != 0.0 ||
+            a.angular_velocity.y() != 0.0)
+            throw invalid_parameter(
+                at(a.id), "atom " + std::to_string(a.id) + " has a z, vz, wx or wy that is not 0 (a bed is 2D)");
     bed b;
     b.width = data.upper[0] - data.lower[0];
     try {
@@ -150,14 +154,16 @@ inline bed load_bed(const std::filesystem::path& path) {
             b.particles.position[i] -= Eigen::Vector2d(data.lower[0], data.lower[1]);
     }
     if (intruders != 1)
-        throw invalid_parameter(where, "has " + std::to_string(intruders) + " intruders (type 2 atoms); a bed has exactly one");
+        throw invalid_parameter(
+            where, "has " + std::to_string(intruders) + " intruders (type 2 atoms); a bed has exactly one");
     if (b.particles.size() < 2) throw invalid_parameter(where, "has no bed discs");
     for (std::size_t i = 0; i < b.particles.size(); ++i) {
         const auto& x = b.particles.position[i];
         const double r = b.particles.radius[i];
         if (x.x() - r < -0.5 * r || x.x() + r > b.width + 0.5 * r || x.y() - r < -0.5 * r)
-            throw invalid_parameter(at(b.particles.id[i] + 1), "atom " + std::to_string(b.particles.id[i] + 1) +
-                                                                  " overlaps a wall or the floor by more than half its radius");
+            throw invalid_parameter(at(b.particles.id[i] + 1),
+                                    "atom " + std::to_string(b.particles.id[i] + 1) +
+                                        " overlaps a wall or the floor by more than half its radius");
     }
     const overlap_summary o = disc_overlaps(b.particles, max_bed_overlap);
     if (o.above > 0) {
@@ -167,9 +173,9 @@ inline bed load_bed(const std::filesystem::path& path) {
         throw invalid_parameter(
             where, "atoms " + std::to_string(i) + " and " + std::to_string(j) +
                        (same ? " have the same centre" : " overlap by " + amount + " of the smaller radius") +
-                       ": not a settled bed (" + std::to_string(o.above) + (o.above == 1 ? " pair overlaps" : " pairs overlap") +
-                       " by more than the " + std::to_string(static_cast<int>(100.0 * max_bed_overlap)) +
-                       " % a run allows)");
+                       ": not a settled bed (" + std::to_string(o.above) +
+                       (o.above == 1 ? " pair overlaps" : " pairs overlap") + " by more than the " +
+                       std::to_string(static_cast<int>(100.0 * max_bed_overlap)) + " % a run allows)");
     }
     return b;
 }

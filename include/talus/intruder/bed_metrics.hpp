@@ -19,7 +19,7 @@ namespace talus::intruder {
 struct bed {
     particle_set<space2> particles;
     std::size_t intruder = std::numeric_limits<std::size_t>::max();  ///< index, or max() for none
-    double width = 0.0;                                                ///< [m]
+    double width = 0.0;                                              ///< [m]
 
     bool has_intruder() const noexcept { return intruder < particles.size(); }
 };
@@ -50,14 +50,14 @@ inline double free_surface(const particle_set<space2>& p, double width, double c
 
 /// Heights and energies that describe a bed.
 struct bed_metrics {
-    std::size_t bed_particles = 0;        ///< discs, intruder excluded
-    double width = 0.0;                   ///< [m]
-    double free_surface = 0.0;            ///< free-surface height above the floor [m]
-    double bed_height = 0.0;              ///< = free_surface (the floor is at y = 0) [m]
+    std::size_t bed_particles = 0;              ///< discs, intruder excluded
+    double width = 0.0;                         ///< [m]
+    double free_surface = 0.0;                  ///< free-surface height above the floor [m]
+    double bed_height = 0.0;                    ///< = free_surface (the floor is at y = 0) [m]
     double intruder_x = 0.0, intruder_y = 0.0;  ///< intruder centre [m]
-    double depth = 0.0;                   ///< free_surface - intruder_y [m]
-    double kinetic_energy_per_particle = 0.0;  ///< translation + rotation, intruder included [J]
-    double packing_fraction = 0.0;        ///< disc area / (width x bed height), intruder included
+    double depth = 0.0;                         ///< free_surface - intruder_y [m]
+    double kinetic_energy_per_particle = 0.0;   ///< translation + rotation, intruder included [J]
+    double packing_fraction = 0.0;              ///< disc area / (width x bed height), intruder included
 };
 
 inline bed_metrics measure(const bed& b, double column) {

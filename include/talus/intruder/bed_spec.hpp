@@ -24,21 +24,21 @@ struct bed_spec {
     std::uint64_t seed = 1;
 
     // --- the protocol (docs/intruder.md) -------------------------------------------------
-    double lattice_spacing = 1.25;        ///< nearest-neighbour distance of the deposit lattice, in d
-    double deposit_speed = 0.2;           ///< random deposit velocities, uniform in a disc of this radius [m/s]
-    double settle_damping_time = 3e-4;    ///< a while pouring and relaxing (the paper's a afterwards) [s]
-    double pour_tangential_damping = 0.5; ///< gamma_t while pouring, so that pour_dt is stable [N s/m]
-    double pour_dt = 4e-6;                ///< time step of the pour [s]
-    double pour_energy = 1e-7;            ///< kinetic energy per particle that ends the pour: collapse over [J]
-    double relax_dt = 1e-5;               ///< time step of the frictionless, quenched relaxation [s]
-    double relax_energy = 1e-17;          ///< kinetic energy per particle that ends the relaxation ... [J]
-    double relax_quiet_time = 0.05;       ///< ... after this long without a quench (slow modes of a tall bed) [s]
-    double rest_energy = 1e-15;           ///< rest: kinetic energy per particle below this (the paper's) [J]
-    double check_dt = 4e-7;               ///< time step of the rest check at the paper's parameters [s]
-    double check_time = 0.05;             ///< how long the rest check runs [s]
-    double max_stage_time = 30.0;         ///< simulated time a stage may take before the bed is declared unsettleable [s]
-    double check_every = 1e-3;            ///< simulated time between kinetic-energy checks [s]
-    double surface_column = 2.0;          ///< column width of the free-surface definition, in d
+    double lattice_spacing = 1.25;         ///< nearest-neighbour distance of the deposit lattice, in d
+    double deposit_speed = 0.2;            ///< random deposit velocities, uniform in a disc of this radius [m/s]
+    double settle_damping_time = 3e-4;     ///< a while pouring and relaxing (the paper's a afterwards) [s]
+    double pour_tangential_damping = 0.5;  ///< gamma_t while pouring, so that pour_dt is stable [N s/m]
+    double pour_dt = 4e-6;                 ///< time step of the pour [s]
+    double pour_energy = 1e-7;             ///< kinetic energy per particle that ends the pour: collapse over [J]
+    double relax_dt = 1e-5;                ///< time step of the frictionless, quenched relaxation [s]
+    double relax_energy = 1e-17;           ///< kinetic energy per particle that ends the relaxation ... [J]
+    double relax_quiet_time = 0.05;        ///< ... after this long without a quench (slow modes of a tall bed) [s]
+    double rest_energy = 1e-15;            ///< rest: kinetic energy per particle below this (the paper's) [J]
+    double check_dt = 4e-7;                ///< time step of the rest check at the paper's parameters [s]
+    double check_time = 0.05;              ///< how long the rest check runs [s]
+    double max_stage_time = 30.0;  ///< simulated time a stage may take before the bed is declared unsettleable [s]
+    double check_every = 1e-3;     ///< simulated time between kinetic-energy checks [s]
+    double surface_column = 2.0;   ///< column width of the free-surface definition, in d
     /// Pour and relax with the paper's law (its friction and gamma_t) instead of pouring with
     /// pour_tangential_damping and relaxing without friction: a friction-prepared bed. The
     /// simulation type must then be stable at the paper's gamma_t at pour_dt and relax_dt
@@ -52,7 +52,7 @@ struct bed_spec {
     /// still creeping, its creep measured by the runs' undriven controls [s].
     double friction_settle_time = 0.0;
     int max_placement_attempts = 4;
-    int threads = 1;                      ///< worker threads (results do not depend on it)
+    int threads = 1;  ///< worker threads (results do not depend on it)
 
     /// The protocol above is set for the paper's E = 5 MPa. A stiffer material has a shorter
     /// contact time, t_c ~ E^(-2/5), and the same damping time gives it a lower restitution
@@ -111,24 +111,24 @@ inline void check_bed_spec(const constants& ph, const bed_spec& spec) {
     const double x_c = spec.intruder_x < 0.0 ? 0.5 * width : spec.intruder_x * d;
     if (x_c - R < d || x_c + R > width - d)
         throw invalid_parameter("intruder x", "the intruder must sit at least 1 d from both walls (width " +
-                                                   format_rounded(spec.width) + " d)");
+                                                  format_rounded(spec.width) + " d)");
     const double disc_area = std::numbers::pi / 4.0 * d * d * (1.0 + ph.diameter_spread * ph.diameter_spread / 3.0);
     const double expected_height = static_cast<double>(spec.particles) * disc_area / (0.82 * width);
     if (expected_height - R - 2.0 * d < R + d) {
         // No depth fits (the range below would be empty): too few discs for the width.
         const double needed_height = std::max(spec.depth * d, R + d) + R + 2.0 * d;
         const double needed = std::ceil(needed_height * 0.82 * width / disc_area);
-        throw invalid_parameter("particles", std::to_string(spec.particles) + " discs fill a " + format_rounded(spec.width) +
-                                                 " d wide box only about " + format_rounded(expected_height / d) +
-                                                 " d high, no depth fits the intruder: at least " +
-                                                 format_rounded(needed) + " discs (a bed about " +
-                                                 format_rounded(needed_height / d) + " d high)");
+        throw invalid_parameter("particles",
+                                std::to_string(spec.particles) + " discs fill a " + format_rounded(spec.width) +
+                                    " d wide box only about " + format_rounded(expected_height / d) +
+                                    " d high, no depth fits the intruder: at least " + format_rounded(needed) +
+                                    " discs (a bed about " + format_rounded(needed_height / d) + " d high)");
     }
     if (spec.depth * d < R + d || spec.depth * d > expected_height - R - 2.0 * d)
         throw invalid_parameter("depth", "target " + format_rounded(spec.depth) + " d does not fit a bed about " +
-                                              format_rounded(expected_height / d) + " d high: it must lie in [" +
-                                              format_rounded((R + d) / d) + ", " +
-                                              format_rounded((expected_height - R - 2.0 * d) / d) + "] d");
+                                             format_rounded(expected_height / d) + " d high: it must lie in [" +
+                                             format_rounded((R + d) / d) + ", " +
+                                             format_rounded((expected_height - R - 2.0 * d) / d) + "] d");
 }
 
 }  // namespace talus::intruder

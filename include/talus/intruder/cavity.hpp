@@ -40,7 +40,9 @@ inline double critical_frequency(const cavity_parameters& p) {
 }
 
 /// A_min = sqrt(g D / 2): no rise below it (eq. Amin).
-inline double minimal_amplitude(const cavity_parameters& p) { return std::sqrt(p.gravity * p.intruder_diameter / 2.0); }
+inline double minimal_amplitude(const cavity_parameters& p) {
+    return std::sqrt(p.gravity * p.intruder_diameter / 2.0);
+}
 
 /// g_c = 2 phi / (epsilon M): sinking needs A omega >= g_c (eq. SinkCondition).
 inline double critical_acceleration(const cavity_parameters& p) {
@@ -48,7 +50,9 @@ inline double critical_acceleration(const cavity_parameters& p) {
 }
 
 /// phi = epsilon M g_c / 2: the mobilising force implied by a measured g_c.
-inline double mobilising_force_from(double g_c, const cavity_parameters& p) { return 0.5 * p.epsilon * p.intruder_mass * g_c; }
+inline double mobilising_force_from(double g_c, const cavity_parameters& p) {
+    return 0.5 * p.epsilon * p.intruder_mass * g_c;
+}
 
 /// Gamma = sqrt(2 D / g) f / (2 alpha), the paper's definition; f = f_c is Gamma = 1/4.
 inline double gamma_number(double frequency, const cavity_parameters& p) {
@@ -103,9 +107,10 @@ struct rate_point {
 /// not their order. The uncertainty is half the bracketing interval, widened to cover every
 /// threshold that separates equally well.
 template <class Beyond>
-threshold_estimate separate(std::vector<rate_point> points, double level, Beyond beyond, const char* x_name, const char* what,
-                            const char* boundary) {
-    if (points.size() < 2) throw invalid_parameter("samples", std::string("at least two runs are needed to estimate ") + what);
+threshold_estimate separate(std::vector<rate_point> points, double level, Beyond beyond, const char* x_name,
+                            const char* what, const char* boundary) {
+    if (points.size() < 2)
+        throw invalid_parameter("samples", std::string("at least two runs are needed to estimate ") + what);
     std::sort(points.begin(), points.end(), [](const rate_point& a, const rate_point& b) { return a.x < b.x; });
     struct group {
         double x, mean_rate;
@@ -124,7 +129,9 @@ threshold_estimate separate(std::vector<rate_point> points, double level, Beyond
         m = end;
     }
     const std::size_t n = groups.size();
-    if (n < 2) throw invalid_parameter("samples", std::string("at least two values of ") + x_name + " are needed to estimate " + what);
+    if (n < 2)
+        throw invalid_parameter("samples",
+                                std::string("at least two values of ") + x_name + " are needed to estimate " + what);
     // Threshold between groups k-1 and k (k = 0: below all; k = n: above all).
     std::vector<int> errors(n + 1, 0);
     for (std::size_t k = 0; k <= n; ++k)
@@ -134,12 +141,14 @@ threshold_estimate separate(std::vector<rate_point> points, double level, Beyond
     for (std::size_t k = 0; k <= n; ++k)
         if (errors[k] == best) first = std::min(first, k), last = std::max(last, k);
     if (first == 0 || last == n)
-        throw invalid_parameter("samples", std::string("no ") + boundary + " boundary inside the sampled range of " + x_name);
+        throw invalid_parameter("samples",
+                                std::string("no ") + boundary + " boundary inside the sampled range of " + x_name);
     auto crossing = [&](std::size_t k) {
         const group& lo = groups[k - 1];
         const group& hi = groups[k];
         if (lo.mean_rate > hi.mean_rate)
-            return std::clamp(lo.x + (lo.mean_rate - level) * (hi.x - lo.x) / (lo.mean_rate - hi.mean_rate), lo.x, hi.x);
+            return std::clamp(lo.x + (lo.mean_rate - level) * (hi.x - lo.x) / (lo.mean_rate - hi.mean_rate), lo.x,
+                              hi.x);
         return 0.5 * (lo.x + hi.x);
     };
     double value = 0.0;
@@ -152,7 +161,8 @@ threshold_estimate separate(std::vector<rate_point> points, double level, Beyond
 
 /// g_c from sweep data: the threshold in A omega above which runs sink (rise_rate < -tolerance),
 /// interpolated where the rate crosses -tolerance (detail::separate).
-inline threshold_estimate estimate_critical_acceleration(const std::vector<rise_sample>& samples, double tolerance = 0.0) {
+inline threshold_estimate estimate_critical_acceleration(const std::vector<rise_sample>& samples,
+                                                         double tolerance = 0.0) {
     std::vector<detail::rate_point> points;
     for (const auto& s : samples) {
         require_finite("acceleration", s.acceleration);
@@ -217,8 +227,8 @@ std::vector<amplitude_threshold> by_amplitude(const std::vector<sweep_sample>& s
 /// g_c at each amplitude on its own [m/s^2]: estimate_critical_acceleration on the runs of that
 /// amplitude (along f, since A omega = 2 pi A f). The cavity model's sinking condition says the
 /// threshold in A omega does not depend on A; these estimates test that.
-inline std::vector<amplitude_threshold> estimate_critical_acceleration_by_amplitude(const std::vector<sweep_sample>& samples,
-                                                                                     double tolerance = 0.0) {
+inline std::vector<amplitude_threshold> estimate_critical_acceleration_by_amplitude(
+    const std::vector<sweep_sample>& samples, double tolerance = 0.0) {
     return detail::by_amplitude(samples, [tolerance](const std::vector<sweep_sample>& at_a) {
         std::vector<rise_sample> runs;
         for (const auto& s : at_a) runs.push_back({s.acceleration(), s.rise_rate});
@@ -235,8 +245,8 @@ inline std::vector<amplitude_threshold> estimate_rise_frequency_by_amplitude(con
         std::vector<detail::rate_point> points;
         for (const auto& s : at_a) points.push_back({s.frequency, s.rise_rate});
         return detail::separate(
-            std::move(points), tolerance, [tolerance](double rate) { return !(rate > tolerance); }, "f", "the rise frequency",
-            "rising/non-rising");
+            std::move(points), tolerance, [tolerance](double rate) { return !(rate > tolerance); }, "f",
+            "the rise frequency", "rising/non-rising");
     });
 }
 

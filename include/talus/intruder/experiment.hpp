@@ -7,15 +7,15 @@
 #include <talus/core/error.hpp>
 #include <talus/core/format_number.hpp>
 #include <talus/drive/drivers.hpp>
-#include <talus/io/checkpoint.hpp>
 #include <talus/intruder/bed.hpp>
 #include <talus/intruder/system.hpp>
+#include <talus/io/checkpoint.hpp>
 #include <talus/run/runner.hpp>
 
 #include <algorithm>
 #include <array>
-#include <concepts>
 #include <cmath>
+#include <concepts>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -60,8 +60,7 @@ struct run_settings {
         require_non_negative("wall margin", wall_margin);
         if (threads < 1) throw invalid_parameter("threads", "must be at least 1");
         require_positive("max overlap fraction", max_overlap_fraction);
-        if (sample_every < dt * (1.0 - 1e-9))
-            throw invalid_parameter("sample every", "shorter than the time step");
+        if (sample_every < dt * (1.0 - 1e-9)) throw invalid_parameter("sample every", "shorter than the time step");
         if (duration / dt > 1e13) throw invalid_parameter("duration", "more than 1e13 steps");
     }
     double angular_frequency() const { return 2.0 * std::numbers::pi * frequency; }
@@ -178,7 +177,8 @@ inline std::vector<double> flatten_samples(const std::vector<intruder_sample>& s
 inline std::vector<intruder_sample> unflatten_samples(const std::vector<double>& flat) {
     std::vector<intruder_sample> samples;
     for (std::size_t s = 0; s + 8 <= flat.size(); s += 8)
-        samples.push_back({flat[s], flat[s + 1], flat[s + 2], flat[s + 3], flat[s + 4], flat[s + 5], flat[s + 6], flat[s + 7]});
+        samples.push_back(
+            {flat[s], flat[s + 1], flat[s + 2], flat[s + 3], flat[s + 4], flat[s + 5], flat[s + 6], flat[s + 7]});
     return samples;
 }
 
@@ -187,28 +187,37 @@ inline std::vector<intruder_sample> unflatten_samples(const std::vector<double>&
 inline intruder_sample sample_intruder(const particle_set<space2>& p, std::size_t k, double t, double y0, double width,
                                        double column) {
     const double surface = free_surface(p, width, column, k);
-    return {t, p.position[k].x(), p.position[k].y(), p.position[k].y() - y0, p.velocity[k].x(), p.velocity[k].y(),
-            p.angular_velocity[k], surface - p.position[k].y()};
+    return {t,
+            p.position[k].x(),
+            p.position[k].y(),
+            p.position[k].y() - y0,
+            p.velocity[k].x(),
+            p.velocity[k].y(),
+            p.angular_velocity[k],
+            surface - p.position[k].y()};
 }
 
 enum class rise_status { reached_surface, settled, still_moving };
 
 inline std::string_view to_string(rise_status s) {
     switch (s) {
-        case rise_status::reached_surface: return "reached_surface";
-        case rise_status::settled: return "settled";
-        case rise_status::still_moving: return "still_moving";
+        case rise_status::reached_surface:
+            return "reached_surface";
+        case rise_status::settled:
+            return "settled";
+        case rise_status::still_moving:
+            return "still_moving";
     }
     return "unknown";
 }
 
 /// What the run says about the rise (definitions in docs/intruder.md).
 struct rise_analysis {
-    double initial_window = 0.0;         ///< min(initial_window, duration) [s]
-    double initial_rise_rate = 0.0;      ///< (y(t_w) - y(0)) / t_w: the mean dy/dt over t <= t_w [m/s]
-    double initial_rise_rate_fit = 0.0;  ///< least-squares slope of y over t <= t_w [m/s]
-    double final_rise = 0.0;             ///< mean rise over the last drive period (last sample if shorter) [m]
-    double final_rate = 0.0;             ///< least-squares slope of y over the last quarter [m/s]
+    double initial_window = 0.0;            ///< min(initial_window, duration) [s]
+    double initial_rise_rate = 0.0;         ///< (y(t_w) - y(0)) / t_w: the mean dy/dt over t <= t_w [m/s]
+    double initial_rise_rate_fit = 0.0;     ///< least-squares slope of y over t <= t_w [m/s]
+    double final_rise = 0.0;                ///< mean rise over the last drive period (last sample if shorter) [m]
+    double final_rate = 0.0;                ///< least-squares slope of y over the last quarter [m/s]
     double max_rise = 0.0, min_rise = 0.0;  ///< [m]
     double surface_time = std::numeric_limits<double>::quiet_NaN();  ///< first sample at the surface [s]
     rise_status status = rise_status::still_moving;
@@ -223,7 +232,8 @@ inline double slope(const std::vector<intruder_sample>& s, std::size_t first, st
     const double n = static_cast<double>(last - first);
     mt /= n, my /= n;
     double stt = 0.0, sty = 0.0;
-    for (std::size_t k = first; k < last; ++k) stt += (s[k].t - mt) * (s[k].t - mt), sty += (s[k].t - mt) * (s[k].y - my);
+    for (std::size_t k = first; k < last; ++k)
+        stt += (s[k].t - mt) * (s[k].t - mt), sty += (s[k].t - mt) * (s[k].y - my);
     return stt > 0.0 ? sty / stt : 0.0;
 }
 }  // namespace detail
@@ -232,7 +242,7 @@ inline double slope(const std::vector<intruder_sample>& s, std::size_t first, st
 /// `surface_reach`: a sample with depth <= this counts as at the surface [m]; `settled_rate` [m/s].
 template <class Profile = drive::sinusoid>
 rise_analysis analyse_rise(const std::vector<intruder_sample>& s, const run_settings& spec, double surface_reach,
-                                  double settled_rate) {
+                           double settled_rate) {
     rise_analysis a;
     if (s.empty()) return a;
     const double t_end = s.back().t;
@@ -302,11 +312,11 @@ void check_stroke(const bed& b, const constants& ph, const run_settings& spec) {
     const double margin = spec.wall_margin * ph.mean_diameter;
     if (x0 + lo - R < margin || x0 + hi + R > b.width - margin)
         throw invalid_parameter(motion::speed_parameter,
-                                std::string(motion::reach_text) + " = " + format_rounded((hi - lo) / ph.mean_diameter) + " d from x0 = " +
-                                    format_rounded(x0 / ph.mean_diameter) + " d brings the intruder within " +
-                                    format_rounded(spec.wall_margin) + " d of a wall (width " +
-                                    format_rounded(b.width / ph.mean_diameter) + " d); use a wider bed, another intruder x, " +
-                                    motion::remedy);
+                                std::string(motion::reach_text) + " = " + format_rounded((hi - lo) / ph.mean_diameter) +
+                                    " d from x0 = " + format_rounded(x0 / ph.mean_diameter) +
+                                    " d brings the intruder within " + format_rounded(spec.wall_margin) +
+                                    " d of a wall (width " + format_rounded(b.width / ph.mean_diameter) +
+                                    " d); use a wider bed, another intruder x, " + motion::remedy);
 }
 
 /// Where a long run keeps its state, so that an interrupted run continues instead of starting
@@ -334,7 +344,8 @@ using run_stopped = run::stopped;
 template <intruder_system Simulation>
 Simulation make_driven_simulation(const constants& ph, const bed& b, const run_settings& spec) {
     auto sim = make_simulation<Simulation>(
-        ph, b.width, typename Simulation::driver_type(b.intruder, 0, intruder_motion<motion_profile_t<Simulation>>::profile(spec)));
+        ph, b.width,
+        typename Simulation::driver_type(b.intruder, 0, intruder_motion<motion_profile_t<Simulation>>::profile(spec)));
     sim.particles() = b.particles;
     sim.set_threads(spec.threads);
     sim.set_health_check(100, spec.max_overlap_fraction);
@@ -364,7 +375,9 @@ struct intruder_sampler {
         observe.sample(samples.back(), sim);
     }
     void save(io::checkpoint_extra& x) const { x.put("experiment.samples", flatten_samples(samples)); }
-    void load(const io::checkpoint_extra& x) { samples = unflatten_samples(x.get_vector<double>("experiment.samples")); }
+    void load(const io::checkpoint_extra& x) {
+        samples = unflatten_samples(x.get_vector<double>("experiment.samples"));
+    }
 };
 
 /// After every chunk: a non-finite intruder stops the run (between the health check's steps too).
@@ -375,7 +388,8 @@ struct finite_intruder {
     void operator()(const Simulation& sim) const {
         const auto& p = sim.particles();
         if (!std::isfinite(p.position[intruder].y()) || !std::isfinite(p.velocity[intruder].y()))
-            throw simulation_failure("intruder run: non-finite intruder state at step " + std::to_string(sim.step_count()));
+            throw simulation_failure("intruder run: non-finite intruder state at step " +
+                                     std::to_string(sim.step_count()));
     }
 };
 }  // namespace detail
@@ -413,9 +427,12 @@ run_result run_experiment(const constants& ph, const bed& b, const run_settings&
         c.prefix = "experiment";
         c.stop_requested = checkpoint.stop_requested;
     }
-    options.progress = [&observe](double t, std::uint64_t step, std::uint64_t last) { observe.progress(t, step, last); };
+    options.progress = [&observe](double t, std::uint64_t step, std::uint64_t last) {
+        observe.progress(t, step, last);
+    };
     detail::intruder_sampler<std::remove_reference_t<Observer>> sampler{
-        result.samples, observe, k, b.particles.position[k].y(), b.width, surface_column * ph.mean_diameter, spec.sample_steps(), steps};
+        result.samples,      observe, k, b.particles.position[k].y(), b.width, surface_column * ph.mean_diameter,
+        spec.sample_steps(), steps};
     const run::report report = run::run_to(sim, steps, options, detail::finite_intruder{k}, sampler);
 
     const auto& p = sim.particles();
@@ -430,7 +447,7 @@ run_result run_experiment(const constants& ph, const bed& b, const run_settings&
         result.friction_unconverged_steps = st.unconverged_steps;
     }
     result.analysis = analyse_rise<profile>(result.samples, spec, b.particles.radius[k] + ph.mean_diameter,
-                                   spec.settled_rate * ph.mean_diameter);
+                                            spec.settled_rate * ph.mean_diameter);
     return result;
 }
 

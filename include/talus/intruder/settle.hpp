@@ -20,10 +20,10 @@ namespace talus::intruder {
 /// Progress of a settling stage, for a progress line.
 struct settle_progress {
     std::string_view stage;
-    double time;                          ///< simulated time in this stage [s]
-    double kinetic_energy_per_particle;   ///< [J]
-    double target;                        ///< the stage ends below this [J]
-    std::uint64_t steps;                  ///< steps in this stage
+    double time;                         ///< simulated time in this stage [s]
+    double kinetic_energy_per_particle;  ///< [J]
+    double target;                       ///< the stage ends below this [J]
+    std::uint64_t steps;                 ///< steps in this stage
 };
 using settle_observer = std::function<void(const settle_progress&)>;
 
@@ -31,8 +31,8 @@ namespace detail {
 
 inline void require_finite_energy(double energy_per_particle, std::string_view stage, double time) {
     if (!std::isfinite(energy_per_particle))
-        throw simulation_failure("bed preparation (" + std::string(stage) + "): non-finite kinetic energy at t = " +
-                                 format_rounded(time) + " s");
+        throw simulation_failure("bed preparation (" + std::string(stage) +
+                                 "): non-finite kinetic energy at t = " + format_rounded(time) + " s");
 }
 
 /// The loop every bed stage runs: `check_every` of simulated time at a time (the last chunk cut
@@ -72,26 +72,27 @@ std::uint64_t settle_stage(Undriven& sim, double dt, double target, double min_t
                            double quiet_time = 0.0) {
     double previous = 0.0;
     double last_quench = 0.0;
-    return detail::chunked_stage(sim, dt, check_every, std::numeric_limits<std::uint64_t>::max(), target, stage, observe,
-                                 [&](double e) {
-        if (e < target && sim.time() >= min_time * (1.0 - 1e-12) &&
-            (!quench || sim.time() - last_quench >= quiet_time * (1.0 - 1e-12)))
-            return false;
-        if (sim.time() > max_time)
-            throw simulation_failure("bed preparation (" + std::string(stage) + "): kinetic energy per particle still " +
-                                     format_rounded(e) + " J after " + format_rounded(sim.time()) +
-                                     " s simulated (target " + format_rounded(target) + " J)");
-        if (quench && e < previous) {
-            auto& p = sim.particles();
-            for (std::size_t i = 0; i < p.size(); ++i) p.velocity[i].setZero(), p.angular_velocity[i] = 0.0;
-            sim.initialize(dt, sim.time());
-            last_quench = sim.time();
-            previous = 0.0;
-        } else {
-            previous = e;
-        }
-        return true;
-    });
+    return detail::chunked_stage(
+        sim, dt, check_every, std::numeric_limits<std::uint64_t>::max(), target, stage, observe, [&](double e) {
+            if (e < target && sim.time() >= min_time * (1.0 - 1e-12) &&
+                (!quench || sim.time() - last_quench >= quiet_time * (1.0 - 1e-12)))
+                return false;
+            if (sim.time() > max_time)
+                throw simulation_failure("bed preparation (" + std::string(stage) +
+                                         "): kinetic energy per particle still " + format_rounded(e) + " J after " +
+                                         format_rounded(sim.time()) + " s simulated (target " + format_rounded(target) +
+                                         " J)");
+            if (quench && e < previous) {
+                auto& p = sim.particles();
+                for (std::size_t i = 0; i < p.size(); ++i) p.velocity[i].setZero(), p.angular_velocity[i] = 0.0;
+                sim.initialize(dt, sim.time());
+                last_quench = sim.time();
+                previous = 0.0;
+            } else {
+                previous = e;
+            }
+            return true;
+        });
 }
 
 /// Runs an undriven simulation for `duration` of simulated time at `dt`, whatever its energy
@@ -134,8 +135,8 @@ std::uint64_t relax(Undriven& sim, const bed_spec& spec, std::string_view stage,
 template <class Undriven>
 std::uint64_t rest_check(Undriven& sim, const bed_spec& spec, const settle_observer& observe) {
     if (spec.friction_settle_time > 0.0)
-        return timed_stage(sim, spec.check_dt, spec.check_time, std::min(spec.check_every, spec.check_time), "rest check",
-                           observe);
+        return timed_stage(sim, spec.check_dt, spec.check_time, std::min(spec.check_every, spec.check_time),
+                           "rest check", observe);
     return settle_stage(sim, spec.check_dt, spec.rest_energy, spec.check_time, spec.max_stage_time,
                         std::min(spec.check_every, spec.check_time), false, "rest check", observe);
 }

@@ -13,10 +13,10 @@
 #include <talus/core/material.hpp>
 #include <talus/core/particles.hpp>
 #include <talus/drive/drivers.hpp>
+#include <talus/engine/simulation.hpp>
 #include <talus/integrate/gear.hpp>
 #include <talus/integrate/verlet_implicit_friction.hpp>
 #include <talus/neighbor/verlet_list.hpp>
-#include <talus/engine/simulation.hpp>
 
 #include <cmath>
 #include <cstdint>
@@ -63,23 +63,23 @@ enum material_slot : std::uint16_t { bed_material = 0, intruder_material = 1, wa
 /// The physical constants of the experiment (SI). Defaults are the paper's values; where the
 /// paper is silent the choice is marked and explained in docs/intruder.md.
 struct constants {
-    double mean_diameter = 0.01;       ///< d [m]
-    double diameter_spread = 0.2;      ///< bed diameters uniform in [(1 - s) d, (1 + s) d]
-    double bed_density = 2500.0;       ///< glass [kg/m^3]
-    double intruder_diameter = 0.06;   ///< D = 6 d [m]
-    double intruder_density = 1000.0;  ///< hollow glass [kg/m^3]
-    double young_modulus = 5e6;        ///< E [Pa], every body and the walls
-    double poisson_ratio = 0.45;       ///< nu
-    double damping_time = 1.5e-6;      ///< a [s] of the viscoelastic normal force
-    double tangential_damping = 10.0;  ///< gamma_t [N s/m]
-    double friction_bed = 0.3;         ///< mu between bed discs
-    double friction_intruder = 0.4;    ///< mu between the intruder and a bed disc
-    double friction_wall = 0.3;        ///< mu against the walls (paper silent: as bed-bed)
-    double tangential_stiffness = 1e3; ///< k_t [N/m], only for a Cundall-Strack variant
+    double mean_diameter = 0.01;        ///< d [m]
+    double diameter_spread = 0.2;       ///< bed diameters uniform in [(1 - s) d, (1 + s) d]
+    double bed_density = 2500.0;        ///< glass [kg/m^3]
+    double intruder_diameter = 0.06;    ///< D = 6 d [m]
+    double intruder_density = 1000.0;   ///< hollow glass [kg/m^3]
+    double young_modulus = 5e6;         ///< E [Pa], every body and the walls
+    double poisson_ratio = 0.45;        ///< nu
+    double damping_time = 1.5e-6;       ///< a [s] of the viscoelastic normal force
+    double tangential_damping = 10.0;   ///< gamma_t [N s/m]
+    double friction_bed = 0.3;          ///< mu between bed discs
+    double friction_intruder = 0.4;     ///< mu between the intruder and a bed disc
+    double friction_wall = 0.3;         ///< mu against the walls (paper silent: as bed-bed)
+    double tangential_stiffness = 1e3;  ///< k_t [N/m], only for a Cundall-Strack variant
     /// eta [N s/m] of the hertz_dashpot variant (LAMMPS's constant normal damping; the paper's a
     /// k sqrt(d) for two mean discs at the largest overlap of a 1 m/s impact), only for that variant
     double dashpot_damping = 6.528e-3;
-    double gravity = 9.81;             ///< [m/s^2]
+    double gravity = 9.81;  ///< [m/s^2]
     /// Spheres confined to the plane (the paper's masses): m = 4/3 pi r^3 rho, I = 2/5 m r^2.
     body_model body{body::sphere, 0.01};
 

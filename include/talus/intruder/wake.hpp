@@ -40,7 +40,8 @@ struct wake_spec {
 /// (error ~ perimeter x resolution). The base: the discs with centres within `base_depth` below
 /// the intruder's bottom and |x - x_I| <= R + length. The region is cut at the walls (`left`,
 /// `right`), so that the space beyond them does not count as void.
-inline wake_measure measure_wake(const particle_set<space2>& p, std::size_t intruder, double direction, const wake_spec& spec = {}) {
+inline wake_measure measure_wake(const particle_set<space2>& p, std::size_t intruder, double direction,
+                                 const wake_spec& spec = {}) {
     require_positive("wake length", spec.length);
     require_positive("wake resolution", spec.resolution);
     require_positive("wake base depth", spec.base_depth);
@@ -54,7 +55,8 @@ inline wake_measure measure_wake(const particle_set<space2>& p, std::size_t intr
     const double h = spec.resolution;
     // Bounded in double: a cell count beyond size_t would make the casts undefined.
     const double nx_real = std::ceil((x_hi - x_lo) / h), ny_real = std::ceil((y_hi - y_lo) / h);
-    if (!(nx_real * ny_real <= 5e7)) throw invalid_parameter("wake resolution", "too fine for the region (over 5e7 cells)");
+    if (!(nx_real * ny_real <= 5e7))
+        throw invalid_parameter("wake resolution", "too fine for the region (over 5e7 cells)");
     const auto nx = static_cast<std::size_t>(nx_real);
     const auto ny = static_cast<std::size_t>(ny_real);
     // covered: 0 outside the region (inside the intruder), 1 empty, 2 covered by a disc.

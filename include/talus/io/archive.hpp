@@ -57,28 +57,46 @@ constexpr std::uint8_t archive_type_code() {
 
 inline std::size_t archive_type_size(std::uint8_t code) {
     switch (code) {
-        case 1: case 2: case 3: return 8;
-        case 4: case 7: return 4;
-        case 5: return 2;
-        case 6: return 1;
-        default: return 0;
+        case 1:
+        case 2:
+        case 3:
+            return 8;
+        case 4:
+        case 7:
+            return 4;
+        case 5:
+            return 2;
+        case 6:
+            return 1;
+        default:
+            return 0;
     }
 }
 
 inline const char* archive_type_name(std::uint8_t code) {
     switch (code) {
-        case 1: return "double";
-        case 2: return "int64";
-        case 3: return "uint64";
-        case 4: return "uint32";
-        case 5: return "uint16";
-        case 6: return "uint8";
-        case 7: return "int32";
-        default: return "unknown";
+        case 1:
+            return "double";
+        case 2:
+            return "int64";
+        case 3:
+            return "uint64";
+        case 4:
+            return "uint32";
+        case 5:
+            return "uint16";
+        case 6:
+            return "uint8";
+        case 7:
+            return "int32";
+        default:
+            return "unknown";
     }
 }
 
-inline std::uint64_t archive_checksum(std::string_view bytes) { return fnv1a64(bytes); }
+inline std::uint64_t archive_checksum(std::string_view bytes) {
+    return fnv1a64(bytes);
+}
 
 }  // namespace detail
 
@@ -95,7 +113,8 @@ public:
     /// Stores `values` under `name` (names must be unique).
     template <class T>
     void put(const std::string& name, std::span<const T> values) {
-        if (!names_.emplace(name, true).second) throw invalid_parameter("archive record '" + name + "'", "stored twice");
+        if (!names_.emplace(name, true).second)
+            throw invalid_parameter("archive record '" + name + "'", "stored twice");
         put_string(name);
         put_raw(detail::archive_type_code<T>());
         put_raw(static_cast<std::uint64_t>(values.size()));
@@ -191,7 +210,8 @@ public:
         version_ = raw<std::uint32_t>();
         if (kind_ != kind) fail("is a '" + kind_ + "', expected a '" + kind + "'");
         if (version_ != version) {
-            fail(kind + " format version " + std::to_string(version_) + ", this program reads version " + std::to_string(version));
+            fail(kind + " format version " + std::to_string(version_) + ", this program reads version " +
+                 std::to_string(version));
         }
         const std::size_t end = bytes_.size() - footer;
         for (std::uint64_t r = 0; r < record_count; ++r) {
@@ -243,7 +263,8 @@ public:
     std::vector<Eigen::Matrix<double, Dim, 1>> get_vectors(const std::string& name, std::size_t expected) const {
         const auto flat = get_vector<double>(name, expected * Dim);
         std::vector<Eigen::Matrix<double, Dim, 1>> vectors(expected);
-        for (std::size_t i = 0; i < expected; ++i) std::memcpy(vectors[i].data(), flat.data() + i * Dim, Dim * sizeof(double));
+        for (std::size_t i = 0; i < expected; ++i)
+            std::memcpy(vectors[i].data(), flat.data() + i * Dim, Dim * sizeof(double));
         return vectors;
     }
 

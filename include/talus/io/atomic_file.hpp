@@ -16,10 +16,10 @@
 #include <memory>
 #include <ostream>
 #include <stdexcept>
-#include <vector>
 #include <streambuf>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <fcntl.h>
 #include <signal.h>
@@ -170,15 +170,19 @@ public:
                                                 std::to_string(info.st_size) + " bytes) than the checkpoint says (" +
                                                 std::to_string(size) + ")");
         }
-        if (::ftruncate(f.fd_, static_cast<off_t>(size)) != 0 || ::lseek(f.fd_, 0, SEEK_END) < 0) f.fail("cannot resume", errno);
+        if (::ftruncate(f.fd_, static_cast<off_t>(size)) != 0 || ::lseek(f.fd_, 0, SEEK_END) < 0)
+            f.fail("cannot resume", errno);
         f.attach();
         return f;
     }
 
     atomic_output_file(atomic_output_file&& other) noexcept
-        : path_(std::move(other.path_)), temporary_(std::exchange(other.temporary_, {})),
-          fd_(std::exchange(other.fd_, -1)), resumable_(other.resumable_),
-          buffer_(std::move(other.buffer_)), stream_(std::move(other.stream_)) {}
+        : path_(std::move(other.path_)),
+          temporary_(std::exchange(other.temporary_, {})),
+          fd_(std::exchange(other.fd_, -1)),
+          resumable_(other.resumable_),
+          buffer_(std::move(other.buffer_)),
+          stream_(std::move(other.stream_)) {}
     /// Finishes with the current output as the destructor would, then takes over `other`'s.
     atomic_output_file& operator=(atomic_output_file&& other) noexcept {
         if (this != &other) {
@@ -232,7 +236,8 @@ public:
         if (::fsync(fd_) != 0) fail("fsync failed", errno);
         const int fd = std::exchange(fd_, -1);
         if (::close(fd) != 0) fail("close failed", errno);
-        if (std::rename(temporary_.c_str(), path_.c_str()) != 0) fail("cannot rename the temporary file over it", errno);
+        if (std::rename(temporary_.c_str(), path_.c_str()) != 0)
+            fail("cannot rename the temporary file over it", errno);
         temporary_.clear();
         detail::sync_directory(path_.parent_path());
     }
@@ -278,8 +283,10 @@ private:
     }
     [[noreturn]] void fail_open(int error_number) {
         temporary_.clear();
-        throw detail::io_error(path_, "cannot create a temporary file in '" +
-                                          (path_.parent_path().empty() ? std::string(".") : path_.parent_path().string()) + "'",
+        throw detail::io_error(path_,
+                               "cannot create a temporary file in '" +
+                                   (path_.parent_path().empty() ? std::string(".") : path_.parent_path().string()) +
+                                   "'",
                                error_number);
     }
     void check_stream(const char* reason) {
@@ -304,7 +311,8 @@ private:
 /// Resumable ".partial" files are kept: resume() needs them.
 inline std::size_t remove_stale_temporaries(const std::filesystem::path& target) {
     const std::string prefix = "." + target.filename().string() + ".tmp-";
-    const std::filesystem::path directory = target.parent_path().empty() ? std::filesystem::path(".") : target.parent_path();
+    const std::filesystem::path directory =
+        target.parent_path().empty() ? std::filesystem::path(".") : target.parent_path();
     std::size_t removed = 0;
     std::error_code error;
     for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
@@ -353,7 +361,8 @@ void write_atomically(const std::filesystem::path& path, Writer&& write) {
 
 /// Writes `contents` to `path` atomically (see write_atomically).
 inline void write_file_atomically(const std::filesystem::path& path, const std::string& contents) {
-    write_atomically(path, [&](std::ostream& out) { out.write(contents.data(), static_cast<std::streamsize>(contents.size())); });
+    write_atomically(
+        path, [&](std::ostream& out) { out.write(contents.data(), static_cast<std::streamsize>(contents.size())); });
 }
 
 }  // namespace talus::io

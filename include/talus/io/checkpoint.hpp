@@ -74,7 +74,8 @@ public:
     T get(const std::string& name) const {
         const auto values = get_vector<T>(name);
         if (values.size() != 1)
-            throw invalid_parameter("checkpoint record '" + name + "'", "holds " + std::to_string(values.size()) + " values, expected 1");
+            throw invalid_parameter("checkpoint record '" + name + "'",
+                                    "holds " + std::to_string(values.size()) + " values, expected 1");
         return values[0];
     }
     std::string get_string(const std::string& name) const {
@@ -127,21 +128,37 @@ private:
         const auto it = entries_.find(name);
         if (it == entries_.end()) throw invalid_parameter("checkpoint record '" + name + "'", "is missing");
         if (it->second.type != type)
-            throw invalid_parameter("checkpoint record '" + name + "'", std::string("holds ") + detail::archive_type_name(it->second.type) +
-                                                                          ", expected " + detail::archive_type_name(type));
+            throw invalid_parameter("checkpoint record '" + name + "'",
+                                    std::string("holds ") + detail::archive_type_name(it->second.type) + ", expected " +
+                                        detail::archive_type_name(type));
         return it->second;
     }
     template <class F>
     static void dispatch(std::uint8_t type, F&& f) {
         switch (type) {
-            case 1: f(static_cast<double*>(nullptr)); break;
-            case 2: f(static_cast<std::int64_t*>(nullptr)); break;
-            case 3: f(static_cast<std::uint64_t*>(nullptr)); break;
-            case 4: f(static_cast<std::uint32_t*>(nullptr)); break;
-            case 5: f(static_cast<std::uint16_t*>(nullptr)); break;
-            case 6: f(static_cast<std::uint8_t*>(nullptr)); break;
-            case 7: f(static_cast<std::int32_t*>(nullptr)); break;
-            default: throw invalid_parameter("checkpoint extra record", "unknown type code " + std::to_string(type));
+            case 1:
+                f(static_cast<double*>(nullptr));
+                break;
+            case 2:
+                f(static_cast<std::int64_t*>(nullptr));
+                break;
+            case 3:
+                f(static_cast<std::uint64_t*>(nullptr));
+                break;
+            case 4:
+                f(static_cast<std::uint32_t*>(nullptr));
+                break;
+            case 5:
+                f(static_cast<std::uint16_t*>(nullptr));
+                break;
+            case 6:
+                f(static_cast<std::uint8_t*>(nullptr));
+                break;
+            case 7:
+                f(static_cast<std::int32_t*>(nullptr));
+                break;
+            default:
+                throw invalid_parameter("checkpoint extra record", "unknown type code " + std::to_string(type));
         }
     }
     std::map<std::string, entry> entries_;
@@ -187,11 +204,11 @@ constexpr std::size_t double_count() {
 /// Models: gear<>, odeint_rk4, verlet_implicit_friction; not odeint_velocity_verlet, which keeps
 /// its last acceleration inside Boost's stepper.
 template <class Integrator>
-concept checkpointable_integrator = requires(const Integrator& ci, Integrator& i, archive_writer& w,
-                                             const archive_reader& r, std::size_t dof_count) {
-    ci.save_checkpoint(w);
-    i.load_checkpoint(r, dof_count);
-};
+concept checkpointable_integrator =
+    requires(const Integrator& ci, Integrator& i, archive_writer& w, const archive_reader& r, std::size_t dof_count) {
+        ci.save_checkpoint(w);
+        i.load_checkpoint(r, dof_count);
+    };
 
 /// How a driver's state goes into a checkpoint (specialize for your own driver).
 /// `none` has none; `fixed` re-binds to the saved positions, which hold its values exactly.
@@ -220,7 +237,8 @@ struct checkpoint_driver<drive::prescribed_velocity<Profile>> {
         const auto c = d.constraint(0);
         if (r.get<std::uint64_t>("driver.particle") != c.particle || r.get<std::int32_t>("driver.dof") != c.dof)
             throw invalid_parameter("driver", "the checkpoint drives another particle or degree of freedom");
-        d.profile() = detail::doubles_to<Profile>(r.get_vector<double>("driver.profile", detail::double_count<Profile>()).data());
+        d.profile() =
+            detail::doubles_to<Profile>(r.get_vector<double>("driver.profile", detail::double_count<Profile>()).data());
         d.set_reference(r.get<double>("driver.reference"));
     }
 };
@@ -244,15 +262,21 @@ struct checkpoint_configuration {
 
     static checkpoint_configuration of(const Sim& sim) {
         checkpoint_configuration c;
-        c.type = "dim " + std::to_string(Sim::space_type::dim) + "; contact " + type_name<typename Sim::contact_type>() +
-                 "; integrator " + type_name<typename Sim::integrator_type>() + "; boundary " +
-                 type_name<typename Sim::boundary_type>() + "; driver " + type_name<typename Sim::driver_type>();
-        for (const auto& m : sim.materials()) c.materials.insert(c.materials.end(), {m.young_modulus, m.poisson_ratio, m.density});
+        c.type = "dim " + std::to_string(Sim::space_type::dim) + "; contact " +
+                 type_name<typename Sim::contact_type>() + "; integrator " +
+                 type_name<typename Sim::integrator_type>() + "; boundary " + type_name<typename Sim::boundary_type>() +
+                 "; driver " + type_name<typename Sim::driver_type>();
+        for (const auto& m : sim.materials())
+            c.materials.insert(c.materials.end(), {m.young_modulus, m.poisson_ratio, m.density});
         const auto& table = sim.interactions();
         for (std::size_t a = 0; a < table.size(); ++a)
             for (std::size_t b = a; b < table.size(); ++b) append_doubles(c.interactions, table(a, b));
         const auto& box = sim.boundary();
-        if constexpr (requires { box.lower(0); box.upper(0); box.face_of(0, 0); }) {
+        if constexpr (requires {
+                          box.lower(0);
+                          box.upper(0);
+                          box.face_of(0, 0);
+                      }) {
             for (int a = 0; a < 3; ++a) {
                 c.boundary.insert(c.boundary.end(), {box.lower(a), box.upper(a)});
                 for (int side = 0; side < 2; ++side) c.boundary.push_back(box.face_of(a, side) == boundary::face::wall);
@@ -278,9 +302,11 @@ struct checkpoint_configuration {
         const std::string stored = r.get_string("config.type");
         if (stored != type) refuse("simulation type (saved: " + stored + "; this program: " + type + ")");
         const auto bits_equal = [](const std::vector<double>& a, const std::vector<double>& b) {
-            return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+            return a.size() == b.size() &&
+                   (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
         };
-        if (!bits_equal(r.get_vector<double>("config.materials"), materials)) refuse("set of materials (E, nu, density)");
+        if (!bits_equal(r.get_vector<double>("config.materials"), materials))
+            refuse("set of materials (E, nu, density)");
         if (!bits_equal(r.get_vector<double>("config.interactions"), interactions)) refuse("set of contact parameters");
         if (!bits_equal(r.get_vector<double>("config.boundary"), boundary)) refuse("container geometry");
         if (!bits_equal(r.get_vector<double>("config.gravity"), gravity)) refuse("gravity");
@@ -369,8 +395,10 @@ checkpoint_extra load_checkpoint(Sim& sim, const std::filesystem::path& path) {
             constexpr std::size_t words = detail::double_count<H>();
             const auto pairs = r.get_vector<double>("history.pair_values", state.pair_first.size() * words);
             const auto walls = r.get_vector<double>("history.wall_values", state.wall_slot.size() * words);
-            for (std::size_t k = 0; k < state.pair_first.size(); ++k) state.pair_history.push_back(detail::doubles_to<H>(&pairs[k * words]));
-            for (std::size_t k = 0; k < state.wall_slot.size(); ++k) state.wall_history.push_back(detail::doubles_to<H>(&walls[k * words]));
+            for (std::size_t k = 0; k < state.pair_first.size(); ++k)
+                state.pair_history.push_back(detail::doubles_to<H>(&pairs[k * words]));
+            for (std::size_t k = 0; k < state.wall_slot.size(); ++k)
+                state.wall_history.push_back(detail::doubles_to<H>(&walls[k * words]));
         } else if (!state.pair_first.empty() || !state.wall_slot.empty()) {
             throw invalid_parameter("history", "contact history stored for a memoryless contact law");
         }

@@ -44,9 +44,9 @@ public:
     /// Appends one row. Throws talus::invalid_parameter when the count does not match the header.
     void row(std::span<const double> values) {
         if (values.size() != columns_.size()) {
-            throw invalid_parameter(file_.path().string() + ": row", "has " + std::to_string(values.size()) +
-                                                                         " values for " + std::to_string(columns_.size()) +
-                                                                         " columns");
+            throw invalid_parameter(
+                file_.path().string() + ": row",
+                "has " + std::to_string(values.size()) + " values for " + std::to_string(columns_.size()) + " columns");
         }
         std::ostream& out = file_.stream();
         for (std::size_t c = 0; c < values.size(); ++c) {

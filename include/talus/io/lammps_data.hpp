@@ -68,7 +68,8 @@ inline void write_lammps_data(const std::filesystem::path& path, const lammps_da
         }
         std::sort(ids.begin(), ids.end());
         const auto duplicate = std::adjacent_find(ids.begin(), ids.end());
-        if (duplicate != ids.end()) throw invalid_parameter(where + ": atom id", "duplicate id " + std::to_string(*duplicate));
+        if (duplicate != ids.end())
+            throw invalid_parameter(where + ": atom id", "duplicate id " + std::to_string(*duplicate));
     }
 
     std::ostringstream body;
@@ -123,15 +124,17 @@ lammps_data to_lammps_data(const particle_set<Space>& p, std::array<double, 3> l
     data.upper = upper;
     data.atom_types = 0;
     for (int t : type_of_material) {
-        if (t < 1) throw invalid_parameter("type_of_material", "LAMMPS atom types start at 1, got " + std::to_string(t));
+        if (t < 1)
+            throw invalid_parameter("type_of_material", "LAMMPS atom types start at 1, got " + std::to_string(t));
         data.atom_types = std::max(data.atom_types, t);
     }
     data.atom_types = std::max(data.atom_types, 1);
     data.atoms.reserve(p.size());
     for (std::size_t i = 0; i < p.size(); ++i) {
         if (p.material[i] >= type_of_material.size()) {
-            throw invalid_parameter("type_of_material", "has no LAMMPS type for material " + std::to_string(p.material[i]) +
-                                                            " of particle " + std::to_string(i));
+            throw invalid_parameter("type_of_material", "has no LAMMPS type for material " +
+                                                            std::to_string(p.material[i]) + " of particle " +
+                                                            std::to_string(i));
         }
         if (p.id[i] == std::numeric_limits<std::uint32_t>::max()) {
             throw invalid_parameter("particle id", "too large for a LAMMPS atom id");
@@ -160,7 +163,8 @@ lammps_data to_lammps_data(const particle_set<Space>& p, std::array<double, 3> l
 /// mass = 4/3 pi r^3 density, inertia = 2/5 m r^2 (body::sphere), velocity and angular velocity
 /// from the Velocities section (in 2D: x, y and the z spin; a nonzero z, vz, wx or wy is refused).
 template <class Space>
-void append_particles(const lammps_data& data, particle_set<Space>& p, const std::vector<std::uint16_t>& material_of_type) {
+void append_particles(const lammps_data& data, particle_set<Space>& p,
+                      const std::vector<std::uint16_t>& material_of_type) {
     std::vector<const lammps_atom*> atoms;
     atoms.reserve(data.atoms.size());
     for (const auto& a : data.atoms) atoms.push_back(&a);
@@ -170,7 +174,8 @@ void append_particles(const lammps_data& data, particle_set<Space>& p, const std
         const std::string atom = "atom " + std::to_string(a->id);
         if (a->id == 0) throw invalid_parameter("atom id", "LAMMPS atom ids start at 1, got 0");
         if (a->type < 1 || static_cast<std::size_t>(a->type) > material_of_type.size()) {
-            throw invalid_parameter("material_of_type", "has no material for LAMMPS type " + std::to_string(a->type) + " of " + atom);
+            throw invalid_parameter("material_of_type",
+                                    "has no material for LAMMPS type " + std::to_string(a->type) + " of " + atom);
         }
         if constexpr (Space::dim == 2) {
             if (a->position.z() != 0.0 || a->velocity.z() != 0.0 || a->angular_velocity.x() != 0.0 ||
@@ -182,7 +187,8 @@ void append_particles(const lammps_data& data, particle_set<Space>& p, const std
         require_positive(atom + " density", a->density);
     }
     for (std::size_t k = 1; k < atoms.size(); ++k) {
-        if (atoms[k]->id == atoms[k - 1]->id) throw invalid_parameter("atom id", "duplicate id " + std::to_string(atoms[k]->id));
+        if (atoms[k]->id == atoms[k - 1]->id)
+            throw invalid_parameter("atom id", "duplicate id " + std::to_string(atoms[k]->id));
     }
     p.reserve(p.size() + atoms.size());
     const body_model sphere{};

@@ -79,7 +79,9 @@ inline constexpr std::string_view lammps_data_footer_tail = " over all bytes abo
 
 /// Sphere volume exactly as body_model{body::sphere}.mass evaluates it (same operation order), so
 /// that density * volume reproduces a mass bit for bit.
-inline double sphere_mass(double radius, double density) { return body_model{}.mass(radius, density); }
+inline double sphere_mass(double radius, double density) {
+    return body_model{}.mass(radius, density);
+}
 
 /// A density d for which sphere_mass(radius, d) == mass exactly when one exists near mass/V
 /// (always, for a mass that was computed as sphere_mass(radius, rho)); else the nearest.

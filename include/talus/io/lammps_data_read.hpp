@@ -74,7 +74,9 @@ public:
         return hash == std::string_view::npos ? line : line.substr(0, hash);
     }
     static std::string_view trim(std::string_view s) {
-        const auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; };
+        const auto is_space = [](char c) {
+            return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
+        };
         while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
         while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
         return s;
@@ -113,11 +115,31 @@ private:
 inline bool is_section_keyword(std::string_view content) {
     const auto words = line_reader::split(content);
     if (words.empty()) return false;
-    static constexpr std::string_view sections[] = {
-        "Atoms", "Velocities", "Masses", "Ellipsoids", "Lines", "Triangles", "Bodies", "Bonds", "Angles",
-        "Dihedrals", "Impropers", "Pair", "PairIJ", "Bond", "Angle", "Dihedral", "Improper", "BondBond",
-        "BondAngle", "MiddleBondTorsion", "EndBondTorsion", "AngleTorsion", "AngleAngleTorsion", "BondBond13",
-        "AngleAngle"};
+    static constexpr std::string_view sections[] = {"Atoms",
+                                                    "Velocities",
+                                                    "Masses",
+                                                    "Ellipsoids",
+                                                    "Lines",
+                                                    "Triangles",
+                                                    "Bodies",
+                                                    "Bonds",
+                                                    "Angles",
+                                                    "Dihedrals",
+                                                    "Impropers",
+                                                    "Pair",
+                                                    "PairIJ",
+                                                    "Bond",
+                                                    "Angle",
+                                                    "Dihedral",
+                                                    "Improper",
+                                                    "BondBond",
+                                                    "BondAngle",
+                                                    "MiddleBondTorsion",
+                                                    "EndBondTorsion",
+                                                    "AngleTorsion",
+                                                    "AngleAngleTorsion",
+                                                    "BondBond13",
+                                                    "AngleAngle"};
     return std::find(std::begin(sections), std::end(sections), words.front()) != std::end(sections);
 }
 
@@ -136,7 +158,8 @@ inline lammps_data read_lammps_data(const std::filesystem::path& path) {
         if (in.bad()) throw invalid_parameter(path.string(), "read error");
     }
     if (text.empty()) throw invalid_parameter(path.string(), "empty file, not a LAMMPS data file");
-    if (text.find('\0') != std::string::npos) throw invalid_parameter(path.string(), "binary data, not a LAMMPS data file");
+    if (text.find('\0') != std::string::npos)
+        throw invalid_parameter(path.string(), "binary data, not a LAMMPS data file");
 
     detail::line_reader in(path, std::move(text));
     lammps_data data;
@@ -161,8 +184,9 @@ inline lammps_data read_lammps_data(const std::filesystem::path& path) {
             detail::line_reader::trim(std::string_view(all).substr(footer + detail::lammps_data_footer.size()));
         const std::string expected = hex16(fnv1a64(std::string_view(all).substr(0, footer)));
         if (rest != expected + std::string(detail::lammps_data_footer_tail)) {
-            in.fail_file("checksum mismatch: the file is corrupted or was edited (for deliberate edits delete both "
-                         "'# talus' comment lines)");
+            in.fail_file(
+                "checksum mismatch: the file is corrupted or was edited (for deliberate edits delete both "
+                "'# talus' comment lines)");
         }
     }
 
@@ -178,7 +202,8 @@ inline lammps_data read_lammps_data(const std::filesystem::path& path) {
         const auto w = detail::line_reader::split(content);
         if (w.size() == 2 && w[1] == "atoms") {
             atom_count = in.integer<long long>(w[0], "atom count");
-            if (atom_count < 0 || atom_count > std::numeric_limits<std::uint32_t>::max()) in.fail("atom count out of range");
+            if (atom_count < 0 || atom_count > std::numeric_limits<std::uint32_t>::max())
+                in.fail("atom count out of range");
         } else if (w.size() == 3 && w[1] == "atom" && w[2] == "types") {
             data.atom_types = in.integer<int>(w[0], "atom type count");
             if (data.atom_types < 1) in.fail("atom type count must be at least 1");
@@ -242,15 +267,17 @@ inline lammps_data read_lammps_data(const std::filesystem::path& path) {
                                                  ? std::string_view()
                                                  : detail::line_reader::trim(raw.substr(raw.find('#') + 1));
             if (!comment.empty() && detail::line_reader::split(comment).front() != "sphere") {
-                in.fail("the Atoms section is for atom_style '" + std::string(detail::line_reader::split(comment).front()) +
-                        "', expected 'sphere'");
+                in.fail("the Atoms section is for atom_style '" +
+                        std::string(detail::line_reader::split(comment).front()) + "', expected 'sphere'");
             }
             have_atoms = true;
             data.atoms.reserve(static_cast<std::size_t>(atom_count));
             read_section_lines("Atoms", [&](const std::vector<std::string_view>& f) {
                 if (f.size() != 7 && f.size() != 10) {
-                    in.fail("an atom_style sphere Atoms line has 7 or 10 columns (id type diameter density x y z "
-                            "[ix iy iz]), got " + std::to_string(f.size()));
+                    in.fail(
+                        "an atom_style sphere Atoms line has 7 or 10 columns (id type diameter density x y z "
+                        "[ix iy iz]), got " +
+                        std::to_string(f.size()));
                 }
                 lammps_atom a{};
                 a.line = in.line_number();
@@ -275,11 +302,13 @@ inline lammps_data read_lammps_data(const std::filesystem::path& path) {
                     }
                 }
                 for (int c = 0; c < 3; ++c) a.position[c] = in.real(f[4 + c], "coordinate");
-                if (!detail::inside_box(data, a.position)) in.fail("atom " + std::to_string(a.id) + " lies outside the box");
+                if (!detail::inside_box(data, a.position))
+                    in.fail("atom " + std::to_string(a.id) + " lies outside the box");
                 if (f.size() == 10) {
                     for (int c = 0; c < 3; ++c) a.image[c] = in.integer<int>(f[7 + c], "image flag");
                 }
-                if (!index_of_id.emplace(a.id, data.atoms.size()).second) in.fail("duplicate atom id " + std::to_string(a.id));
+                if (!index_of_id.emplace(a.id, data.atoms.size()).second)
+                    in.fail("duplicate atom id " + std::to_string(a.id));
                 data.atoms.push_back(a);
             });
         } else if (w[0] == "Velocities") {
@@ -302,7 +331,8 @@ inline lammps_data read_lammps_data(const std::filesystem::path& path) {
                 for (int c = 0; c < 3; ++c) a.angular_velocity[c] = in.real(f[4 + c], "angular velocity");
             });
         } else {
-            in.fail("unsupported section '" + std::string(w[0]) + "' (expected Atoms or Velocities of atom_style sphere)");
+            in.fail("unsupported section '" + std::string(w[0]) +
+                    "' (expected Atoms or Velocities of atom_style sphere)");
         }
     }
     if (!have_atoms && atom_count > 0) in.fail_file("truncated: no Atoms section");

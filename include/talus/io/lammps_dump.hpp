@@ -39,13 +39,14 @@ namespace talus::io {
 /// `ITEM: TIME` block (LAMMPS's `dump_modify time yes`).
 struct lammps_dump_options {
     std::string boundary = "ff fm pp";  ///< talus beds: fixed side walls, floor, free top, periodic z
-    bool write_time = false;  ///< off: Debian's LAMMPS (29 Sep 2021) read_dump refuses the TIME item
+    bool write_time = false;            ///< off: Debian's LAMMPS (29 Sep 2021) read_dump refuses the TIME item
 };
 
 /// The ATOMS columns written, in order.
 inline const std::vector<std::string>& lammps_dump_columns() {
-    static const std::vector<std::string> columns = {"id", "type", "x", "y", "z", "vx", "vy", "vz", "radius", "mass",
-                                                     "omegax", "omegay", "omegaz", "fx", "fy", "fz", "tqx", "tqy", "tqz"};
+    static const std::vector<std::string> columns = {"id", "type",   "x",    "y",      "z",      "vx",     "vy",
+                                                     "vz", "radius", "mass", "omegax", "omegay", "omegaz", "fx",
+                                                     "fy", "fz",     "tqx",  "tqy",    "tqz"};
     return columns;
 }
 
@@ -56,8 +57,9 @@ void write_lammps_dump_frame(std::ostream& out, std::int64_t timestep, double ti
                              const std::vector<int>& type_of_material, const lammps_dump_options& options = {}) {
     for (std::size_t i = 0; i < p.size(); ++i) {
         if (p.material[i] >= type_of_material.size()) {
-            throw invalid_parameter("type_of_material", "has no LAMMPS type for material " + std::to_string(p.material[i]) +
-                                                            " of particle " + std::to_string(i));
+            throw invalid_parameter("type_of_material", "has no LAMMPS type for material " +
+                                                            std::to_string(p.material[i]) + " of particle " +
+                                                            std::to_string(i));
         }
     }
     out << "ITEM: TIMESTEP\n" << timestep << '\n';
@@ -103,7 +105,8 @@ class lammps_dump_writer {
 public:
     lammps_dump_writer(const std::filesystem::path& path, std::vector<int> type_of_material,
                        std::array<double, 3> lower, std::array<double, 3> upper, lammps_dump_options options = {})
-        : lammps_dump_writer(atomic_output_file(path), std::move(type_of_material), lower, upper, std::move(options), 0) {}
+        : lammps_dump_writer(atomic_output_file(path), std::move(type_of_material), lower, upper, std::move(options),
+                             0) {}
 
     static lammps_dump_writer resumable(const std::filesystem::path& path, std::vector<int> type_of_material,
                                         std::array<double, 3> lower, std::array<double, 3> upper,
@@ -125,8 +128,8 @@ public:
         write_frame(timestep, time, p, lower_, upper_);
     }
     template <class Space>
-    void write_frame(std::int64_t timestep, double time, const particle_set<Space>& p, const std::array<double, 3>& lower,
-                     const std::array<double, 3>& upper) {
+    void write_frame(std::int64_t timestep, double time, const particle_set<Space>& p,
+                     const std::array<double, 3>& lower, const std::array<double, 3>& upper) {
         write_lammps_dump_frame(file_.stream(), timestep, time, p, lower, upper, type_of_material_, options_);
         ++frames_;
     }
@@ -140,8 +143,12 @@ public:
 private:
     lammps_dump_writer(atomic_output_file file, std::vector<int> type_of_material, std::array<double, 3> lower,
                        std::array<double, 3> upper, lammps_dump_options options, std::size_t frames)
-        : file_(std::move(file)), type_of_material_(std::move(type_of_material)), lower_(lower), upper_(upper),
-          options_(std::move(options)), frames_(frames) {}
+        : file_(std::move(file)),
+          type_of_material_(std::move(type_of_material)),
+          lower_(lower),
+          upper_(upper),
+          options_(std::move(options)),
+          frames_(frames) {}
 
     atomic_output_file file_;
     std::vector<int> type_of_material_;

@@ -6,8 +6,14 @@
 
 namespace talus::io::detail {
 
-inline Eigen::Vector3d as_3d(const Eigen::Vector2d& v) { return {v.x(), v.y(), 0.0}; }
-inline Eigen::Vector3d as_3d(const Eigen::Vector3d& v) { return v; }
-inline Eigen::Vector3d as_3d(double spin) { return {0.0, 0.0, spin}; }
+inline Eigen::Vector3d as_3d(const Eigen::Vector2d& v) {
+    return {v.x(), v.y(), 0.0};
+}
+inline Eigen::Vector3d as_3d(const Eigen::Vector3d& v) {
+    return v;
+}
+inline Eigen::Vector3d as_3d(double spin) {
+    return {0.0, 0.0, spin};
+}
 
 }  // namespace talus::io::detail

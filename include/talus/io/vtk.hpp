@@ -55,8 +55,8 @@ inline void write_base64(std::ostream& out, const unsigned char* data, std::size
 
 /// Writes one `<DataArray>`: `values` holds components * tuples numbers of type T.
 template <class T>
-void write_vtk_array(std::ostream& out, const char* vtk_type, const char* name, int components, const std::vector<T>& values,
-                     const vtk_options& options, const char* indent = "        ") {
+void write_vtk_array(std::ostream& out, const char* vtk_type, const char* name, int components,
+                     const std::vector<T>& values, const vtk_options& options, const char* indent = "        ") {
     out << indent << "<DataArray type=\"" << vtk_type << "\" Name=\"" << name << '"';
     if (components != 1) out << " NumberOfComponents=\"" << components << '"';
     out << " NumberOfTuples=\"" << values.size() / static_cast<std::size_t>(components) << '"';  // needed in FieldData
@@ -85,11 +85,20 @@ inline std::string xml_escape(const std::string& s) {
     std::string r;
     for (char c : s) {
         switch (c) {
-            case '&': r += "&amp;"; break;
-            case '<': r += "&lt;"; break;
-            case '>': r += "&gt;"; break;
-            case '"': r += "&quot;"; break;
-            default: r += c;
+            case '&':
+                r += "&amp;";
+                break;
+            case '<':
+                r += "&lt;";
+                break;
+            case '>':
+                r += "&gt;";
+                break;
+            case '"':
+                r += "&quot;";
+                break;
+            default:
+                r += c;
         }
     }
     return r;
@@ -100,13 +109,16 @@ inline std::string xml_escape(const std::string& s) {
 /// Writes the particles as a VTK XML PolyData frame to `out` (field data TimeValue = `time`).
 template <class Space>
 void write_vtp(std::ostream& out, const particle_set<Space>& p, double time, const vtk_options& options = {}) {
-    static_assert(std::endian::native == std::endian::little, "talus::io::write_vtp: binary VTK output assumes little endian");
+    static_assert(std::endian::native == std::endian::little,
+                  "talus::io::write_vtp: binary VTK output assumes little endian");
     const std::size_t n = p.size();
     std::vector<double> points, velocity, spin, force, torque, diameter(n), radius(n), mass(n);
     points.reserve(3 * n), velocity.reserve(3 * n), spin.reserve(3 * n), force.reserve(3 * n), torque.reserve(3 * n);
     std::vector<std::int32_t> material(n);
     std::vector<std::int64_t> id(n), connectivity(n), offsets(n);
-    const auto append = [](std::vector<double>& to, const Eigen::Vector3d& v) { to.insert(to.end(), v.data(), v.data() + 3); };
+    const auto append = [](std::vector<double>& to, const Eigen::Vector3d& v) {
+        to.insert(to.end(), v.data(), v.data() + 3);
+    };
     for (std::size_t i = 0; i < n; ++i) {
         append(points, detail::as_3d(p.position[i]));
         append(velocity, detail::as_3d(p.velocity[i]));
@@ -148,7 +160,8 @@ void write_vtp(std::ostream& out, const particle_set<Space>& p, double time, con
 
 /// Writes one .vtp frame file atomically.
 template <class Space>
-void write_vtp(const std::filesystem::path& path, const particle_set<Space>& p, double time, const vtk_options& options = {}) {
+void write_vtp(const std::filesystem::path& path, const particle_set<Space>& p, double time,
+               const vtk_options& options = {}) {
     write_atomically(path, [&](std::ostream& out) { write_vtp(out, p, time, options); });
 }
 
@@ -178,7 +191,8 @@ inline std::vector<vtk_frame> read_pvd(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw invalid_parameter(path.string(), "cannot open the .pvd file for reading");
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (text.find("<VTKFile type=\"Collection\"") == std::string::npos || text.find("</VTKFile>") == std::string::npos) {
+    if (text.find("<VTKFile type=\"Collection\"") == std::string::npos ||
+        text.find("</VTKFile>") == std::string::npos) {
         throw invalid_parameter(path.string(), "not a complete ParaView collection (.pvd) file");
     }
     std::vector<vtk_frame> frames;
@@ -192,7 +206,8 @@ inline std::vector<vtk_frame> read_pvd(const std::filesystem::path& path) {
         const std::size_t end = text.find("/>", at);
         if (end == std::string::npos) throw invalid_parameter(path.string(), "unterminated DataSet element");
         vtk_frame f{};
-        if (!parse_number(attribute(at, end, "timestep"), f.time)) throw invalid_parameter(path.string(), "bad timestep");
+        if (!parse_number(attribute(at, end, "timestep"), f.time))
+            throw invalid_parameter(path.string(), "bad timestep");
         f.file = attribute(at, end, "file");
         frames.push_back(std::move(f));
     }
@@ -209,7 +224,8 @@ public:
         : directory_(std::move(directory)), name_(std::move(name)), options_(options), frames_(std::move(existing)) {
         std::error_code error;
         std::filesystem::create_directories(directory_ / "vtk", error);
-        if (error) throw detail::io_error(directory_ / "vtk", "cannot create the VTK frame directory: " + error.message());
+        if (error)
+            throw detail::io_error(directory_ / "vtk", "cannot create the VTK frame directory: " + error.message());
     }
 
     /// Writes the next frame and rewrites the collection; returns the frame's path.

@@ -15,9 +15,9 @@ namespace talus::run {
 /// The steps at which an observer is called: a union of the fields below. Step 0 counts as a
 /// multiple of `every`, so a fresh run calls the observer before its first step.
 struct schedule {
-    std::uint64_t every = 0;            ///< at every multiple of this step count (0: none)
-    std::vector<std::uint64_t> at{};    ///< and at these steps
-    bool at_end = false;                ///< and at the run's last step
+    std::uint64_t every = 0;          ///< at every multiple of this step count (0: none)
+    std::vector<std::uint64_t> at{};  ///< and at these steps
+    bool at_end = false;              ///< and at the run's last step
     /// And at the end of every chunk of steps (at most run_options::max_chunk apart). It does not
     /// end chunks, so a check that runs this way costs nothing in chunking.
     bool every_chunk = false;
@@ -82,13 +82,16 @@ namespace detail {
 /// One short error per broken observer; true when `O` is one.
 template <class O, class Simulation>
 constexpr bool check_observer() {
-    static_assert(requires(const O& c) {
-        { c.when() } -> std::convertible_to<schedule>;
-    }, "talus::run observer: needs `talus::run::schedule when() const` (the steps it is called at)");
-    static_assert(requires(O& o, const Simulation& sim) { o(sim); },
-                  "talus::run observer: needs a call operator taking the simulation (`void operator()(const Simulation&)`)");
-    static_assert(observer_with_save<O> == observer_with_load<O>,
-                  "talus::run observer: `save(io::checkpoint_extra&)` and `load(const io::checkpoint_extra&)` go together");
+    static_assert(
+        requires(const O& c) {
+            { c.when() } -> std::convertible_to<schedule>;
+        }, "talus::run observer: needs `talus::run::schedule when() const` (the steps it is called at)");
+    static_assert(
+        requires(O& o, const Simulation& sim) { o(sim); },
+        "talus::run observer: needs a call operator taking the simulation (`void operator()(const Simulation&)`)");
+    static_assert(
+        observer_with_save<O> == observer_with_load<O>,
+        "talus::run observer: `save(io::checkpoint_extra&)` and `load(const io::checkpoint_extra&)` go together");
     return observer<O, Simulation>;
 }
 }  // namespace detail

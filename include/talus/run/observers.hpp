@@ -26,7 +26,11 @@ class vtk_series_observer {
 public:
     vtk_series_observer(std::filesystem::path directory, std::uint64_t every, std::string name = "particles",
                         io::vtk_options options = {}, std::string record = "vtk.times")
-        : directory_(std::move(directory)), name_(std::move(name)), record_(std::move(record)), options_(options), every_(every) {}
+        : directory_(std::move(directory)),
+          name_(std::move(name)),
+          record_(std::move(record)),
+          options_(options),
+          every_(every) {}
 
     schedule when() const { return schedule::every_n(every_); }
     /// A fresh series, unless load() continued one.
@@ -71,16 +75,23 @@ private:
 /// `every` = 0: it writes nothing (its records are zeros).
 class lammps_dump_observer {
 public:
-    lammps_dump_observer(std::filesystem::path file, std::uint64_t every, std::vector<int> type_of_material, std::array<double, 3> lower,
-                         std::array<double, 3> upper, std::string record = "dump", io::lammps_dump_options options = {})
-        : file_(std::move(file)), record_(std::move(record)), types_(std::move(type_of_material)), lower_(lower), upper_(upper),
-          options_(std::move(options)), every_(every) {}
+    lammps_dump_observer(std::filesystem::path file, std::uint64_t every, std::vector<int> type_of_material,
+                         std::array<double, 3> lower, std::array<double, 3> upper, std::string record = "dump",
+                         io::lammps_dump_options options = {})
+        : file_(std::move(file)),
+          record_(std::move(record)),
+          types_(std::move(type_of_material)),
+          lower_(lower),
+          upper_(upper),
+          options_(std::move(options)),
+          every_(every) {}
 
     schedule when() const { return schedule::every_n(every_); }
     /// A fresh dump, unless load() continued one.
     template <class Simulation>
     void start(const Simulation&) {
-        if (every_ != 0 && !writer_) writer_.emplace(io::lammps_dump_writer::resumable(file_, types_, lower_, upper_, options_));
+        if (every_ != 0 && !writer_)
+            writer_.emplace(io::lammps_dump_writer::resumable(file_, types_, lower_, upper_, options_));
     }
     template <class Simulation>
     void operator()(const Simulation& sim) {
@@ -101,7 +112,8 @@ public:
         const auto bytes = x.get<std::uint64_t>(record_ + "_bytes");
         const auto frames = x.get<std::uint64_t>(record_ + "_frames");
         if (every_ != 0)
-            writer_.emplace(io::lammps_dump_writer::resume(file_, types_, lower_, upper_, bytes, static_cast<std::size_t>(frames), options_));
+            writer_.emplace(io::lammps_dump_writer::resume(file_, types_, lower_, upper_, bytes,
+                                                           static_cast<std::size_t>(frames), options_));
     }
 
 private:

@@ -33,20 +33,20 @@ namespace talus::run {
 /// Where a run keeps its state, so that an interrupted run continues instead of starting over.
 /// Only for an io::checkpointable_simulation: run_to refuses a checkpoint of any other with one line.
 struct checkpoint_options {
-    std::filesystem::path file;          ///< saves go here (atomically); empty: no checkpoints, no stop requests
-    std::uint64_t every = 0;             ///< save at every multiple of this step count before the last (0: none)
-    double every_wall_seconds = 0.0;     ///< and after this much wall time since the last save (0: never)
-    bool at_end = false;                 ///< and at the last step
+    std::filesystem::path file;       ///< saves go here (atomically); empty: no checkpoints, no stop requests
+    std::uint64_t every = 0;          ///< save at every multiple of this step count before the last (0: none)
+    double every_wall_seconds = 0.0;  ///< and after this much wall time since the last save (0: never)
+    bool at_end = false;              ///< and at the last step
     /// Continue from `file` when it holds this run (the same fingerprint); a file of another run,
     /// or one that does not load into this simulation, is ignored and later overwritten.
     bool resume = false;
-    bool remove_at_end = false;          ///< remove `file` when the run completes
-    std::string fingerprint;             ///< identifies the run's inputs
-    std::string prefix = "run";          ///< the runner's records: `<prefix>.fingerprint`, `<prefix>.wall_seconds`
+    bool remove_at_end = false;  ///< remove `file` when the run completes
+    std::string fingerprint;     ///< identifies the run's inputs
+    std::string prefix = "run";  ///< the runner's records: `<prefix>.fingerprint`, `<prefix>.wall_seconds`
     /// Store the wall time so far, so that a resumed run reports the whole run's. Off, the file is
     /// a function of the state alone (two runs' final checkpoints compare byte for byte).
     bool keep_wall_seconds = true;
-    io::checkpoint_extra records;        ///< stored as they are in every checkpoint (observers' records win)
+    io::checkpoint_extra records;  ///< stored as they are in every checkpoint (observers' records win)
     /// Asked after every chunk before the last step: true saves a checkpoint and throws run::stopped
     /// (a program's signal handler sets what it reads; the run resumes from the file).
     std::function<bool()> stop_requested{};
@@ -62,7 +62,7 @@ struct options {
     checkpoint_options checkpoint{};
     /// Called with (t, step, last step) at the start and after every chunk.
     std::function<void(double, std::uint64_t, std::uint64_t)> progress{};
-    std::uint64_t max_chunk = 1000;        ///< the most steps between two calls of progress or stop_requested
+    std::uint64_t max_chunk = 1000;         ///< the most steps between two calls of progress or stop_requested
     bool check_health_every_chunk = false;  ///< sim.check_health() after every chunk (a failure: see failure_file)
     /// The program restored the simulation and the observers (run::load_observers) from a
     /// checkpoint itself: the calls at its step were made before it was saved.
@@ -71,10 +71,10 @@ struct options {
 
 /// What run_to reports.
 struct report {
-    std::uint64_t first_step = 0;     ///< where this part of the run started (0, or where it resumed)
+    std::uint64_t first_step = 0;  ///< where this part of the run started (0, or where it resumed)
     std::uint64_t last_step = 0;
-    double wall_seconds = 0.0;        ///< the whole run's, across resumes (checkpoint_options::keep_wall_seconds)
-    double part_wall_seconds = 0.0;   ///< this part's
+    double wall_seconds = 0.0;       ///< the whole run's, across resumes (checkpoint_options::keep_wall_seconds)
+    double part_wall_seconds = 0.0;  ///< this part's
     /// Steps per wall second of this part (0 when too fast to time).
     double steps_per_second() const {
         return part_wall_seconds > 0.0 ? static_cast<double>(last_step - first_step) / part_wall_seconds : 0.0;
@@ -84,8 +84,10 @@ struct report {
 /// A run stopped on request (checkpoint_options::stop_requested), its state saved.
 struct stopped : std::runtime_error {
     stopped(double t, std::uint64_t step_count, const std::filesystem::path& file)
-        : std::runtime_error("stopped at t = " + format_number(t) + " s, step " + std::to_string(step_count) + "; saved in " + file.string()),
-          time(t), steps(step_count) {}
+        : std::runtime_error("stopped at t = " + format_number(t) + " s, step " + std::to_string(step_count) +
+                             "; saved in " + file.string()),
+          time(t),
+          steps(step_count) {}
     double time;
     std::uint64_t steps;
 };
@@ -126,8 +128,9 @@ report run_to(Simulation& sim, std::uint64_t last_step, const options& opt, Obse
         constexpr bool checkpointable = io::checkpointable_simulation<Simulation>;
         if constexpr (!checkpointable) {
             if (ck.enabled() || !ck.failure_file.empty())
-                throw invalid_parameter("checkpoint", "the run's integrator (" + std::string(Simulation::integrator_type::name()) +
-                                                          ") or driver has no checkpoint support (io::checkpointable_simulation)");
+                throw invalid_parameter("checkpoint",
+                                        "the run's integrator (" + std::string(Simulation::integrator_type::name()) +
+                                            ") or driver has no checkpoint support (io::checkpointable_simulation)");
         }
         if (opt.max_chunk == 0) throw invalid_parameter("max chunk", "must be at least 1 step");
         const std::array<schedule, sizeof...(Observers)> schedules{schedule(observers.when())...};
@@ -162,7 +165,9 @@ report run_to(Simulation& sim, std::uint64_t last_step, const options& opt, Obse
         const std::uint64_t first_step = sim.step_count();
         const auto wall_start = clock::now();
         auto last_save = wall_start;
-        const auto wall_so_far = [&] { return earlier_wall + std::chrono::duration<double>(clock::now() - wall_start).count(); };
+        const auto wall_so_far = [&] {
+            return earlier_wall + std::chrono::duration<double>(clock::now() - wall_start).count();
+        };
         const auto save = [&](const std::filesystem::path& file, const Simulation& state) {
             if constexpr (checkpointable) {
                 io::checkpoint_extra extra = ck.records;
@@ -186,7 +191,8 @@ report run_to(Simulation& sim, std::uint64_t last_step, const options& opt, Obse
         };
 
         [[maybe_unused]] const auto one_start = [&](auto& o) {
-            if constexpr (observer_with_start<std::remove_cvref_t<decltype(o)>, Simulation>) o.start(std::as_const(sim));
+            if constexpr (observer_with_start<std::remove_cvref_t<decltype(o)>, Simulation>)
+                o.start(std::as_const(sim));
         };
         (one_start(observers), ...);
         if (!resumed) observe(first_step, false);
@@ -209,7 +215,8 @@ report run_to(Simulation& sim, std::uint64_t last_step, const options& opt, Obse
                 if (last_good) {
                     if (!ck.failure_file.empty()) save(ck.failure_file, *last_good);
                     [[maybe_unused]] const auto one_failed = [&](auto& o) {
-                        if constexpr (observer_with_failure<std::remove_cvref_t<decltype(o)>, Simulation>) o.failed(std::as_const(*last_good));
+                        if constexpr (observer_with_failure<std::remove_cvref_t<decltype(o)>, Simulation>)
+                            o.failed(std::as_const(*last_good));
                     };
                     (one_failed(observers), ...);
                 }
@@ -217,7 +224,8 @@ report run_to(Simulation& sim, std::uint64_t last_step, const options& opt, Obse
             }
             observe(next, true);
             bool saved = false;
-            if (ck.enabled() && ((ck.every && next % ck.every == 0 && next < last_step) || (ck.at_end && next == last_step))) {
+            if (ck.enabled() &&
+                ((ck.every && next % ck.every == 0 && next < last_step) || (ck.at_end && next == last_step))) {
                 save(ck.file, sim);
                 saved = true;
                 last_save = clock::now();
@@ -229,7 +237,8 @@ report run_to(Simulation& sim, std::uint64_t last_step, const options& opt, Obse
                     if (!saved) save(ck.file, sim);
                     throw stopped(sim.time(), next, ck.file);
                 }
-                if (ck.every_wall_seconds > 0.0 && std::chrono::duration<double>(clock::now() - last_save).count() >= ck.every_wall_seconds) {
+                if (ck.every_wall_seconds > 0.0 &&
+                    std::chrono::duration<double>(clock::now() - last_save).count() >= ck.every_wall_seconds) {
                     save(ck.file, sim);
                     last_save = clock::now();
                 }
@@ -237,7 +246,8 @@ report run_to(Simulation& sim, std::uint64_t last_step, const options& opt, Obse
         }
 
         [[maybe_unused]] const auto one_finish = [&](auto& o) {
-            if constexpr (observer_with_finish<std::remove_cvref_t<decltype(o)>, Simulation>) o.finish(std::as_const(sim));
+            if constexpr (observer_with_finish<std::remove_cvref_t<decltype(o)>, Simulation>)
+                o.finish(std::as_const(sim));
         };
         (one_finish(observers), ...);
         if (ck.enabled() && ck.remove_at_end) {

@@ -18,8 +18,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstddef>
 #include <concepts>
+#include <cstddef>
 #include <numbers>
 #include <string>
 
@@ -61,7 +61,9 @@ inline double hertz_duration_per_overlap() {
 }
 
 /// The constant of t_c = C (m_eff^2 / (R_eff E*^2 v))^{1/5}: C = (15/16)^{2/5} (4/5) B(2/5, 1/2) = 2.86827...
-inline double hertz_duration_coefficient() { return std::pow(15.0 / 16.0, 0.4) * hertz_duration_per_overlap(); }
+inline double hertz_duration_coefficient() {
+    return std::pow(15.0 / 16.0, 0.4) * hertz_duration_per_overlap();
+}
 
 /// Maximum overlap of an elastic head-on collision at impact speed v [m/s]:
 /// d_max = (15 m_eff v^2 / (16 E* sqrt(R_eff)))^{2/5} = (5 m_eff v^2 / (4 k))^{2/5}.
@@ -272,7 +274,8 @@ inline double damping_for_restitution(double restitution, const head_on_contact&
 /// w0^2 = k / m, w^2 = w0^2 - b^2 (underdamped), x = (v / w) e^{-b t} sin(w t); the force reaches
 /// zero (before x does) at w t_f = pi - atan2(2 b w, w^2 - b^2), and e = -x'(t_f) / v
 /// (Schwager and Poeschel, PRE 75, 051304 (2007)). Restitution and time do not depend on v.
-inline collision_outcome linear_dashpot_collision(double effective_mass, const contact::linear_spring_dashpot::parameters& p,
+inline collision_outcome linear_dashpot_collision(double effective_mass,
+                                                  const contact::linear_spring_dashpot::parameters& p,
                                                   double impact_speed) {
     require_positive("effective mass", effective_mass);
     require_positive("impact speed", impact_speed);
@@ -324,7 +327,8 @@ inline constexpr double default_steps_per_contact = 50.0;
 /// Advice for the viscoelastic Hertz law. Give the pair with the shortest contact (the smallest
 /// particles: t_c grows like the radius) and the largest impact speed expected (t_c falls as v^{-1/5}).
 inline time_step_advice advise_time_step(const head_on_contact& c, const contact::hertz_viscoelastic::parameters& p,
-                                         double max_impact_speed, double steps_per_contact = default_steps_per_contact) {
+                                         double max_impact_speed,
+                                         double steps_per_contact = default_steps_per_contact) {
     require_positive("max impact speed", max_impact_speed);
     require_positive("steps per contact", steps_per_contact);
     const double tc = viscoelastic_collision(p.damping_time, c, max_impact_speed).contact_time;
@@ -336,7 +340,8 @@ inline time_step_advice advise_time_step(const head_on_contact& c, const contact
 /// elastic contact time, to where the force returns to zero (linear interpolation);
 /// e = -x'/v there, the peak overlap from the step where x' changes sign (parabola). Its error,
 /// halving the step, is below 1e-7 in e and t_c at the default (tests/contact/test_collision.cpp).
-inline collision_outcome hertz_dashpot_collision(const head_on_contact& c, double eta, double impact_speed, int steps = 20000) {
+inline collision_outcome hertz_dashpot_collision(const head_on_contact& c, double eta, double impact_speed,
+                                                 int steps = 20000) {
     require_positive("impact speed", impact_speed);
     require_non_negative("dashpot damping", eta);
     const double k = c.stiffness(), m = c.effective_mass;

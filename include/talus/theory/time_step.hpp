@@ -45,9 +45,9 @@ struct time_step_report {
     double damping_rate = 0.0;       ///< lambda = 2 z gamma_t r^2 / I [1/s]; 0 without tangential damping
     double stability_limit = 0.0;    ///< the integrator's largest stable lambda dt (0: not known)
     double damping_limit_dt = std::numeric_limits<double>::infinity();  ///< stability_limit / lambda [s]
-    double tangential_damping = 0.0; ///< the largest gamma_t [N s/m]
-    double smallest_radius = 0.0;    ///< of the particle with the largest r^2 / I [m]
-    int loaded_contacts = 4;         ///< z
+    double tangential_damping = 0.0;                                    ///< the largest gamma_t [N s/m]
+    double smallest_radius = 0.0;  ///< of the particle with the largest r^2 / I [m]
+    int loaded_contacts = 4;       ///< z
     std::string integrator;
 
     /// dt resolves the shortest contact with fewer than steps_per_contact steps.
@@ -64,8 +64,10 @@ struct time_step_report {
     /// One line: the damping stability criterion and how dt compares with it.
     std::string warning() const {
         return integrator + " is unstable under the viscous tangential force for dt >= " + number(stability_limit) +
-               " / lambda = " + number(damping_limit_dt) + " s, lambda = 2 z gamma_t r^2 / I = " + number(damping_rate) +
-               " 1/s (z = " + std::to_string(loaded_contacts) + " loaded contacts, gamma_t = " + number(tangential_damping) +
+               " / lambda = " + number(damping_limit_dt) +
+               " s, lambda = 2 z gamma_t r^2 / I = " + number(damping_rate) +
+               " 1/s (z = " + std::to_string(loaded_contacts) +
+               " loaded contacts, gamma_t = " + number(tangential_damping) +
                " N s/m, smallest particle r = " + number(smallest_radius) + " m); dt = " + number(dt) +
                " s: expect spurious rotation (chatter bounded by the Coulomb cap)";
     }
@@ -80,11 +82,13 @@ template <class Sim>
 time_step_report assess_time_step(const Sim& sim, double dt, double max_impact_speed,
                                   double steps_per_contact = default_steps_per_contact, int loaded_contacts = 4) {
     using Normal = typename Sim::contact_type::normal;
-    static_assert(requires(const head_on_contact& c, const typename Normal::parameters& p, double v) {
-                      { advise_time_step(c, p, v, v) } -> std::same_as<time_step_advice>;
-                  }, "assess_time_step: the normal law has no advise_time_step(head_on_contact, parameters, impact speed, "
-                     "steps per contact) (theory/hertz.hpp has those of hertz_viscoelastic, hertz_dashpot and "
-                     "linear_spring_dashpot): write one for it");
+    static_assert(
+        requires(const head_on_contact& c, const typename Normal::parameters& p, double v) {
+            { advise_time_step(c, p, v, v) } -> std::same_as<time_step_advice>;
+        },
+        "assess_time_step: the normal law has no advise_time_step(head_on_contact, parameters, impact speed, "
+        "steps per contact) (theory/hertz.hpp has those of hertz_viscoelastic, hertz_dashpot and "
+        "linear_spring_dashpot): write one for it");
     require_positive("dt", dt);
     require_positive("max impact speed", max_impact_speed);
     require_positive("steps per contact", steps_per_contact);
@@ -93,7 +97,8 @@ time_step_report assess_time_step(const Sim& sim, double dt, double max_impact_s
     const auto& mats = sim.materials();
     const auto& table = sim.interactions();
     if (p.empty()) throw invalid_parameter("particles", "none to assess the time step for");
-    if (table.size() != mats.size()) throw invalid_parameter("interactions", "pair table size differs from the material count");
+    if (table.size() != mats.size())
+        throw invalid_parameter("interactions", "pair table size differs from the material count");
 
     // The smallest particle of each material present.
     std::vector<std::size_t> smallest(mats.size(), p.size());
@@ -119,11 +124,13 @@ time_step_report assess_time_step(const Sim& sim, double dt, double max_impact_s
         for (std::size_t b = a; b < mats.size(); ++b) {
             if (smallest[b] == p.size()) continue;
             const std::size_t j = smallest[b];
-            r.contact_time = std::min(r.contact_time, contact_time(pair_contact(mats[a], p.radius[i], p.mass[i], mats[b],
-                                                                                p.radius[j], p.mass[j]), a, b));
+            r.contact_time = std::min(
+                r.contact_time,
+                contact_time(pair_contact(mats[a], p.radius[i], p.mass[i], mats[b], p.radius[j], p.mass[j]), a, b));
         }
         if (sim.boundary().wall_count() > 0 && wall < mats.size())
-            r.contact_time = std::min(r.contact_time, contact_time(wall_contact(mats[a], p.radius[i], p.mass[i], mats[wall]), a, wall));
+            r.contact_time = std::min(r.contact_time,
+                                      contact_time(wall_contact(mats[a], p.radius[i], p.mass[i], mats[wall]), a, wall));
     }
     r.recommended_dt = r.contact_time / steps_per_contact;
 

@@ -13,8 +13,9 @@ int main(int argc, char** argv) {
     try {
         talus::particle_set<talus::space2> p;
         for (int i = 0; i < 25; ++i) {
-            const auto k = p.add(Eigen::Vector2d(0.01 * i, 0.02 * i), 0.001 * (1 + i % 3), 2500.0,
-                                 static_cast<std::uint16_t>(i % 2), talus::body_model{}, Eigen::Vector2d(0.1 * i, -0.2));
+            const auto k =
+                p.add(Eigen::Vector2d(0.01 * i, 0.02 * i), 0.001 * (1 + i % 3), 2500.0,
+                      static_cast<std::uint16_t>(i % 2), talus::body_model{}, Eigen::Vector2d(0.1 * i, -0.2));
             p.angular_velocity[k] = 0.5 * i;
             p.force[k] = Eigen::Vector2d(i, 2.0 * i);
         }

@@ -87,8 +87,13 @@ private:
                 const __m128d dist = _mm_sqrt_pd(dist2);
                 const __m128d inv = _mm_div_pd(one, dist);
                 const __m128d overlap = _mm_sub_pd(reach, dist);
-                g[m] = {_mm_mul_pd(dx, inv), _mm_mul_pd(dy, inv), overlap, _mm_sqrt_pd(overlap),
-                        _mm_sub_pd(ri, _mm_mul_pd(half, overlap)), _mm_sub_pd(rj, _mm_mul_pd(half, overlap)), touching};
+                g[m] = {_mm_mul_pd(dx, inv),
+                        _mm_mul_pd(dy, inv),
+                        overlap,
+                        _mm_sqrt_pd(overlap),
+                        _mm_sub_pd(ri, _mm_mul_pd(half, overlap)),
+                        _mm_sub_pd(rj, _mm_mul_pd(half, overlap)),
+                        touching};
             }
             for (std::size_t k = batch, m = 0; k < stop; k += 2, ++m) {
                 const bool pair = k + 1 < stop;
@@ -104,8 +109,8 @@ private:
                 const __m128d vj0 = _mm_loadu_pd(a.v + 2 * j0), vj1 = _mm_loadu_pd(a.v + 2 * j1);
                 const __m128d vrx = _mm_add_pd(_mm_sub_pd(_mm_unpacklo_pd(vi0, vi1), _mm_unpacklo_pd(vj0, vj1)),
                                                _mm_mul_pd(spin, _mm_sub_pd(zero, ny)));
-                const __m128d vry = _mm_add_pd(_mm_sub_pd(_mm_unpackhi_pd(vi0, vi1), _mm_unpackhi_pd(vj0, vj1)),
-                                               _mm_mul_pd(spin, nx));
+                const __m128d vry =
+                    _mm_add_pd(_mm_sub_pd(_mm_unpackhi_pd(vi0, vi1), _mm_unpackhi_pd(vj0, vj1)), _mm_mul_pd(spin, nx));
                 const __m128d vn = _mm_add_pd(_mm_mul_pd(vrx, nx), _mm_mul_pd(vry, ny));
                 // hertz_viscoelastic::force: max(k sqrt(d) (d + a d_dot), 0).
                 const __m128d stiffness = _mm_setr_pd(c0.cache.normal.stiffness, c1.cache.normal.stiffness);
@@ -219,15 +224,16 @@ private:
                 const Entry& c2 = entry(lanes_in > 2 ? k + 2 : k);
                 const Entry& c3 = entry(lanes_in > 3 ? k + 3 : k);
                 __m256d xi, yi, xj, yj;
-                transpose_pairs(_mm_loadu_pd(a.x + 2 * c0.i), _mm_loadu_pd(a.x + 2 * c1.i), _mm_loadu_pd(a.x + 2 * c2.i),
-                                _mm_loadu_pd(a.x + 2 * c3.i), xi, yi);
-                transpose_pairs(_mm_loadu_pd(a.x + 2 * c0.j), _mm_loadu_pd(a.x + 2 * c1.j), _mm_loadu_pd(a.x + 2 * c2.j),
-                                _mm_loadu_pd(a.x + 2 * c3.j), xj, yj);
+                transpose_pairs(_mm_loadu_pd(a.x + 2 * c0.i), _mm_loadu_pd(a.x + 2 * c1.i),
+                                _mm_loadu_pd(a.x + 2 * c2.i), _mm_loadu_pd(a.x + 2 * c3.i), xi, yi);
+                transpose_pairs(_mm_loadu_pd(a.x + 2 * c0.j), _mm_loadu_pd(a.x + 2 * c1.j),
+                                _mm_loadu_pd(a.x + 2 * c2.j), _mm_loadu_pd(a.x + 2 * c3.j), xj, yj);
                 __m256d dx = _mm256_sub_pd(xj, xi);
                 const __m256d dy = _mm256_sub_pd(yj, yi);
                 if constexpr (Periodic) {
                     const __m256d q = _mm256_div_pd(dx, period);
-                    dx = _mm256_sub_pd(dx, _mm256_mul_pd(period, _mm256_sub_pd(_mm256_add_pd(q, round_magic), round_magic)));
+                    dx = _mm256_sub_pd(
+                        dx, _mm256_mul_pd(period, _mm256_sub_pd(_mm256_add_pd(q, round_magic), round_magic)));
                 }
                 const __m256d ri = _mm256_setr_pd(a.rad[c0.i], a.rad[c1.i], a.rad[c2.i], a.rad[c3.i]);
                 const __m256d rj = _mm256_setr_pd(a.rad[c0.j], a.rad[c1.j], a.rad[c2.j], a.rad[c3.j]);
@@ -249,8 +255,8 @@ private:
             }
             for (std::size_t k = batch, m = 0; k < stop; k += 4, ++m) {
                 const std::size_t lanes_in = std::min<std::size_t>(4, stop - k);
-                const Entry* lane[4] = {&entry(k), &entry(lanes_in > 1 ? k + 1 : k),
-                                                &entry(lanes_in > 2 ? k + 2 : k), &entry(lanes_in > 3 ? k + 3 : k)};
+                const Entry* lane[4] = {&entry(k), &entry(lanes_in > 1 ? k + 1 : k), &entry(lanes_in > 2 ? k + 2 : k),
+                                        &entry(lanes_in > 3 ? k + 3 : k)};
                 const std::uint32_t i0 = lane[0]->i, i1 = lane[1]->i, i2 = lane[2]->i, i3 = lane[3]->i;
                 const std::uint32_t j0 = lane[0]->j, j1 = lane[1]->j, j2 = lane[2]->j, j3 = lane[3]->j;
                 const __m256d nx = g[m].nx, ny = g[m].ny, overlap = g[m].overlap, touching = g[m].touching;
@@ -264,14 +270,16 @@ private:
                                 _mm_loadu_pd(a.v + 2 * i3), vxi, vyi);
                 transpose_pairs(_mm_loadu_pd(a.v + 2 * j0), _mm_loadu_pd(a.v + 2 * j1), _mm_loadu_pd(a.v + 2 * j2),
                                 _mm_loadu_pd(a.v + 2 * j3), vxj, vyj);
-                const __m256d vrx = _mm256_add_pd(_mm256_sub_pd(vxi, vxj), _mm256_mul_pd(spin, _mm256_sub_pd(zero, ny)));
+                const __m256d vrx =
+                    _mm256_add_pd(_mm256_sub_pd(vxi, vxj), _mm256_mul_pd(spin, _mm256_sub_pd(zero, ny)));
                 const __m256d vry = _mm256_add_pd(_mm256_sub_pd(vyi, vyj), _mm256_mul_pd(spin, nx));
                 const __m256d vn = _mm256_add_pd(_mm256_mul_pd(vrx, nx), _mm256_mul_pd(vry, ny));
                 // The contact constants: (k, a) and (gamma, mu) are adjacent in each entry.
                 __m256d stiffness, damping_time, gamma, mu;
-                transpose_pairs(_mm_loadu_pd(&lane[0]->cache.normal.stiffness), _mm_loadu_pd(&lane[1]->cache.normal.stiffness),
-                                _mm_loadu_pd(&lane[2]->cache.normal.stiffness), _mm_loadu_pd(&lane[3]->cache.normal.stiffness),
-                                stiffness, damping_time);
+                transpose_pairs(_mm_loadu_pd(&lane[0]->cache.normal.stiffness),
+                                _mm_loadu_pd(&lane[1]->cache.normal.stiffness),
+                                _mm_loadu_pd(&lane[2]->cache.normal.stiffness),
+                                _mm_loadu_pd(&lane[3]->cache.normal.stiffness), stiffness, damping_time);
                 transpose_pairs(_mm_loadu_pd(&lane[0]->cache.tangential.damping),
                                 _mm_loadu_pd(&lane[1]->cache.tangential.damping),
                                 _mm_loadu_pd(&lane[2]->cache.tangential.damping),

@@ -75,10 +75,10 @@ struct entry_archetype {
 }  // namespace detail
 
 template <class K>
-concept packed_2d_kernel = requires(const detail::entry_archetype* c, const flat_2d& a, std::size_t k,
-                                    const std::uint32_t* index) {
-    { K::template contacts<false, packed_output::scatter>(c, a, k, k, index, k) } -> std::same_as<std::size_t>;
-};
+concept packed_2d_kernel =
+    requires(const detail::entry_archetype* c, const flat_2d& a, std::size_t k, const std::uint32_t* index) {
+        { K::template contacts<false, packed_output::scatter>(c, a, k, k, index, k) } -> std::same_as<std::size_t>;
+    };
 
 }  // namespace kernels
 
