@@ -8,7 +8,7 @@
 #include "settings.hpp"
 
 #include "../common/command_line.hpp"  // one-line refusals, --version, --integrator
-#include "robust_run.hpp"              // the robustness flags
+#include "robust_flags.hpp"            // the robustness flags
 
 #include <talus/io/number_format.hpp>
 

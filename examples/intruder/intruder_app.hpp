@@ -10,7 +10,9 @@
 //   bed_source.hpp    the bed: loaded, reused or prepared
 //   summary.hpp       summary.json
 //   figures.hpp       the figure step (rise.png, snapshots.png through the plotting script)
-//   robust_run.hpp    checkpoints, VTK/dump, time-step check, blow-up handling
+//   robust_flags.hpp  the checkpoint, resume, VTK and dump flags
+//   run_outputs.hpp   the time-step check, the fingerprint, the trajectory and snapshots
+//   robust_run.hpp    the run: checkpoints, VTK/dump, blow-up handling
 // Flags and outputs: docs/intruder.md.
 
 #include "app.hpp"

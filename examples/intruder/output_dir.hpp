@@ -7,7 +7,7 @@
 
 #include "../common/output_paths.hpp"  // output paths checked before any work
 #include "../common/run_lock.hpp"      // one run per --out
-#include "robust_run.hpp"              // validate_paths
+#include "robust_flags.hpp"            // validate_paths
 
 #include <talus/io/atomic_file.hpp>
 

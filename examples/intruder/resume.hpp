@@ -5,7 +5,7 @@
 #include "program.hpp"
 #include "settings.hpp"
 
-#include "robust_run.hpp"  // resume_refusal
+#include "robust_flags.hpp"  // resume_refusal
 
 #include <talus/io/checkpoint.hpp>
 

@@ -3,7 +3,7 @@
 
 #include "motion_flags.hpp"
 #include "program.hpp"
-#include "robust_run.hpp"  // intruder_robust::options
+#include "robust_flags.hpp"  // intruder_robust::options
 
 #include "../common/openmp_waits.hpp"
 #include "../common/run_lock.hpp"

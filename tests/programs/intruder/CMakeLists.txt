@@ -38,6 +38,11 @@ function(intruder_case name arguments expect_rc)
     list(APPEND defines -DONE_ERROR_LINE=ON)
   endif()
   add_test(NAME "${program} cli: ${name}" COMMAND ${CMAKE_COMMAND} ${defines} -P ${run_case})
+  # The refusals share one --out: a case that takes its lock must not meet another holding it.
+  string(FIND "${arguments}" "${work}/refused" shared_out)
+  if(NOT shared_out EQUAL -1)
+    set_tests_properties("${program} cli: ${name}" PROPERTIES RESOURCE_LOCK intruder_refused_out)
+  endif()
 endfunction()
 
 set(out --out|${work}/refused)
