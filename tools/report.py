@@ -381,6 +381,15 @@ def lammps_3000(v):
             "minus 2e-5 s: %s; LAMMPS minus it: %s)." % (
                 ensemble(small), len(small), difference(one(base + "/talus-lammps-granular", 1, 2.5), small),
                 difference(small, lammps_rates(base + "/lammps-dt2.5e-7"))))
+    finer = "lammps3000/A1_f2.5/lammps-dt1.25e-7"
+    if os.path.isdir(os.path.join(SCIENCE, finer)):
+        base = "lammps3000/A1_f2.5"
+        fine, coarse = lammps_rates(finer), lammps_rates(base + "/lammps-dt2.5e-7")
+        v["lammps3000_verdict"] += (
+            " LAMMPS's own step there: at 1.25e-7 s instead of 2.5e-7 s, %s d/s (%d seeds, the same kicks; minus "
+            "2.5e-7 s: %s; minus talus on the same law: %s)." % (
+                ensemble(fine), len(fine), difference(coarse, fine),
+                difference(one(base + "/talus-lammps-granular", 1, 2.5), fine)))
 
 
 def crossing_of(points):
