@@ -31,6 +31,7 @@
 #include <talus/io/archive.hpp>
 #include <talus/io/atomic_file.hpp>
 #include <talus/io/checkpoint.hpp>
+#include <talus/io/checkpoint_extra.hpp>
 #include <talus/io/csv.hpp>
 #include <talus/io/lammps_data.hpp>
 #include <talus/io/lammps_data_format.hpp>

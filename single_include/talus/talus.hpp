@@ -5520,10 +5520,11 @@ particle_set<Space> get_particles(const archive_reader& r, const std::string& pr
 // moments: contacts are kept sorted by (i, j), candidates that do not touch contribute nothing,
 // so every particle sums the same touching pairs in the same order whatever the list's build time.
 
-namespace talus::io {
+// ---- begin talus/io/checkpoint_extra.hpp ----
+// The caller's named records stored in a checkpoint beside the simulation (random-number state,
+// output offsets, run parameters), typed as io::archive records.
 
-inline constexpr std::string_view checkpoint_kind = "talus simulation checkpoint";
-inline constexpr std::uint32_t checkpoint_version = 1;
+namespace talus::io {
 
 /// Named records the caller stores beside the simulation (exact bytes, typed like archive records:
 /// double, int32/64, uint8/16/32/64, strings).
@@ -5650,6 +5651,14 @@ private:
     }
     std::map<std::string, entry> entries_;
 };
+
+}  // namespace talus::io
+// ---- end talus/io/checkpoint_extra.hpp ----
+
+namespace talus::io {
+
+inline constexpr std::string_view checkpoint_kind = "talus simulation checkpoint";
+inline constexpr std::uint32_t checkpoint_version = 1;
 
 namespace detail {
 
