@@ -74,6 +74,11 @@ def one(directory, amplitude, frequency):
     return r
 
 
+def has_lammps(directory):
+    """Whether `directory` (under docs/figures/science) holds LAMMPS trajectories."""
+    return bool(glob.glob(os.path.join(SCIENCE, directory, "seed_*.txt.gz")))
+
+
 def lammps_rates(directory, duration=0.5):
     """The rates of LAMMPS's seed_<k>.txt.gz trajectories of `duration` seconds, in seed order."""
     out = []
@@ -349,7 +354,7 @@ def lammps_section(v):
 
 def lammps_3000(v):
     """Item 5 on a bed of a few thousand discs: 3,000 discs, LAMMPS at its converged 2.5e-7 s."""
-    lines = ["| point (A, f) | talus, paper's law | talus, LAMMPS's law | LAMMPS 2.5e-7 s | LAMMPS - talus, same law | "
+    lines = ["| point (A, f) | talus, paper's law | talus, LAMMPS's law | LAMMPS 2.5e-7 s | LAMMPS 2.5e-7 s - talus, same law | "
              "law's effect in talus |", "|---|---|---|---|---|---|"]
     zs = []
     for A, f in ((1, 2.5), (2, 10), (4, 20)):
@@ -358,7 +363,8 @@ def lammps_3000(v):
             continue
         tp, tl = one(base + "/talus", A, f), one(base + "/talus-lammps-granular", A, f)
         lm = lammps_rates(base + "/lammps-dt2.5e-7")
-        zs.append((point(A, f), shift_z(tl, lm)))
+        finest = lammps_rates(base + "/lammps-dt1.25e-7") if has_lammps(base + "/lammps-dt1.25e-7") else lm
+        zs.append((point(A, f), shift_z(tl, finest)))  # LAMMPS at the finest step it ran there
         lines.append("| %s | %s (%d) | %s (%d) | %s (%d) | %s | %s |" % (
             point(A, f), ensemble(tp), len(tp), ensemble(tl), len(tl), ensemble(lm), len(lm), difference(tl, lm),
             difference(tp, tl)))
@@ -369,9 +375,12 @@ def lammps_3000(v):
         return
     v["lammps3000_table"] = "\n".join(lines)
     agree = sum(1 for _, z in zs if abs(z) < 2.0)
+    finer = [pt for (pt, _), (A, f) in zip(zs, ((1, 2.5), (2, 10), (4, 20)))
+             if has_lammps("lammps3000/A%g_f%g/lammps-dt1.25e-7" % (A, f))]
+    step = (" (LAMMPS at its finest step: 1.25e-7 s at %s, 2.5e-7 s elsewhere)" % ", ".join(finer)) if finer else ""
     v["lammps3000_verdict"] = (
-        "On the same law the codes agree within two combined errors at %d of %d points (z = %s)." % (
-            agree, len(zs), ", ".join("%+.1f at %s" % (z, pt) for pt, z in zs)))
+        "On the same law%s the codes agree within two combined errors at %d of %d points (z = %s)." % (
+            step, agree, len(zs), ", ".join("%+.1f at %s" % (z, pt) for pt, z in zs)))
     control = "lammps3000/A1_f2.5/talus-lammps-granular-dt5e-6"
     if has_runs(control):
         small = one(control, 1, 2.5)
@@ -382,7 +391,7 @@ def lammps_3000(v):
                 ensemble(small), len(small), difference(one(base + "/talus-lammps-granular", 1, 2.5), small),
                 difference(small, lammps_rates(base + "/lammps-dt2.5e-7"))))
     finer = "lammps3000/A1_f2.5/lammps-dt1.25e-7"
-    if os.path.isdir(os.path.join(SCIENCE, finer)):
+    if has_lammps(finer):
         base = "lammps3000/A1_f2.5"
         fine, coarse = lammps_rates(finer), lammps_rates(base + "/lammps-dt2.5e-7")
         v["lammps3000_verdict"] += (
