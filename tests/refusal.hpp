@@ -1,7 +1,7 @@
 #pragma once
 // What a refusal says: the parameter a talus::invalid_parameter names and its message, for the
 // validation tests; and the non-finite values they feed in.
-#include <talus/core/error.hpp>
+#include "talus_include.hpp"  // talus::invalid_parameter, from the tree or the amalgamation
 
 #include <limits>
 #include <string>

@@ -229,7 +229,7 @@ TEST_CASE("the program's own resume: load_observers, then run_to with resumed se
     CHECK(resumed.steps == whole_record.steps);  // step 1000 once
 }
 
-TEST_CASE("a checkpoint the simulation cannot write is refused in one line; a blow-up keeps the last good state") {
+TEST_CASE("a checkpoint the simulation cannot write is refused in one line, and a blow-up keeps the last good state") {
     const scratch_dir dir("refusal");
     using verlet_box = shaken_box<integrate::odeint_velocity_verlet>;
     static_assert(!io::checkpointable_simulation<verlet_box>);
