@@ -58,8 +58,6 @@ inline const CLI::Validator positive_number(
     },
     "POSITIVE");
 
-/// app.parse(argc, argv). Returns the exit code when the program should stop: 0 after --help
-/// (printed), 2 after a parse error (printed as "<program>: <message>"); std::nullopt to go on.
 /// The integrators a program offers with --integrator (it instantiates one simulation type per
 /// name), and the step each runs at without --dt.
 inline constexpr const char* integrator_help =
@@ -76,18 +74,27 @@ inline double implicit_friction_dt(double fastest_drive_speed) {
     return v <= 1.0 ? 2e-5 : v <= 2.0 ? 1.75e-5 : 1e-5;
 }
 
-/// The value of --integrator on the command line before the full parse (which also checks it):
-/// the program picks the simulation type with it. "gear" when absent or misspelt.
-inline std::string integrator_flag(int argc, char** argv) {
-    std::string name = "gear";
+/// The value of `flag` on the command line before the full parse (which checks it), from its last
+/// "--flag value" or "--flag=value"; none when absent.
+inline std::optional<std::string> flag_value(int argc, char** argv, const std::string& flag) {
+    std::optional<std::string> value;
     for (int k = 1; k < argc; ++k) {
         const std::string arg = argv[k];
-        if (arg == "--integrator" && k + 1 < argc) name = argv[k + 1];
-        else if (arg.rfind("--integrator=", 0) == 0) name = arg.substr(13);
+        if (arg == flag && k + 1 < argc) value = argv[k + 1];
+        else if (arg.rfind(flag + "=", 0) == 0) value = arg.substr(flag.size() + 1);
     }
+    return value;
+}
+
+/// The value of --integrator before the full parse: the program picks the simulation type with
+/// it. "gear" when absent or misspelt.
+inline std::string integrator_flag(int argc, char** argv) {
+    const std::string name = flag_value(argc, argv, "--integrator").value_or("gear");
     return name == "verlet-implicit" ? name : "gear";
 }
 
+/// app.parse(argc, argv). Returns the exit code when the program should stop: 0 after --help
+/// (printed), 2 after a parse error (printed as "<program>: <message>"); std::nullopt to go on.
 inline std::optional<int> parse_or_exit_code(CLI::App& app, int argc, char** argv, const std::string& program) {
     try {
         app.parse(argc, argv);
