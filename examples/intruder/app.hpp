@@ -103,6 +103,7 @@ template <intruder::intruder_system Simulation>
 void run_intruder(const settings& s, intruder::bed& b, std::vector<std::string> time_step_notes,
                   talus_programs::progress_line& progress, nlohmann::json& summary) {
     intruder::check_stroke<intruder::motion_profile_t<Simulation>>(b, s.physics, s.drive);
+    intruder::kick_bed_discs(b, static_cast<std::uint64_t>(s.kick_seed), s.kick);  // the ensemble member
     if (s.bed_file)
         time_step_notes = intruder_robust::check_time_step<Simulation>(s.physics, b, s.drive, s.robust.force);
     for (const auto& line : time_step_notes) {
@@ -146,6 +147,8 @@ int run(int argc, char** argv, const std::string& model_name, const std::string&
         auto [b, origin] = obtain_bed<Simulation>(s, progress, bed_copy);
         const auto metrics = intruder::measure(b, s.bed.surface_column * s.physics.mean_diameter);
         nlohmann::json summary = summary_json<profile>(s, model_name, metrics, origin);
+        // The bed's own (a --bed's intruder may be heavier than --intruder-mass's default).
+        if (b.has_intruder()) summary["parameters"]["physics"]["intruder_mass"] = b.particles.mass[b.intruder];
         if (s.drive.duration > 0.0) run_intruder<Simulation>(s, b, std::move(time_step_notes), progress, summary);
         else summary["status"] = "bed_only";
         write_summary(s.out, summary, wall());

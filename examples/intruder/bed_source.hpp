@@ -34,6 +34,7 @@ inline std::string bed_key(const intruder::constants& ph, const intruder::bed_sp
                      ph.young_modulus, ph.poisson_ratio, ph.damping_time, ph.tangential_damping, ph.friction_bed,
                      ph.friction_intruder, ph.friction_wall, ph.tangential_stiffness, ph.gravity})
         put(v);
+    if (ph.intruder_young_modulus) put(*ph.intruder_young_modulus);  // absent from the earlier beds' keys
     return talus::hex16(talus::fnv1a64(o.str()));
 }
 

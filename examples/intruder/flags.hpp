@@ -29,13 +29,15 @@ struct command_line {
     std::string preset_name = "demo";
     long long particles = 0;
     double width = 0, depth = 0, duration = 0, dt = 0, sample_every = 0, intruder_x = 0;
+    double young_modulus = 0, intruder_young_modulus = 0, intruder_mass = 0;
     std::string seed = "1";
     int threads = 1, snapshots = 0;
     std::string bed_file, save_bed, out = program_name() + "-out";
     bool no_plots = false, show_config = false;
     typename motion_flags<Profile>::values motion;
     CLI::Option *duration_option, *dt_option, *particles_option, *width_option, *depth_option, *seed_option,
-        *intruder_x_option, *bed_option, *save_bed_option, *sample_option, *snapshots_option;
+        *intruder_x_option, *bed_option, *save_bed_option, *sample_option, *snapshots_option, *young_modulus_option,
+        *intruder_young_modulus_option, *intruder_mass_option;
 };
 
 /// Every flag, in --help's order; the motion's own after --preset.
@@ -58,6 +60,19 @@ void add_flags(CLI::App& app, command_line<Profile>& c, settings& s) {
     c.seed_option =
         app.add_option("--bed-seed", c.seed, "random seed of the bed preparation (unsigned integer, default 1)");
     c.intruder_x_option = app.add_option("--intruder-x", c.intruder_x, motion::intruder_x_help);
+    c.intruder_mass_option = app.add_option(
+        "--intruder-mass", c.intruder_mass,
+        "the intruder's mass [kg], its diameter kept (default 0.1131, the paper's hollow glass); the bed is prepared with it");
+    c.young_modulus_option = app.add_option(
+        "--young-modulus", c.young_modulus,
+        "E of the bed discs and the walls (and of the intruder unless --intruder-young-modulus) [Pa] (default 5e6, the paper's); a --bed must have been settled at it");
+    c.intruder_young_modulus_option = app.add_option(
+        "--intruder-young-modulus", c.intruder_young_modulus,
+        "E of the intruder alone [Pa] (default: --young-modulus); its contacts take Hertz's E* of the two; a --bed must have been settled at it");
+    app.add_option(
+        "--kick-seed", s.kick_seed,
+        "ensemble member k: k >= 1 adds to every bed disc a velocity uniform in a disc of radius --kick, drawn from seed k (default 0: the bed as settled)");
+    app.add_option("--kick", s.kick, "velocity kick of --kick-seed [m/s] (default 0.01)");
     c.bed_option = app.add_option(
         "--bed", c.bed_file,
         "start from a saved bed (LAMMPS data file; default: prepare one, or reuse OUT/bed.data when its parameters match)");
@@ -118,6 +133,28 @@ void resolve_bed(const command_line<Profile>& c, const preset& p, settings& s) {
     if (given(c.intruder_x_option)) talus::require_non_negative("--intruder-x", c.intruder_x);
 }
 
+/// The bodies' flags: the elastic moduli, the intruder's mass (a bed file fixes it), the ensemble kick.
+template <class Profile>
+void resolve_bodies(const command_line<Profile>& c, settings& s) {
+    if (given(c.young_modulus_option)) {
+        talus::require_positive("--young-modulus", c.young_modulus);
+        s.physics.young_modulus = c.young_modulus;
+    }
+    if (given(c.intruder_young_modulus_option)) {
+        talus::require_positive("--intruder-young-modulus", c.intruder_young_modulus);
+        s.physics.intruder_young_modulus = c.intruder_young_modulus;
+    }
+    if (given(c.intruder_mass_option)) {
+        if (given(c.bed_option))
+            throw usage_error("--intruder-mass",
+                              "the bed file fixes the intruder's mass; drop --intruder-mass or --bed");
+        talus::require_positive("--intruder-mass", c.intruder_mass);
+        s.physics.intruder_density = c.intruder_mass / s.physics.body.mass(s.physics.intruder_radius(), 1.0);
+    }
+    talus::require_integer_in_range("--kick-seed", s.kick_seed, 0, 1'000'000'000);
+    talus::require_non_negative("--kick", s.kick);
+}
+
 /// The drive's flags: the preset's motion, the given flags over it, the step, the sampling.
 template <class Profile>
 void resolve_drive(const command_line<Profile>& c, const preset& p, settings& s) {
@@ -149,7 +186,8 @@ template <class Profile>
 void resolve_run(const command_line<Profile>& c, const preset& p, settings& s) {
     talus::require_integer_in_range("--threads", c.threads, 1, 1024);
     s.drive.threads = s.bed.threads = c.threads;
-    s.bed.scale_to_young_modulus(s.physics.young_modulus);  // a stiffer bed needs shorter steps and damping to settle
+    s.bed.scale_to_young_modulus(
+        s.physics.stiffest_pair_modulus());  // stiffer contacts: shorter steps and damping to settle
     // The bed's rest check runs at the smaller of its own step and the run's.
     s.bed.check_dt = std::min(s.bed.check_dt, s.drive.dt);
     s.snapshots = given(c.snapshots_option) ? c.snapshots : p.snapshots;
@@ -197,6 +235,7 @@ std::optional<settings> parse_arguments(const std::vector<std::string>& args) {
     if (it == presets.end()) throw usage_error("--preset", "unknown preset '" + c.preset_name + "' (demo or paper)");
     s.preset = c.preset_name;
     resolve_bed(c, it->second, s);
+    resolve_bodies(c, s);
     resolve_drive(c, it->second, s);
     resolve_run(c, it->second, s);
     return s;

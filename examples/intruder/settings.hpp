@@ -29,6 +29,8 @@ struct settings {
     std::optional<fs::path> bed_file, save_bed;
     fs::path out = "intruder-out";
     int snapshots = 6;
+    long long kick_seed = 0;  ///< --kick-seed: the ensemble member (0: the bed as settled)
+    double kick = 0.01;       ///< --kick [m/s]
     bool quiet = false;
     bool plots = true;
     bool show_config = false;  ///< --print-config
@@ -48,6 +50,8 @@ void print_config(std::ostream& o, const settings& s) {
       << "depth_d=" << n(s.bed.depth) << "\n"
       << "intruder_x_d=" << (s.bed.intruder_x < 0.0 ? n(0.5 * s.bed.width) : n(s.bed.intruder_x)) << "\n"
       << "seed=" << s.bed.seed << "\n"
+      << "kick_seed=" << s.kick_seed << "\n"
+      << "kick=" << n(s.kick) << "\n"
       << "bed=" << (s.bed_file ? s.bed_file->string() : std::string()) << "\n"
       << "motion=" << intruder::intruder_motion<Profile>::name << "\n";
     motion_flags<Profile>::print(o, s.drive);
@@ -75,6 +79,7 @@ void print_config(std::ostream& o, const settings& s) {
       << "friction_intruder=" << n(s.physics.friction_intruder) << "\n"
       << "friction_wall=" << n(s.physics.friction_wall) << "\n"
       << "gravity=" << n(s.physics.gravity) << "\n"
+      << "intruder_young_modulus=" << n(s.physics.intruder_modulus()) << "\n"
       << "rest_energy=" << n(s.bed.rest_energy) << "\n"
       << "integrator=" << s.integrator << "\n"
       << "checkpoint=" << (s.robust.checkpoint ? s.robust.checkpoint->string() : (s.out / "run.checkpoint").string())

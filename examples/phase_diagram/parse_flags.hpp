@@ -125,7 +125,8 @@ inline void set_prepared_bed(settings& s, const flag_inputs& in) {
     }
     if (!talus::io::parse_integer(in.bed_seed, s.bed.seed))
         throw usage_error("--bed-seed: must be an unsigned integer, got '" + in.bed_seed + "'");
-    s.bed.scale_to_young_modulus(s.physics.young_modulus);  // a stiffer bed needs shorter steps and damping to settle
+    s.bed.scale_to_young_modulus(
+        s.physics.stiffest_pair_modulus());  // stiffer contacts: shorter steps and damping to settle
     s.bed.check_dt = std::min(s.bed.check_dt, s.drive.dt);
     s.bed.validate();
 }

@@ -23,18 +23,6 @@
 
 namespace phase_diagram {
 
-/// The ensemble's perturbation of seed k >= 1: every bed disc gets a velocity uniform in a disc of
-/// radius `kick`, drawn in particle order from random_source(k) (portable, docs/phase_diagram.md).
-inline void perturb(intruder::bed& b, int seed, double kick) {
-    if (seed == 0 || kick == 0.0) return;
-    intruder::random_source random(static_cast<std::uint64_t>(seed));
-    auto& p = b.particles;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        const Eigen::Vector2d dv = random.in_disc<Eigen::Vector2d>(kick);
-        if (i != b.intruder) p.velocity[i] += dv;
-    }
-}
-
 /// Progress of a run in flight: a line every --progress-every wall seconds with the simulated
 /// time, the rate and an ETA (long full-scale runs take hours).
 struct run_progress {
@@ -140,7 +128,7 @@ inline nlohmann::json do_run(const settings& s, const run_point& pt, const intru
         talus::io::write_file_atomically(dir / "summary.json", j.dump(1) + "\n");
         return j;
     }
-    perturb(b, pt.seed, s.kick);
+    intruder::kick_bed_discs(b, static_cast<std::uint64_t>(pt.seed), s.kick);  // the ensemble member
     bodies_of_run(b, s);
     if (s.resettle || s.lock_rotation)
         j["bodies"] = {{"resettled", s.resettle},

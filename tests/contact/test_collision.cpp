@@ -23,6 +23,7 @@ constexpr double paper_damping = 1.5e-6;           // a [s]
 struct ball {
     double radius;
     double density;
+    double young_modulus = glass.young_modulus;
 };
 
 double sphere_mass(const ball& b) {
@@ -30,9 +31,11 @@ double sphere_mass(const ball& b) {
 }
 
 theory::head_on_contact pair_of(const ball& a, const ball& b) {
-    material second = glass;
+    material first = glass, second = glass;
+    first.young_modulus = a.young_modulus;
     second.density = b.density;
-    return theory::pair_contact(glass, a.radius, sphere_mass(a), second, b.radius, sphere_mass(b));
+    second.young_modulus = b.young_modulus;
+    return theory::pair_contact(first, a.radius, sphere_mass(a), second, b.radius, sphere_mass(b));
 }
 theory::head_on_contact wall_of(const ball& a) {
     return theory::wall_contact(glass, a.radius, sphere_mass(a), glass);
@@ -53,8 +56,9 @@ theory::collision_outcome collide(const typename Normal::parameters& law, const 
     using model = contact::model<Normal, contact::viscous_coulomb>;
     typename model::pair_parameters params;
     params.normal = law;
-    material second_material = glass;
-    if (second) second_material.density = second->density;
+    material first_material = glass, second_material = glass;
+    first_material.young_modulus = first.young_modulus;
+    if (second) second_material.density = second->density, second_material.young_modulus = second->young_modulus;
     const pair_table<typename model::pair_parameters> table(2, params);
     const body_model sphere;
     const auto run = [&](auto sim) {
@@ -104,10 +108,10 @@ theory::collision_outcome collide(const typename Normal::parameters& law, const 
         return run(simulation<space2, model, integrate::gear<>, boundary::periodic_x, drive::none>(
             {glass, second_material}, table, boundary::periodic_x(0.0, seam_period, -1.0, 0)));
     if (second)
-        return run(
-            simulation<space2, model, integrate::gear<>, boundary::open, drive::none>({glass, second_material}, table));
+        return run(simulation<space2, model, integrate::gear<>, boundary::open, drive::none>(
+            {first_material, second_material}, table));
     return run(simulation<space2, model, integrate::gear<>, boundary::box_walls, drive::none>(
-        {glass, second_material}, table, boundary::box_walls(-1.0, 1.0, 0.0, 0)));
+        {first_material, second_material}, table, boundary::box_walls(-1.0, 1.0, 0.0, 0)));
 }
 
 theory::collision_outcome hertz_collision(double damping, const ball& first, const ball* second, double speed,
@@ -124,6 +128,8 @@ doctest::Approx approx(double value, double relative) {
 
 const ball bed{0.005, 2500.0};          // the paper's mean disc
 const ball light_large{0.006, 1000.0};  // for unequal pairs
+// The paper's E test's intruder: 0.3 kg, D = 6 d, E = 70 GPa, on a 5 MPa disc.
+const ball rigid_intruder{0.03, 2652.58, 7e10};
 
 }  // namespace
 
@@ -174,7 +180,10 @@ TEST_CASE("elastic Hertz collision: contact time and maximum overlap match the a
         ball first;
         const ball* second;
     };
-    const case_t cases[] = {{"equal discs", bed, &bed}, {"unequal discs", bed, &light_large}, {"wall", bed, nullptr}};
+    const case_t cases[] = {{"equal discs", bed, &bed},
+                            {"unequal discs", bed, &light_large},
+                            {"two materials: 5 MPa disc, 70 GPa intruder", bed, &rigid_intruder},
+                            {"wall", bed, nullptr}};
     for (const auto& c : cases) {
         for (double v : {0.1, 1.0, 4.0}) {
             CAPTURE(c.name);
@@ -192,6 +201,27 @@ TEST_CASE("elastic Hertz collision: contact time and maximum overlap match the a
     const double coarse = hertz_collision(0.0, bed, &bed, 1.0, tc / 100.0).restitution - 1.0;
     const double fine = hertz_collision(0.0, bed, &bed, 1.0, tc / 200.0).restitution - 1.0;
     CHECK(std::abs(fine) * 4.0 < std::abs(coarse));
+}
+
+TEST_CASE("two materials: Hertz's E* of the pair, so a rigid body on a 5 MPa disc is at most twice as stiff") {
+    // 1/E* = (1 - nu1^2)/E1 + (1 - nu2^2)/E2, written out; E2 -> inf leaves E1 / (1 - nu1^2).
+    const double nu2 = 1.0 - glass.poisson_ratio * glass.poisson_ratio;
+    const double mixed = 1.0 / (nu2 / 5e6 + nu2 / 7e10);
+    const auto contact = pair_of(bed, rigid_intruder);
+    CHECK(contact.effective_modulus == approx(mixed, 1e-14));
+    const ball like_intruder{rigid_intruder.radius, rigid_intruder.density};  // the intruder at 5 MPa
+    const double same = pair_of(bed, like_intruder).effective_modulus;
+    CHECK(contact.effective_modulus / same == approx(2.0 / (1.0 + 5e6 / 7e10), 1e-14));
+    // The collision in simulation<>: its time is the mixed pair's, (E*/E*_same)^(-2/5) of the
+    // like pair's (1.32 times shorter).
+    const double tc = theory::elastic_contact_time(contact, 1.0);
+    const double tc_same = theory::elastic_contact_time(pair_of(bed, like_intruder), 1.0);
+    CHECK(tc / tc_same == approx(std::pow(contact.effective_modulus / same, -0.4), 1e-12));
+    const auto r = hertz_collision(0.0, bed, &rigid_intruder, 1.0, tc / 1000.0);
+    CHECK(r.contact_time == approx(tc, 1e-8));
+    const auto r_same = hertz_collision(0.0, bed, &like_intruder, 1.0, tc_same / 1000.0);
+    CHECK(r_same.contact_time == approx(tc_same, 1e-8));
+    CHECK(r.contact_time < 0.77 * r_same.contact_time);
 }
 
 TEST_CASE("viscoelastic collision: e(v) follows the Schwager-Poeschel / Ramirez et al. series, 0.1-4 m/s") {

@@ -280,6 +280,20 @@ preparation_report resettle(const constants& ph, bed& b, const bed_spec& spec, c
     return report;
 }
 
+/// An ensemble member of a settled bed: for `seed` k >= 1 every bed disc (not the intruder) gets a
+/// velocity uniform in a disc of radius `kick` [m/s], drawn in particle order from random_source(k)
+/// (portable: the same bits on every platform); seed 0 or kick 0 leaves the bed as settled.
+inline void kick_bed_discs(bed& b, std::uint64_t seed, double kick) {
+    require_non_negative("kick", kick);
+    if (seed == 0 || kick == 0.0) return;
+    random_source random(seed);
+    auto& p = b.particles;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const auto dv = random.in_disc<space2::vector>(kick);
+        if (i != b.intruder) p.velocity[i] += dv;
+    }
+}
+
 /// Every body of `b` becomes a disc of thickness `thickness` of its own density: m = rho pi r^2 t,
 /// I = m r^2 / 2, where rho = m / (4/3 pi r^3) is read from the sphere bodies `b` must have (a bed
 /// file's convention). With t = 4 r0 / 3 a body of radius r0 keeps its mass. The bed is then no

@@ -18,8 +18,10 @@
 #include <talus/integrate/verlet_implicit_friction.hpp>
 #include <talus/neighbor/verlet_list.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -63,12 +65,15 @@ enum material_slot : std::uint16_t { bed_material = 0, intruder_material = 1, wa
 /// The physical constants of the experiment (SI). Defaults are the paper's values; where the
 /// paper is silent the choice is marked and explained in docs/intruder.md.
 struct constants {
-    double mean_diameter = 0.01;        ///< d [m]
-    double diameter_spread = 0.2;       ///< bed diameters uniform in [(1 - s) d, (1 + s) d]
-    double bed_density = 2500.0;        ///< glass [kg/m^3]
-    double intruder_diameter = 0.06;    ///< D = 6 d [m]
-    double intruder_density = 1000.0;   ///< hollow glass [kg/m^3]
-    double young_modulus = 5e6;         ///< E [Pa], every body and the walls
+    double mean_diameter = 0.01;       ///< d [m]
+    double diameter_spread = 0.2;      ///< bed diameters uniform in [(1 - s) d, (1 + s) d]
+    double bed_density = 2500.0;       ///< glass [kg/m^3]
+    double intruder_diameter = 0.06;   ///< D = 6 d [m]
+    double intruder_density = 1000.0;  ///< hollow glass [kg/m^3]
+    double young_modulus = 5e6;        ///< E [Pa] of the bed discs and the walls (and the intruder, unless set below)
+    /// E [Pa] of the intruder alone (the paper's E test); unset: young_modulus. Its contacts with the
+    /// bed take Hertz's E* of the two materials, so a rigid intruder doubles E* at most.
+    std::optional<double> intruder_young_modulus;
     double poisson_ratio = 0.45;        ///< nu
     double damping_time = 1.5e-6;       ///< a [s] of the viscoelastic normal force
     double tangential_damping = 10.0;   ///< gamma_t [N s/m]
@@ -85,6 +90,17 @@ struct constants {
 
     double intruder_radius() const { return 0.5 * intruder_diameter; }
     double intruder_mass() const { return body.mass(intruder_radius(), intruder_density); }
+    double intruder_modulus() const { return intruder_young_modulus.value_or(young_modulus); }
+
+    /// The E of a like-material pair as stiff as the stiffest pair of the bed: the bed's E, or with
+    /// a stiffer intruder the E giving its contacts' E* (E* = E / (2 (1 - nu^2)) for like materials).
+    /// What sets the shortest contact time, hence the bed preparation's steps (bed_spec).
+    double stiffest_pair_modulus() const {
+        if (intruder_modulus() <= young_modulus) return young_modulus;  // exactly, not E(1 + ulp)
+        const auto m = materials();
+        const double intruder_bed = 2.0 * (1.0 - poisson_ratio * poisson_ratio) * effective_modulus(m[0], m[1]);
+        return std::max(young_modulus, intruder_bed);
+    }
 
     void validate() const {
         require_positive("mean diameter", mean_diameter);
@@ -93,6 +109,7 @@ struct constants {
         require_positive("intruder diameter", intruder_diameter);
         require_positive("intruder density", intruder_density);
         require_positive("young modulus", young_modulus);
+        if (intruder_young_modulus) require_positive("intruder young modulus", *intruder_young_modulus);
         require_poisson_ratio("poisson ratio", poisson_ratio);
         require_positive("damping time", damping_time);
         require_positive("tangential damping", tangential_damping);
@@ -107,7 +124,7 @@ struct constants {
     /// Bed glass, the intruder's hollow glass, the walls (same elastic constants as the glass).
     std::vector<material> materials() const {
         return {material{"glass", young_modulus, poisson_ratio, bed_density},
-                material{"hollow glass", young_modulus, poisson_ratio, intruder_density},
+                material{"hollow glass", intruder_modulus(), poisson_ratio, intruder_density},
                 material{"wall", young_modulus, poisson_ratio, bed_density}};
     }
 };

@@ -213,6 +213,29 @@ add_test(NAME "drag cli: the drag's outputs"
 set_tests_properties("drag cli: a tiny drag from the saved bed" PROPERTIES FIXTURES_REQUIRED intruder_tiny_bed
   FIXTURES_SETUP drag_tiny_run)
 set_tests_properties("drag cli: the drag's outputs" PROPERTIES FIXTURES_REQUIRED drag_tiny_run)
+# The bodies' flags: the intruder's mass belongs to the bed (a bed file fixes it); its own E; a kick.
+intruder_case("--intruder-mass with --bed" "--bed|${work}/tiny.data|--intruder-mass|0.3|${out}" 2
+  STDERR "^drag: --intruder-mass: the bed file fixes the intruder's mass; drop --intruder-mass or --bed" ONE_ERROR_LINE TOOL drag)
+set_tests_properties("drag cli: --intruder-mass with --bed" PROPERTIES FIXTURES_REQUIRED intruder_tiny_bed)
+intruder_case("zero --intruder-young-modulus" "--intruder-young-modulus|0|${out}" 2
+  STDERR "^drag: --intruder-young-modulus: must be positive and finite, got 0" ONE_ERROR_LINE TOOL drag)
+intruder_case("negative --kick-seed" "--kick-seed|-1|${out}" 2
+  STDERR "^drag: --kick-seed: must lie in 0..1000000000, got -1" ONE_ERROR_LINE TOOL drag)
+intruder_case("--print-config: the E test's intruder"
+  "--preset|paper|--intruder-mass|0.3|--intruder-young-modulus|7e10|--kick-seed|2|--print-config|--out|${work}/print-config" 0
+  STDOUT "seed=1\nkick_seed=2\nkick=0[.]01\n.*intruder_density=2652[.]58[0-9]*\nintruder_mass=0[.]3\n.*young_modulus=5e[+]06\n.*intruder_young_modulus=7e[+]10\n"
+  ABSENT_PATH ${work}/print-config TOOL drag)
+# The same tiny drag, kicked (seed 1) and with a 70 GPa intruder: it leaves the plain drag's path.
+add_test(NAME "drag cli: a kicked drag with a rigid intruder"
+  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:drag>
+          "-DARGS=--bed|${work}/tiny.data|--speed|-0.2|--ramp-time|0.005|--duration|0.02|--snapshots|0|--no-plots|--kick-seed|1|--intruder-young-modulus|7e10|--quiet|--out|${work}/drag-kick"
+          -DEXPECT_RC=0 -P ${run_case})
+add_test(NAME "drag cli: the kicked drag left the plain drag's path"
+  COMMAND ${INTRUDER_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_kick.py ${work}/drag ${work}/drag-kick 1)
+set_tests_properties("drag cli: a kicked drag with a rigid intruder" PROPERTIES FIXTURES_REQUIRED intruder_tiny_bed
+  FIXTURES_SETUP drag_kicked_run)
+set_tests_properties("drag cli: the kicked drag left the plain drag's path" PROPERTIES
+  FIXTURES_REQUIRED "drag_kicked_run;drag_tiny_run")
 # tools/plot_drag_lift.py: known lifts from hand-made drags, bad input refused, and the tiny drag
 # plots; with Debian's Python (python3-matplotlib, which tools/install-deps installs), left out
 # with a note where matplotlib is not importable.
