@@ -624,12 +624,84 @@ def size_and_stiffness(v):
     values = [r for _, r in rises]
     m = sum(values) / len(values)
     sd = math.sqrt(sum((x - m) ** 2 for x in values) / (len(values) - 1))
-    v["claim_E"] = ("600 discs, M = 0.3 kg, (1, 2.5), 0.5 s, one seed: rise %s cm (mean %+.1f, sd %.1f)" %
-                    (", ".join("%+.2f (E = %g Pa)" % (r, E) for E, r in rises), m, sd))
+    v["claim_E_reduced"] = ("600 discs, every body's E, M = 0.3 kg, (1, 2.5), 0.5 s, one seed: rise %s cm (mean %+.1f, sd %.1f)" %
+                            (", ".join("%+.2f (E = %g Pa)" % (r, E) for E, r in rises), m, sd))
     order = [r for _, r in rises]
     monotonic = all(a < b for a, b in zip(order, order[1:])) or all(a > b for a, b in zip(order, order[1:]))
-    v["claim_E_verdict"] = ("**agrees**: no order in E over four decades; but it sinks where the paper's rose"
-                            if not monotonic and m < 0 else "see the data")
+    v["claim_E_reduced_verdict"] = ("no order in E over four decades, but it sinks where the paper's rose"
+                                    if not monotonic and m < 0 else "see the data")
+
+
+E_TEST = "young_modulus/full20k"  # the E test at full scale: EI<E>/k<seed>/{summary.json,trajectory.csv}
+E_TEST_MODULI = (("5e6", "5 MPa"), ("1e8", "100 MPa"), ("7e10", "70 GPa"))
+
+
+def drag_run(path):
+    """(summary, [(t, x, rise)]) of a drag program output directory."""
+    with open(os.path.join(path, "summary.json")) as f:
+        j = json.load(f)
+    rows = []
+    with open(os.path.join(path, "trajectory.csv")) as f:
+        header = f.readline().strip().split(",")
+        it, ix, ir = header.index("t"), header.index("x"), header.index("rise")
+        for line in f:
+            cells = line.split(",")
+            rows.append((float(cells[it]), float(cells[ix]), float(cells[ir])))
+    return j, rows
+
+
+def drag_measures(j, rows, ramp_time):
+    """A drag's rise at its end [cm], its lift per 10 d of path after the ramp (least squares of
+    rise against x), and its largest departure from that line [cm] (the paper's fluctuation)."""
+    x0 = rows[0][1]
+    late = [(x, r) for t, x, r in rows if t >= ramp_time]
+    n = len(late)
+    mx, mr = sum(x for x, _ in late) / n, sum(r for _, r in late) / n
+    slope = sum((x - mx) * (r - mr) for x, r in late) / sum((x - mx) ** 2 for x, _ in late)
+    swing = max(abs(r - (mr + slope * (x - mx))) for x, r in late)
+    return {"rise": 100.0 * rows[-1][2], "lift": 10.0 * slope, "swing": 100.0 * swing,
+            "path": (rows[-1][1] - x0) / D, "t": rows[-1][0]}
+
+
+def e_test_section(v):
+    """The paper's E test at full scale: M = 0.3 kg dragged at 1 m/s, the intruder's E, 4 kick seeds each."""
+    runs = {}
+    for E, _ in E_TEST_MODULI:
+        for path in sorted(glob.glob(os.path.join(SCIENCE, E_TEST, "EI" + E, "k*"))):
+            j, rows = drag_run(path)
+            runs.setdefault(E, []).append(drag_measures(j, rows, j["parameters"]["ramp_time"]))
+    if set(runs) != {E for E, _ in E_TEST_MODULI}:
+        fail("%s: runs missing for %s" % (E_TEST, ", ".join(E for E, _ in E_TEST_MODULI if E not in runs)))
+    lines = ["| E of the intruder | its contacts' E* / the 5 MPa pair's | rise at the end [cm] | lift per 10 d | "
+             "largest swing about the trend [cm] | minus 5 MPa |", "|---|---|---|---|---|---|"]
+    base = [r["rise"] for r in runs["5e6"]]
+    cells, zs = [], []
+    for E, name in E_TEST_MODULI:
+        rises = [r["rise"] for r in runs[E]]
+        ratio = 2.0 / (1.0 + 5e6 / float(E))  # E* = 1 / ((1 - nu^2)/E1 + (1 - nu^2)/E2) over E / (2 (1 - nu^2))
+        rel = "-" if E == "5e6" else difference(base, rises)
+        if E != "5e6":
+            zs.append(shift_z(base, rises))
+        lines.append("| %s | %.3f | %s (%d) | %s | %.2f | %s |" % (
+            name, ratio, ensemble(rises), len(rises), ensemble([r["lift"] for r in runs[E]]),
+            max(r["swing"] for r in runs[E]), rel))
+        cells.append("%s %s cm" % (name, ensemble(rises)))
+    v["etest_table"] = "\n".join(lines)
+    seeds = {len(r) for r in runs.values()}
+    t_end = {round(r["t"], 6) for rs in runs.values() for r in rs}
+    path = [r["path"] for rs in runs.values() for r in rs]
+    v["etest_runs"] = ("%s seeds per E, %g s, %.0f-%.0f d dragged" %
+                       ("/".join(str(n) for n in sorted(seeds)), max(t_end), min(path), max(path)))
+    all_rises = [r["rise"] for rs in runs.values() for r in rs]
+    m, _ = mean_se(all_rises)
+    sd = math.sqrt(sum((x - m) ** 2 for x in all_rises) / (len(all_rises) - 1))
+    v["etest_all"] = "%+.1f cm (sd %.1f cm over the %d runs)" % (m, sd, len(all_rises))
+    v["claim_E"] = ("full scale, M = 0.3 kg dragged at 1 m/s, the intruder's E, %s: rise %s; minus 5 MPa: z = %s" %
+                    (v["etest_runs"], ", ".join(cells), ", ".join("%+.1f" % z for z in zs)))
+    same = all(abs(z) < 2 for z in zs)
+    v["claim_E_verdict"] = ("**agrees**: no effect of the intruder's E within two combined errors%s" %
+                            ("" if abs(m - 3.0) <= 0.4 else "; the rise itself is %+.1f cm, not 3.0 ± 0.4" % m)
+                            if same else "**disagrees**: E shifts the rise (z = %s)" % ", ".join("%+.1f" % z for z in zs))
 
 
 def size_section(v):
@@ -769,7 +841,7 @@ def conclusion(v):
 
 SECTIONS = [one_seed_diagram, cavity_numbers, boundary_section, equivalence_section, lammps_section, controls_section,
             gear_full_scale, gear_long_runs, friction_bed, friction_relaxation, mass_section, size_and_stiffness,
-            size_section, conclusion]
+            e_test_section, size_section, conclusion]
 
 
 def render(template_path):

@@ -36,6 +36,8 @@ inline constexpr parameter_flag parameter_flags[] = {
     {"depth tolerance", "--depth-tolerance"},
     {"intruder diameter", "--intruder-diameter"},
     {"young modulus", "--young-modulus"},
+    {"intruder young modulus", "--intruder-young-modulus"},
+    {"kick", "--kick"},
     {"damping time", "--damping-time"},
     {"dashpot damping", "--dashpot-damping"},
     {"tangential stiffness", "--tangential-stiffness"},

@@ -117,3 +117,32 @@ TEST_CASE("time step: bad arguments name the parameter") {
     bed_sim<integrate::gear<>> empty({material{}}, pair_table<hertz_coulomb::pair_parameters>(1));
     CHECK_THROWS_WITH_AS(theory::assess_time_step(empty, 1e-6, 1.0), doctest::Contains("particles"), invalid_parameter);
 }
+
+TEST_CASE("time step: a lone particle of a material is not paired with itself (a rigid intruder in a soft bed)") {
+    // The paper's E test: a 70 GPa intruder among 5 MPa discs. Its shortest contact is with the
+    // smallest disc (Hertz's E* of the two, at most twice the discs' own), not with itself.
+    using sim_type = bed_sim<integrate::gear<>>;
+    const std::vector<material> mats{
+        {"glass", 5e6, 0.45, 2500}, {"rigid intruder", 7e10, 0.45, 2652.58}, {"wall", 5e6, 0.45, 2500}};
+    pair_table<sim_type::pair_parameters> table(3, {{1.5e-6}, {10.0, 0.3}});
+    sim_type sim(mats, table, boundary::box_walls(0.0, 0.5, 0.0, 2));
+    const body_model sphere;
+    for (int k = 0; k < 5; ++k)
+        sim.particles().add(Eigen::Vector2d(0.02 * (k + 1), 0.01), 0.004 + 0.001 * k, 2500, 0, sphere);
+    sim.particles().add(Eigen::Vector2d(0.3, 0.05), 0.03, 2652.58, 1, sphere);
+    const auto& p = sim.particles();
+    const auto with_disc = theory::viscoelastic_collision(
+        1.5e-6, theory::pair_contact(mats[0], 0.004, p.mass[0], mats[1], 0.03, p.mass[5]), 1.0);
+    const auto discs = theory::viscoelastic_collision(
+        1.5e-6, theory::pair_contact(mats[0], 0.004, p.mass[0], mats[0], 0.004, p.mass[0]), 1.0);
+    CHECK(with_disc.contact_time < discs.contact_time);  // the intruder's contact is the shortest
+    CHECK(theory::assess_time_step(sim, 1e-6, 1.0).contact_time ==
+          doctest::Approx(with_disc.contact_time).epsilon(1e-12));
+    // A second intruder can meet the first: then their own contact (70 GPa on 70 GPa) counts.
+    sim.particles().add(Eigen::Vector2d(0.4, 0.05), 0.03, 2652.58, 1, sphere);
+    const auto intruders = theory::viscoelastic_collision(
+        1.5e-6, theory::pair_contact(mats[1], 0.03, p.mass[5], mats[1], 0.03, p.mass[5]), 1.0);
+    CHECK(intruders.contact_time < 0.3 * with_disc.contact_time);
+    CHECK(theory::assess_time_step(sim, 1e-6, 1.0).contact_time ==
+          doctest::Approx(intruders.contact_time).epsilon(1e-12));
+}
