@@ -8081,8 +8081,9 @@ time_step_advice advise_time_step(const head_on_contact& c, const Parameters& p,
 /// Is a time step safe for a simulation? Two criteria (docs/model.md, "Time step"):
 ///
 /// 1. Contact resolution (refused when violated): the shortest expected contact, the head-on
-///    collision of the smallest particles of each pair of materials present (and of each against
-///    the wall) at the largest expected impact speed, by `advise_time_step` of theory/hertz.hpp,
+///    collision of the smallest particles of each pair of materials present (a material of one
+///    particle, a lone intruder, not with itself; each against the wall) at the largest expected
+///    impact speed, by `advise_time_step` of theory/hertz.hpp,
 ///    must get at least `steps_per_contact` steps (default 50).
 /// 2. Damping stability (warned about): a viscous tangential force gamma_t v_t makes the
 ///    spin of neighbouring particles decay at lambda = 2 z gamma_t r^2 / I (z loaded contacts;
@@ -8167,11 +8168,13 @@ time_step_report assess_time_step(const Sim& sim, double dt, double max_impact_s
     if (table.size() != mats.size())
         throw invalid_parameter("interactions", "pair table size differs from the material count");
 
-    // The smallest particle of each material present.
-    std::vector<std::size_t> smallest(mats.size(), p.size());
+    // The smallest particle of each material present, and how many there are (a material of one
+    // particle, such as a lone intruder, has no contact with itself).
+    std::vector<std::size_t> smallest(mats.size(), p.size()), count(mats.size(), 0);
     for (std::size_t i = 0; i < p.size(); ++i) {
         const auto m = p.material[i];
         if (m >= mats.size()) throw invalid_parameter("particle material", "index out of range");
+        ++count[m];
         if (smallest[m] == p.size() || p.radius[i] < p.radius[smallest[m]]) smallest[m] = i;
     }
     time_step_report r;
@@ -8189,7 +8192,7 @@ time_step_report assess_time_step(const Sim& sim, double dt, double max_impact_s
         if (smallest[a] == p.size()) continue;
         const std::size_t i = smallest[a];
         for (std::size_t b = a; b < mats.size(); ++b) {
-            if (smallest[b] == p.size()) continue;
+            if (smallest[b] == p.size() || (b == a && count[a] < 2)) continue;
             const std::size_t j = smallest[b];
             r.contact_time = std::min(
                 r.contact_time,
