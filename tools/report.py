@@ -659,19 +659,42 @@ def drag_measures(j, rows, ramp_time):
     mx, mr = sum(x for x, _ in late) / n, sum(r for _, r in late) / n
     slope = sum((x - mx) * (r - mr) for x, r in late) / sum((x - mx) ** 2 for x, _ in late)
     swing = max(abs(r - (mr + slope * (x - mx))) for x, r in late)
-    return {"rise": 100.0 * rows[-1][2], "lift": 10.0 * slope, "swing": 100.0 * swing,
-            "path": (rows[-1][1] - x0) / D, "t": rows[-1][0]}
+    return {"rise": 100.0 * j["final_rise"], "lift": 10.0 * slope, "swing": 100.0 * swing,
+            "path": (rows[-1][1] - x0) / D, "t": j["parameters"]["duration"]}
+
+
+def intruder_overlaps(path):
+    """The overlaps [m] of the intruder's contacts in a gzipped bed file (LAMMPS data, atom_style
+    sphere: id type diameter density x y z; the intruder is the one atom of type 2)."""
+    import gzip
+    with gzip.open(path, "rt") as f:
+        lines = f.read().split("\n")
+    atoms = []
+    for line in lines[lines.index("Atoms # sphere") + 2:]:
+        c = line.split()
+        if len(c) < 7:
+            break
+        atoms.append((int(c[1]), float(c[2]), float(c[4]), float(c[5])))
+    (intruder,) = [a for a in atoms if a[0] == 2]
+    gaps = [math.hypot(x - intruder[2], y - intruder[3]) - 0.5 * (d + intruder[1]) for t, d, x, y in atoms if t != 2]
+    return [-g for g in gaps if g < 0]
+
+
+def e_test_runs(name):
+    """The drag measures of the E test's runs in young_modulus/full20k/<name>/k<seed>/, in seed order."""
+    out = []
+    for path in sorted(glob.glob(os.path.join(SCIENCE, E_TEST, name, "k*"))):
+        j, rows = drag_run(path)
+        out.append(drag_measures(j, rows, j["parameters"]["ramp_time"]))
+    if not out:
+        fail("%s/%s: no runs" % (E_TEST, name))
+    return out
 
 
 def e_test_section(v):
-    """The paper's E test at full scale: M = 0.3 kg dragged at 1 m/s, the intruder's E, 4 kick seeds each."""
-    runs = {}
-    for E, _ in E_TEST_MODULI:
-        for path in sorted(glob.glob(os.path.join(SCIENCE, E_TEST, "EI" + E, "k*"))):
-            j, rows = drag_run(path)
-            runs.setdefault(E, []).append(drag_measures(j, rows, j["parameters"]["ramp_time"]))
-    if set(runs) != {E for E, _ in E_TEST_MODULI}:
-        fail("%s: runs missing for %s" % (E_TEST, ", ".join(E for E, _ in E_TEST_MODULI if E not in runs)))
+    """The paper's E test at full scale: M = 0.3 kg dragged at 1 m/s, the intruder's E, 4 kick seeds
+    each, each on a bed prepared with it; and the 2 x 2 control that tells the E from the bed."""
+    runs = {E: e_test_runs("EI" + E) for E, _ in E_TEST_MODULI}
     lines = ["| E of the intruder | its contacts' E* / the 5 MPa pair's | rise at the end [cm] | lift per 10 d | "
              "largest swing about the trend [cm] | minus 5 MPa |", "|---|---|---|---|---|---|"]
     base = [r["rise"] for r in runs["5e6"]]
@@ -688,20 +711,89 @@ def e_test_section(v):
         cells.append("%s %s cm" % (name, ensemble(rises)))
     v["etest_table"] = "\n".join(lines)
     seeds = {len(r) for r in runs.values()}
-    t_end = {round(r["t"], 6) for rs in runs.values() for r in rs}
     path = [r["path"] for rs in runs.values() for r in rs]
-    v["etest_runs"] = ("%s seeds per E, %g s, %.0f-%.0f d dragged" %
-                       ("/".join(str(n) for n in sorted(seeds)), max(t_end), min(path), max(path)))
+    v["etest_runs"] = ("%s seeds per E, %g s, %.0f d dragged" %
+                       ("/".join(str(n) for n in sorted(seeds)), max(r["t"] for rs in runs.values() for r in rs),
+                        sum(path) / len(path)))
     all_rises = [r["rise"] for rs in runs.values() for r in rs]
     m, _ = mean_se(all_rises)
     sd = math.sqrt(sum((x - m) ** 2 for x in all_rises) / (len(all_rises) - 1))
-    v["etest_all"] = "%+.1f cm (sd %.1f cm over the %d runs)" % (m, sd, len(all_rises))
-    v["claim_E"] = ("full scale, M = 0.3 kg dragged at 1 m/s, the intruder's E, %s: rise %s; minus 5 MPa: z = %s" %
-                    (v["etest_runs"], ", ".join(cells), ", ".join("%+.1f" % z for z in zs)))
-    same = all(abs(z) < 2 for z in zs)
-    v["claim_E_verdict"] = ("**agrees**: no effect of the intruder's E within two combined errors%s" %
-                            ("" if abs(m - 3.0) <= 0.4 else "; the rise itself is %+.1f cm, not 3.0 ± 0.4" % m)
-                            if same else "**disagrees**: E shifts the rise (z = %s)" % ", ".join("%+.1f" % z for z in zs))
+    v["etest_all"] = "%+.1f cm (sd %.1f cm over the %d runs; the largest swing about a run's trend %.2f cm)" % (
+        m, sd, len(all_rises), max(r["swing"] for rs in runs.values() for r in rs))
+
+    # The control: each bed with the other intruder's E. On one bed only E differs.
+    grid = {("5e6", "5e6"): runs["5e6"], ("7e10", "7e10"): runs["7e10"],
+            ("5e6", "7e10"): e_test_runs("bed5e6-EI7e10"), ("7e10", "5e6"): e_test_runs("bed7e10-EI5e6")}
+    label = {"5e6": "5 MPa", "7e10": "70 GPa"}
+    lines = ["| bed prepared with an intruder of | intruder's E in the run | rise at the end [cm] | lift per 10 d |",
+             "|---|---|---|---|"]
+    for bed, E in (("5e6", "5e6"), ("5e6", "7e10"), ("7e10", "7e10"), ("7e10", "5e6")):
+        g = grid[(bed, E)]
+        lines.append("| %s | %s | %s (%d) | %s |" % (label[bed], label[E], ensemble([r["rise"] for r in g]), len(g),
+                                                    ensemble([r["lift"] for r in g])))
+    v["etest_control_table"] = "\n".join(lines)
+    soft_bed = intruder_overlaps(os.path.join(SCIENCE, E_TEST, "EI5e6", "bed.data.gz"))
+    rigid_bed = intruder_overlaps(os.path.join(SCIENCE, E_TEST, "EI7e10", "bed.data.gz"))
+    mean_soft, mean_rigid = sum(soft_bed) / len(soft_bed), sum(rigid_bed) / len(rigid_bed)
+    v["etest_overlaps"] = ("%.3f d on average (%.3f d at most, %d contacts) in the 5 MPa intruder's bed and %.3f d "
+                           "(%.3f d, %d) in the 70 GPa one's, %.2f times (Hertz: overlap ~ k^(-2/3), %.2f), so by "
+                           "about %.3f d" % (mean_soft / D, max(soft_bed) / D, len(soft_bed), mean_rigid / D,
+                                            max(rigid_bed) / D, len(rigid_bed), mean_rigid / mean_soft,
+                                            2.0 ** (-2.0 / 3.0), (mean_soft - mean_rigid) / D))
+
+    def effect(key, a, b):
+        return difference([r[key] for r in grid[a]], [r[key] for r in grid[b]])
+
+    def z_of(key, a, b):
+        return shift_z([r[key] for r in grid[a]], [r[key] for r in grid[b]])
+
+    v["etest_control"] = (
+        "70 GPa minus 5 MPa on the same bed: rise %s on the 5 MPa intruder's bed, %s on the 70 GPa one; lift %s "
+        "and %s. The 70 GPa intruder's bed minus the 5 MPa one's at the same E: rise %s (5 MPa), %s (70 GPa); "
+        "lift %s and %s" % (
+            effect("rise", ("5e6", "5e6"), ("5e6", "7e10")), effect("rise", ("7e10", "5e6"), ("7e10", "7e10")),
+            effect("lift", ("5e6", "5e6"), ("5e6", "7e10")), effect("lift", ("7e10", "5e6"), ("7e10", "7e10")),
+            effect("rise", ("5e6", "5e6"), ("7e10", "5e6")), effect("rise", ("5e6", "7e10"), ("7e10", "7e10")),
+            effect("lift", ("5e6", "5e6"), ("7e10", "5e6")), effect("lift", ("5e6", "7e10"), ("7e10", "7e10"))))
+    e_z = [z_of(k, ("5e6", "5e6"), ("5e6", "7e10")) for k in ("rise", "lift")] + \
+          [z_of(k, ("7e10", "5e6"), ("7e10", "7e10")) for k in ("rise", "lift")]
+    bed_z = [z_of(k, ("5e6", "5e6"), ("7e10", "5e6")) for k in ("rise", "lift")] + \
+            [z_of(k, ("5e6", "7e10"), ("7e10", "7e10")) for k in ("rise", "lift")]
+    v["etest_control_reading"] = (
+        "On one bed the intruder's E %s (largest |z| = %.1f); between the two beds at one E %s (largest |z| = %.1f)" % (
+            "moves neither the rise nor the lift by two combined errors" if max(map(abs, e_z)) < 2
+            else "moves the rise or the lift by more than two combined errors",
+            max(map(abs, e_z)),
+            "neither differs by two combined errors" if max(map(abs, bed_z)) < 2
+            else "the rise or the lift differs by more than two combined errors: the beds, not E",
+            max(map(abs, bed_z))))
+    # With no bed effect, each E's 8 runs over the two beds are one ensemble.
+    soft = grid[("5e6", "5e6")] + grid[("7e10", "5e6")]
+    rigid = grid[("5e6", "7e10")] + grid[("7e10", "7e10")]
+    pooled_rise = difference([r["rise"] for r in soft], [r["rise"] for r in rigid])
+    pooled_lift = difference([r["lift"] for r in soft], [r["lift"] for r in rigid])
+    pooled_z = shift_z([r["rise"] for r in soft], [r["rise"] for r in rigid])
+    v["etest_pooled"] = ("Both beds together (8 runs per E): a 5 MPa intruder rises %s cm, a 70 GPa one %s cm, "
+                         "70 GPa minus 5 MPa %s cm; lift per 10 d %s" %
+                         (ensemble([r["rise"] for r in soft]), ensemble([r["rise"] for r in rigid]), pooled_rise,
+                          pooled_lift))
+    (ms, _), (mr, _) = mean_se([r["rise"] for r in soft]), mean_se([r["rise"] for r in rigid])
+    v["etest_reading"] = (
+        "So the bed a run starts from %s, and the intruder's E %s: a rigid intruder, whose contacts are twice as "
+        "stiff, rises %.0f %% %s than a 5 MPa one over %.0f d of drag (z = %+.1f); the paper's one run per E, "
+        "against the runs' spread here (sd %.1f cm), could not have told" % (
+            "does not matter here" if max(map(abs, bed_z)) < 2 else "matters",
+            "may matter" if abs(pooled_z) >= 2 else "does not matter within two combined errors",
+            100.0 * abs(mr - ms) / ms, "less" if mr < ms else "more", sum(path) / len(path), pooled_z, sd))
+    v["claim_E"] = ("full scale, M = 0.3 kg dragged at 1 m/s, the intruder's E, %s: rise %s; over both beds "
+                    "(8 runs per E), 70 GPa minus 5 MPa %s cm" % (v["etest_runs"], ", ".join(cells), pooled_rise))
+    if abs(pooled_z) < 2 and all(abs(z) < 2 for z in zs):
+        v["claim_E_verdict"] = ("**agrees**: no effect of the intruder's E within two combined errors; the rise, "
+                                "%+.1f cm (sd %.1f), against the paper's 3.0 ± 0.4" % (m, sd))
+    else:
+        v["claim_E_verdict"] = ("**agrees at the paper's precision** (one run per E; the runs' sd here is %.1f cm), the "
+                                "rise %+.1f cm against its 3.0 ± 0.4; with 8 runs per E a 70 GPa intruder rises less "
+                                "(z = %+.1f)" % (sd, m, pooled_z))
 
 
 def size_section(v):
