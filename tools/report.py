@@ -796,6 +796,44 @@ def e_test_section(v):
                                 "(z = %+.1f)" % (sd, m, pooled_z))
 
 
+LONG_RUNS = "full20k/sweep10s"  # 10 s runs at full scale, one seed per point: runs/<run>/{summary.json,trajectory.csv}
+
+
+def long_runs_section(v):
+    """The 10 s runs done so far: how far each rose, at 1.5 s and at its end, and whether it settled."""
+    files = sorted(glob.glob(os.path.join(SCIENCE, LONG_RUNS, "runs", "*", "summary.json")))
+    if not files:
+        fail("%s: no runs" % LONG_RUNS)
+    lines = ["| point (A, f) | rise at 1.5 s [d] | at 5 s | at 10 s | depth at 10 s [d] | status at 10 s |",
+             "|---|---|---|---|---|---|"]
+    rising, kept, settled = 0, 0, []
+    for path in sorted(files, key=lambda p: (json.load(open(p))["amplitude"], json.load(open(p))["frequency"])):
+        with open(path) as f:
+            j = json.load(f)
+        rows = {}
+        with open(os.path.join(os.path.dirname(path), "trajectory_0.01s.csv")) as f:
+            header = f.readline().strip().split(",")
+            it, ir, idp = header.index("t"), header.index("rise"), header.index("depth")
+            samples = [(float(c[it]), float(c[ir]), float(c[idp])) for c in (line.split(",") for line in f)]
+        for t in (1.5, 5.0, samples[-1][0]):
+            rows[t] = min(samples, key=lambda s: abs(s[0] - t))
+        end = rows[samples[-1][0]]
+        if rows[1.5][1] > STAYS * 1.5 * D:  # rising at 1.5 s by the one-seed diagram's rule
+            rising += 1
+            kept += end[1] > rows[1.5][1] + D
+        if j["status"] == "settled":
+            settled.append((point(j["amplitude"], j["frequency"]), end[2] / D))
+        lines.append("| %s | %+.1f | %+.1f | %+.1f | %.1f | %s |" % (
+            point(j["amplitude"], j["frequency"]), rows[1.5][1] / D, rows[5.0][1] / D, end[1] / D, end[2] / D,
+            j["status"].replace("_", " ")))
+    v["long_runs_table"] = "\n".join(lines)
+    v["long_runs_count"] = "%d of the 48 points" % len(files)
+    settled_text = "; ".join("%s settled %.1f d below the surface" % (p, depth) for p, depth in settled)
+    v["long_runs_reading"] = ("Of the %d runs rising at 1.5 s, %d rose more than a further disc by 10 s%s%s" % (
+        rising, kept, ": at these points an intruder that starts rising keeps rising, as the paper's diagram assumes"
+        if rising and kept == rising else "", " (%s)" % settled_text if settled else ""))
+
+
 def size_section(v):
     """The paper's D -> 2D with errors: the 6,000-disc bed with its intruder resized (same M) and
     settled again, 8 seeds, 0.5 s, an undriven control of the resized bed."""
@@ -933,7 +971,7 @@ def conclusion(v):
 
 SECTIONS = [one_seed_diagram, cavity_numbers, boundary_section, equivalence_section, lammps_section, controls_section,
             gear_full_scale, gear_long_runs, friction_bed, friction_relaxation, mass_section, size_and_stiffness,
-            e_test_section, size_section, conclusion]
+            e_test_section, long_runs_section, size_section, conclusion]
 
 
 def render(template_path):

@@ -25,17 +25,19 @@ namespace talus_programs {
 
 namespace intruder = talus::intruder;
 
-/// The bed `spec` will prepare, reduced to what the contact times depend on: its smallest
-/// possible disc (diameter d (1 - spread)), the intruder, the materials and the walls. Checking
-/// it before preparing refuses a bad dt in milliseconds instead of after minutes of settling;
-/// the prepared bed's discs are no smaller, so its contacts are no shorter.
+/// The bed `spec` will prepare, reduced to what the contact times depend on: two of its smallest
+/// possible discs (diameter d (1 - spread); two, so that the check pairs the discs with each
+/// other), the intruder, the materials and the walls. Checking it before preparing refuses a bad
+/// dt in milliseconds instead of after minutes of settling; the prepared bed's discs are no
+/// smaller, so its contacts are no shorter.
 inline intruder::bed planned_bed(const intruder::constants& ph, const intruder::bed_spec& spec) {
     intruder::bed b;
     b.width = spec.width * ph.mean_diameter;
     const double disc = 0.5 * ph.mean_diameter * (1.0 - ph.diameter_spread);
     b.intruder = b.particles.add(Eigen::Vector2d(0.5 * b.width, ph.intruder_radius()), ph.intruder_radius(),
                                  ph.intruder_density, intruder::intruder_material, ph.body);
-    b.particles.add(Eigen::Vector2d(disc, disc), disc, ph.bed_density, intruder::bed_material, ph.body);
+    for (int k = 1; k <= 2; ++k)
+        b.particles.add(Eigen::Vector2d(3 * k * disc, disc), disc, ph.bed_density, intruder::bed_material, ph.body);
     return b;
 }
 

@@ -91,9 +91,9 @@ int main() {
     bool ok = report("restitution e", p.velocity[0].y() / speed, 1.0);
     ok &= report("contact time [s]", sim.time() - touch, tc);
     ok &= report("deepest overlap [m]", deepest, speed * std::sqrt(m / pair.normal.stiffness));
-    // The programs' time-step check, with the law's own advice.
+    // The programs' time-step check, with the law's own advice: a lone disc meets only the floor.
     const auto check = tl::theory::assess_time_step(sim, dt, speed);
-    const double shortest = my_laws::contact_time(0.5 * m, pair.normal);
+    const double shortest = my_laws::contact_time(m, pair.normal);
     ok &= report("recommended dt [s]", check.recommended_dt, shortest / tl::theory::default_steps_per_contact);
     return ok ? 0 : 1;
 }
