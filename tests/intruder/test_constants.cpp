@@ -104,7 +104,7 @@ TEST_CASE("intruder::constants: the intruder's own Young's modulus, its contacts
     }
 }
 
-TEST_CASE("intruder::kick_bed_discs: seed k >= 1 kicks every bed disc within --kick, the intruder never; seed 0 none") {
+TEST_CASE("intruder::kick_bed_discs: seed k >= 1 kicks every bed disc within --kick, the intruder never, seed 0 none") {
     intruder::bed b;
     for (int i = 0; i < 50; ++i)
         b.particles.add(Eigen::Vector2d(0.01 * i, 0.0), 0.005, 2500.0, intruder::bed_material, body_model{});
