@@ -636,18 +636,19 @@ E_TEST = "young_modulus/full20k"  # the E test at full scale: EI<E>/k<seed>/{sum
 E_TEST_MODULI = (("5e6", "5 MPa"), ("1e8", "100 MPa"), ("7e10", "70 GPa"))
 
 
+def trajectory_columns(path, *names):
+    """[(value of each named column), ...] of a trajectory CSV, one tuple per sample."""
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+        index = [header.index(n) for n in names]
+        return [tuple(float(cells[i]) for i in index) for cells in (line.split(",") for line in f)]
+
+
 def drag_run(path):
     """(summary, [(t, x, rise)]) of a drag program output directory."""
     with open(os.path.join(path, "summary.json")) as f:
         j = json.load(f)
-    rows = []
-    with open(os.path.join(path, "trajectory.csv")) as f:
-        header = f.readline().strip().split(",")
-        it, ix, ir = header.index("t"), header.index("x"), header.index("rise")
-        for line in f:
-            cells = line.split(",")
-            rows.append((float(cells[it]), float(cells[ix]), float(cells[ir])))
-    return j, rows
+    return j, trajectory_columns(os.path.join(path, "trajectory.csv"), "t", "x", "rise")
 
 
 def drag_measures(j, rows, ramp_time):
@@ -796,38 +797,29 @@ def e_test_section(v):
                                 "(z = %+.1f)" % (sd, m, pooled_z))
 
 
-LONG_RUNS = "full20k/sweep10s"  # 10 s runs at full scale, one seed per point: runs/<run>/{summary.json,trajectory.csv}
+LONG_RUNS = "full20k/sweep10s"  # 10 s runs, one seed per point: runs/<run>/{summary.json,trajectory_0.01s.csv}
 
 
 def long_runs_section(v):
     """The 10 s runs done so far: how far each rose, at 1.5 s and at its end, and whether it settled."""
-    files = sorted(glob.glob(os.path.join(SCIENCE, LONG_RUNS, "runs", "*", "summary.json")))
-    if not files:
-        fail("%s: no runs" % LONG_RUNS)
+    runs = sorted(summaries(LONG_RUNS), key=lambda j: (j["amplitude"], j["frequency"]))
     lines = ["| point (A, f) | rise at 1.5 s [d] | at 5 s | at 10 s | depth at 10 s [d] | status at 10 s |",
              "|---|---|---|---|---|---|"]
     rising, kept, settled = 0, 0, []
-    for path in sorted(files, key=lambda p: (json.load(open(p))["amplitude"], json.load(open(p))["frequency"])):
-        with open(path) as f:
-            j = json.load(f)
-        rows = {}
-        with open(os.path.join(os.path.dirname(path), "trajectory_0.01s.csv")) as f:
-            header = f.readline().strip().split(",")
-            it, ir, idp = header.index("t"), header.index("rise"), header.index("depth")
-            samples = [(float(c[it]), float(c[ir]), float(c[idp])) for c in (line.split(",") for line in f)]
-        for t in (1.5, 5.0, samples[-1][0]):
-            rows[t] = min(samples, key=lambda s: abs(s[0] - t))
-        end = rows[samples[-1][0]]
-        if rows[1.5][1] > STAYS * 1.5 * D:  # rising at 1.5 s by the one-seed diagram's rule
+    for j in runs:
+        samples = trajectory_columns(os.path.join(SCIENCE, LONG_RUNS, "runs", j["run"], "trajectory_0.01s.csv"),
+                                     "t", "rise", "depth")
+        at_1_5, at_5, end = (min(samples, key=lambda s: abs(s[0] - t)) for t in (1.5, 5.0, samples[-1][0]))
+        if at_1_5[1] > STAYS * 1.5 * D:  # rising at 1.5 s by the one-seed diagram's rule
             rising += 1
-            kept += end[1] > rows[1.5][1] + D
+            kept += end[1] > at_1_5[1] + D
         if j["status"] == "settled":
             settled.append((point(j["amplitude"], j["frequency"]), end[2] / D))
         lines.append("| %s | %+.1f | %+.1f | %+.1f | %.1f | %s |" % (
-            point(j["amplitude"], j["frequency"]), rows[1.5][1] / D, rows[5.0][1] / D, end[1] / D, end[2] / D,
+            point(j["amplitude"], j["frequency"]), at_1_5[1] / D, at_5[1] / D, end[1] / D, end[2] / D,
             j["status"].replace("_", " ")))
     v["long_runs_table"] = "\n".join(lines)
-    v["long_runs_count"] = "%d of the 48 points" % len(files)
+    v["long_runs_count"] = "%d of the 48 points" % len(runs)
     settled_text = "; ".join("%s settled %.1f d below the surface" % (p, depth) for p, depth in settled)
     v["long_runs_reading"] = ("Of the %d runs rising at 1.5 s, %d rose more than a further disc by 10 s%s%s" % (
         rising, kept, ": at these points an intruder that starts rising keeps rising, as the paper's diagram assumes"

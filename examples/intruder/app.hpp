@@ -146,9 +146,7 @@ int run(int argc, char** argv, const std::string& model_name, const std::string&
                 s.physics, talus_programs::planned_bed(s.physics, s.bed), s.drive, s.robust.force);
         auto [b, origin] = obtain_bed<Simulation>(s, progress, bed_copy);
         const auto metrics = intruder::measure(b, s.bed.surface_column * s.physics.mean_diameter);
-        nlohmann::json summary = summary_json<profile>(s, model_name, metrics, origin);
-        // The bed's own (a --bed's intruder may be heavier than --intruder-mass's default).
-        if (b.has_intruder()) summary["parameters"]["physics"]["intruder_mass"] = b.particles.mass[b.intruder];
+        nlohmann::json summary = summary_json<profile>(s, model_name, b, metrics, origin);
         if (s.drive.duration > 0.0) run_intruder<Simulation>(s, b, std::move(time_step_notes), progress, summary);
         else summary["status"] = "bed_only";
         write_summary(s.out, summary, wall());

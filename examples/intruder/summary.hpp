@@ -21,14 +21,15 @@
 
 namespace intruder_app {
 
-inline nlohmann::json physics_json(const intruder::constants& ph) {
+/// `intruder_mass`: the bed's own (a --bed's intruder may be heavier than the constants' density gives).
+inline nlohmann::json physics_json(const intruder::constants& ph, double intruder_mass) {
     return {
         {"mean_diameter", ph.mean_diameter},
         {"diameter_range", {ph.mean_diameter * (1 - ph.diameter_spread), ph.mean_diameter * (1 + ph.diameter_spread)}},
         {"bed_density", ph.bed_density},
         {"intruder_diameter", ph.intruder_diameter},
         {"intruder_density", ph.intruder_density},
-        {"intruder_mass", ph.intruder_mass()},
+        {"intruder_mass", intruder_mass},
         {"bed_disc_mass_mean_diameter", ph.body.mass(0.5 * ph.mean_diameter, ph.bed_density)},
         {"young_modulus", ph.young_modulus},
         {"intruder_young_modulus", ph.intruder_modulus()},
@@ -70,8 +71,8 @@ inline nlohmann::json bed_json(const intruder::bed_metrics& m, const intruder::c
 
 /// What every summary holds: the program, its parameters and its bed.
 template <class Profile>
-nlohmann::json summary_json(const settings& s, const std::string& model_name, const intruder::bed_metrics& metrics,
-                            const bed_origin& origin) {
+nlohmann::json summary_json(const settings& s, const std::string& model_name, const intruder::bed& b,
+                            const intruder::bed_metrics& metrics, const bed_origin& origin) {
     const double d = s.physics.mean_diameter;
     nlohmann::json summary{{"program", program_name()},
                            {"preset", s.preset},
@@ -89,7 +90,8 @@ nlohmann::json summary_json(const settings& s, const std::string& model_name, co
                              {"kick", s.kick},
                              {"threads", s.drive.threads},
                              {"omp_waits", talus_programs::omp_waits()},
-                             {"physics", physics_json(s.physics)}}},
+                             {"physics", physics_json(s.physics, b.has_intruder() ? b.particles.mass[b.intruder]
+                                                                                  : s.physics.intruder_mass())}}},
                            {"bed", bed_json(metrics, s.physics, origin)},
                            {"bed_height", metrics.bed_height},
                            {"free_surface", metrics.free_surface},
