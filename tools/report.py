@@ -18,6 +18,7 @@ import json
 import math
 import os
 import re
+import statistics
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -800,19 +801,42 @@ def e_test_section(v):
 LONG_RUNS = "full20k/sweep10s"  # 10 s runs, one seed per point: runs/<run>/{summary.json,trajectory_0.01s.csv}
 
 
+GRID = ((0.1, 0.5, 1, 2, 3, 4), (1, 2.5, 5, 8, 10, 12, 15, 20))  # the paper's (A, f) grid
+LONG_RUN_STEP = {0.1: 2e-5, 0.5: 2e-5, 1: 1.75e-5, 2: 1.75e-5, 3: 1e-5, 4: 1e-5}  # the README's three sweeps
+
+
+def long_runs_cost(runs):
+    """The 10 s points not run yet, and their CPU hours at the median speed of the runs that are."""
+    done = {(j["amplitude"], j["frequency"]) for j in runs}
+    todo = [(A, f) for A in GRID[0] for f in GRID[1] if (A, f) not in done]
+    speed = statistics.median([j["particle_steps_per_s"] for j in runs])  # one run on one core
+    particles = runs[0]["particles"]
+    hours = sum(10.0 / LONG_RUN_STEP[A] * particles / speed for A, _ in todo) / 3600
+    by_step = {}
+    for A, _ in todo:
+        by_step[LONG_RUN_STEP[A]] = by_step.get(LONG_RUN_STEP[A], 0) + 1
+    return ("the other %d (%s) are about %.0f CPU hours at the median speed of those done, %.1e particle-steps "
+            "per second a run (%.0f-%.0f wall minutes a run, two at a time on the two cores)" % (
+                len(todo), ", ".join("%d at %s s" % (n, ("%g" % step).replace("e-0", "e-")) for step, n in sorted(by_step.items(), reverse=True)),
+                hours, speed, min(j["wall_time"] for j in runs) / 60, max(j["wall_time"] for j in runs) / 60))
+
+
 def long_runs_section(v):
     """The 10 s runs done so far: how far each rose, at 1.5 s and at its end, and whether it settled."""
     runs = sorted(summaries(LONG_RUNS), key=lambda j: (j["amplitude"], j["frequency"]))
     lines = ["| point (A, f) | rise at 1.5 s [d] | at 5 s | at 10 s | depth at 10 s [d] | status at 10 s |",
              "|---|---|---|---|---|---|"]
-    rising, kept, settled = 0, 0, []
+    rising, kept_rising, sinking, kept_sinking, settled = 0, 0, 0, 0, []
     for j in runs:
         samples = trajectory_columns(os.path.join(SCIENCE, LONG_RUNS, "runs", j["run"], "trajectory_0.01s.csv"),
                                      "t", "rise", "depth")
         at_1_5, at_5, end = (min(samples, key=lambda s: abs(s[0] - t)) for t in (1.5, 5.0, samples[-1][0]))
         if at_1_5[1] > STAYS * 1.5 * D:  # rising at 1.5 s by the one-seed diagram's rule
             rising += 1
-            kept += end[1] > at_1_5[1] + D
+            kept_rising += end[1] > at_1_5[1] + D
+        elif at_1_5[1] < -STAYS * 1.5 * D:
+            sinking += 1
+            kept_sinking += end[1] < at_1_5[1] - D
         if j["status"] == "settled":
             settled.append((point(j["amplitude"], j["frequency"]), end[2] / D))
         lines.append("| %s | %+.1f | %+.1f | %+.1f | %.1f | %s |" % (
@@ -820,10 +844,16 @@ def long_runs_section(v):
             j["status"].replace("_", " ")))
     v["long_runs_table"] = "\n".join(lines)
     v["long_runs_count"] = "%d of the 48 points" % len(runs)
+    v["long_runs_cost"] = long_runs_cost(runs)
     settled_text = "; ".join("%s settled %.1f d below the surface" % (p, depth) for p, depth in settled)
-    v["long_runs_reading"] = ("Of the %d runs rising at 1.5 s, %d rose more than a further disc by 10 s%s%s" % (
-        rising, kept, ": at these points an intruder that starts rising keeps rising, as the paper's diagram assumes"
-        if rising and kept == rising else "", " (%s)" % settled_text if settled else ""))
+    parts = ["Of the %d runs rising at 1.5 s, %d rose more than a further disc by 10 s" % (rising, kept_rising)]
+    if sinking:
+        parts.append("of the %d sinking at 1.5 s, %d sank more than a further disc" % (sinking, kept_sinking))
+    same = rising + sinking and kept_rising == rising and kept_sinking == sinking
+    v["long_runs_reading"] = "%s%s%s" % (
+        "; ".join(parts),
+        ": at these points an intruder keeps going the way it started, as the paper's diagram assumes" if same else "",
+        " (%s)" % settled_text if settled else "")
 
 
 def size_section(v):

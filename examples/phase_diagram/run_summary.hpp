@@ -13,19 +13,32 @@
 
 namespace phase_diagram {
 
-/// The summary when it is of this key (and, with `retry_failed`, not a failed run).
-inline std::optional<nlohmann::json> finished_run(const std::filesystem::path& summary, const std::string& key,
-                                                  bool retry_failed = false) {
+/// A summary.json, if it exists and parses.
+inline std::optional<nlohmann::json> read_summary(const std::filesystem::path& summary) {
     std::ifstream in(summary);
     if (!in) return std::nullopt;
     try {
-        auto j = nlohmann::json::parse(in);
-        // A failed run is redone by the next invocation (after a fix it may succeed).
-        if (j.value("key", std::string()) == key &&
-            (retry_failed == false || j.value("status", std::string()) != "failed"))
-            return j;
+        return nlohmann::json::parse(in);
     } catch (const std::exception&) {
+        return std::nullopt;
     }
+}
+
+/// The summary when it is of this key (and, with `retry_failed`, not a failed run).
+inline std::optional<nlohmann::json> finished_run(const std::filesystem::path& summary, const std::string& key,
+                                                  bool retry_failed = false) {
+    auto j = read_summary(summary);
+    // A failed run is redone by the next invocation (after a fix it may succeed).
+    if (j && j->value("key", std::string()) == key && (!retry_failed || j->value("status", std::string()) != "failed"))
+        return j;
+    return std::nullopt;
+}
+
+/// The summary of a run finished under another key (other settings: it is run again), if there is one.
+inline std::optional<nlohmann::json> finished_under_other_key(const std::filesystem::path& summary,
+                                                              const std::string& key) {
+    auto j = read_summary(summary);
+    if (j && j->value("key", key) != key && j->value("status", std::string("failed")) != "failed") return j;
     return std::nullopt;
 }
 

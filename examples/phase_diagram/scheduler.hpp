@@ -29,14 +29,27 @@ namespace phase_diagram {
 struct rank_share {
     std::vector<std::size_t> todo;
     std::size_t skipped = 0;
+    std::vector<std::string> redone;  ///< "<run>: why": finished under other settings, run again
 };
 
 inline rank_share share_of_rank(const settings& s, const sweep_plan& plan, const ranks& world) {
     rank_share share;
     for (std::size_t i = static_cast<std::size_t>(world.rank); i < plan.points.size();
          i += static_cast<std::size_t>(world.size)) {
-        if (finished_run(s.out / "runs" / plan.points[i].id / "summary.json", plan.keys[i], true)) ++share.skipped;
-        else share.todo.push_back(i);
+        const auto summary = s.out / "runs" / plan.points[i].id / "summary.json";
+        if (finished_run(summary, plan.keys[i], true)) {
+            ++share.skipped;
+            continue;
+        }
+        share.todo.push_back(i);
+        if (const auto other = finished_under_other_key(summary, plan.keys[i])) {
+            const double dt = other->value("dt", s.drive.dt);
+            share.redone.push_back(plan.points[i].id + ": its finished run has other settings" +
+                                   (dt != s.drive.dt ? " (dt " + talus::io::format_number(dt) + " s, this sweep's " +
+                                                           talus::io::format_number(s.drive.dt) + " s)"
+                                                     : std::string()) +
+                                   "; it is run again and replaced");
+        }
     }
     return share;
 }

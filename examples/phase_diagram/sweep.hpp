@@ -66,6 +66,8 @@ inline int run_share(const settings& s, const sweep_plan& plan, const ranks& wor
     if (!s.quiet && world.rank == 0)
         std::cerr << "phase_diagram: " << plan.points.size() << " runs over " << world.size
                   << " rank(s); rank 0: " << share.skipped << " already finished, " << share.todo.size() << " to do\n";
+    if (!s.quiet)
+        for (const auto& r : share.redone) std::cerr << "phase_diagram: " << r << "\n";
     const run_outcomes outcomes = run_pool(s, plan, world, share.todo).run();
     for (const auto& e : outcomes.errors) std::cerr << "phase_diagram: error: " << e << "\n";
     if (const int number = talus_programs::pending_signal()) return report_interruption(number, outcomes.stopped);
