@@ -2,13 +2,14 @@
 """Figures of a phase_diagram sweep (docs/phase_diagram.md).
 
 usage: /usr/bin/python3 tools/plot_phase_diagram.py SWEEP_DIR [--out FIG_DIR] [--g-c 120] [--d 0.01]
+                                                 [--trajectory trajectory.csv]
 
 Reads SWEEP_DIR/results.csv, SWEEP_DIR/theory.json and SWEEP_DIR/runs/*/trajectory.csv; writes
   phase_diagram.png    initial rise rate in the (f, A) plane, f_c and A_min lines, A omega = g_c contours,
                        and the sinking and rising boundaries estimated at each amplitude on its own
   rate_vs_a_omega.png  initial rise rate against A omega, every run
   rise_curves.png      rise(t) for A = 2 and A = 4 m/s at every frequency swept
-  settling_depth.png   final depth against A and against f
+  settling_depth.png   final depth against A and against f (filled: every seed settled; open: not all)
 """
 import argparse
 import csv
@@ -67,6 +68,8 @@ def main():
     ap.add_argument("--out", default=None, help="figure directory (default: the sweep directory)")
     ap.add_argument("--g-c", type=float, default=120.0, help="the paper's g_c [m/s^2] (default 120)")
     ap.add_argument("--d", type=float, default=0.01, help="mean bed diameter [m] for the d units (default 0.01)")
+    ap.add_argument("--trajectory", default="trajectory.csv",
+                    help="each run's trajectory file in SWEEP_DIR/runs/<run>/ (default trajectory.csv)")
     ap.add_argument("--title", default="", help="a suffix for the figure titles (e.g. the bed size)")
     args = ap.parse_args()
     out = args.out or args.sweep
@@ -156,7 +159,7 @@ def main():
     for ax, a in zip(axes, (2.0, 4.0)):
         sel = sorted((r for r in good if r["amplitude"] == a and r["seed"] == 0), key=lambda r: r["frequency"])
         for k, r in enumerate(sel):
-            path = os.path.join(args.sweep, "runs", r["run"], "trajectory.csv")
+            path = os.path.join(args.sweep, "runs", r["run"], args.trajectory)
             if not os.path.exists(path):
                 continue
             t, rise = read_trajectory(path)
@@ -173,13 +176,25 @@ def main():
 
     # 4. Settling (final) depth against A and against f.
     depth = mean_by_point(rows, "final_depth")
+    settled = {}  # (A, f) -> every valid seed of the point settled
+    for r in rows:
+        if r["status"] not in BAD:
+            p = (r["amplitude"], r["frequency"])
+            settled[p] = settled.get(p, True) and r["status"] == "settled"
+
+    def depth_line(ax, points, color, label):
+        """points: [(A or f, depth [d], settled)], sorted."""
+        ax.plot([x for x, _, _ in points], [y for _, y, _ in points], "-", color=color, label=label)
+        for x, y, done in points:
+            ax.plot(x, y, "o", color=color, markerfacecolor=color if done else "white")
+
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
     for k, f in enumerate(fs):
-        pts = sorted((p[0], v / d) for p, v in depth.items() if p[1] == f)
-        axes[0].plot([p[0] for p in pts], [p[1] for p in pts], "o-", color=cmap(k / max(1, len(fs) - 1)), label=f"f = {f:g} Hz")
+        depth_line(axes[0], sorted((p[0], v / d, settled[p]) for p, v in depth.items() if p[1] == f),
+                   cmap(k / max(1, len(fs) - 1)), f"f = {f:g} Hz")
     for k, a in enumerate(As):
-        pts = sorted((p[1], v / d) for p, v in depth.items() if p[0] == a)
-        axes[1].plot([p[0] for p in pts], [p[1] for p in pts], "o-", color=cmap(k / max(1, len(As) - 1)), label=f"A = {a:g} m/s")
+        depth_line(axes[1], sorted((p[1], v / d, settled[p]) for p, v in depth.items() if p[0] == a),
+                   cmap(k / max(1, len(As) - 1)), f"A = {a:g} m/s")
     h0 = sum(r["initial_depth"] for r in good) / len(good) / d
     for ax in axes:
         ax.axhline(h0, color="0.5", ls=":", lw=1, label=f"initial depth {h0:.1f} d")
@@ -187,7 +202,7 @@ def main():
     axes[0].invert_yaxis()
     axes[0].set_xlabel("A [m/s]")
     axes[1].set_xlabel("f [Hz]")
-    axes[0].set_ylabel("depth at the end of the run [d] (all runs; not yet settled ones included)")
+    axes[0].set_ylabel("depth at the end of the run [d]\n(filled: settled; open: still moving or at the surface)")
     axes[0].set_title("Final depth against A" + suffix, fontsize=10)
     axes[1].set_title("Final depth against f" + suffix, fontsize=10)
     fig.tight_layout()

@@ -802,7 +802,11 @@ LONG_RUNS = "full20k/sweep10s"  # 10 s runs, one seed per point: runs/<run>/{sum
 
 
 GRID = ((0.1, 0.5, 1, 2, 3, 4), (1, 2.5, 5, 8, 10, 12, 15, 20))  # the paper's (A, f) grid
-LONG_RUN_STEP = {0.1: 2e-5, 0.5: 2e-5, 1: 1.75e-5, 2: 1.75e-5, 3: 1e-5, 4: 1e-5}  # the README's three sweeps
+
+
+def long_run_step(A):
+    """verlet-implicit's step at amplitude A without --dt (talus_programs::implicit_friction_dt)."""
+    return 2e-5 if abs(A) <= 1 else 1.75e-5 if abs(A) <= 2 else 1e-5
 
 
 def long_runs_cost(runs):
@@ -811,10 +815,10 @@ def long_runs_cost(runs):
     todo = [(A, f) for A in GRID[0] for f in GRID[1] if (A, f) not in done]
     speed = statistics.median([j["particle_steps_per_s"] for j in runs])  # one run on one core
     particles = runs[0]["particles"]
-    hours = sum(10.0 / LONG_RUN_STEP[A] * particles / speed for A, _ in todo) / 3600
+    hours = sum(10.0 / long_run_step(A) * particles / speed for A, _ in todo) / 3600
     by_step = {}
     for A, _ in todo:
-        by_step[LONG_RUN_STEP[A]] = by_step.get(LONG_RUN_STEP[A], 0) + 1
+        by_step[long_run_step(A)] = by_step.get(long_run_step(A), 0) + 1
     return ("the other %d (%s) are about %.0f CPU hours at the median speed of those done, %.1e particle-steps "
             "per second a run (%.0f-%.0f wall minutes a run, two at a time on the two cores)" % (
                 len(todo), ", ".join("%d at %s s" % (n, ("%g" % step).replace("e-0", "e-")) for step, n in sorted(by_step.items(), reverse=True)),

@@ -36,9 +36,8 @@ inline void add_drive_options(CLI::App& app, settings& s, flag_inputs& in) {
         app.add_option(
                "--dt", s.drive.dt,
                "time step [s] (default 5e-7 for gear: Gear at the paper's gamma_t is unstable at the paper's "
-               "1e-6 in a packing, docs/model.md; verlet-implicit: one step for every run of the sweep, set by its largest |A|: "
-               "2e-5 up to 1 m/s, 1.75e-5 up to 2 m/s, 1e-5 above; the step is part of a run's key, so a sweep over "
-               "other amplitudes redoes a finished run made at another step)")
+               "1e-6 in a packing, docs/model.md; verlet-implicit: each run at the step of its own |A|, 2e-5 up to 1 m/s, "
+               "1.75e-5 up to 2 m/s, 1e-5 above; a given --dt is every run's)")
             ->default_val(5e-7);
     app.add_option("--integrator", s.integrator, talus_programs::integrator_help)
         ->check(CLI::IsMember(talus_programs::integrator_names))

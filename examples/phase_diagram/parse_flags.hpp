@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstddef>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -131,38 +132,50 @@ inline void set_prepared_bed(settings& s, const flag_inputs& in) {
     s.bed.validate();
 }
 
-/// The time-step check at the largest amplitude, before any bed is prepared: on the --bed file's
-/// bed, or on the planned bed (its smallest disc d (1 - spread), the intruder, the walls).
+/// The time-step check, before any bed is prepared, at the largest amplitude of each step the runs
+/// take (one step, or with step_per_amplitude one per class of |A|): on the --bed file's bed, or
+/// on the planned bed (its smallest disc d (1 - spread), the intruder, the walls).
 inline void check_time_step_of_sweep(settings& s, const flag_inputs& in) {
-    double largest_amplitude = 0.0;
-    for (double a : s.amplitudes) largest_amplitude = std::max(largest_amplitude, std::abs(a));
+    s.step_per_amplitude = s.integrator == "verlet-implicit" && !given(in.dt);
+    std::map<double, double> largest_amplitude_of_step;
+    for (double a : s.amplitudes) {
+        double& largest = largest_amplitude_of_step[step_of(s, a)];
+        largest = std::max(largest, std::abs(a));
+    }
+    // What is not per run (the checkpoint's least spacing, the bed's checks) takes the shortest step.
+    s.drive.dt = largest_amplitude_of_step.begin()->first;
     intruder::bed checked = s.bed_file ? load_given_bed(*s.bed_file) : talus_programs::planned_bed(s.physics, s.bed);
     change_bodies(checked, s);  // as the runs have them: a lighter intruder has shorter contacts
-    if (s.integrator == "verlet-implicit" && !given(in.dt))
-        s.drive.dt = talus_programs::implicit_friction_dt(largest_amplitude);
-    s.time_step_notes = s.contact == "lammps-granular" ? talus_programs::check_time_step<lammps_law_simulation_type>(
-                                                             s.physics, checked, s.drive.dt, largest_amplitude, s.force)
-                        : s.integrator == "verlet-implicit"
-                            ? talus_programs::check_time_step<implicit_simulation_type>(s.physics, checked, s.drive.dt,
-                                                                                        largest_amplitude, s.force)
-                            : talus_programs::check_time_step<simulation_type>(s.physics, checked, s.drive.dt,
-                                                                               largest_amplitude, s.force);
+    for (const auto& [dt, amplitude] : largest_amplitude_of_step) {
+        const auto notes =
+            s.contact == "lammps-granular" ? talus_programs::check_time_step<lammps_law_simulation_type>(
+                                                 s.physics, checked, dt, amplitude, s.force)
+            : s.integrator == "verlet-implicit"
+                ? talus_programs::check_time_step<implicit_simulation_type>(s.physics, checked, dt, amplitude, s.force)
+                : talus_programs::check_time_step<simulation_type>(s.physics, checked, dt, amplitude, s.force);
+        s.time_step_notes.insert(s.time_step_notes.end(), notes.begin(), notes.end());
+    }
 }
 
 /// Every drive the sweep runs must be one the step resolves, and a checkpoint at least a step apart.
 inline void check_drives(const settings& s) {
-    for (const double f : s.frequencies) {
-        intruder::run_settings probe = s.drive;
-        probe.frequency = f;
-        try {
-            intruder::intruder_motion<talus::drive::sinusoid>::validate(probe);
-        } catch (const talus::invalid_parameter& e) {
-            throw usage_error("--frequencies" + std::string(e.what()).substr(e.parameter().size()));
+    double longest_step = 0.0;
+    for (const double a : s.amplitudes) {
+        longest_step = std::max(longest_step, step_of(s, a));
+        for (const double f : s.frequencies) {
+            intruder::run_settings probe = s.drive;
+            probe.frequency = f;
+            probe.dt = step_of(s, a);
+            try {
+                intruder::intruder_motion<talus::drive::sinusoid>::validate(probe);
+            } catch (const talus::invalid_parameter& e) {
+                throw usage_error("--frequencies" + std::string(e.what()).substr(e.parameter().size()));
+            }
         }
     }
-    if (s.checkpoint_every > 0.0 && s.checkpoint_every < s.drive.dt)
+    if (s.checkpoint_every > 0.0 && s.checkpoint_every < longest_step)
         throw usage_error("--checkpoint-every: " + talus::io::format_number(s.checkpoint_every) +
-                          " s is shorter than --dt (" + talus::io::format_number(s.drive.dt) +
+                          " s is shorter than --dt (" + talus::io::format_number(longest_step) +
                           " s): give at least --dt, or 0 for no checkpoints");
 }
 

@@ -106,6 +106,7 @@ inline nlohmann::json do_run(const settings& s, const run_point& pt, const intru
     intruder::run_settings spec = s.drive;
     spec.amplitude = pt.amplitude;
     spec.frequency = pt.frequency;
+    spec.dt = pt.dt;
     nlohmann::json j{{"key", key},
                      {"amplitude", pt.amplitude},
                      {"frequency", pt.frequency},

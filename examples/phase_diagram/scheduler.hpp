@@ -43,11 +43,11 @@ inline rank_share share_of_rank(const settings& s, const sweep_plan& plan, const
         }
         share.todo.push_back(i);
         if (const auto other = finished_under_other_key(summary, plan.keys[i])) {
-            const double dt = other->value("dt", s.drive.dt);
+            const double dt = other->value("dt", plan.points[i].dt);
             share.redone.push_back(plan.points[i].id + ": its finished run has other settings" +
-                                   (dt != s.drive.dt ? " (dt " + talus::io::format_number(dt) + " s, this sweep's " +
-                                                           talus::io::format_number(s.drive.dt) + " s)"
-                                                     : std::string()) +
+                                   (dt != plan.points[i].dt ? " (dt " + talus::io::format_number(dt) + " s, now " +
+                                                                  talus::io::format_number(plan.points[i].dt) + " s)"
+                                                            : std::string()) +
                                    "; it is run again and replaced");
         }
     }

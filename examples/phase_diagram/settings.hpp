@@ -1,5 +1,7 @@
 #pragma once
 // What one invocation is asked to do: the sweep's grid, the bed, the drive, the outputs, --theory.
+#include "../common/command_line.hpp"
+
 #include <talus/intruder.hpp>
 #include <talus/intruder/cavity.hpp>
 
@@ -23,7 +25,8 @@ struct settings {
     double kick = 0.01;               ///< [m/s]
     intruder::constants physics;
     intruder::bed_spec bed;
-    intruder::run_settings drive;
+    intruder::run_settings drive;     ///< every run's, but for the step with step_per_amplitude
+    bool step_per_amplitude = false;  ///< verlet-implicit without --dt: each run at its own |A|'s step
     std::optional<fs::path> bed_file;
     std::optional<double> resize_diameter;  ///< --resize-intruder: the --bed's intruder at this D, same mass [m]
     double mass_factor = 1.0;
@@ -47,6 +50,12 @@ struct settings {
     double rise_tolerance = 0.0;
     std::optional<fs::path> theory_out;  ///< --theory with --out: DIR/theory.json
 };
+
+/// The step of the runs at amplitude A: verlet-implicit without --dt takes the step of its own
+/// |A| (a slower drive takes a longer step), everything else the one --dt.
+inline double step_of(const settings& s, double amplitude) {
+    return s.step_per_amplitude ? talus_programs::implicit_friction_dt(amplitude) : s.drive.dt;
+}
 
 /// The number of beds: one per seed for the beds ensemble, else the one every seed perturbs.
 inline int bed_count(const settings& s) {

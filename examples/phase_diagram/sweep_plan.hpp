@@ -21,6 +21,7 @@ struct run_point {
     double amplitude, frequency;
     int seed;
     std::string id;  ///< directory name under runs/
+    double dt;       ///< the run's step [s] (step_of)
 };
 
 /// The drive's acceleration amplitude A omega.
@@ -43,22 +44,23 @@ inline std::vector<run_point> make_points(const settings& s) {
             for (int k = 0; k < s.seeds; ++k) {
                 std::string id = "A";  // appended piecewise: g++ 12 warns (-Wrestrict) on "A" + string&&
                 id.append(number_tag(a)).append("_f").append(number_tag(f)).append("_s").append(std::to_string(k));
-                points.push_back({a, f, k, id});
+                points.push_back({a, f, k, id, step_of(s, a)});
             }
     return points;
 }
 
-/// Everything that determines a run's result except (A, f): a finished run with another key is redone.
-inline std::string run_key(const settings& s, const std::string& bed_fingerprint, int seed) {
+/// Everything that determines a run's result except (A, f) (its step is in): a finished run with
+/// another key is redone.
+inline std::string run_key(const settings& s, const std::string& bed_fingerprint, const run_point& pt) {
     std::ostringstream o;
-    o << "v1 bed=" << bed_fingerprint << " seed=" << seed << " ensemble=" << s.ensemble;
+    o << "v1 bed=" << bed_fingerprint << " seed=" << pt.seed << " ensemble=" << s.ensemble;
     if (s.integrator != "gear") o << " integrator=" << s.integrator;  // gear's keys are those of earlier sweeps
     if (s.contact != "paper") o << " contact=" << s.contact << " eta=" << format_number(s.physics.dashpot_damping);
     if (s.resettle) o << " resettled";  // the bed's fingerprint holds the masses
     if (s.disc_masses) o << " disc_masses";
     if (s.lock_rotation) o << " lock_rotation";
     if (s.drive.centred_strokes) o << " centred_strokes";
-    for (double v : {s.kick, s.mass_factor, s.drive.duration, s.drive.dt, s.drive.sample_every, s.drive.initial_window,
+    for (double v : {s.kick, s.mass_factor, s.drive.duration, pt.dt, s.drive.sample_every, s.drive.initial_window,
                      s.drive.settled_rate, s.drive.wall_margin, s.physics.young_modulus, s.physics.poisson_ratio,
                      s.physics.damping_time, s.physics.tangential_damping, s.physics.friction_bed,
                      s.physics.friction_intruder, s.physics.friction_wall, s.physics.gravity})
@@ -86,7 +88,7 @@ inline sweep_plan make_plan(const settings& s) {
         plan.beds.push_back(load_given_bed(path));
         bed_prints.push_back(fingerprint(file_text(path)));
     }
-    for (const auto& pt : plan.points) plan.keys.push_back(run_key(s, bed_prints[plan.bed_index(pt.seed)], pt.seed));
+    for (const auto& pt : plan.points) plan.keys.push_back(run_key(s, bed_prints[plan.bed_index(pt.seed)], pt));
     return plan;
 }
 

@@ -90,6 +90,8 @@ pd_case("--resettle with --resize-intruder" "--bed|${bed}|--resettle|--resize-in
   STDERR "^phase_diagram: --resettle: --resize-intruder settles a bed of its own; give one of the two\n$")
 add_test(NAME "phase_diagram cli: --disc-masses and --resettle settle the changed bed once, --lock-rotation keeps omega 0"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bodies.sh ${tool} ${bed} ${work}/bodies)
+add_test(NAME "phase_diagram cli: verlet-implicit runs each amplitude at its own step, a given --dt every run"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/steps.sh ${tool} ${bed} ${work}/steps)
 add_test(NAME "phase_diagram cli: --resize-intruder makes the resized bed once, and its runs are not the original bed's"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resize.sh ${tool} ${bed} ${work}/resize)
 # The paper's numbers (section IV): f_c = 9.04 Hz, A_min = 0.54 m/s; g_c = 2 phi/(eps M) = 2*3/(0.5*0.113) = 106.19 m/s^2.

@@ -29,7 +29,7 @@ err=$("$tool" "${run[@]}" 2>&1 >/dev/null)
 
 # Another step is other settings too, and the notice names both steps.
 err=$("$tool" "${run[@]/5e-7/2.5e-7}" 2>&1 >/dev/null)
-[[ $err == *"A0.1_f20_s0: its finished run has other settings (dt 5e-07 s, this sweep's 2.5e-07 s); it is run again and replaced"* ]] ||
+[[ $err == *"A0.1_f20_s0: its finished run has other settings (dt 5e-07 s, now 2.5e-07 s); it is run again and replaced"* ]] ||
   fail "no notice naming the two steps: $err"
 grep -q '"dt": 2.5e-07' "$work/runs/A0.1_f20_s0/summary.json" || fail "the run was not replaced by the 2.5e-7 s one"
 err=$("$tool" "${run[@]/5e-7/2.5e-7}" 2>&1 >/dev/null)
