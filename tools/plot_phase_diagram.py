@@ -166,7 +166,7 @@ def main():
             ax.plot(t, [y / d for y in rise], color=plt.get_cmap("plasma")(k / max(1, len(sel) - 1)),
                     label=f"f = {r['frequency']:g} Hz")
         ax.axhline(0.0, color="0.6", lw=0.8)
-        ax.set_title(f"A = {a:g} m/s" + ("" if sel else " (not swept)") + suffix, fontsize=10)
+        ax.set_title(f"A = {a:g} m/s" + ("" if sel else " (no finished runs)") + suffix, fontsize=10)
         ax.set_xlabel("t [s]")
         if sel:
             ax.legend(fontsize=7)
