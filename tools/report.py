@@ -853,6 +853,11 @@ def long_runs_section(v):
     parts = ["Of the %d runs rising at 1.5 s, %d rose more than a further disc by 10 s" % (rising, kept_rising)]
     if sinking:
         parts.append("of the %d sinking at 1.5 s, %d sank more than a further disc" % (sinking, kept_sinking))
+    v["claim_long_runs"] = "%d of %d rising at 1.5 s rose over 1 d more by 10 s, %d of %d sinking sank over 1 d more (%s)" % (
+        kept_rising, rising, kept_sinking, sinking, v["long_runs_count"])
+    reversed_points = rising - kept_rising + sinking - kept_sinking
+    v["claim_long_runs_verdict"] = ("**agrees** at the points run (one seed each)" if not reversed_points else
+                                    "**disagrees** at %d of the points run (one seed each)" % reversed_points)
     same = rising + sinking and kept_rising == rising and kept_sinking == sinking
     v["long_runs_reading"] = "%s%s%s" % (
         "; ".join(parts),
