@@ -202,7 +202,7 @@ def main():
     axes[0].invert_yaxis()
     axes[0].set_xlabel("A [m/s]")
     axes[1].set_xlabel("f [Hz]")
-    axes[0].set_ylabel("depth at the end of the run [d]\n(filled: settled; open: still moving or at the surface)")
+    axes[0].set_ylabel("initial depth - final rise [d]\n(filled: settled; open: still moving or at the surface)")
     axes[0].set_title("Final depth against A" + suffix, fontsize=10)
     axes[1].set_title("Final depth against f" + suffix, fontsize=10)
     fig.tight_layout()
