@@ -830,7 +830,7 @@ def long_runs_section(v):
     runs = sorted(summaries(LONG_RUNS), key=lambda j: (j["amplitude"], j["frequency"]))
     lines = ["| point (A, f) | rise at 1.5 s [d] | at 5 s | at 10 s | depth at 10 s [d] | status at 10 s |",
              "|---|---|---|---|---|---|"]
-    rising, kept_rising, sinking, kept_sinking, settled = 0, 0, 0, 0, []
+    rising, kept_rising, sinking, kept_sinking, settled, staying = 0, 0, 0, 0, [], []
     for j in runs:
         samples = trajectory_columns(os.path.join(SCIENCE, LONG_RUNS, "runs", j["run"], "trajectory_0.01s.csv"),
                                      "t", "rise", "depth")
@@ -841,6 +841,8 @@ def long_runs_section(v):
         elif at_1_5[1] < -STAYS * 1.5 * D:
             sinking += 1
             kept_sinking += end[1] < at_1_5[1] - D
+        else:  # staying at 1.5 s: where it went by the end
+            staying.append("%s %+.1f d" % (point(j["amplitude"], j["frequency"]), end[1] / D))
         if j["status"] == "settled":
             settled.append((point(j["amplitude"], j["frequency"]), end[2] / D))
         lines.append("| %s | %+.1f | %+.1f | %+.1f | %.1f | %s |" % (
@@ -849,7 +851,6 @@ def long_runs_section(v):
     v["long_runs_table"] = "\n".join(lines)
     v["long_runs_count"] = "%d of the 48 points" % len(runs)
     v["long_runs_cost"] = long_runs_cost(runs)
-    settled_text = "; ".join("%s settled %.1f d below the surface" % (p, depth) for p, depth in settled)
     parts = ["Of the %d runs rising at 1.5 s, %d rose more than a further disc by 10 s" % (rising, kept_rising)]
     if sinking:
         parts.append("of the %d sinking at 1.5 s, %d sank more than a further disc" % (sinking, kept_sinking))
@@ -858,11 +859,13 @@ def long_runs_section(v):
     reversed_points = rising - kept_rising + sinking - kept_sinking
     v["claim_long_runs_verdict"] = ("**agrees** at the points run (one seed each)" if not reversed_points else
                                     "**disagrees** at %d of the points run (one seed each)" % reversed_points)
-    same = rising + sinking and kept_rising == rising and kept_sinking == sinking
-    v["long_runs_reading"] = "%s%s%s" % (
-        "; ".join(parts),
-        ": at these points an intruder keeps going the way it started, as the paper's diagram assumes" if same else "",
-        " (%s)" % settled_text if settled else "")
+    sentences = ["; ".join(parts) + (": at these points an intruder keeps going the way it started, as the paper's "
+                                     "diagram assumes" if rising + sinking and not reversed_points else "")]
+    if staying:
+        sentences.append("Staying at 1.5 s (within ±%.2f d), the rise at 10 s: %s" % (STAYS * 1.5, ", ".join(staying)))
+    if settled:
+        sentences.append("Settled by 10 s: " + "; ".join("%s %.1f d below the surface" % s for s in settled))
+    v["long_runs_reading"] = ". ".join(sentences)
 
 
 def size_section(v):
