@@ -12,6 +12,7 @@ the text and the data cannot drift. Rates are initial rise rates (y(T) - y(0)) /
 (d = 0.01 m); an ensemble's error is the standard error of the mean, s / sqrt(n).
 """
 import argparse
+import collections
 import difflib
 import glob
 import json
@@ -816,9 +817,7 @@ def long_runs_cost(runs):
     speed = statistics.median([j["particle_steps_per_s"] for j in runs])  # one run on one core
     particles = runs[0]["particles"]
     hours = sum(10.0 / long_run_step(A) * particles / speed for A, _ in todo) / 3600
-    by_step = {}
-    for A, _ in todo:
-        by_step[long_run_step(A)] = by_step.get(long_run_step(A), 0) + 1
+    by_step = collections.Counter(long_run_step(A) for A, _ in todo)
     return ("the other %d (%s) are about %.0f CPU hours at the median speed of those done, %.1e particle-steps "
             "per second a run (%.0f-%.0f wall minutes a run, two at a time on the two cores)" % (
                 len(todo), ", ".join("%d at %s s" % (n, ("%g" % step).replace("e-0", "e-")) for step, n in sorted(by_step.items(), reverse=True)),

@@ -142,8 +142,6 @@ inline void check_time_step_of_sweep(settings& s, const flag_inputs& in) {
         double& largest = largest_amplitude_of_step[step_of(s, a)];
         largest = std::max(largest, std::abs(a));
     }
-    // s.drive.dt, for what is not per run, is the shortest of the runs' steps (as it was for them all).
-    s.drive.dt = largest_amplitude_of_step.begin()->first;
     intruder::bed checked = s.bed_file ? load_given_bed(*s.bed_file) : talus_programs::planned_bed(s.physics, s.bed);
     change_bodies(checked, s);  // as the runs have them: a lighter intruder has shorter contacts
     for (const auto& [dt, amplitude] : largest_amplitude_of_step) {
