@@ -13,6 +13,7 @@ the text and the data cannot drift. Rates are initial rise rates (y(T) - y(0)) /
 """
 import argparse
 import collections
+import csv
 import difflib
 import glob
 import json
@@ -802,22 +803,20 @@ def e_test_section(v):
 LONG_RUNS = "full20k/sweep10s"  # 10 s runs, one seed per point: runs/<run>/{summary.json,trajectory_0.01s.csv}
 
 
-GRID = ((0.1, 0.5, 1, 2, 3, 4), (1, 2.5, 5, 8, 10, 12, 15, 20))  # the paper's (A, f) grid
-
-
-def long_run_step(A):
-    """verlet-implicit's step at amplitude A without --dt (talus_programs::implicit_friction_dt)."""
-    return 2e-5 if abs(A) <= 1 else 1.75e-5 if abs(A) <= 2 else 1e-5
+def long_runs_grid():
+    """The rows of the 10 s sweep's results.csv (phase_diagram --collect): its whole grid, a point not run yet
+    `pending` with the step and duration it is to run at."""
+    with open(os.path.join(SCIENCE, LONG_RUNS, "results.csv")) as f:
+        return list(csv.DictReader(f))
 
 
 def long_runs_cost(runs):
     """The 10 s points not run yet, and their CPU hours at the median speed of the runs that are."""
-    done = {(j["amplitude"], j["frequency"]) for j in runs}
-    todo = [(A, f) for A in GRID[0] for f in GRID[1] if (A, f) not in done]
+    todo = [(float(r["dt"]), float(r["duration"])) for r in long_runs_grid() if r["status"] == "pending"]
     speed = statistics.median([j["particle_steps_per_s"] for j in runs])  # one run on one core
     particles = runs[0]["particles"]
-    hours = sum(10.0 / long_run_step(A) * particles / speed for A, _ in todo) / 3600
-    by_step = collections.Counter(long_run_step(A) for A, _ in todo)
+    hours = sum(duration / step * particles / speed for step, duration in todo) / 3600
+    by_step = collections.Counter(step for step, _ in todo)
     return ("the other %d (%s) are about %.0f CPU hours at the median speed of those done, %.1e particle-steps "
             "per second a run (%.0f-%.0f wall minutes a run, two at a time on the two cores)" % (
                 len(todo), ", ".join("%d at %s s" % (n, ("%g" % step).replace("e-0", "e-")) for step, n in sorted(by_step.items(), reverse=True)),
@@ -848,7 +847,7 @@ def long_runs_section(v):
             point(j["amplitude"], j["frequency"]), at_1_5[1] / D, at_5[1] / D, end[1] / D, end[2] / D,
             j["status"].replace("_", " ")))
     v["long_runs_table"] = "\n".join(lines)
-    v["long_runs_count"] = "%d of the 48 points" % len(runs)
+    v["long_runs_count"] = "%d of the %d points" % (len(runs), len(long_runs_grid()))
     v["long_runs_cost"] = long_runs_cost(runs)
     parts = ["Of the %d runs rising at 1.5 s, %d rose more than a further disc by 10 s" % (rising, kept_rising)]
     if sinking:

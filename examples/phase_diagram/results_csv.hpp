@@ -83,7 +83,8 @@ struct ensemble_member_values {
 };
 
 /// results.csv, timings.csv and ensemble.csv (mean and sample standard deviation over seeds).
-/// `allow_pending`: a run without a finished summary gets a row with status `pending` and NaNs.
+/// `allow_pending`: a run without a finished summary gets a row with status `pending`, the step and
+/// duration it is to run at (what a plan of the sweep's cost needs), and NaNs.
 /// Returns the number of pending runs.
 inline std::size_t assemble(const settings& s, const std::vector<run_point>& points,
                             const std::vector<std::string>& keys, bool allow_pending = false) {
@@ -99,7 +100,10 @@ inline std::size_t assemble(const settings& s, const std::vector<run_point>& poi
         auto j = finished_run(s.out / "runs" / points[i].id / "summary.json", keys[i]);
         if (!j && allow_pending) {
             ++pending;
-            j = nlohmann::json{{"status", "pending"}, {"A_omega", a_omega(points[i])}};
+            j = nlohmann::json{{"status", "pending"},
+                               {"A_omega", a_omega(points[i])},
+                               {"dt", points[i].dt},
+                               {"duration", s.drive.duration}};
         }
         if (!j) throw std::runtime_error("run " + points[i].id + " has no finished summary.json");
         results += result_row(points[i], *j);
