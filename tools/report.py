@@ -828,24 +828,27 @@ def long_runs_section(v):
     runs = sorted(summaries(LONG_RUNS), key=lambda j: (j["amplitude"], j["frequency"]))
     lines = ["| point (A, f) | rise at 1.5 s [d] | at 5 s | at 10 s | depth at 10 s [d] | status at 10 s |",
              "|---|---|---|---|---|---|"]
-    rising, kept_rising, sinking, kept_sinking, settled, staying = 0, 0, 0, 0, [], []
+    rising, kept_rising, sinking, kept_sinking, settled, stayed, left = 0, 0, 0, 0, 0, [], []
+    depths = collections.defaultdict(list)  # A -> [(f, depth at 10 s [d])]
     for j in runs:
         samples = trajectory_columns(os.path.join(SCIENCE, LONG_RUNS, "runs", j["run"], "trajectory_0.01s.csv"),
                                      "t", "rise", "depth")
         at_1_5, at_5, end = (min(samples, key=lambda s: abs(s[0] - t)) for t in (1.5, 5.0, samples[-1][0]))
+        where = point(j["amplitude"], j["frequency"])
         if at_1_5[1] > STAYS * 1.5 * D:  # rising at 1.5 s by the one-seed diagram's rule
             rising += 1
             kept_rising += end[1] > at_1_5[1] + D
         elif at_1_5[1] < -STAYS * 1.5 * D:
             sinking += 1
             kept_sinking += end[1] < at_1_5[1] - D
-        else:  # staying at 1.5 s: where it went by the end
-            staying.append("%s %+.1f d" % (point(j["amplitude"], j["frequency"]), end[1] / D))
-        if j["status"] == "settled":
-            settled.append((point(j["amplitude"], j["frequency"]), end[2] / D))
+        elif abs(end[1]) <= D:  # staying at 1.5 s and still within a disc of the start at the end
+            stayed.append(where)
+        else:
+            left.append("%s %+.1f d" % (where, end[1] / D))
+        settled += j["status"] == "settled"
+        depths[j["amplitude"]].append((j["frequency"], end[2] / D))
         lines.append("| %s | %+.1f | %+.1f | %+.1f | %.1f | %s |" % (
-            point(j["amplitude"], j["frequency"]), at_1_5[1] / D, at_5[1] / D, end[1] / D, end[2] / D,
-            j["status"].replace("_", " ")))
+            where, at_1_5[1] / D, at_5[1] / D, end[1] / D, end[2] / D, j["status"].replace("_", " ")))
     v["long_runs_table"] = "\n".join(lines)
     v["long_runs_count"] = "%d of the %d points" % (len(runs), len(long_runs_grid()))
     v["long_runs_cost"] = long_runs_cost(runs)
@@ -859,11 +862,40 @@ def long_runs_section(v):
                                     "**disagrees** at %d of the points run (one seed each)" % reversed_points)
     sentences = ["; ".join(parts) + (": at these points an intruder keeps going the way it started, as the paper's "
                                      "diagram assumes" if rising + sinking and not reversed_points else "")]
-    if staying:
-        sentences.append("Staying at 1.5 s (within ±%.2f d), the rise at 10 s: %s" % (STAYS * 1.5, ", ".join(staying)))
-    if settled:
-        sentences.append("Settled by 10 s: " + "; ".join("%s %.1f d below the surface" % s for s in settled))
+    if stayed or left:
+        sentences.append("Of the %d staying at 1.5 s (within ±%.2f d), %d are within a disc of the start at 10 s%s%s" % (
+            len(stayed) + len(left), STAYS * 1.5, len(stayed), " (%s)" % ", ".join(stayed) if stayed else "",
+            "; the others moved on: " + ", ".join(left) if left else ""))
+    sentences.append("%d of the %d runs settled by 10 s (the analysis' rule), the others are still moving or at the "
+                     "surface" % (settled, len(runs)))
+    trends = ["A = %g m/s: %+.2f (%d frequencies)" % (A, rank_correlation(*zip(*fd)), len(fd))
+              for A, fd in sorted(depths.items()) if len(fd) >= 4]
+    if trends:
+        sentences.append("The depth at 10 s against f at one amplitude, Spearman's rank correlation (+1: deeper at "
+                         "every higher f): " + "; ".join(trends))
     v["long_runs_reading"] = ". ".join(sentences)
+
+
+def rank_correlation(xs, ys):
+    """Spearman's rho: Pearson's correlation of the ranks (ties take their mean rank); NaN where one side is
+    all ties."""
+    def ranks(values):
+        order = sorted(range(len(values)), key=lambda i: values[i])
+        r = [0.0] * len(values)
+        i = 0
+        while i < len(order):
+            k = i
+            while k + 1 < len(order) and values[order[k + 1]] == values[order[i]]:
+                k += 1
+            for m in range(i, k + 1):
+                r[order[m]] = (i + k) / 2.0
+            i = k + 1
+        return r
+    rx, ry = ranks(xs), ranks(ys)
+    mx, my = statistics.fmean(rx), statistics.fmean(ry)
+    sxy = sum((a - mx) * (b - my) for a, b in zip(rx, ry))
+    sxx_syy = sum((a - mx) ** 2 for a in rx) * sum((b - my) ** 2 for b in ry)
+    return sxy / math.sqrt(sxx_syy) if sxx_syy > 0 else math.nan
 
 
 def size_section(v):
