@@ -9,7 +9,8 @@ Reads SWEEP_DIR/results.csv, SWEEP_DIR/theory.json and SWEEP_DIR/runs/*/trajecto
                        and the sinking and rising boundaries estimated at each amplitude on its own
   rate_vs_a_omega.png  initial rise rate against A omega, every run
   rise_curves.png      rise(t) for A = 2 and A = 4 m/s at every frequency swept
-  settling_depth.png   final depth against A and against f (filled: every seed settled; open: not all)
+  settling_depth.png   final depth against A and against f (filled: every seed settled; open: not all;
+                       a triangle: a seed reached the surface)
 """
 import argparse
 import csv
@@ -176,33 +177,42 @@ def main():
 
     # 4. Settling (final) depth against A and against f.
     depth = mean_by_point(rows, "final_depth")
-    settled = {}  # (A, f) -> every valid seed of the point settled
+    state = {}  # (A, f) -> "settled" (every valid seed), "surface" (a seed reached it) or "moving"
     for r in rows:
         if r["status"] not in BAD:
             p = (r["amplitude"], r["frequency"])
-            settled[p] = settled.get(p, True) and r["status"] == "settled"
+            if r["status"] == "reached_surface" or state.get(p) == "surface":
+                state[p] = "surface"
+            else:
+                state[p] = "settled" if state.get(p, "settled") == "settled" and r["status"] == "settled" else "moving"
+    marker = {"settled": ("o", True), "moving": ("o", False), "surface": ("^", False)}
 
     def depth_line(ax, points, color, label):
-        """points: [(A or f, depth [d], settled)], sorted."""
+        """points: [(A or f, depth [d], state)], sorted."""
         ax.plot([x for x, _, _ in points], [y for _, y, _ in points], "-", color=color, label=label)
-        for x, y, done in points:
-            ax.plot(x, y, "o", color=color, markerfacecolor=color if done else "white")
+        for x, y, st in points:
+            shape, filled = marker[st]
+            ax.plot(x, y, shape, color=color, markerfacecolor=color if filled else "white")
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
     for k, f in enumerate(fs):
-        depth_line(axes[0], sorted((p[0], v / d, settled[p]) for p, v in depth.items() if p[1] == f),
+        depth_line(axes[0], sorted((p[0], v / d, state[p]) for p, v in depth.items() if p[1] == f),
                    cmap(k / max(1, len(fs) - 1)), f"f = {f:g} Hz")
     for k, a in enumerate(As):
-        depth_line(axes[1], sorted((p[1], v / d, settled[p]) for p, v in depth.items() if p[0] == a),
+        depth_line(axes[1], sorted((p[1], v / d, state[p]) for p, v in depth.items() if p[0] == a),
                    cmap(k / max(1, len(As) - 1)), f"A = {a:g} m/s")
     h0 = sum(r["initial_depth"] for r in good) / len(good) / d
     for ax in axes:
         ax.axhline(h0, color="0.5", ls=":", lw=1, label=f"initial depth {h0:.1f} d")
+    for st, text in (("settled", "settled"), ("moving", "still moving"), ("surface", "reached the surface")):
+        shape, filled = marker[st]
+        axes[1].plot([], [], shape, color="0.3", markerfacecolor="0.3" if filled else "white", label=text)
+    for ax in axes:
         ax.legend(fontsize=7)
     axes[0].invert_yaxis()
     axes[0].set_xlabel("A [m/s]")
     axes[1].set_xlabel("f [Hz]")
-    axes[0].set_ylabel("initial depth - final rise [d]\n(filled: settled; open: still moving or at the surface)")
+    axes[0].set_ylabel("initial depth - final rise [d]")
     axes[0].set_title("Final depth against A" + suffix, fontsize=10)
     axes[1].set_title("Final depth against f" + suffix, fontsize=10)
     fig.tight_layout()
