@@ -842,7 +842,7 @@ def long_runs_section(v):
             sinking += 1
             kept_sinking += end[1] < at_1_5[1] - D
         elif abs(end[1]) <= D:  # staying at 1.5 s and still within a disc of the start at the end
-            stayed.append(where)
+            stayed.append((j["amplitude"], j["frequency"]))
         else:
             left.append("%s %+.1f d" % (where, end[1] / D))
         settled += j["status"] == "settled"
@@ -864,7 +864,7 @@ def long_runs_section(v):
                                      "diagram assumes" if rising + sinking and not reversed_points else "")]
     if stayed or left:
         sentences.append("Of the %d staying at 1.5 s (within ±%.2f d), %d are within a disc of the start at 10 s%s%s" % (
-            len(stayed) + len(left), STAYS * 1.5, len(stayed), " (%s)" % ", ".join(stayed) if stayed else "",
+            len(stayed) + len(left), STAYS * 1.5, len(stayed), " (%s)" % by_amplitude(stayed) if stayed else "",
             "; the others moved on: " + ", ".join(left) if left else ""))
     sentences.append("%d of the %d runs settled by 10 s (the analysis' rule), the others are still moving or at the "
                      "surface" % (settled, len(runs)))
@@ -874,6 +874,14 @@ def long_runs_section(v):
         sentences.append("The depth at 10 s against f at one amplitude, Spearman's rank correlation (+1: deeper at "
                          "every higher f): " + "; ".join(trends))
     v["long_runs_reading"] = ". ".join(sentences)
+
+
+def by_amplitude(points):
+    """(A, f) points, sorted, as 'A = 0.5 m/s at 5, 8 Hz; A = 1 m/s at 12 Hz'."""
+    rows = collections.defaultdict(list)
+    for A, f in sorted(points):
+        rows[A].append("%g" % f)
+    return "; ".join("A = %g m/s at %s Hz" % (A, ", ".join(fs)) for A, fs in rows.items())
 
 
 def rank_correlation(xs, ys):
