@@ -830,6 +830,7 @@ def long_runs_section(v):
              "|---|---|---|---|---|---|"]
     rising, kept_rising, sinking, kept_sinking, settled, stayed, left = 0, 0, 0, 0, 0, [], []
     depths = collections.defaultdict(list)  # A -> [(f, depth at 10 s [d])]
+    low_end = {}  # (A, f) at A <= 1 m/s -> rise at 10 s [d]: claim (i) over the paper's length
     for j in runs:
         samples = trajectory_columns(os.path.join(SCIENCE, LONG_RUNS, "runs", j["run"], "trajectory_0.01s.csv"),
                                      "t", "rise", "depth")
@@ -847,6 +848,8 @@ def long_runs_section(v):
             left.append("%s %+.1f d" % (where, end[1] / D))
         settled += j["status"] == "settled"
         depths[j["amplitude"]].append((j["frequency"], end[2] / D))
+        if j["amplitude"] <= 1.0:
+            low_end[(j["amplitude"], j["frequency"])] = end[1] / D
         lines.append("| %s | %+.1f | %+.1f | %+.1f | %.1f | %s |" % (
             where, at_1_5[1] / D, at_5[1] / D, end[1] / D, end[2] / D, j["status"].replace("_", " ")))
     v["long_runs_table"] = "\n".join(lines)
@@ -858,6 +861,23 @@ def long_runs_section(v):
     v["claim_long_runs"] = "%d of %d rising at 1.5 s rose over 1 d more by 10 s, %d of %d sinking sank over 1 d more (%s)" % (
         kept_rising, rising, kept_sinking, sinking, v["long_runs_count"])
     reversed_points = rising - kept_rising + sinking - kept_sinking
+    if low_end:
+        sank = [k for k, r in low_end.items() if r < -1.0]
+        lowest = min(low_end, key=low_end.get)
+        v["claim_i_10s"] = "; one seed, 10 s: %d points at A <= 1 m/s: %d sank more than a disc; lowest rise %+.1f d at %s" % (
+            len(low_end), len(sank), low_end[lowest], point(*lowest))
+        if sank:
+            v["claim_i_verdict"] = "**disagrees**"
+    else:
+        v["claim_i_10s"] = ""
+    half = {k[1]: r for k, r in low_end.items() if k[0] == 0.5}
+    up = sorted(f for f, r in half.items() if r > 1.0)
+    v["claim_amin_10s"] = ("; one seed, 10 s: %d points at A = 0.5 m/s: %d rose more than a disc (%s)" % (
+        len(half), len(up), ", ".join("%s %+.1f d" % (point(0.5, f), half[f]) for f in up) or "none") if half else "")
+    creeping = [f for f in up if f > 1.0]
+    v["claim_amin_10s_verdict"] = ("; over 10 s %s creeps up (%s, below the rule's %.1f d/s)" % (
+        ", ".join(point(0.5, f) for f in creeping),
+        ", ".join("%+.1f d, %.2f d/s" % (half[f], half[f] / 10.0) for f in creeping), STAYS) if creeping else "")
     v["claim_long_runs_verdict"] = ("**agrees** at the points run (one seed each)" if not reversed_points else
                                     "**disagrees** at %d of the points run (one seed each)" % reversed_points)
     sentences = ["; ".join(parts) + (": at these points an intruder keeps going the way it started, as the paper's "
