@@ -13,6 +13,7 @@ Reads SWEEP_DIR/results.csv, SWEEP_DIR/theory.json and SWEEP_DIR/runs/*/trajecto
                        a triangle: a seed reached the surface)
 """
 import argparse
+import collections
 import csv
 import json
 import math
@@ -177,14 +178,13 @@ def main():
 
     # 4. Settling (final) depth against A and against f.
     depth = mean_by_point(rows, "final_depth")
-    state = {}  # (A, f) -> "settled" (every valid seed), "surface" (a seed reached it) or "moving"
+    statuses = collections.defaultdict(set)  # (A, f) -> the statuses of its valid seeds
     for r in rows:
         if r["status"] not in BAD:
-            p = (r["amplitude"], r["frequency"])
-            if r["status"] == "reached_surface" or state.get(p) == "surface":
-                state[p] = "surface"
-            else:
-                state[p] = "settled" if state.get(p, "settled") == "settled" and r["status"] == "settled" else "moving"
+            statuses[(r["amplitude"], r["frequency"])].add(r["status"])
+    # "surface": a seed reached it; "settled": every seed settled; "moving": the rest.
+    state = {p: "surface" if "reached_surface" in st else "settled" if st == {"settled"} else "moving"
+             for p, st in statuses.items()}
     marker = {"settled": ("o", True), "moving": ("o", False), "surface": ("^", False)}
 
     def depth_line(ax, points, color, label):

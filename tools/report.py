@@ -810,9 +810,10 @@ def long_runs_grid():
         return list(csv.DictReader(f))
 
 
-def long_runs_cost(runs):
-    """The 10 s points not run yet, and their CPU hours at the median speed of the runs that are."""
-    todo = [(float(r["dt"]), float(r["duration"])) for r in long_runs_grid() if r["status"] == "pending"]
+def long_runs_cost(runs, grid):
+    """The 10 s points not run yet (`grid`: long_runs_grid()), and their CPU hours at the median speed of the runs
+    that are."""
+    todo = [(float(r["dt"]), float(r["duration"])) for r in grid if r["status"] == "pending"]
     speed = statistics.median([j["particle_steps_per_s"] for j in runs])  # one run on one core
     particles = runs[0]["particles"]
     hours = sum(duration / step * particles / speed for step, duration in todo) / 3600
@@ -830,7 +831,7 @@ def long_runs_section(v):
              "|---|---|---|---|---|---|"]
     rising, kept_rising, sinking, kept_sinking, settled, stayed, left = 0, 0, 0, 0, 0, [], []
     depths = collections.defaultdict(list)  # A -> [(f, depth at 10 s [d])]
-    low_end = {}  # (A, f) at A <= 1 m/s -> rise at 10 s [d]: claim (i) over the paper's length
+    low_end, low_end_time = {}, {}  # (A, f) at A <= 1 m/s -> rise at the end [d], its time: claim (i) at 10 s
     for j in runs:
         samples = trajectory_columns(os.path.join(SCIENCE, LONG_RUNS, "runs", j["run"], "trajectory_0.01s.csv"),
                                      "t", "rise", "depth")
@@ -850,11 +851,13 @@ def long_runs_section(v):
         depths[j["amplitude"]].append((j["frequency"], end[2] / D))
         if j["amplitude"] <= 1.0:
             low_end[(j["amplitude"], j["frequency"])] = end[1] / D
+            low_end_time[(j["amplitude"], j["frequency"])] = end[0]
         lines.append("| %s | %+.1f | %+.1f | %+.1f | %.1f | %s |" % (
             where, at_1_5[1] / D, at_5[1] / D, end[1] / D, end[2] / D, j["status"].replace("_", " ")))
     v["long_runs_table"] = "\n".join(lines)
-    v["long_runs_count"] = "%d of the %d points" % (len(runs), len(long_runs_grid()))
-    v["long_runs_cost"] = long_runs_cost(runs)
+    grid = long_runs_grid()
+    v["long_runs_count"] = "%d of the %d points" % (len(runs), len(grid))
+    v["long_runs_cost"] = long_runs_cost(runs, grid)
     parts = ["Of the %d runs rising at 1.5 s, %d rose more than a further disc by 10 s" % (rising, kept_rising)]
     if sinking:
         parts.append("of the %d sinking at 1.5 s, %d sank more than a further disc" % (sinking, kept_sinking))
@@ -877,7 +880,8 @@ def long_runs_section(v):
     creeping = [f for f in up if f > 1.0]
     v["claim_amin_10s_verdict"] = ("; over 10 s %s creeps up (%s, below the rule's %.1f d/s)" % (
         ", ".join(point(0.5, f) for f in creeping),
-        ", ".join("%+.1f d, %.2f d/s" % (half[f], half[f] / 10.0) for f in creeping), STAYS) if creeping else "")
+        ", ".join("%+.1f d, %.2f d/s" % (half[f], half[f] / low_end_time[(0.5, f)]) for f in creeping), STAYS)
+        if creeping else "")
     v["claim_long_runs_verdict"] = ("**agrees** at the points run (one seed each)" if not reversed_points else
                                     "**disagrees** at %d of the points run (one seed each)" % reversed_points)
     sentences = ["; ".join(parts) + (": at these points an intruder keeps going the way it started, as the paper's "
@@ -919,11 +923,10 @@ def rank_correlation(xs, ys):
                 r[order[m]] = (i + k) / 2.0
             i = k + 1
         return r
-    rx, ry = ranks(xs), ranks(ys)
-    mx, my = statistics.fmean(rx), statistics.fmean(ry)
-    sxy = sum((a - mx) * (b - my) for a, b in zip(rx, ry))
-    sxx_syy = sum((a - mx) ** 2 for a in rx) * sum((b - my) ** 2 for b in ry)
-    return sxy / math.sqrt(sxx_syy) if sxx_syy > 0 else math.nan
+    try:
+        return statistics.correlation(ranks(xs), ranks(ys))  # Pearson's (Python 3.10+; "ranked" is 3.12+)
+    except statistics.StatisticsError:  # one side constant
+        return math.nan
 
 
 def size_section(v):

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # collect.sh PHASE_DIAGRAM BED WORK: --collect writes results.csv from the finished runs of a grid
 # without running anything: a finished run's row is the row of the sweep that made it, a run not
-# yet made is `pending` (NaN rates; the step and duration it is to run at), and no run is started (no summary, no checkpoint appears).
+# yet made is `pending` (NaN rates; the step and duration it is to run at), and no run is started
+# (no summary, no checkpoint appears).
 set -euo pipefail
 tool=$1 bed=$2 work=$3
 common=(--bed "$bed" --amplitudes 0.1 --dt 5e-7 --sample-every 5e-4)
